@@ -1,0 +1,5 @@
+file(GLOB ILGAP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(ilgap ${ILGAP_CLI_SOURCES})
+target_link_libraries(ilgap PRIVATE ilgap_instances ilgap_core CLI11::CLI11)
+target_compile_definitions(ilgap PRIVATE ILGAP_VERSION="${PROJECT_VERSION}")
+set_target_properties(ilgap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

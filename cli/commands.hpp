@@ -1,0 +1,12 @@
+#pragma once
+// Each subcommand of the `ilgap` CLI registers itself on the app.
+
+#include <CLI/CLI.hpp>
+
+namespace ilgap::cli {
+
+void add_instance_command(CLI::App& app);
+void add_sample_command(CLI::App& app);
+void add_solve_command(CLI::App& app);
+
+}  // namespace ilgap::cli

@@ -1,0 +1,20 @@
+#pragma once
+// Error types. The CLI maps InputError to exit code 2 and SolverError to 3.
+
+#include <stdexcept>
+#include <string>
+
+namespace ilgap {
+
+// Bad input: a file, field or value that does not describe a valid instance,
+// dataset or configuration. The message names where and what.
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// A solver returned a non-optimal status or its solution failed certification.
+struct SolverError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace ilgap

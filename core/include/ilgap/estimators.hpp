@@ -1,0 +1,96 @@
+#pragma once
+// The tabular estimators: behavioural cloning (BC), empirical TV moment
+// matching (MM) and replay estimation (RE, Algorithm 1 with the tabular
+// membership oracle of eq. tabular).
+
+#include <optional>
+#include <string>
+
+#include "ilgap/dataset.hpp"
+#include "ilgap/mdp.hpp"
+#include "ilgap/occupancy.hpp"
+#include "ilgap/tv_matching.hpp"
+
+namespace ilgap {
+
+enum class Algorithm { bc, mm, re };
+std::string to_string(Algorithm algorithm);
+Algorithm parse_algorithm(const std::string& name);  // throws InputError
+
+// What BC plays at (s, t) unseen in its data.
+struct BcFallback {
+  int fixed_action = -1;  // -1: uniform over actions
+};
+
+// Soft membership oracle M(s, t) ∈ [0, 1], an H x S table.
+class Membership {
+ public:
+  Membership(int horizon, int states) : weights_(states, horizon) { weights_.setZero(); }
+  double operator()(int s, int t) const { return weights_(s, t); }
+  double& operator()(int s, int t) { return weights_(s, t); }
+  int horizon() const { return static_cast<int>(weights_.cols()); }
+  int states() const { return static_cast<int>(weights_.rows()); }
+
+ private:
+  Eigen::MatrixXd weights_;  // S x H
+};
+
+// eq. tabular: M(s, t) = 1 iff s is visited at time t in `d1`.
+Membership tabular_membership(const TabularMDP& mdp, const Dataset& d1);
+
+// Inclusive prefix weight P_t = Π_{t' ≤ t} M(s_{t'}, t') of one trajectory.
+std::vector<double> prefix_weights(const Membership& m, const Dataset& data, int trajectory);
+
+// BC: the observed action at (s, t) seen in `data`, the fallback elsewhere.
+Policy behavioural_cloning(const TabularMDP& mdp, const Dataset& data, BcFallback fallback);
+
+// The replay target's first term, E_{π^BC}[1{(s_t,a_t)=(s,a)} P_t], with
+// N_rep = ∞: an exact forward pass in which the mass weighted by M survives
+// and the rest is dropped.
+Occupancy replay_term_exact(const TabularMDP& mdp, const Policy& bc, const Membership& m);
+// The same term from `rollouts` BC rollouts (finite N_rep).
+Occupancy replay_term_sampled(const TabularMDP& mdp, const Policy& bc, const Membership& m,
+                              int rollouts, Rng& rng);
+// (1/|data|) Σ_data 1{(s_t,a_t)=(s,a)} (1 − P_t).
+Occupancy empirical_residual_term(const TabularMDP& mdp, const Membership& m,
+                                  const Dataset& data);
+
+enum class SecondTerm { d2, all };
+
+struct EstimatorOptions {
+  BcFallback fallback;
+  double split = 0.5;                 // |D1| = ⌊split·N⌋ clamped to [1, N−1]
+  int replay_rollouts = 0;            // 0: N_rep = ∞ (exact)
+  std::uint64_t replay_seed = 0;      // stream of the finite-N_rep rollouts
+  SecondTerm second_term = SecondTerm::d2;
+};
+
+// |D1| for a dataset of n trajectories.
+int split_size(int n, double split);
+
+// The expert's exact occupancy and value, computed once per instance.
+struct ExpertReference {
+  Occupancy occupancy;
+  double value = 0.0;
+};
+ExpertReference expert_reference(const TabularMDP& mdp);
+
+struct Estimate {
+  Algorithm algorithm = Algorithm::bc;
+  Policy policy;
+  Occupancy occupancy;                // exact occupancy of `policy`
+  std::optional<Occupancy> target;    // MM: d^D; RE: the replay estimate
+  double gap = 0.0;                   // J(π^E) − J(π̂)
+  double worst_case_gap = 0.0;        // Σ_t TV(d^E_t, d^π̂_t)
+  std::optional<double> estimation_error;  // Σ_t TV(d^E_t, τ_t)
+  std::optional<double> objective;         // Σ_t TV(d^π̂_t, τ_t), certified
+  std::optional<double> lp_seconds;
+  std::optional<double> certificate_residual;
+};
+
+// Runs one estimator. `lp` is the instance's TV-matching model (reused across
+// calls; unused by BC).
+Estimate estimate(Algorithm algorithm, const TabularMDP& mdp, const ExpertReference& expert,
+                  const Dataset& data, const EstimatorOptions& options, TvMatchingLp& lp);
+
+}  // namespace ilgap

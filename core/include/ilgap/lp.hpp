@@ -1,0 +1,49 @@
+#pragma once
+// A small LP interface: add columns and rows, solve, change bounds, re-solve.
+// Only core/src/lp_clp.cpp knows the solver (COIN-OR CLP). The model is kept
+// between solves, so changing row bounds and re-solving warm-starts from the
+// previous basis.
+
+#include <limits>
+#include <memory>
+#include <span>
+#include <vector>
+
+namespace ilgap {
+
+inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+enum class LpStatus { optimal, infeasible, unbounded, failed };
+
+struct LpSolution {
+  LpStatus status = LpStatus::failed;
+  double objective = 0.0;
+  std::vector<double> primal;
+  int iterations = 0;
+  double seconds = 0.0;
+};
+
+class LinearProgram {
+ public:
+  LinearProgram();
+  ~LinearProgram();
+  LinearProgram(LinearProgram&&) noexcept;
+  LinearProgram& operator=(LinearProgram&&) noexcept;
+
+  // Minimisation. Returns the column index.
+  int add_column(double lower, double upper, double cost);
+  // Σ coefficients[k] x[columns[k]] in [lower, upper]. Returns the row index.
+  int add_row(std::span<const int> columns, std::span<const double> coefficients, double lower,
+              double upper);
+  void set_row_bounds(int row, double lower, double upper);
+  int columns() const;
+  int rows() const;
+
+  LpSolution solve();
+
+ private:
+  struct Backend;
+  std::unique_ptr<Backend> backend_;
+};
+
+}  // namespace ilgap

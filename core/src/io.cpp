@@ -1,0 +1,481 @@
+#include "ilgap/io.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string_view>
+#include <utility>
+
+#include "ilgap/errors.hpp"
+
+namespace ilgap {
+namespace {
+
+using nlohmann::json;
+
+// Top-level fields of the instance format, in the order DESIGN.md lists them
+// (and write_instance writes them). All but `parameters` are required.
+constexpr std::array<std::string_view, 9> kInstanceFields = {"name",    "horizon", "states",
+                                                             "actions", "initial", "transitions",
+                                                             "rewards", "expert",  "parameters"};
+constexpr std::string_view kOptionalField = "parameters";
+constexpr std::string_view kDatasetHeader = "trajectory,t,state,action";
+// Offending values are quoted in messages up to this length, so a message stays one line.
+constexpr std::size_t kQuotedValueLength = 60;
+
+// ---- instance JSON: type-level parsing -------------------------------------
+
+// Where a JSON value sits: the source file and the field path inside it.
+struct Location {
+  const std::string& source;
+  std::string path;
+
+  Location operator[](std::size_t index) const {
+    return {source, fmt::format("{}[{}]", path, index)};
+  }
+  Location member(std::string_view key) const { return {source, fmt::format("{}.{}", path, key)}; }
+  [[noreturn]] void fail(std::string_view problem) const {
+    throw InputError(fmt::format("{}: {}: {}", source, path, problem));
+  }
+};
+
+std::string quoted(const json& value) {
+  auto text = value.dump();
+  if (text.size() > kQuotedValueLength) text = text.substr(0, kQuotedValueLength) + "...";
+  return text;
+}
+
+[[noreturn]] void expected(const Location& where, std::string_view what, const json& got) {
+  where.fail(fmt::format("expected {}, got {}", what, quoted(got)));
+}
+
+double to_number(const json& value, const Location& where) {
+  if (!value.is_number()) expected(where, "a number", value);
+  const auto number = value.get<double>();
+  // Text JSON cannot spell NaN or infinity, but a document built in memory can.
+  if (!std::isfinite(number)) expected(where, "a finite number", value);
+  return number;
+}
+
+// Integers must be written as integers: 3.0 is rejected, so that an index
+// never silently comes from a computed float.
+int to_int(const json& value, const Location& where) {
+  if (!value.is_number_integer()) expected(where, "an integer", value);
+  if (value.is_number_unsigned()) {
+    if (value.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<int>::max()))
+      expected(where, "an integer that fits in int", value);
+  } else {
+    const auto number = value.get<std::int64_t>();
+    if (number < std::numeric_limits<int>::min() || number > std::numeric_limits<int>::max())
+      expected(where, "an integer that fits in int", value);
+  }
+  return value.get<int>();
+}
+
+const json& to_array(const json& value, const Location& where, std::string_view what) {
+  if (!value.is_array()) expected(where, what, value);
+  return value;
+}
+
+// `[v0, v1, ...]` with exactly `size` elements, described to the user as `shape`.
+const json& to_tuple(const json& value, const Location& where, std::size_t size,
+                     std::string_view shape) {
+  if (!value.is_array() || value.size() != size) expected(where, shape, value);
+  return value;
+}
+
+TransitionEntry to_transition(const json& value, const Location& where) {
+  const auto& entry = to_tuple(value, where, 4, "an entry [s, a, s', p] of 4 numbers");
+  return {to_int(entry[0], where[0]), to_int(entry[1], where[1]), to_int(entry[2], where[2]),
+          to_number(entry[3], where[3])};
+}
+
+RewardEntry to_reward(const json& value, const Location& where) {
+  const auto& entry = to_tuple(value, where, 3, "an entry [s, a, r] of 3 numbers");
+  return {to_int(entry[0], where[0]), to_int(entry[1], where[1]), to_number(entry[2], where[2])};
+}
+
+// A JSON array whose elements each become one T by `convert`.
+template <class Convert>
+auto to_list(const json& value, const Location& where, std::string_view what, Convert convert) {
+  std::vector<decltype(convert(value, where))> list;
+  const auto& array = to_array(value, where, what);
+  list.reserve(array.size());
+  for (std::size_t i = 0; i < array.size(); ++i) list.push_back(convert(array[i], where[i]));
+  return list;
+}
+
+// A list of per-step lists (or one shared list) of entries.
+template <class Convert>
+auto to_step_lists(const json& value, const Location& where, std::string_view entry,
+                   Convert convert) {
+  const auto what = fmt::format("a list of per-step lists of {}", entry);
+  return to_list(value, where, what, [&](const json& step, const Location& at) {
+    return to_list(step, at, fmt::format("a list of {}", entry), convert);
+  });
+}
+
+std::map<std::string, double> to_parameters(const json& value, const Location& where) {
+  if (!value.is_object()) expected(where, "an object of numbers", value);
+  std::map<std::string, double> parameters;
+  for (const auto& [key, number] : value.items())
+    parameters.emplace(key, to_number(number, where.member(key)));
+  return parameters;
+}
+
+std::string to_name(const json& value, const Location& where) {
+  if (!value.is_string()) expected(where, "a string", value);
+  return value.get<std::string>();
+}
+
+std::vector<double> to_probabilities(const json& value, const Location& where) {
+  return to_list(value, where, "a list of probabilities", to_number);
+}
+
+std::vector<std::vector<TransitionEntry>> to_transition_lists(const json& value,
+                                                              const Location& where) {
+  return to_step_lists(value, where, "[s, a, s', p] entries", to_transition);
+}
+
+std::vector<std::vector<RewardEntry>> to_reward_lists(const json& value, const Location& where) {
+  return to_step_lists(value, where, "[s, a, r] entries", to_reward);
+}
+
+std::vector<std::vector<int>> to_expert_lists(const json& value, const Location& where) {
+  return to_step_lists(value, where, "actions", to_int);
+}
+
+void reject_unknown_fields(const json& document, const std::string& source) {
+  for (const auto& [key, value] : document.items())
+    if (std::find(kInstanceFields.begin(), kInstanceFields.end(), key) == kInstanceFields.end())
+      throw InputError(fmt::format("{}: unknown field \"{}\" (expected one of: {})", source, key,
+                                   fmt::join(kInstanceFields, ", ")));
+}
+
+void require_fields(const json& document, const std::string& source) {
+  for (const auto field : kInstanceFields)
+    if (field != kOptionalField && !document.contains(field))
+      throw InputError(fmt::format("{}: missing field \"{}\"", source, field));
+}
+
+// ---- instance JSON: writing -------------------------------------------------
+
+bool holds_only_scalars(const json& array) {
+  return std::none_of(array.begin(), array.end(),
+                      [](const json& element) { return element.is_structured(); });
+}
+
+// Pretty JSON that keeps arrays of scalars on one line, so each [s, a, s', p]
+// entry and each expert list reads as one row.
+void write_pretty(const json& value, int indent, std::string& out) {
+  const std::string inner(static_cast<std::size_t>(indent + 2), ' ');
+  const std::string closing(static_cast<std::size_t>(indent), ' ');
+  if (value.is_array() && holds_only_scalars(value)) {
+    out += '[';
+    for (std::size_t i = 0; i < value.size(); ++i) out += (i ? ", " : "") + value[i].dump();
+    out += ']';
+  } else if (value.is_array()) {
+    out += "[\n";
+    for (std::size_t i = 0; i < value.size(); ++i) {
+      out += (i ? ",\n" : "") + inner;
+      write_pretty(value[i], indent + 2, out);
+    }
+    out += '\n' + closing + ']';
+  } else if (value.is_object() && !value.empty()) {
+    out += "{\n";
+    bool first = true;
+    for (const auto& [key, element] : value.items()) {
+      out += (first ? "" : ",\n") + inner + json(key).dump() + ": ";
+      write_pretty(element, indent + 2, out);
+      first = false;
+    }
+    out += '\n' + closing + '}';
+  } else {
+    out += value.dump();
+  }
+}
+
+// The top level in DESIGN.md's field order (json objects sort their keys).
+std::string instance_text(const json& document) {
+  std::string out = "{\n";
+  bool first = true;
+  for (const auto field : kInstanceFields) {
+    if (!document.contains(field)) continue;
+    out += fmt::format("{}  \"{}\": ", first ? "" : ",\n", field);
+    write_pretty(document.at(std::string(field)), 2, out);
+    first = false;
+  }
+  return out + "\n}\n";
+}
+
+// ---- dataset CSV ------------------------------------------------------------
+
+struct DatasetRow {
+  std::size_t line;
+  int state, action;
+};
+
+// Cells of one CSV line, together with where the line is.
+struct CsvLine {
+  const std::string& source;
+  std::size_t number;
+  std::string_view text;
+
+  [[noreturn]] void fail(std::string_view problem) const {
+    throw InputError(fmt::format("{}: line {}: {}", source, number, problem));
+  }
+};
+
+int to_count(std::string_view cell, std::string_view column, const CsvLine& line) {
+  int value = 0;
+  const auto* end = cell.data() + cell.size();
+  const auto [stop, error] = std::from_chars(cell.data(), end, value);
+  // from_chars accepts a leading '-'; a count never has one.
+  if (cell.empty() || cell.front() == '-' || error != std::errc() || stop != end)
+    line.fail(fmt::format("{}: expected a non-negative integer, got \"{}\"", column, cell));
+  return value;
+}
+
+std::vector<std::string_view> split_cells(std::string_view text) {
+  std::vector<std::string_view> cells;
+  for (auto comma = text.find(','); comma != std::string_view::npos; comma = text.find(',')) {
+    cells.push_back(text.substr(0, comma));
+    text.remove_prefix(comma + 1);
+  }
+  cells.push_back(text);
+  return cells;
+}
+
+std::array<int, 4> to_cells(const CsvLine& line) {
+  static constexpr std::array<std::string_view, 4> columns = {"trajectory", "t", "state", "action"};
+  const auto cells = split_cells(line.text);
+  if (cells.size() != columns.size())
+    line.fail(fmt::format("expected 4 fields ({}), got {}: \"{}\"", kDatasetHeader, cells.size(),
+                          line.text));
+  std::array<int, 4> values{};
+  for (std::size_t i = 0; i < columns.size(); ++i) values[i] = to_count(cells[i], columns[i], line);
+  return values;
+}
+
+// Lines without their terminators; a final newline ends the last line rather
+// than starting an empty one, and a '\r' before '\n' is dropped.
+std::vector<std::string_view> split_lines(std::string_view text) {
+  std::vector<std::string_view> lines;
+  while (!text.empty()) {
+    const auto newline = text.find('\n');
+    auto line = text.substr(0, newline);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    lines.push_back(line);
+    text = newline == std::string_view::npos ? std::string_view() : text.substr(newline + 1);
+  }
+  return lines;
+}
+
+using RowTable = std::map<std::pair<int, int>, DatasetRow>;  // (trajectory, t) -> row
+
+RowTable read_rows(const std::vector<std::string_view>& lines, int horizon,
+                   const std::string& source) {
+  RowTable rows;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const CsvLine line{source, i + 1, lines[i]};
+    const auto [trajectory, t, state, action] = to_cells(line);
+    if (t >= horizon) line.fail(fmt::format("t {} out of range [0, {})", t, horizon));
+    const auto [existing, inserted] =
+        rows.try_emplace({trajectory, t}, DatasetRow{line.number, state, action});
+    if (!inserted)
+      line.fail(fmt::format("duplicate row for trajectory {}, t {} (first at line {})", trajectory,
+                            t, existing->second.line));
+  }
+  return rows;
+}
+
+// Walks the rows in (trajectory, t) order, which must be exactly
+// (0, 0), (0, 1), ..., (N-1, H-1); returns the trajectory-major Dataset.
+Dataset assemble(const RowTable& rows, int horizon, const std::string& source) {
+  std::vector<int> states, actions;
+  int trajectory = 0, t = 0;  // the pair the next row must hold
+  const auto missing = [&] {
+    throw InputError(fmt::format("{}: trajectory {} has no row for t {}", source, trajectory, t));
+  };
+  for (const auto& [key, row] : rows) {
+    const auto [row_trajectory, row_t] = key;
+    if (row_trajectory != trajectory && t == 0)
+      throw InputError(fmt::format(
+          "{}: line {}: trajectory {} appears but trajectory {} has no rows (trajectories must "
+          "be numbered 0..N-1)",
+          source, row.line, row_trajectory, trajectory));
+    if (row_trajectory != trajectory || row_t != t) missing();
+    states.push_back(row.state);
+    actions.push_back(row.action);
+    if (++t == horizon) {
+      ++trajectory;
+      t = 0;
+    }
+  }
+  if (t != 0) missing();
+  return Dataset(horizon, std::move(states), std::move(actions));
+}
+
+// Runs a validation and prefixes its InputError with the file it concerns.
+template <class Validate>
+auto prefixed(const std::string& source, Validate validate) {
+  try {
+    return validate();
+  } catch (const InputError& error) {
+    throw InputError(fmt::format("{}: {}", source, error.what()));
+  }
+}
+
+std::filesystem::path temporary_beside(const std::filesystem::path& path) {
+  // pid and a counter keep concurrent writers (processes or threads) apart.
+  static std::atomic<unsigned> counter{0};
+  auto temporary = path;
+  temporary += fmt::format(".tmp.{}.{}", ::getpid(), counter++);
+  return temporary;
+}
+
+}  // namespace
+
+InstanceSpec parse_instance_spec(const json& document, const std::string& source) {
+  if (!document.is_object())
+    throw InputError(
+        fmt::format("{}: expected an instance object {{...}}, got {}", source, quoted(document)));
+  reject_unknown_fields(document, source);
+  require_fields(document, source);
+  const auto field = [&](std::string_view key, auto convert) {
+    return convert(document.at(std::string(key)), Location{source, std::string(key)});
+  };
+  InstanceSpec spec;
+  spec.name = field("name", to_name);
+  spec.horizon = field("horizon", to_int);
+  spec.states = field("states", to_int);
+  spec.actions = field("actions", to_int);
+  spec.initial = field("initial", to_probabilities);
+  spec.transitions = field("transitions", to_transition_lists);
+  spec.rewards = field("rewards", to_reward_lists);
+  spec.expert = field("expert", to_expert_lists);
+  if (document.contains(kOptionalField)) spec.parameters = field(kOptionalField, to_parameters);
+  return spec;
+}
+
+json instance_to_json(const TabularMDP& mdp) {
+  const auto spec = describe(mdp);
+  json transitions = json::array(), rewards = json::array();
+  for (const auto& list : spec.transitions) {
+    auto& step = transitions.emplace_back(json::array());
+    for (const auto& e : list) step.push_back({e.state, e.action, e.next_state, e.probability});
+  }
+  for (const auto& list : spec.rewards) {
+    auto& step = rewards.emplace_back(json::array());
+    for (const auto& e : list) step.push_back({e.state, e.action, e.reward});
+  }
+  json document = {{"name", spec.name},
+                   {"horizon", spec.horizon},
+                   {"states", spec.states},
+                   {"actions", spec.actions},
+                   {"initial", spec.initial},
+                   {"transitions", std::move(transitions)},
+                   {"rewards", std::move(rewards)},
+                   {"expert", spec.expert}};
+  if (!spec.parameters.empty()) document["parameters"] = spec.parameters;
+  return document;
+}
+
+TabularMDP read_instance(const std::filesystem::path& path) {
+  const auto source = path.string();
+  const auto text = read_text_file(path);
+  json document;
+  try {
+    document = json::parse(text);
+  } catch (const json::exception& error) {
+    // parse_error carries "at line L, column C"; out_of_range reports number overflow.
+    throw InputError(fmt::format("{}: invalid JSON: {}", source, error.what()));
+  }
+  const auto spec = parse_instance_spec(document, source);
+  return prefixed(source, [&] { return build_mdp(spec); });
+}
+
+void write_instance(const TabularMDP& mdp, const std::filesystem::path& path) {
+  write_file_atomically(path, instance_text(instance_to_json(mdp)));
+}
+
+Dataset parse_dataset(const std::string& text, const TabularMDP& mdp, const std::string& source) {
+  const auto lines = split_lines(text);
+  if (lines.empty())
+    throw InputError(
+        fmt::format("{}: empty file, expected the header \"{}\"", source, kDatasetHeader));
+  if (lines[0] != kDatasetHeader)
+    throw InputError(fmt::format("{}: line 1: expected the header \"{}\", got \"{}\"", source,
+                                 kDatasetHeader, lines[0]));
+  if (lines.size() == 1)
+    throw InputError(
+        fmt::format("{}: no data rows (a dataset needs at least one trajectory)", source));
+  auto data = assemble(read_rows(lines, mdp.horizon(), source), mdp.horizon(), source);
+  prefixed(source, [&] { check_dataset_fits(mdp, data); });
+  return data;
+}
+
+Dataset read_dataset(const std::filesystem::path& path, const TabularMDP& mdp) {
+  return parse_dataset(read_text_file(path), mdp, path.string());
+}
+
+std::string dataset_to_csv(const Dataset& data) {
+  std::string out = fmt::format("{}\n", kDatasetHeader);
+  for (int i = 0; i < data.size(); ++i)
+    for (int t = 0; t < data.horizon(); ++t)
+      fmt::format_to(std::back_inserter(out), "{},{},{},{}\n", i, t, data.state(i, t),
+                     data.action(i, t));
+  return out;
+}
+
+void write_dataset(const Dataset& data, const std::filesystem::path& path) {
+  write_file_atomically(path, dataset_to_csv(data));
+}
+
+std::string read_text_file(const std::filesystem::path& path) {
+  // An ifstream opens a directory without complaint and then reads nothing.
+  if (std::error_code ignored; std::filesystem::is_directory(path, ignored))
+    throw InputError(fmt::format("{}: cannot read: is a directory", path.string()));
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw InputError(fmt::format("{}: cannot open: {}", path.string(), std::strerror(errno)));
+  std::string content{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (in.bad()) throw InputError(fmt::format("{}: read error", path.string()));
+  return content;
+}
+
+void write_file_atomically(const std::filesystem::path& path, const std::string& content) {
+  const auto temporary = temporary_beside(path);
+  const auto fail = [&](std::string_view problem) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    throw InputError(fmt::format("{}: cannot write: {}", path.string(), problem));
+  };
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) fail(fmt::format("cannot create {}: {}", temporary.string(), std::strerror(errno)));
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    out.flush();
+    out.close();
+    if (!out) fail(fmt::format("writing {} failed: {}", temporary.string(), std::strerror(errno)));
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary, path, error);
+  if (error)
+    fail(fmt::format("cannot rename {} into place: {}", temporary.string(), error.message()));
+}
+
+}  // namespace ilgap

@@ -1,0 +1,115 @@
+// The LP layer's only backend: COIN-OR CLP.
+#include <chrono>
+
+#include <coin/ClpSimplex.hpp>
+#include <coin/CoinFinite.hpp>
+#include <coin/CoinPackedMatrix.hpp>
+
+#include "ilgap/lp.hpp"
+
+namespace ilgap {
+namespace {
+
+double to_clp(double bound) {
+  if (bound == kInfinity) return COIN_DBL_MAX;
+  if (bound == -kInfinity) return -COIN_DBL_MAX;
+  return bound;
+}
+
+}  // namespace
+
+// Rows and columns are collected until the first solve, which loads the model
+// into CLP; later solves change bounds in place and warm-start the dual simplex
+// from the previous basis (a right-hand-side change keeps it dual feasible).
+struct LinearProgram::Backend {
+  std::vector<double> column_lower, column_upper, cost;
+  std::vector<double> row_lower, row_upper;
+  std::vector<int> entry_row, entry_column;
+  std::vector<double> entry_value;
+  ClpSimplex model;
+  bool loaded = false;
+
+  void load() {
+    CoinPackedMatrix matrix(true, entry_row.data(), entry_column.data(), entry_value.data(),
+                            static_cast<CoinBigIndex>(entry_value.size()));
+    // The matrix constructor sizes itself from the largest index used; empty
+    // trailing rows or columns still count.
+    matrix.setDimensions(static_cast<int>(row_lower.size()), static_cast<int>(cost.size()));
+    model.setLogLevel(0);
+    model.loadProblem(matrix, column_lower.data(), column_upper.data(), cost.data(),
+                      row_lower.data(), row_upper.data());
+    // Tight tolerances: solutions are certified to 1e-9 afterwards.
+    model.setPrimalTolerance(1e-10);
+    model.setDualTolerance(1e-10);
+    loaded = true;
+    entry_row = {};
+    entry_column = {};
+    entry_value = {};
+  }
+};
+
+LinearProgram::LinearProgram() : backend_(std::make_unique<Backend>()) {}
+LinearProgram::~LinearProgram() = default;
+LinearProgram::LinearProgram(LinearProgram&&) noexcept = default;
+LinearProgram& LinearProgram::operator=(LinearProgram&&) noexcept = default;
+
+int LinearProgram::add_column(double lower, double upper, double cost) {
+  auto& b = *backend_;
+  b.column_lower.push_back(to_clp(lower));
+  b.column_upper.push_back(to_clp(upper));
+  b.cost.push_back(cost);
+  return static_cast<int>(b.cost.size()) - 1;
+}
+
+int LinearProgram::add_row(std::span<const int> columns, std::span<const double> coefficients,
+                           double lower, double upper) {
+  auto& b = *backend_;
+  const int row = static_cast<int>(b.row_lower.size());
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    b.entry_row.push_back(row);
+    b.entry_column.push_back(columns[k]);
+    b.entry_value.push_back(coefficients[k]);
+  }
+  b.row_lower.push_back(to_clp(lower));
+  b.row_upper.push_back(to_clp(upper));
+  return row;
+}
+
+void LinearProgram::set_row_bounds(int row, double lower, double upper) {
+  auto& b = *backend_;
+  b.row_lower[static_cast<std::size_t>(row)] = to_clp(lower);
+  b.row_upper[static_cast<std::size_t>(row)] = to_clp(upper);
+  if (b.loaded) b.model.setRowBounds(row, to_clp(lower), to_clp(upper));
+}
+
+int LinearProgram::columns() const { return static_cast<int>(backend_->cost.size()); }
+int LinearProgram::rows() const { return static_cast<int>(backend_->row_lower.size()); }
+
+LpSolution LinearProgram::solve() {
+  auto& b = *backend_;
+  const auto start = std::chrono::steady_clock::now();
+  if (!b.loaded) {
+    b.load();
+    b.model.initialSolve();
+  } else {
+    b.model.dual();
+  }
+  LpSolution solution;
+  solution.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  solution.iterations = b.model.numberIterations();
+  switch (b.model.status()) {
+    case 0: solution.status = LpStatus::optimal; break;
+    case 1: solution.status = LpStatus::infeasible; break;
+    case 2: solution.status = LpStatus::unbounded; break;
+    default: solution.status = LpStatus::failed; break;
+  }
+  if (solution.status == LpStatus::optimal) {
+    solution.objective = b.model.objectiveValue();
+    const double* x = b.model.primalColumnSolution();
+    solution.primal.assign(x, x + b.model.numberColumns());
+  }
+  return solution;
+}
+
+}  // namespace ilgap

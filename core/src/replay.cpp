@@ -1,0 +1,66 @@
+#include "ilgap/estimators.hpp"
+
+namespace ilgap {
+namespace {
+
+// Σ_i weight_i(t) 1{(s_t^i, a_t^i) = (s, a)} / |data|, with weight_i(t) given by
+// the trajectory's inclusive prefix weights mapped through `map`.
+template <class Map>
+Occupancy prefix_weighted_visits(const TabularMDP& mdp, const Membership& m, const Dataset& data,
+                                 Map map) {
+  Occupancy visits(mdp.horizon(), mdp.states(), mdp.actions());
+  const double scale = 1.0 / data.size();
+  for (int i = 0; i < data.size(); ++i) {
+    const auto weights = prefix_weights(m, data, i);
+    for (int t = 0; t < data.horizon(); ++t)
+      visits(t, data.state(i, t), data.action(i, t)) +=
+          scale * map(weights[static_cast<std::size_t>(t)]);
+  }
+  return visits;
+}
+
+}  // namespace
+
+Membership tabular_membership(const TabularMDP& mdp, const Dataset& d1) {
+  Membership m(mdp.horizon(), mdp.states());
+  for (int i = 0; i < d1.size(); ++i)
+    for (int t = 0; t < d1.horizon(); ++t) m(d1.state(i, t), t) = 1.0;
+  return m;
+}
+
+std::vector<double> prefix_weights(const Membership& m, const Dataset& data, int trajectory) {
+  std::vector<double> weights(static_cast<std::size_t>(data.horizon()));
+  double running = 1.0;
+  for (int t = 0; t < data.horizon(); ++t) {
+    running *= m(data.state(trajectory, t), t);  // inclusive: P_t includes M(s_t, t)
+    weights[static_cast<std::size_t>(t)] = running;
+  }
+  return weights;
+}
+
+// Algorithm 1, lines 4-6 with N_rep = ∞: q_t is the BC mass still carrying
+// prefix weight; at each step it is weighted by M(s, t) and pushed through P_t.
+Occupancy replay_term_exact(const TabularMDP& mdp, const Policy& bc, const Membership& m) {
+  Occupancy term(mdp.horizon(), mdp.states(), mdp.actions());
+  Eigen::VectorXd carried = mdp.initial();
+  for (int t = 0; t < mdp.horizon(); ++t) {
+    Eigen::VectorXd weighted = carried;
+    for (int s = 0; s < mdp.states(); ++s) weighted(s) *= m(s, t);
+    term.at(t) = bc.at(t).array().colwise() * weighted.array();
+    if (t + 1 < mdp.horizon()) carried = propagate(mdp.transitions(t), term.at(t));
+  }
+  return term;
+}
+
+Occupancy replay_term_sampled(const TabularMDP& mdp, const Policy& bc, const Membership& m,
+                              int rollouts, Rng& rng) {
+  const Dataset replay = sample_rollouts(mdp, bc, rollouts, rng);
+  return prefix_weighted_visits(mdp, m, replay, [](double p) { return p; });
+}
+
+Occupancy empirical_residual_term(const TabularMDP& mdp, const Membership& m,
+                                  const Dataset& data) {
+  return prefix_weighted_visits(mdp, m, data, [](double p) { return 1.0 - p; });
+}
+
+}  // namespace ilgap

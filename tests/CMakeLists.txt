@@ -1,0 +1,14 @@
+find_package(Catch2 2 REQUIRED)
+find_package(rapidcheck REQUIRED)
+include(Catch)
+
+add_library(ilgap_test_main STATIC main.cpp)
+target_link_libraries(ilgap_test_main PUBLIC Catch2::Catch2)
+
+file(GLOB ILGAP_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(ilgap_unit_tests ${ILGAP_UNIT_TESTS})
+target_link_libraries(ilgap_unit_tests PRIVATE ilgap_test_main ilgap_instances ilgap_core)
+target_compile_definitions(ilgap_unit_tests PRIVATE
+  ILGAP_BINARY="$<TARGET_FILE:ilgap>" ILGAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(ilgap_unit_tests ilgap)
+catch_discover_tests(ilgap_unit_tests PROPERTIES LABELS unit)
