@@ -9,6 +9,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+add_compile_definitions(ILGAP_VERSION="${PROJECT_VERSION}")
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -22,6 +23,8 @@ find_package(fmt 9 REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(instances)
+add_subdirectory(bounds)
+add_subdirectory(benches)
 add_subdirectory(cli)
 
 include(CTest)

@@ -8,5 +8,7 @@ namespace ilgap::cli {
 void add_instance_command(CLI::App& app);
 void add_sample_command(CLI::App& app);
 void add_solve_command(CLI::App& app);
+void add_bounds_command(CLI::App& app);
+void add_sweep_command(CLI::App& app);
 
 }  // namespace ilgap::cli

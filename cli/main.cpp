@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   ilgap::cli::add_instance_command(app);
   ilgap::cli::add_sample_command(app);
   ilgap::cli::add_solve_command(app);
+  ilgap::cli::add_bounds_command(app);
+  ilgap::cli::add_sweep_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

@@ -8,18 +8,17 @@
 #include <atomic>
 #include <cerrno>
 #include <charconv>
-#include <cmath>
-#include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <initializer_list>
 #include <iterator>
-#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string_view>
 #include <utility>
 
 #include "ilgap/errors.hpp"
+#include "ilgap/json_fields.hpp"
 
 namespace ilgap {
 namespace {
@@ -28,91 +27,38 @@ using nlohmann::json;
 
 // Top-level fields of the instance format, in the order DESIGN.md lists them
 // (and write_instance writes them). All but `parameters` are required.
-constexpr std::array<std::string_view, 9> kInstanceFields = {"name",    "horizon", "states",
-                                                             "actions", "initial", "transitions",
-                                                             "rewards", "expert",  "parameters"};
+const std::initializer_list<std::string_view> kInstanceFields = {
+    "name",        "horizon", "states", "actions",   "initial",
+    "transitions", "rewards", "expert", "parameters"};
 constexpr std::string_view kOptionalField = "parameters";
 constexpr std::string_view kDatasetHeader = "trajectory,t,state,action";
-// Offending values are quoted in messages up to this length, so a message stays one line.
-constexpr std::size_t kQuotedValueLength = 60;
 
 // ---- instance JSON: type-level parsing -------------------------------------
 
-// Where a JSON value sits: the source file and the field path inside it.
-struct Location {
-  const std::string& source;
-  std::string path;
-
-  Location operator[](std::size_t index) const {
-    return {source, fmt::format("{}[{}]", path, index)};
-  }
-  Location member(std::string_view key) const { return {source, fmt::format("{}.{}", path, key)}; }
-  [[noreturn]] void fail(std::string_view problem) const {
-    throw InputError(fmt::format("{}: {}: {}", source, path, problem));
-  }
-};
-
-std::string quoted(const json& value) {
-  auto text = value.dump();
-  if (text.size() > kQuotedValueLength) text = text.substr(0, kQuotedValueLength) + "...";
-  return text;
-}
-
-[[noreturn]] void expected(const Location& where, std::string_view what, const json& got) {
-  where.fail(fmt::format("expected {}, got {}", what, quoted(got)));
-}
-
-double to_number(const json& value, const Location& where) {
-  if (!value.is_number()) expected(where, "a number", value);
-  const auto number = value.get<double>();
-  // Text JSON cannot spell NaN or infinity, but a document built in memory can.
-  if (!std::isfinite(number)) expected(where, "a finite number", value);
-  return number;
-}
-
-// Integers must be written as integers: 3.0 is rejected, so that an index
-// never silently comes from a computed float.
-int to_int(const json& value, const Location& where) {
-  if (!value.is_number_integer()) expected(where, "an integer", value);
-  if (value.is_number_unsigned()) {
-    if (value.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<int>::max()))
-      expected(where, "an integer that fits in int", value);
-  } else {
-    const auto number = value.get<std::int64_t>();
-    if (number < std::numeric_limits<int>::min() || number > std::numeric_limits<int>::max())
-      expected(where, "an integer that fits in int", value);
-  }
-  return value.get<int>();
-}
-
-const json& to_array(const json& value, const Location& where, std::string_view what) {
-  if (!value.is_array()) expected(where, what, value);
-  return value;
-}
-
 // `[v0, v1, ...]` with exactly `size` elements, described to the user as `shape`.
-const json& to_tuple(const json& value, const Location& where, std::size_t size,
+const json& to_tuple(const json& value, const JsonLocation& where, std::size_t size,
                      std::string_view shape) {
-  if (!value.is_array() || value.size() != size) expected(where, shape, value);
+  if (!value.is_array() || value.size() != size) json_expected(where, shape, value);
   return value;
 }
 
-TransitionEntry to_transition(const json& value, const Location& where) {
+TransitionEntry to_transition(const json& value, const JsonLocation& where) {
   const auto& entry = to_tuple(value, where, 4, "an entry [s, a, s', p] of 4 numbers");
-  return {to_int(entry[0], where[0]), to_int(entry[1], where[1]), to_int(entry[2], where[2]),
-          to_number(entry[3], where[3])};
+  return {json_int(entry[0], where[0]), json_int(entry[1], where[1]), json_int(entry[2], where[2]),
+          json_number(entry[3], where[3])};
 }
 
-RewardEntry to_reward(const json& value, const Location& where) {
+RewardEntry to_reward(const json& value, const JsonLocation& where) {
   const auto& entry = to_tuple(value, where, 3, "an entry [s, a, r] of 3 numbers");
-  return {to_int(entry[0], where[0]), to_int(entry[1], where[1]), to_number(entry[2], where[2])};
+  return {json_int(entry[0], where[0]), json_int(entry[1], where[1]),
+          json_number(entry[2], where[2])};
 }
 
 // A JSON array whose elements each become one T by `convert`.
 template <class Convert>
-auto to_list(const json& value, const Location& where, std::string_view what, Convert convert) {
+auto to_list(const json& value, const JsonLocation& where, std::string_view what, Convert convert) {
   std::vector<decltype(convert(value, where))> list;
-  const auto& array = to_array(value, where, what);
+  const auto& array = json_array(value, where, what);
   list.reserve(array.size());
   for (std::size_t i = 0; i < array.size(); ++i) list.push_back(convert(array[i], where[i]));
   return list;
@@ -120,55 +66,38 @@ auto to_list(const json& value, const Location& where, std::string_view what, Co
 
 // A list of per-step lists (or one shared list) of entries.
 template <class Convert>
-auto to_step_lists(const json& value, const Location& where, std::string_view entry,
+auto to_step_lists(const json& value, const JsonLocation& where, std::string_view entry,
                    Convert convert) {
   const auto what = fmt::format("a list of per-step lists of {}", entry);
-  return to_list(value, where, what, [&](const json& step, const Location& at) {
+  return to_list(value, where, what, [&](const json& step, const JsonLocation& at) {
     return to_list(step, at, fmt::format("a list of {}", entry), convert);
   });
 }
 
-std::map<std::string, double> to_parameters(const json& value, const Location& where) {
-  if (!value.is_object()) expected(where, "an object of numbers", value);
+std::map<std::string, double> to_parameters(const json& value, const JsonLocation& where) {
+  if (!value.is_object()) json_expected(where, "an object of numbers", value);
   std::map<std::string, double> parameters;
   for (const auto& [key, number] : value.items())
-    parameters.emplace(key, to_number(number, where.member(key)));
+    parameters.emplace(key, json_number(number, where.member(key)));
   return parameters;
 }
 
-std::string to_name(const json& value, const Location& where) {
-  if (!value.is_string()) expected(where, "a string", value);
-  return value.get<std::string>();
-}
-
-std::vector<double> to_probabilities(const json& value, const Location& where) {
-  return to_list(value, where, "a list of probabilities", to_number);
+std::vector<double> to_probabilities(const json& value, const JsonLocation& where) {
+  return to_list(value, where, "a list of probabilities", json_number);
 }
 
 std::vector<std::vector<TransitionEntry>> to_transition_lists(const json& value,
-                                                              const Location& where) {
+                                                              const JsonLocation& where) {
   return to_step_lists(value, where, "[s, a, s', p] entries", to_transition);
 }
 
-std::vector<std::vector<RewardEntry>> to_reward_lists(const json& value, const Location& where) {
+std::vector<std::vector<RewardEntry>> to_reward_lists(const json& value,
+                                                      const JsonLocation& where) {
   return to_step_lists(value, where, "[s, a, r] entries", to_reward);
 }
 
-std::vector<std::vector<int>> to_expert_lists(const json& value, const Location& where) {
-  return to_step_lists(value, where, "actions", to_int);
-}
-
-void reject_unknown_fields(const json& document, const std::string& source) {
-  for (const auto& [key, value] : document.items())
-    if (std::find(kInstanceFields.begin(), kInstanceFields.end(), key) == kInstanceFields.end())
-      throw InputError(fmt::format("{}: unknown field \"{}\" (expected one of: {})", source, key,
-                                   fmt::join(kInstanceFields, ", ")));
-}
-
-void require_fields(const json& document, const std::string& source) {
-  for (const auto field : kInstanceFields)
-    if (field != kOptionalField && !document.contains(field))
-      throw InputError(fmt::format("{}: missing field \"{}\"", source, field));
+std::vector<std::vector<int>> to_expert_lists(const json& value, const JsonLocation& where) {
+  return to_step_lists(value, where, "actions", json_int);
 }
 
 // ---- instance JSON: writing -------------------------------------------------
@@ -307,8 +236,8 @@ RowTable read_rows(const std::vector<std::string_view>& lines, int horizon,
 Dataset assemble(const RowTable& rows, int horizon, const std::string& source) {
   std::vector<int> states, actions;
   int trajectory = 0, t = 0;  // the pair the next row must hold
-  const auto missing = [&] {
-    throw InputError(fmt::format("{}: trajectory {} has no row for t {}", source, trajectory, t));
+  const auto missing_row = [&] {
+    return InputError(fmt::format("{}: trajectory {} has no row for t {}", source, trajectory, t));
   };
   for (const auto& [key, row] : rows) {
     const auto [row_trajectory, row_t] = key;
@@ -317,7 +246,7 @@ Dataset assemble(const RowTable& rows, int horizon, const std::string& source) {
           "{}: line {}: trajectory {} appears but trajectory {} has no rows (trajectories must "
           "be numbered 0..N-1)",
           source, row.line, row_trajectory, trajectory));
-    if (row_trajectory != trajectory || row_t != t) missing();
+    if (row_trajectory != trajectory || row_t != t) throw missing_row();
     states.push_back(row.state);
     actions.push_back(row.action);
     if (++t == horizon) {
@@ -325,7 +254,7 @@ Dataset assemble(const RowTable& rows, int horizon, const std::string& source) {
       t = 0;
     }
   }
-  if (t != 0) missing();
+  if (t != 0) throw missing_row();
   return Dataset(horizon, std::move(states), std::move(actions));
 }
 
@@ -351,18 +280,18 @@ std::filesystem::path temporary_beside(const std::filesystem::path& path) {
 
 InstanceSpec parse_instance_spec(const json& document, const std::string& source) {
   if (!document.is_object())
-    throw InputError(
-        fmt::format("{}: expected an instance object {{...}}, got {}", source, quoted(document)));
-  reject_unknown_fields(document, source);
-  require_fields(document, source);
+    throw InputError(fmt::format("{}: expected an instance object {{...}}, got {}", source,
+                                 quoted_json(document)));
+  const JsonLocation root{source, ""};
+  json_reject_unknown(document, kInstanceFields, root);
   const auto field = [&](std::string_view key, auto convert) {
-    return convert(document.at(std::string(key)), Location{source, std::string(key)});
+    return convert(json_required(document, key, root), root.member(key));
   };
   InstanceSpec spec;
-  spec.name = field("name", to_name);
-  spec.horizon = field("horizon", to_int);
-  spec.states = field("states", to_int);
-  spec.actions = field("actions", to_int);
+  spec.name = field("name", json_string);
+  spec.horizon = field("horizon", json_int);
+  spec.states = field("states", json_int);
+  spec.actions = field("actions", json_int);
   spec.initial = field("initial", to_probabilities);
   spec.transitions = field("transitions", to_transition_lists);
   spec.rewards = field("rewards", to_reward_lists);

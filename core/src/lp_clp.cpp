@@ -41,10 +41,8 @@ struct LinearProgram::Backend {
     // Tight tolerances: solutions are certified to 1e-9 afterwards.
     model.setPrimalTolerance(1e-10);
     model.setDualTolerance(1e-10);
+    model.setPerturbation(100);  // no perturbation: it can leave the optimum slightly off
     loaded = true;
-    entry_row = {};
-    entry_column = {};
-    entry_value = {};
   }
 };
 
@@ -85,10 +83,15 @@ void LinearProgram::set_row_bounds(int row, double lower, double upper) {
 int LinearProgram::columns() const { return static_cast<int>(backend_->cost.size()); }
 int LinearProgram::rows() const { return static_cast<int>(backend_->row_lower.size()); }
 
-LpSolution LinearProgram::solve() {
+LpSolution LinearProgram::solve() { return backend_->loaded ? run(false) : run(true); }
+
+LpSolution LinearProgram::solve_cold() { return run(true); }
+
+LpSolution LinearProgram::run(bool cold) {
   auto& b = *backend_;
   const auto start = std::chrono::steady_clock::now();
-  if (!b.loaded) {
+  if (cold) {
+    b.model = ClpSimplex();
     b.load();
     b.model.initialSolve();
   } else {

@@ -62,6 +62,35 @@ TvMatchingLp::TvMatchingLp(const TabularMDP& mdp) : mdp_(&mdp) {
   }
 }
 
+TvMatchingSolution TvMatchingLp::certify(const LpSolution& lp, const Occupancy& target,
+                                         const Policy& fallback, double constant) const {
+  const auto& mdp = *mdp_;
+  const int H = mdp.horizon(), S = mdp.states(), A = mdp.actions();
+  if (lp.status != LpStatus::optimal)
+    throw SolverError(fmt::format("TV-matching LP on {}: solver status is not optimal ({})",
+                                  mdp.name(), static_cast<int>(lp.status)));
+  TvMatchingSolution solution;
+  solution.lp_objective = lp.objective + constant;
+  solution.lp_seconds = lp.seconds;
+  solution.lp_iterations = lp.iterations;
+  solution.policy = Policy(H, S, A);
+  auto mass_at = [&](int t, int s, int a) {
+    return std::max(0.0, lp.primal[static_cast<std::size_t>(occupancy_column(t, s, a, S, A))]);
+  };
+  for (int t = 0; t < H; ++t)
+    for (int s = 0; s < S; ++s) {
+      double mass = 0.0;
+      for (int a = 0; a < A; ++a) mass += mass_at(t, s, a);
+      for (int a = 0; a < A; ++a)
+        solution.policy(t, s, a) = mass > 0.0 ? mass_at(t, s, a) / mass : fallback(t, s, a);
+    }
+  solution.occupancy = occupancy(mdp, solution.policy);
+  solution.objective = summed_total_variation(solution.occupancy, target);
+  solution.certificate_residual = std::abs(solution.objective - solution.lp_objective) /
+                                  std::max(1.0, std::abs(solution.lp_objective));
+  return solution;
+}
+
 TvMatchingSolution TvMatchingLp::solve(const Occupancy& target, const Policy& fallback) {
   const auto& mdp = *mdp_;
   const int H = mdp.horizon(), S = mdp.states(), A = mdp.actions();
@@ -73,31 +102,15 @@ TvMatchingSolution TvMatchingLp::solve(const Occupancy& target, const Policy& fa
         lp_.set_row_bounds(first_cover_row_ + occupancy_column(t, s, a, S, A), target(t, s, a),
                            kInfinity);
   }
-  const LpSolution lp = lp_.solve();
-  if (lp.status != LpStatus::optimal)
-    throw SolverError(fmt::format("TV-matching LP on {}: solver status is not optimal ({})",
-                                  mdp.name(), static_cast<int>(lp.status)));
-
-  TvMatchingSolution solution;
-  solution.lp_objective = lp.objective + constant;
-  solution.lp_seconds = lp.seconds;
-  solution.lp_iterations = lp.iterations;
-  solution.policy = Policy(H, S, A);
-  for (int t = 0; t < H; ++t)
-    for (int s = 0; s < S; ++s) {
-      double mass = 0.0;
-      for (int a = 0; a < A; ++a)
-        mass += std::max(0.0, lp.primal[static_cast<std::size_t>(occupancy_column(t, s, a, S, A))]);
-      for (int a = 0; a < A; ++a)
-        solution.policy(t, s, a) =
-            mass > 0.0
-                ? std::max(0.0, lp.primal[static_cast<std::size_t>(occupancy_column(t, s, a, S, A))]) / mass
-                : fallback(t, s, a);
-    }
-  solution.occupancy = occupancy(mdp, solution.policy);
-  solution.objective = summed_total_variation(solution.occupancy, target);
-  solution.certificate_residual = std::abs(solution.objective - solution.lp_objective) /
-                                  std::max(1.0, std::abs(solution.lp_objective));
+  // A warm re-solve may end at a vertex whose small primal residuals fail the
+  // certificate (or with a non-optimal status); it is then repeated from scratch.
+  const LpSolution warm = lp_.solve();
+  if (warm.status == LpStatus::optimal) {
+    TvMatchingSolution solution = certify(warm, target, fallback, constant);
+    if (solution.certificate_residual <= kCertificateTolerance) return solution;
+  }
+  TvMatchingSolution solution = certify(lp_.solve_cold(), target, fallback, constant);
+  solution.lp_seconds += warm.seconds;
   if (!(solution.certificate_residual <= kCertificateTolerance))
     throw SolverError(fmt::format(
         "TV-matching LP on {}: certificate failed, the extracted policy's objective {:.17g} "

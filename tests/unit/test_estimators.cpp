@@ -87,9 +87,10 @@ TEST_CASE("MM deviates at state 1 under E1-E3 and loses exactly (H-1)/(2 sqrt N)
     INFO("H = " << horizon);
     // Lemma 9: p = π_0(a_1 | s_2) = 0, i.e. our action 1 at state 1 with probability 1.
     CHECK(pi(0, 1, 1) == Approx(1.0).margin(1e-9));
-    // Lemma 8: the expert's action at every t ≥ 1.
-    for (int t = 1; t < horizon; ++t)
-      for (int s = 0; s < 2; ++s) CHECK(pi(t, s, 0) == Approx(1.0).margin(1e-9));
+    // Lemma 8: from t = 1 on, MM matches the data's state marginals (its
+    // policy there need not be unique, see docs/properties.md).
+    const Eigen::VectorXd deviated = solved.result.occupancy.state_marginal(horizon - 1);
+    CHECK(deviated(1) == Approx(0.5 + 0.5 / std::sqrt(n)).epsilon(1e-12));
     CHECK(solved.result.gap == Approx((horizon - 1) / (2.0 * std::sqrt(n))).epsilon(1e-9));
     CHECK(*solved.result.certificate_residual <= kCertificateTolerance);
   }

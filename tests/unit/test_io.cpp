@@ -219,11 +219,11 @@ TEST_CASE("parse_instance_spec rejects type errors naming file, field and value"
   }
   SECTION("missing field") {
     document.erase("expert");
-    CHECK_THAT(input_error(parse), Contains("inst.json: missing field \"expert\""));
+    CHECK_THAT(input_error(parse), Contains("inst.json: expert: missing required field"));
   }
   SECTION("unknown field") {
     document["horizion"] = 3;
-    CHECK_THAT(input_error(parse), Contains("inst.json: unknown field \"horizion\""));
+    CHECK_THAT(input_error(parse), Contains("inst.json: horizion: unknown field"));
   }
   SECTION("string where a number is expected") {
     document["transitions"][0][1][3] = "abc";

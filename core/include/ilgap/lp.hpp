@@ -39,9 +39,13 @@ class LinearProgram {
   int columns() const;
   int rows() const;
 
+  // Warm-starts from the previous basis when the model was solved before.
   LpSolution solve();
+  // Reloads the model and solves from scratch, ignoring any previous basis.
+  LpSolution solve_cold();
 
  private:
+  LpSolution run(bool cold);
   struct Backend;
   std::unique_ptr<Backend> backend_;
 };

@@ -34,6 +34,9 @@ class TvMatchingLp {
   TvMatchingSolution solve(const Occupancy& target, const Policy& fallback);
 
  private:
+  // Reads the policy off an LP solution and re-evaluates it exactly.
+  TvMatchingSolution certify(const LpSolution& lp, const Occupancy& target, const Policy& fallback,
+                             double constant) const;
   const TabularMDP* mdp_;
   LinearProgram lp_;
   int first_cover_row_ = 0;  // rows of w + d ≥ τ start here, ordered (t, s, a)

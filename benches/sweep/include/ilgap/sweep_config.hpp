@@ -1,0 +1,50 @@
+#pragma once
+// Sweep configurations: presets in benches/sweeps/*.json or a user's file.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "ilgap/estimators.hpp"
+#include "ilgap/instances.hpp"
+
+namespace ilgap {
+
+// One grid: an instance family over horizons × numbers of trajectories.
+struct SweepGrid {
+  std::string instance;
+  int states = 0, actions = 0;  // 0: the instance's default
+  std::uint64_t instance_seed = 0;
+  std::vector<int> horizons, n;
+};
+
+struct SweepConfig {
+  std::string name, description;
+  std::uint64_t seed = 0;
+  int trials = 0;
+  std::vector<Algorithm> estimators;
+  EstimatorOptions options;
+  std::vector<SweepGrid> grids;
+  nlohmann::json document;  // the configuration as resolved (stamped on every output)
+};
+
+// Parses a configuration; `source` names it in errors (InputError naming the field).
+SweepConfig parse_sweep_config(const nlohmann::json& document, const std::string& source);
+// A preset name (a file in `preset_dir`) or a path to a JSON file.
+SweepConfig load_sweep_config(const std::string& preset_or_path,
+                              const std::filesystem::path& preset_dir);
+// Preset names found in `preset_dir`, sorted.
+std::vector<std::string> preset_names(const std::filesystem::path& preset_dir);
+
+// One (grid, H, N) cell with its instance parameters.
+struct SweepCell {
+  int grid = 0;
+  InstanceParameters parameters;
+};
+// Cells in canonical order: grid, then H, then N as listed.
+std::vector<SweepCell> sweep_cells(const SweepConfig& config);
+
+}  // namespace ilgap

@@ -1,0 +1,325 @@
+#include "ilgap/summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <tuple>
+
+#include <fmt/format.h>
+
+#include "ilgap/fit.hpp"
+#include "ilgap/io.hpp"
+#include "ilgap/rates.hpp"
+#include "ilgap/rng.hpp"
+
+namespace ilgap {
+namespace {
+
+using nlohmann::json;
+
+enum class Metric { gap, worst_case_gap, estimation_error };
+constexpr Metric kMetrics[] = {Metric::gap, Metric::worst_case_gap, Metric::estimation_error};
+
+std::string metric_name(Metric m) {
+  switch (m) {
+    case Metric::gap: return "gap";
+    case Metric::worst_case_gap: return "worst_case_gap";
+    case Metric::estimation_error: return "estimation_error";
+  }
+  return "?";
+}
+
+std::optional<double> metric_value(const TrialRow& r, Metric m) {
+  switch (m) {
+    case Metric::gap: return r.gap;
+    case Metric::worst_case_gap: return r.worst_case_gap;
+    case Metric::estimation_error: return r.estimation_error;
+  }
+  return std::nullopt;
+}
+
+// What theory says about one (instance, estimator, metric).
+struct Claim {
+  Rate rate;
+  enum Kind { none, exponents, upper_bound } kind = none;
+};
+
+Claim claim_for(const std::string& instance, Algorithm estimator, Metric metric) {
+  if (instance == "bc-lower-bound" && estimator == Algorithm::bc && metric == Metric::gap)
+    return {Rate::bc, Claim::exponents};  // Theorem bclb
+  if (instance == "mm-lower-bound" && estimator == Algorithm::mm && metric == Metric::gap)
+    return {Rate::mm, Claim::exponents};  // Theorem tvlb
+  if (instance == "bc-lower-bound" && estimator == Algorithm::re &&
+      metric == Metric::estimation_error)
+    return {Rate::re_estimation, Claim::exponents};  // the H^{3/2}/N term of Theorem main
+  if (estimator == Algorithm::re && metric == Metric::gap)
+    return {Rate::re, Claim::upper_bound};  // Theorem RE-tabular
+  const Rate rate = estimator == Algorithm::bc ? Rate::bc : estimator == Algorithm::mm ? Rate::mm : Rate::re;
+  return {rate, Claim::none};
+}
+
+struct Family {
+  std::string instance;
+  int states, actions;
+  auto operator<=>(const Family&) const = default;
+};
+
+using CellKey = std::pair<int, int>;  // (horizon, n)
+
+// rows grouped by family, estimator, cell; values in trial order.
+using Grouped = std::map<Family, std::map<Algorithm, std::map<CellKey, std::vector<const TrialRow*>>>>;
+
+Grouped group(const std::vector<TrialRow>& rows) {
+  Grouped grouped;
+  for (const auto& r : rows)
+    grouped[{r.instance, r.states, r.actions}][r.estimator][{r.horizon, r.n}].push_back(&r);
+  return grouped;
+}
+
+json interval_json(const Interval& i) { return json::array({i.lower, i.upper}); }
+
+std::string exponent_verdict(const ExponentFit& fit, double alpha, double beta) {
+  auto misses = [](double estimate, const Interval& ci, double theory) {
+    return !(theory >= ci.lower && theory <= ci.upper) &&
+           std::abs(estimate - theory) > kExponentTolerance;
+  };
+  std::vector<std::string> problems;
+  if (misses(fit.alpha, fit.alpha_ci, alpha))
+    problems.push_back(fmt::format("α misses by {:+.3f}", fit.alpha - alpha));
+  if (fit.beta && misses(*fit.beta, *fit.beta_ci, beta))
+    problems.push_back(fmt::format("β misses by {:+.3f}", *fit.beta - beta));
+  if (problems.empty()) return "consistent";
+  std::string text;
+  for (const auto& p : problems) text += (text.empty() ? "" : "; ") + p;
+  return "inconsistent: " + text;
+}
+
+json fit_json(const ExponentFit& fit) {
+  json out = {{"alpha", fit.alpha}, {"alpha_ci", interval_json(fit.alpha_ci)},
+              {"constant", fit.constant}, {"cells_used", fit.cells_used},
+              {"bootstrap_replicates", fit.bootstrap_replicates}};
+  out["beta"] = fit.beta ? json(*fit.beta) : json(nullptr);
+  out["beta_ci"] = fit.beta_ci ? interval_json(*fit.beta_ci) : json(nullptr);
+  return out;
+}
+
+std::uint64_t fit_seed(std::uint64_t base, const Family& f, Algorithm e, Metric m) {
+  const std::uint64_t words[] = {fnv1a(f.instance), static_cast<std::uint64_t>(f.states),
+                                 static_cast<std::uint64_t>(e), static_cast<std::uint64_t>(m)};
+  return mix_seed(base, words);
+}
+
+json fit_entry(const SweepConfig& config, const Family& family, Algorithm estimator, Metric metric,
+               const std::map<CellKey, std::vector<const TrialRow*>>& cells) {
+  const Claim claim = claim_for(family.instance, estimator, metric);
+  json entry = {{"instance", family.instance}, {"states", family.states},
+                {"actions", family.actions}, {"estimator", to_string(estimator)},
+                {"metric", metric_name(metric)}, {"rate", rate_label(claim.rate)}};
+  std::vector<CellSamples> samples, ratios;
+  std::vector<json> excluded;
+  for (const auto& [key, trial_rows] : cells) {
+    const auto [horizon, n] = key;
+    // Saturation only matters where the fit is compared with a rate.
+    if (claim.kind != Claim::none && rate_saturated(claim.rate, family.states, horizon, n)) {
+      excluded.push_back({{"horizon", horizon}, {"n", n}});
+      continue;
+    }
+    const double rate = rate_value(claim.rate, family.states, horizon, n);
+    CellSamples cell{static_cast<double>(n), static_cast<double>(horizon), {}}, ratio = cell;
+    for (const auto* r : trial_rows) {
+      const double v = *metric_value(*r, metric);
+      cell.values.push_back(v);
+      ratio.values.push_back(v / rate);
+    }
+    samples.push_back(std::move(cell));
+    ratios.push_back(std::move(ratio));
+  }
+  entry["saturated_cells_excluded"] = excluded;
+  const auto seed = fit_seed(config.seed, family, estimator, metric);
+  try {
+    const ExponentFit fit = fit_exponents(samples, kBootstrapReplicates, seed);
+    entry["fit"] = fit_json(fit);
+    if (claim.kind == Claim::exponents) {
+      entry["theory_alpha"] = rate_alpha(claim.rate);
+      entry["theory_beta"] = rate_beta(claim.rate);
+      entry["verdict"] = exponent_verdict(fit, rate_alpha(claim.rate), rate_beta(claim.rate));
+    } else if (claim.kind == Claim::upper_bound) {
+      // Bounded by c · rate means metric / rate does not grow with N or H.
+      const ExponentFit ratio = fit_exponents(ratios, kBootstrapReplicates, seed + 1);
+      double worst = 0.0;
+      for (const auto& c : ratios) {
+        double mean = 0.0;
+        for (const double v : c.values) mean += v / static_cast<double>(c.values.size());
+        worst = std::max(worst, mean);
+      }
+      entry["ratio_fit"] = fit_json(ratio);
+      entry["measured_constant"] = worst;
+      const bool grows = ratio.alpha_ci.lower > kExponentTolerance ||
+                         (ratio.beta_ci && ratio.beta_ci->lower > kExponentTolerance);
+      entry["verdict"] = grows ? fmt::format("inconsistent: gap / rate grows (α {:+.3f}{})",
+                                             ratio.alpha,
+                                             ratio.beta ? fmt::format(", β {:+.3f}", *ratio.beta) : "")
+                               : fmt::format("consistent: gap ≤ {:.3g} · rate", worst);
+    }
+  } catch (const std::invalid_argument& e) {
+    entry["fit"] = nullptr;
+    entry["fit_error"] = e.what();
+    const bool all_zero = std::all_of(samples.begin(), samples.end(), [](const CellSamples& c) {
+      return std::all_of(c.values.begin(), c.values.end(), [](double v) { return v == 0.0; });
+    });
+    if (all_zero && claim.kind == Claim::upper_bound)
+      entry["verdict"] = "consistent: the gap is 0 in every cell";
+    else if (claim.kind != Claim::none)
+      entry["verdict"] = all_zero ? "no fit: the metric is 0 in every cell" : "no fit: too few cells with a positive mean";
+    else
+      entry["note"] = all_zero ? "0 in every cell" : "too few cells with a positive mean";
+  }
+  return entry;
+}
+
+json constants_entry(const Family& family, Algorithm estimator, Metric metric, Rate rate,
+                     const std::map<CellKey, std::vector<const TrialRow*>>& cells) {
+  json table = json::array();
+  for (const auto& [key, trial_rows] : cells) {
+    std::vector<double> values;
+    for (const auto* r : trial_rows) values.push_back(*metric_value(*r, metric));
+    const MeanEstimate m = mean_with_ci(values);
+    const double r = rate_value(rate, family.states, key.first, key.second);
+    table.push_back({{"horizon", key.first}, {"n", key.second}, {"mean", m.mean},
+                     {"ci", interval_json(m.ci)}, {"rate", r}, {"constant", m.mean / r},
+                     {"saturated", rate_saturated(rate, family.states, key.first, key.second)}});
+  }
+  return {{"instance", family.instance}, {"states", family.states},
+          {"estimator", to_string(estimator)}, {"metric", metric_name(metric)},
+          {"rate", rate_label(rate)}, {"cells", table}};
+}
+
+// Remark bothbad / Figure samp: RE's mean gap against min(BC, MM) at every N.
+json mixture_comparison(const Grouped& grouped) {
+  json out = json::array();
+  for (const auto& [family, by_estimator] : grouped) {
+    if (family.instance != "mixture") continue;
+    if (!by_estimator.contains(Algorithm::re) || !by_estimator.contains(Algorithm::bc) ||
+        !by_estimator.contains(Algorithm::mm))
+      continue;
+    for (const auto& [key, re_rows] : by_estimator.at(Algorithm::re)) {
+      auto mean_of = [&](Algorithm a) {
+        std::vector<double> values;
+        for (const auto* r : by_estimator.at(a).at(key)) values.push_back(r->gap);
+        return mean_with_ci(values);
+      };
+      const auto bc = mean_of(Algorithm::bc), mm = mean_of(Algorithm::mm), re = mean_of(Algorithm::re);
+      const auto& best = bc.mean <= mm.mean ? bc : mm;
+      std::string verdict = re.mean <= best.mean ? "RE ≤ min(BC, MM)" : "RE > min(BC, MM)";
+      if (re.ci.upper < best.ci.lower) verdict += ", significant";
+      if (re.ci.lower > best.ci.upper) verdict += ", significant";
+      out.push_back({{"horizon", key.first}, {"n", key.second},
+                     {"bc", {{"mean", bc.mean}, {"ci", interval_json(bc.ci)}}},
+                     {"mm", {{"mean", mm.mean}, {"ci", interval_json(mm.ci)}}},
+                     {"re", {{"mean", re.mean}, {"ci", interval_json(re.ci)}}},
+                     {"verdict", verdict}});
+    }
+  }
+  return out;
+}
+
+std::string ci_text(const json& ci) {
+  return fmt::format("[{:.3f}, {:.3f}]", ci[0].get<double>(), ci[1].get<double>());
+}
+
+}  // namespace
+
+json summarise(const SweepConfig& config, const std::vector<TrialRow>& rows) {
+  const Grouped grouped = group(rows);
+  json fits = json::array(), constants = json::array();
+  for (const auto& [family, by_estimator] : grouped)
+    for (const auto& [estimator, cells] : by_estimator)
+      for (const Metric metric : kMetrics) {
+        if (metric == Metric::estimation_error && estimator == Algorithm::bc) continue;
+        fits.push_back(fit_entry(config, family, estimator, metric, cells));
+        const Claim claim = claim_for(family.instance, estimator, metric);
+        if (claim.kind != Claim::none)
+          constants.push_back(constants_entry(family, estimator, metric, claim.rate, cells));
+      }
+  return {{"ilgap_version", ILGAP_VERSION}, {"config", config.document},
+          {"seed", config.seed}, {"trials_per_cell", config.trials},
+          {"rows", rows.size()}, {"fits", fits}, {"constants", constants},
+          {"mixture_comparison", mixture_comparison(grouped)}};
+}
+
+std::string summary_markdown(const json& s) {
+  std::string md = fmt::format(
+      "# Sweep `{}`\n\nilgap {} · seed {} · {} trials per cell · {} rows. Exponents are fitted "
+      "by least squares of log E[metric] = c + α log N + β log H over the cells whose theory "
+      "rate is not saturated; 95% CIs from {} bootstrap replicates over trials within cells.\n\n",
+      s["config"]["name"].get<std::string>(), s["ilgap_version"].get<std::string>(),
+      s["seed"].get<std::uint64_t>(), s["trials_per_cell"].get<int>(), s["rows"].get<std::size_t>(),
+      kBootstrapReplicates);
+  md += "| instance | estimator | metric | α [CI] | theory α | β [CI] | theory β | constant c | verdict |\n";
+  md += "|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& f : s["fits"]) {
+    const auto& fit = f["fit"];
+    const bool has_fit = !fit.is_null();
+    const std::string alpha =
+        has_fit ? fmt::format("{:.3f} {}", fit["alpha"].get<double>(), ci_text(fit["alpha_ci"])) : "-";
+    const std::string beta = has_fit && !fit["beta"].is_null()
+                                 ? fmt::format("{:.3f} {}", fit["beta"].get<double>(), ci_text(fit["beta_ci"]))
+                                 : "-";
+    auto theory = [&](const char* key) {
+      return f.contains(key) ? fmt::format("{:g}", f[key].get<double>()) : std::string("-");
+    };
+    md += fmt::format("| {} (S={}) | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                      f["instance"].get<std::string>(), f["states"].get<int>(),
+                      f["estimator"].get<std::string>(), f["metric"].get<std::string>(), alpha,
+                      theory("theory_alpha"), beta, theory("theory_beta"),
+                      has_fit ? fmt::format("{:.3g}", fit["constant"].get<double>()) : "-",
+                      f.contains("verdict") ? f["verdict"].get<std::string>()
+                                            : f.contains("note") ? fmt::format("({})", f["note"].get<std::string>()) : "-");
+  }
+  md += "\nSaturated cells (left out of the fits):";
+  bool any = false;
+  for (const auto& f : s["fits"])
+    if (!f["saturated_cells_excluded"].empty()) {
+      any = true;
+      md += fmt::format("\n- {} {} {} (rate {}):", f["instance"].get<std::string>(),
+                        f["estimator"].get<std::string>(), f["metric"].get<std::string>(),
+                        f["rate"].get<std::string>());
+      for (const auto& c : f["saturated_cells_excluded"])
+        md += fmt::format(" (H={}, N={})", c["horizon"].get<int>(), c["n"].get<int>());
+    }
+  md += any ? "\n" : " none.\n";
+
+  md += "\n## Constants: mean metric / theory rate per cell (flat means the rate holds)\n";
+  for (const auto& c : s["constants"]) {
+    md += fmt::format("\n{} (S={}), {} {} / ({}):\n\n| H | N | mean [95% CI] | constant |\n|---|---|---|---|\n",
+                      c["instance"].get<std::string>(), c["states"].get<int>(),
+                      c["estimator"].get<std::string>(), c["metric"].get<std::string>(),
+                      c["rate"].get<std::string>());
+    for (const auto& cell : c["cells"])
+      md += fmt::format("| {} | {} | {:.4g} {} | {:.4f}{} |\n", cell["horizon"].get<int>(),
+                        cell["n"].get<int>(), cell["mean"].get<double>(), ci_text(cell["ci"]),
+                        cell["constant"].get<double>(), cell["saturated"].get<bool>() ? " (saturated)" : "");
+  }
+  if (!s["mixture_comparison"].empty()) {
+    md += "\n## Mixture (Remark bothbad, Figure samp): mean gap [95% CI]\n\n| H | N | BC | MM | RE | verdict |\n|---|---|---|---|---|---|\n";
+    for (const auto& m : s["mixture_comparison"])
+      md += fmt::format("| {} | {} | {:.4g} {} | {:.4g} {} | {:.4g} {} | {} |\n",
+                        m["horizon"].get<int>(), m["n"].get<int>(), m["bc"]["mean"].get<double>(),
+                        ci_text(m["bc"]["ci"]), m["mm"]["mean"].get<double>(), ci_text(m["mm"]["ci"]),
+                        m["re"]["mean"].get<double>(), ci_text(m["re"]["ci"]),
+                        m["verdict"].get<std::string>());
+  }
+  return md;
+}
+
+void write_summaries(const SweepConfig& config, const std::filesystem::path& dir,
+                     const std::vector<TrialRow>& rows) {
+  const json summary = summarise(config, rows);
+  write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
+  write_file_atomically(dir / "summary.md", summary_markdown(summary));
+}
+
+}  // namespace ilgap

@@ -1,0 +1,185 @@
+#include "ilgap/sweep_config.hpp"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+
+#include "ilgap/errors.hpp"
+#include "ilgap/io.hpp"
+#include "ilgap/json_fields.hpp"
+
+namespace ilgap {
+namespace {
+
+using nlohmann::json;
+
+std::vector<int> positive_ints(const json& value, const JsonLocation& where) {
+  json_array(value, where, "a list of positive integers");
+  if (value.empty()) where.fail("expected at least one value");
+  std::vector<int> out;
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    const int v = json_int(value[i], where[i]);
+    if (v < 1) where[i].fail(fmt::format("{} must be at least 1", v));
+    out.push_back(v);
+  }
+  return out;
+}
+
+SweepGrid parse_grid(const json& value, const JsonLocation& where, std::uint64_t seed) {
+  json_object(value, where);
+  json_reject_unknown(value, {"instance", "states", "actions", "instance_seed", "horizons", "n"},
+                      where);
+  SweepGrid grid;
+  grid.instance = json_string(json_required(value, "instance", where), where.member("instance"));
+  const auto& names = instance_names();
+  if (std::find(names.begin(), names.end(), grid.instance) == names.end())
+    where.member("instance").fail(fmt::format("unknown instance '{}'", grid.instance));
+  if (value.contains("states")) grid.states = json_int(value["states"], where.member("states"));
+  if (value.contains("actions")) grid.actions = json_int(value["actions"], where.member("actions"));
+  grid.instance_seed = seed;
+  if (value.contains("instance_seed"))
+    grid.instance_seed = static_cast<std::uint64_t>(
+        json_int(value["instance_seed"], where.member("instance_seed")));
+  grid.horizons = positive_ints(json_required(value, "horizons", where), where.member("horizons"));
+  grid.n = positive_ints(json_required(value, "n", where), where.member("n"));
+  // Build every cell's instance once now, so a bad parameter fails before any trial runs.
+  for (const int h : grid.horizons)
+    for (const int n : grid.n) {
+      try {
+        build_mdp(make_instance(grid.instance, {n, h, grid.states, grid.actions, grid.instance_seed}));
+      } catch (const InputError& e) {
+        where.fail(fmt::format("cell H = {}, N = {}: {}", h, n, e.what()));
+      }
+    }
+  return grid;
+}
+
+EstimatorOptions parse_options(const json& value, const JsonLocation& where) {
+  json_object(value, where);
+  json_reject_unknown(value, {"split", "replay", "replay_seed", "re_second_term", "bc_fallback"},
+                      where);
+  EstimatorOptions options;
+  if (value.contains("split")) {
+    options.split = json_number(value["split"], where.member("split"));
+    if (!(options.split > 0.0 && options.split < 1.0))
+      where.member("split").fail(fmt::format("{} is not in (0, 1)", options.split));
+  }
+  if (value.contains("replay")) {
+    const auto& replay = value["replay"];
+    if (replay.is_string()) {
+      if (replay.get<std::string>() != "exact")
+        where.member("replay").fail(fmt::format("expected \"exact\" or a number of rollouts, got {}",
+                                                quoted_json(replay)));
+    } else {
+      options.replay_rollouts = json_int(replay, where.member("replay"));
+      if (options.replay_rollouts < 1)
+        where.member("replay").fail("the number of rollouts must be at least 1");
+    }
+  }
+  if (value.contains("replay_seed"))
+    options.replay_seed =
+        static_cast<std::uint64_t>(json_int(value["replay_seed"], where.member("replay_seed")));
+  if (value.contains("re_second_term")) {
+    const auto term = json_string(value["re_second_term"], where.member("re_second_term"));
+    if (term != "d2" && term != "all")
+      where.member("re_second_term").fail(fmt::format("'{}' is not d2 or all", term));
+    options.second_term = term == "all" ? SecondTerm::all : SecondTerm::d2;
+  }
+  if (value.contains("bc_fallback")) {
+    const auto& fallback = value["bc_fallback"];
+    if (fallback.is_string()) {
+      if (fallback.get<std::string>() != "uniform")
+        where.member("bc_fallback").fail(fmt::format("expected \"uniform\" or an action, got {}",
+                                                     quoted_json(fallback)));
+    } else {
+      options.fallback.fixed_action = json_int(fallback, where.member("bc_fallback"));
+      if (options.fallback.fixed_action < 0)
+        where.member("bc_fallback").fail("an action must be non-negative");
+    }
+  }
+  return options;
+}
+
+}  // namespace
+
+SweepConfig parse_sweep_config(const json& document, const std::string& source) {
+  const JsonLocation root{source, ""};
+  if (!document.is_object()) json_expected(root, "an object", document);
+  json_reject_unknown(document,
+                      {"name", "description", "seed", "trials", "estimators", "options", "grids"},
+                      root);
+  SweepConfig config;
+  config.name = json_string(json_required(document, "name", root), root.member("name"));
+  if (document.contains("description"))
+    config.description = json_string(document["description"], root.member("description"));
+  const int seed = json_int(json_required(document, "seed", root), root.member("seed"));
+  if (seed < 0) root.member("seed").fail(fmt::format("{} must be non-negative", seed));
+  config.seed = static_cast<std::uint64_t>(seed);
+  config.trials = json_int(json_required(document, "trials", root), root.member("trials"));
+  if (config.trials < 1) root.member("trials").fail(fmt::format("{} must be at least 1", config.trials));
+  const auto where_estimators = root.member("estimators");
+  const auto& estimators = json_array(json_required(document, "estimators", root), where_estimators,
+                                      "a list of estimator names");
+  if (estimators.empty()) where_estimators.fail("expected at least one estimator");
+  for (std::size_t i = 0; i < estimators.size(); ++i) {
+    try {
+      config.estimators.push_back(parse_algorithm(json_string(estimators[i], where_estimators[i])));
+    } catch (const InputError& e) {
+      where_estimators[i].fail(e.what());
+    }
+  }
+  if (document.contains("options"))
+    config.options = parse_options(document["options"], root.member("options"));
+  const auto where_grids = root.member("grids");
+  const auto& grids =
+      json_array(json_required(document, "grids", root), where_grids, "a list of grids");
+  if (grids.empty()) where_grids.fail("expected at least one grid");
+  for (std::size_t i = 0; i < grids.size(); ++i)
+    config.grids.push_back(parse_grid(grids[i], where_grids[i], config.seed));
+  config.document = document;
+  return config;
+}
+
+SweepConfig load_sweep_config(const std::string& preset_or_path,
+                              const std::filesystem::path& preset_dir) {
+  const bool is_file = preset_or_path.ends_with(".json") ||
+                       preset_or_path.find('/') != std::string::npos;
+  const std::filesystem::path path =
+      is_file ? std::filesystem::path(preset_or_path) : preset_dir / (preset_or_path + ".json");
+  if (!is_file && !std::filesystem::exists(path)) {
+    std::string known;
+    for (const auto& name : preset_names(preset_dir)) known += (known.empty() ? "" : ", ") + name;
+    throw InputError(fmt::format("unknown preset '{}' (known: {}; or give a path to a .json file)",
+                                 preset_or_path, known));
+  }
+  const std::string text = read_text_file(path);
+  json document;
+  try {
+    document = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw InputError(fmt::format("{}: malformed JSON: {}", path.string(), e.what()));
+  }
+  return parse_sweep_config(document, path.string());
+}
+
+std::vector<std::string> preset_names(const std::filesystem::path& preset_dir) {
+  std::vector<std::string> names;
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(preset_dir, error))
+    if (entry.path().extension() == ".json") names.push_back(entry.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::vector<SweepCell> sweep_cells(const SweepConfig& config) {
+  std::vector<SweepCell> cells;
+  for (std::size_t g = 0; g < config.grids.size(); ++g) {
+    const auto& grid = config.grids[g];
+    for (const int h : grid.horizons)
+      for (const int n : grid.n)
+        cells.push_back({static_cast<int>(g), {n, h, grid.states, grid.actions, grid.instance_seed}});
+  }
+  return cells;
+}
+
+}  // namespace ilgap

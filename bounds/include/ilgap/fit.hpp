@@ -1,0 +1,44 @@
+#pragma once
+// Exponent fitting: log E[metric] = c + α log N + β log H by least squares over
+// grid cells, with percentile bootstrap confidence intervals that resample
+// trials within each cell.
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace ilgap {
+
+struct CellSamples {
+  double n = 0, horizon = 0;
+  std::vector<double> values;  // one per trial
+};
+
+struct Interval {
+  double lower = 0, upper = 0;
+};
+
+struct ExponentFit {
+  double alpha = 0;                 // exponent of N
+  std::optional<double> beta;       // exponent of H; absent if the cells share one H
+  double constant = 0;              // e^c
+  Interval alpha_ci;
+  std::optional<Interval> beta_ci;
+  int cells_used = 0;               // cells with a positive mean
+  int bootstrap_replicates = 0;
+};
+
+// Needs at least two distinct N (and two distinct H to fit β). Cells whose mean
+// is not positive cannot be logged and are left out (cells_used says how many
+// remain). Throws std::invalid_argument if too few cells remain.
+ExponentFit fit_exponents(const std::vector<CellSamples>& cells, int bootstrap_replicates,
+                          std::uint64_t seed, double level = 0.95);
+
+// Mean and a normal-approximation confidence interval of one cell's samples.
+struct MeanEstimate {
+  double mean = 0;
+  Interval ci;
+};
+MeanEstimate mean_with_ci(const std::vector<double>& values, double level = 0.95);
+
+}  // namespace ilgap

@@ -1,0 +1,166 @@
+// Exponent fitting (fit.hpp): ordinary least squares of log(cell mean) on
+// [1, log N, log H] (or [1, log N] when every cell has the same H), with a
+// percentile bootstrap that resamples trials within each cell.
+#include "ilgap/fit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <set>
+#include <stdexcept>
+
+#include <Eigen/Dense>
+#include <boost/math/distributions/normal.hpp>
+#include <fmt/format.h>
+
+#include "ilgap/rng.hpp"
+
+namespace ilgap {
+namespace {
+
+struct LogPoint {
+  double log_n, log_h, log_mean;
+};
+
+struct Coefficients {
+  double log_constant = 0, alpha = 0, beta = 0;
+};
+
+double mean_of(const std::vector<double>& values) {
+  return std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
+}
+
+// Least squares by column-pivoting QR; empty if the design is rank deficient
+// (fewer than two distinct N, or log N and log H collinear over the points).
+std::optional<Coefficients> least_squares(const std::vector<LogPoint>& points, bool with_beta) {
+  const auto rows = static_cast<Eigen::Index>(points.size());
+  const Eigen::Index cols = with_beta ? 3 : 2;
+  if (rows < cols) return std::nullopt;
+  Eigen::MatrixXd design(rows, cols);
+  Eigen::VectorXd response(rows);
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    const auto& p = points[static_cast<std::size_t>(i)];
+    design(i, 0) = 1.0;
+    design(i, 1) = p.log_n;
+    if (with_beta) design(i, 2) = p.log_h;
+    response(i) = p.log_mean;
+  }
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(design);
+  if (qr.rank() < cols) return std::nullopt;
+  const Eigen::VectorXd x = qr.solve(response);
+  return Coefficients{x(0), x(1), with_beta ? x(2) : 0.0};
+}
+
+// Percentile of sorted values, linear interpolation between order statistics
+// (Hyndman-Fan type 7).
+double percentile(const std::vector<double>& sorted, double q) {
+  const double position = q * static_cast<double>(sorted.size() - 1);
+  const auto below = static_cast<std::size_t>(std::floor(position));
+  const std::size_t above = std::min(below + 1, sorted.size() - 1);
+  const double weight = position - static_cast<double>(below);
+  return sorted[below] + weight * (sorted[above] - sorted[below]);
+}
+
+Interval percentile_interval(std::vector<double> values, double level) {
+  std::sort(values.begin(), values.end());
+  return {percentile(values, (1.0 - level) / 2.0), percentile(values, (1.0 + level) / 2.0)};
+}
+
+}  // namespace
+
+ExponentFit fit_exponents(const std::vector<CellSamples>& cells, int bootstrap_replicates,
+                          std::uint64_t seed, double level) {
+  if (!(level > 0.0 && level < 1.0))
+    throw std::invalid_argument(fmt::format("fit_exponents: level {} is not in (0, 1)", level));
+  if (bootstrap_replicates < 0)
+    throw std::invalid_argument(
+        fmt::format("fit_exponents: {} bootstrap replicates", bootstrap_replicates));
+
+  // Cells that can be logged: non-empty, finite positive mean, positive N and H.
+  std::vector<const CellSamples*> used;
+  std::vector<LogPoint> points;
+  for (const auto& cell : cells) {
+    if (cell.values.empty() || !(cell.n > 0.0) || !(cell.horizon > 0.0)) continue;
+    const double mean = mean_of(cell.values);
+    if (!(mean > 0.0) || !std::isfinite(mean)) continue;
+    used.push_back(&cell);
+    points.push_back({std::log(cell.n), std::log(cell.horizon), std::log(mean)});
+  }
+  std::set<double> distinct_n, distinct_h;
+  for (const auto* cell : used) {
+    distinct_n.insert(cell->n);
+    distinct_h.insert(cell->horizon);
+  }
+  if (distinct_n.size() < 2)
+    throw std::invalid_argument(fmt::format(
+        "fit_exponents: {} of {} cells have a positive mean, with {} distinct N; at least two "
+        "distinct N are needed",
+        used.size(), cells.size(), distinct_n.size()));
+  const bool with_beta = distinct_h.size() >= 2;
+  const auto point = least_squares(points, with_beta);
+  if (!point)
+    throw std::invalid_argument(fmt::format(
+        "fit_exponents: log N and log H are collinear over the {} usable cells", used.size()));
+
+  ExponentFit fit;
+  fit.alpha = point->alpha;
+  fit.constant = std::exp(point->log_constant);
+  if (with_beta) fit.beta = point->beta;
+  fit.cells_used = static_cast<int>(used.size());
+
+  // Bootstrap. Every replicate resamples every used cell in order, drawing index
+  // min(k−1, ⌊u·k⌋) for each of its k trials. A cell whose resampled mean is not
+  // positive is left out of that replicate only; a replicate whose remaining
+  // cells cannot identify the exponents is dropped (bootstrap_replicates counts
+  // the replicates kept). With no replicate kept, the intervals collapse to the
+  // point estimates.
+  Rng rng(seed);
+  std::vector<double> alphas, betas;
+  std::vector<LogPoint> resampled;
+  for (int b = 0; b < bootstrap_replicates; ++b) {
+    resampled.clear();
+    for (std::size_t c = 0; c < used.size(); ++c) {
+      const auto& values = used[c]->values;
+      const int k = static_cast<int>(values.size());
+      double sum = 0.0;
+      for (int i = 0; i < k; ++i) {
+        const int index = std::min(k - 1, static_cast<int>(uniform01(rng) * k));
+        sum += values[static_cast<std::size_t>(index)];
+      }
+      const double mean = sum / k;
+      if (mean > 0.0) resampled.push_back({points[c].log_n, points[c].log_h, std::log(mean)});
+    }
+    if (const auto replicate = least_squares(resampled, with_beta)) {
+      alphas.push_back(replicate->alpha);
+      betas.push_back(replicate->beta);
+    }
+  }
+  fit.bootstrap_replicates = static_cast<int>(alphas.size());
+  if (alphas.empty()) {
+    fit.alpha_ci = {fit.alpha, fit.alpha};
+    if (with_beta) fit.beta_ci = Interval{*fit.beta, *fit.beta};
+  } else {
+    fit.alpha_ci = percentile_interval(std::move(alphas), level);
+    if (with_beta) fit.beta_ci = percentile_interval(std::move(betas), level);
+  }
+  return fit;
+}
+
+// Normal approximation: mean ± z·sd/√n with z the (1+level)/2 normal quantile
+// and sd the sample standard deviation (n − 1); one value gives a zero-width
+// interval.
+MeanEstimate mean_with_ci(const std::vector<double>& values, double level) {
+  if (values.empty()) throw std::invalid_argument("mean_with_ci: no values");
+  if (!(level > 0.0 && level < 1.0))
+    throw std::invalid_argument(fmt::format("mean_with_ci: level {} is not in (0, 1)", level));
+  const double mean = mean_of(values);
+  const auto n = static_cast<double>(values.size());
+  double squares = 0.0;
+  for (const double v : values) squares += (v - mean) * (v - mean);
+  const double sd = values.size() > 1 ? std::sqrt(squares / (n - 1.0)) : 0.0;
+  const double z = boost::math::quantile(boost::math::normal(), (1.0 + level) / 2.0);
+  const double half_width = z * sd / std::sqrt(n);
+  return {mean, {mean - half_width, mean + half_width}};
+}
+
+}  // namespace ilgap

@@ -1,0 +1,40 @@
+#pragma once
+// Typed access to JSON documents whose errors name the file and the field path
+// (e.g. "sweep.json: grids[1].horizons[2]: expected an integer, got 2.5").
+
+#include <initializer_list>
+#include <string>
+#include <string_view>
+
+#include <nlohmann/json.hpp>
+
+namespace ilgap {
+
+struct JsonLocation {
+  std::string source;
+  std::string path;
+
+  JsonLocation operator[](std::size_t index) const;
+  JsonLocation member(std::string_view key) const;
+  [[noreturn]] void fail(std::string_view problem) const;
+};
+
+// A short rendering of a value for messages (one line, truncated).
+std::string quoted_json(const nlohmann::json& value);
+[[noreturn]] void json_expected(const JsonLocation& where, std::string_view what,
+                                const nlohmann::json& got);
+
+double json_number(const nlohmann::json& value, const JsonLocation& where);  // finite
+int json_int(const nlohmann::json& value, const JsonLocation& where);        // integral, fits int
+std::string json_string(const nlohmann::json& value, const JsonLocation& where);
+const nlohmann::json& json_array(const nlohmann::json& value, const JsonLocation& where,
+                                 std::string_view what);
+const nlohmann::json& json_object(const nlohmann::json& value, const JsonLocation& where);
+// The member `key` of an object, or an error naming it as missing.
+const nlohmann::json& json_required(const nlohmann::json& object, std::string_view key,
+                                    const JsonLocation& where);
+// Rejects members not in `known` (catches typos such as "horizion").
+void json_reject_unknown(const nlohmann::json& object, std::initializer_list<std::string_view> known,
+                         const JsonLocation& where);
+
+}  // namespace ilgap

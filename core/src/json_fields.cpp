@@ -1,0 +1,97 @@
+#include "ilgap/json_fields.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "ilgap/errors.hpp"
+
+namespace ilgap {
+namespace {
+
+// Offending values are quoted up to this length, so a message stays one line.
+constexpr std::size_t kQuotedValueLength = 60;
+
+}  // namespace
+
+JsonLocation JsonLocation::operator[](std::size_t index) const {
+  return {source, fmt::format("{}[{}]", path, index)};
+}
+
+JsonLocation JsonLocation::member(std::string_view key) const {
+  return {source, path.empty() ? std::string(key) : fmt::format("{}.{}", path, key)};
+}
+
+void JsonLocation::fail(std::string_view problem) const {
+  if (path.empty()) throw InputError(fmt::format("{}: {}", source, problem));
+  throw InputError(fmt::format("{}: {}: {}", source, path, problem));
+}
+
+std::string quoted_json(const nlohmann::json& value) {
+  auto text = value.dump();
+  if (text.size() > kQuotedValueLength) text = text.substr(0, kQuotedValueLength) + "...";
+  return text;
+}
+
+void json_expected(const JsonLocation& where, std::string_view what, const nlohmann::json& got) {
+  where.fail(fmt::format("expected {}, got {}", what, quoted_json(got)));
+}
+
+double json_number(const nlohmann::json& value, const JsonLocation& where) {
+  if (!value.is_number()) json_expected(where, "a number", value);
+  const auto number = value.get<double>();
+  // Text JSON cannot spell NaN or infinity, but a document built in memory can.
+  if (!std::isfinite(number)) json_expected(where, "a finite number", value);
+  return number;
+}
+
+// Integers must be written as integers: 3.0 is rejected, so that an index
+// never silently comes from a computed float.
+int json_int(const nlohmann::json& value, const JsonLocation& where) {
+  if (!value.is_number_integer()) json_expected(where, "an integer", value);
+  const bool fits = value.is_number_unsigned()
+                        ? value.get<std::uint64_t>() <=
+                              static_cast<std::uint64_t>(std::numeric_limits<int>::max())
+                        : value.get<std::int64_t>() >= std::numeric_limits<int>::min() &&
+                              value.get<std::int64_t>() <= std::numeric_limits<int>::max();
+  if (!fits) json_expected(where, "an integer that fits in int", value);
+  return value.get<int>();
+}
+
+std::string json_string(const nlohmann::json& value, const JsonLocation& where) {
+  if (!value.is_string()) json_expected(where, "a string", value);
+  return value.get<std::string>();
+}
+
+const nlohmann::json& json_array(const nlohmann::json& value, const JsonLocation& where,
+                                 std::string_view what) {
+  if (!value.is_array()) json_expected(where, what, value);
+  return value;
+}
+
+const nlohmann::json& json_object(const nlohmann::json& value, const JsonLocation& where) {
+  if (!value.is_object()) json_expected(where, "an object", value);
+  return value;
+}
+
+const nlohmann::json& json_required(const nlohmann::json& object, std::string_view key,
+                                    const JsonLocation& where) {
+  const auto it = object.find(key);
+  if (it == object.end()) where.member(key).fail("missing required field");
+  return *it;
+}
+
+void json_reject_unknown(const nlohmann::json& object, std::initializer_list<std::string_view> known,
+                         const JsonLocation& where) {
+  for (const auto& item : object.items())
+    if (std::find(known.begin(), known.end(), item.key()) == known.end()) {
+      std::string list;
+      for (const auto k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+      where.member(item.key()).fail(fmt::format("unknown field (known: {})", list));
+    }
+}
+
+}  // namespace ilgap
