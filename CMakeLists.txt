@@ -25,6 +25,7 @@ add_subdirectory(core)
 add_subdirectory(instances)
 add_subdirectory(bounds)
 add_subdirectory(benches)
+add_subdirectory(plots)
 add_subdirectory(cli)
 
 include(CTest)

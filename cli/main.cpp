@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   ilgap::cli::add_solve_command(app);
   ilgap::cli::add_bounds_command(app);
   ilgap::cli::add_sweep_command(app);
+  ilgap::cli::add_walker_command(app);
+  ilgap::cli::add_plot_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

@@ -36,6 +36,8 @@ int parse_nonnegative(const std::string& text, const std::string& option) {
 
 EstimatorOptions estimator_options(const SolveOptions& o, const TabularMDP& mdp) {
   EstimatorOptions options;
+  if (!(o.split > 0.0 && o.split < 1.0))
+    throw InputError(fmt::format("--split: {} is not in (0, 1)", o.split));
   options.split = o.split;
   options.replay_seed = o.replay_seed;
   if (o.replay != "exact") {

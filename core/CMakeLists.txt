@@ -4,3 +4,4 @@ target_include_directories(ilgap_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(ilgap_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Boost::headers fmt::fmt
   PRIVATE PkgConfig::CLP Threads::Threads)
+add_subdirectory(walkers)

@@ -8,8 +8,10 @@ packages=(
   libeigen3-dev libboost-dev libsuitesparse-dev libnlopt-cxx-dev
   catch2 librapidcheck-dev
   libgnuplot-iostream-dev gnuplot-nox
+  libboost-iostreams-dev libboost-filesystem-dev libboost-system-dev
   coinor-libclp-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev
+  libmujoco-dev libqhull-dev
 )
 
 missing=()

@@ -8,6 +8,7 @@ target_link_libraries(ilgap_test_main PUBLIC Catch2::Catch2)
 file(GLOB ILGAP_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(ilgap_unit_tests ${ILGAP_UNIT_TESTS})
 target_link_libraries(ilgap_unit_tests PRIVATE ilgap_test_main ilgap_bounds ilgap_instances ilgap_core)
+target_link_libraries(ilgap_unit_tests PRIVATE ilgap_walkers)
 target_compile_definitions(ilgap_unit_tests PRIVATE
   ILGAP_BINARY="$<TARGET_FILE:ilgap>" ILGAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(ilgap_unit_tests ilgap)
@@ -19,3 +20,5 @@ add_executable(ilgap_property_tests ${ILGAP_PROPERTY_TESTS})
 target_link_libraries(ilgap_property_tests PRIVATE
   ilgap_test_main ilgap_bounds ilgap_instances ilgap_core rapidcheck rapidcheck_catch fmt::fmt)
 catch_discover_tests(ilgap_property_tests PROPERTIES LABELS property)
+# The reproducibility property runs ilgap::run_sweep in-process.
+target_link_libraries(ilgap_property_tests PRIVATE ilgap_sweep)

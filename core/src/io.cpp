@@ -1,5 +1,6 @@
 #include "ilgap/io.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -276,6 +277,29 @@ std::filesystem::path temporary_beside(const std::filesystem::path& path) {
   return temporary;
 }
 
+// nlohmann's out_of_range.406 ("number overflow parsing '1e400'") names the
+// number but not where it is: find it in the text. JSON cannot spell NaN or
+// infinity, so an overflowing literal is how a writer renders one (or how a
+// user writes 1e400).
+std::string number_overflow_message(const std::string& text, const std::string& source,
+                                    const nlohmann::json::out_of_range& error) {
+  const std::string what = error.what();
+  const auto open = what.find('\''), close = what.rfind('\'');
+  if (open == std::string::npos || close <= open)
+    return fmt::format("{}: invalid JSON: {}", source, what);
+  const std::string number = what.substr(open + 1, close - open - 1);
+  const auto at = text.find(number);
+  std::size_t line = 1, column = 1;
+  for (std::size_t i = 0; at != std::string::npos && i < at; ++i, ++column)
+    if (text[i] == '\n') {
+      ++line;
+      column = 0;
+    }
+  return fmt::format("{}: invalid JSON: number {} at line {}, column {} does not fit in a double "
+                     "(JSON has no NaN or infinity; every value must be finite)",
+                     source, number, line, column);
+}
+
 }  // namespace
 
 InstanceSpec parse_instance_spec(const json& document, const std::string& source) {
@@ -329,8 +353,10 @@ TabularMDP read_instance(const std::filesystem::path& path) {
   json document;
   try {
     document = json::parse(text);
+  } catch (const json::out_of_range& error) {
+    throw InputError(number_overflow_message(text, source, error));
   } catch (const json::exception& error) {
-    // parse_error carries "at line L, column C"; out_of_range reports number overflow.
+    // parse_error carries "at line L, column C".
     throw InputError(fmt::format("{}: invalid JSON: {}", source, error.what()));
   }
   const auto spec = parse_instance_spec(document, source);
@@ -388,23 +414,42 @@ std::string read_text_file(const std::filesystem::path& path) {
 
 void write_file_atomically(const std::filesystem::path& path, const std::string& content) {
   const auto temporary = temporary_beside(path);
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0)
+    throw InputError(fmt::format("{}: cannot write: cannot create {}: {}", path.string(),
+                                 temporary.string(), std::strerror(errno)));
   const auto fail = [&](std::string_view problem) {
+    const int saved = errno;
+    ::close(fd);
     std::error_code ignored;
     std::filesystem::remove(temporary, ignored);
-    throw InputError(fmt::format("{}: cannot write: {}", path.string(), problem));
+    throw InputError(fmt::format("{}: cannot write: {} {} failed: {}", path.string(), problem,
+                                 temporary.string(), std::strerror(saved)));
   };
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) fail(fmt::format("cannot create {}: {}", temporary.string(), std::strerror(errno)));
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
-    out.close();
-    if (!out) fail(fmt::format("writing {} failed: {}", temporary.string(), std::strerror(errno)));
+  std::string_view rest = content;
+  while (!rest.empty()) {
+    const auto written = ::write(fd, rest.data(), rest.size());
+    if (written < 0 && errno == EINTR) continue;
+    if (written <= 0) fail("writing");
+    rest.remove_prefix(static_cast<std::size_t>(written));
+  }
+  // The data reach the disk before the name does, so a crash leaves the old
+  // file or the new one, never an empty new one.
+  if (::fsync(fd) != 0) fail("syncing");
+  if (::close(fd) != 0) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    throw InputError(fmt::format("{}: cannot write: closing {} failed: {}", path.string(),
+                                 temporary.string(), std::strerror(errno)));
   }
   std::error_code error;
   std::filesystem::rename(temporary, path, error);
-  if (error)
-    fail(fmt::format("cannot rename {} into place: {}", temporary.string(), error.message()));
+  if (error) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    throw InputError(fmt::format("{}: cannot write: cannot rename {} into place: {}",
+                                 path.string(), temporary.string(), error.message()));
+  }
 }
 
 }  // namespace ilgap

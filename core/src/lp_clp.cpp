@@ -2,6 +2,7 @@
 #include <chrono>
 
 #include <coin/ClpSimplex.hpp>
+#include <coin/ClpSolve.hpp>
 #include <coin/CoinFinite.hpp>
 #include <coin/CoinPackedMatrix.hpp>
 
@@ -27,7 +28,25 @@ struct LinearProgram::Backend {
   std::vector<int> entry_row, entry_column;
   std::vector<double> entry_value;
   ClpSimplex model;
+  LpAlgorithm algorithm = LpAlgorithm::automatic;
   bool loaded = false;
+
+  // A cold solve with the chosen algorithm; `automatic` is initialSolve's
+  // default (presolve on, CLP picks the simplex).
+  void solve_from_scratch() {
+    if (algorithm == LpAlgorithm::automatic) {
+      model.initialSolve();
+      return;
+    }
+    ClpSolve options;
+    switch (algorithm) {
+      case LpAlgorithm::dual: options.setSolveType(ClpSolve::useDual); break;
+      case LpAlgorithm::primal: options.setSolveType(ClpSolve::usePrimal); break;
+      case LpAlgorithm::barrier: options.setSolveType(ClpSolve::useBarrier); break;
+      case LpAlgorithm::automatic: break;
+    }
+    model.initialSolve(options);
+  }
 
   void load() {
     CoinPackedMatrix matrix(true, entry_row.data(), entry_column.data(), entry_value.data(),
@@ -80,6 +99,18 @@ void LinearProgram::set_row_bounds(int row, double lower, double upper) {
   if (b.loaded) b.model.setRowBounds(row, to_clp(lower), to_clp(upper));
 }
 
+void LinearProgram::set_algorithm(LpAlgorithm algorithm) { backend_->algorithm = algorithm; }
+
+std::string to_string(LpAlgorithm algorithm) {
+  switch (algorithm) {
+    case LpAlgorithm::automatic: return "automatic";
+    case LpAlgorithm::dual: return "dual";
+    case LpAlgorithm::primal: return "primal";
+    case LpAlgorithm::barrier: return "barrier";
+  }
+  return "?";
+}
+
 int LinearProgram::columns() const { return static_cast<int>(backend_->cost.size()); }
 int LinearProgram::rows() const { return static_cast<int>(backend_->row_lower.size()); }
 
@@ -93,7 +124,7 @@ LpSolution LinearProgram::run(bool cold) {
   if (cold) {
     b.model = ClpSimplex();
     b.load();
-    b.model.initialSolve();
+    b.solve_from_scratch();
   } else {
     b.model.dual();
   }

@@ -1,5 +1,8 @@
 #include "ilgap/estimators.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace ilgap {
 namespace {
 
@@ -28,12 +31,26 @@ Membership tabular_membership(const TabularMDP& mdp, const Dataset& d1) {
   return m;
 }
 
+// The running product is kept as mantissa · 2^exponent with the mantissa in
+// [0.5, 1) (frexp), i.e. in log space with an exact base-2 integer part, and
+// rounded to a double once per step by ldexp. So a long soft prefix never
+// underflows on the way: P_t is exactly 0 only when M hits 0 or when the true
+// value is below half the smallest subnormal (e.g. 0.99^(10^5) ≈ e^-1005), and
+// a subnormal P_t is rounded once instead of at every step (a plain running
+// product of 0.99s sticks at 50 · 2^-1074 forever). While P_t stays normal the
+// result is bit-identical to the plain product: scaling by 2^k is exact.
 std::vector<double> prefix_weights(const Membership& m, const Dataset& data, int trajectory) {
   std::vector<double> weights(static_cast<std::size_t>(data.horizon()));
-  double running = 1.0;
+  double mantissa = 1.0;
+  long exponent = 0;  // Σ of at most H frexp exponents of [0, 1] factors: fits easily
   for (int t = 0; t < data.horizon(); ++t) {
-    running *= m(data.state(trajectory, t), t);  // inclusive: P_t includes M(s_t, t)
-    weights[static_cast<std::size_t>(t)] = running;
+    mantissa *= m(data.state(trajectory, t), t);  // inclusive: P_t includes M(s_t, t)
+    int scale = 0;
+    mantissa = std::frexp(mantissa, &scale);
+    exponent += scale;
+    // ldexp takes an int; below -2^20 every double rounds to 0 anyway.
+    const int clamped = static_cast<int>(std::max(exponent, -(1L << 20)));
+    weights[static_cast<std::size_t>(t)] = std::ldexp(mantissa, clamped);
   }
   return weights;
 }

@@ -14,7 +14,8 @@ int occupancy_column(int t, int s, int a, int S, int A) { return (t * S + s) * A
 
 }  // namespace
 
-TvMatchingLp::TvMatchingLp(const TabularMDP& mdp) : mdp_(&mdp) {
+TvMatchingLp::TvMatchingLp(const TabularMDP& mdp, LpAlgorithm algorithm) : mdp_(&mdp) {
+  lp_.set_algorithm(algorithm);
   const int H = mdp.horizon(), S = mdp.states(), A = mdp.actions();
   const int cells = H * S * A;
   for (int k = 0; k < cells; ++k) lp_.add_column(0.0, kInfinity, 0.0);  // d_t(s,a)

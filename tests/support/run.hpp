@@ -40,6 +40,15 @@ class TempDir {
   std::filesystem::path path_;
 };
 
+// A path in single quotes for the shell (appended piecewise: GCC 12 warns
+// falsely, -Wrestrict, on "'" + std::string + "'").
+inline std::string quoted(const std::filesystem::path& path) {
+  std::string text = "'";
+  text += path.string();
+  text += '\'';
+  return text;
+}
+
 // `arguments` is appended to the binary path verbatim (shell syntax).
 inline Run run_ilgap(const std::string& arguments) {
   TempDir scratch("run");

@@ -22,6 +22,7 @@
 #include "ilgap/theory.hpp"
 
 using namespace ilgap;
+using ilgap::test::quoted;
 using ilgap::test::run_ilgap;
 
 namespace {
@@ -74,14 +75,6 @@ double standard_error_of(const std::vector<double>& v) {
   double squares = 0.0;
   for (const double x : v) squares += (x - m) * (x - m);
   return std::sqrt(squares / (static_cast<double>(v.size()) - 1.0) / static_cast<double>(v.size()));
-}
-
-// Appends instead of operator+ (GCC 12 warns -Wrestrict on "'" + string).
-std::string quoted(const std::filesystem::path& path) {
-  std::string text(1, '\'');
-  text.append(path.string());
-  text.push_back('\'');
-  return text;
 }
 
 }  // namespace

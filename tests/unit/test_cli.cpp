@@ -8,14 +8,9 @@
 #include "../support/run.hpp"
 
 using Catch::Matchers::Contains;
+using ilgap::test::quoted;
 using ilgap::test::run_ilgap;
 using ilgap::test::TempDir;
-
-namespace {
-
-std::string quoted(const std::filesystem::path& path) { return "'" + path.string() + "'"; }
-
-}  // namespace
 
 TEST_CASE("instance, sample and solve round trip through files", "[cli]") {
   TempDir dir("cli");

@@ -1,12 +1,21 @@
 // The sweep driver: a pool of workers computes trials in any order; one writer
 // appends them to trials.csv strictly in canonical order, one trial's rows per
 // write, so the file is always a prefix of the uninterrupted run's file.
+// Trials whose LP fails go to failures.csv, in the same order, and the sweep
+// goes on. Both files are fsynced every second (and at the end), so a power
+// cut loses at most the last second of trials.
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <atomic>
+#include <cerrno>
 #include <condition_variable>
-#include <fstream>
+#include <cstring>
 #include <map>
 #include <mutex>
+#include <set>
 #include <thread>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -23,6 +32,9 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kTimingsHeader = "instance,horizon,n,trial,estimator,lp_seconds";
+constexpr const char* kFailuresHeader = "instance,states,actions,horizon,n,trial,estimator,message";
+// trials.csv and failures.csv reach the disk at least this often.
+constexpr auto kSyncInterval = std::chrono::seconds(1);
 
 struct Task {
   std::size_t cell;
@@ -45,7 +57,7 @@ void stamp_or_check_config(const SweepConfig& config, const fs::path& dir) {
   nlohmann::json previous;
   try {
     previous = nlohmann::json::parse(read_text_file(stamp));
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
     throw InputError(fmt::format("{}: malformed JSON: {}", stamp.string(), e.what()));
   }
   if (previous.value("config", nlohmann::json()) != config.document)
@@ -54,11 +66,68 @@ void stamp_or_check_config(const SweepConfig& config, const fs::path& dir) {
                                  stamp.string()));
 }
 
+// (instance, S, A, H, N, trial): a trial as failures.csv names it.
+using TrialKey = std::tuple<std::string, int, int, int, int, int>;
+
+TrialKey task_key(const std::vector<detail::CellContext>& cells, const Task& task) {
+  const auto& mdp = cells[task.cell].mdp;
+  return {mdp.name(), mdp.states(), mdp.actions(), mdp.horizon(), cells[task.cell].cell.parameters.n,
+          task.trial};
+}
+
+std::string csv_quoted(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
+  return out + "\"";
+}
+
+std::string format_failure(const TrialKey& key, const detail::TrialFailure& failure) {
+  const auto& [instance, states, actions, horizon, n, trial] = key;
+  return fmt::format("{},{},{},{},{},{},{},{}\n", instance, states, actions, horizon, n, trial,
+                     to_string(failure.estimator), csv_quoted(failure.message));
+}
+
+// The complete lines of failures.csv after its header, with their keys.
+std::vector<std::pair<TrialKey, std::string>> read_failures(const fs::path& path) {
+  std::vector<std::pair<TrialKey, std::string>> failures;
+  if (!fs::exists(path)) return failures;
+  const std::string text = read_text_file(path);
+  std::size_t offset = text.find('\n');
+  for (std::size_t line = 2; offset != std::string::npos; ++line) {
+    const auto end = text.find('\n', offset + 1);
+    if (end == std::string::npos) break;  // a torn last line: that trial runs again
+    const std::string row = text.substr(offset + 1, end - offset - 1);
+    offset = end;
+    std::vector<std::string> cells;
+    std::size_t start = 0;
+    for (int k = 0; k < 6; ++k) {
+      const auto comma = row.find(',', start);
+      if (comma == std::string::npos)
+        throw InputError(fmt::format("{}: line {}: expected {}", path.string(), line, kFailuresHeader));
+      cells.push_back(row.substr(start, comma - start));
+      start = comma + 1;
+    }
+    const auto integer = [&](std::size_t k) {
+      try {
+        return std::stoi(cells[k]);
+      } catch (const std::exception&) {
+        throw InputError(fmt::format("{}: line {}: field {}: '{}' is not an integer", path.string(),
+                                     line, k + 1, cells[k]));
+      }
+    };
+    failures.push_back({{cells[0], integer(1), integer(2), integer(3), integer(4), integer(5)},
+                        row + "\n"});
+  }
+  return failures;
+}
+
 // Keeps the longest prefix of complete trials that match the canonical order
 // and truncates the file after it (dropping a torn last line). Returns the
 // number of trials kept.
+// Trials listed in `failed` have no rows and are skipped.
 std::size_t recover_prefix(const fs::path& path, const std::vector<detail::CellContext>& cells,
-                           const std::vector<Task>& tasks, const SweepConfig& config) {
+                           const std::vector<Task>& tasks, const SweepConfig& config,
+                           const std::set<TrialKey>& failed) {
   const std::string text = read_text_file(path);
   const std::string header = std::string(kTrialsHeader) + "\n";
   if (text.compare(0, header.size(), header) != 0) {
@@ -71,6 +140,10 @@ std::size_t recover_prefix(const fs::path& path, const std::vector<detail::CellC
   std::size_t offset = header.size(), kept = 0, line_number = 2;
   const std::size_t per_trial = config.estimators.size();
   while (kept < tasks.size()) {
+    if (failed.contains(task_key(cells, tasks[kept]))) {
+      ++kept;
+      continue;
+    }
     std::size_t end = offset;
     bool complete = true;
     for (std::size_t r = 0; r < per_trial && complete; ++r) {
@@ -126,11 +199,47 @@ std::string format_block(const detail::TrialOutput& output, std::string& timings
   return rows;
 }
 
-void append(std::ofstream& file, const std::string& text, const fs::path& path) {
-  file << text;
-  file.flush();
-  if (!file) throw InputError(fmt::format("{}: write failed", path.string()));
-}
+// Raises the workers' stop flag when the writer leaves, normally or by an
+// exception (declared after the pool, so it runs before the pool joins).
+struct StopOnExit {
+  std::atomic<bool>& flag;
+  ~StopOnExit() { flag = true; }
+};
+
+// An append-only file written with write(2) (one call per block, retried on
+// short writes) and fsynced on request.
+class AppendFile {
+ public:
+  explicit AppendFile(fs::path path) : path_(std::move(path)) {
+    fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+    if (fd_ < 0)
+      throw InputError(fmt::format("{}: cannot open for appending: {}", path_.string(),
+                                   std::strerror(errno)));
+  }
+  ~AppendFile() { ::close(fd_); }
+  AppendFile(const AppendFile&) = delete;
+  AppendFile& operator=(const AppendFile&) = delete;
+
+  void append(std::string_view text) {
+    while (!text.empty()) {
+      const auto written = ::write(fd_, text.data(), text.size());
+      if (written < 0 && errno == EINTR) continue;
+      if (written <= 0)
+        throw InputError(fmt::format("{}: write failed: {} (the file keeps the trials written "
+                                     "before; --resume continues it)",
+                                     path_.string(), std::strerror(errno)));
+      text.remove_prefix(static_cast<std::size_t>(written));
+    }
+  }
+  void sync() {
+    if (::fsync(fd_) != 0)
+      throw InputError(fmt::format("{}: fsync failed: {}", path_.string(), std::strerror(errno)));
+  }
+
+ private:
+  fs::path path_;
+  int fd_ = -1;
+};
 
 }  // namespace
 
@@ -151,20 +260,42 @@ SweepReport run_sweep(const SweepConfig& config, const SweepRunOptions& options)
   for (const auto& cell : sweep_cells(config)) cells.push_back(detail::make_cell_context(config, cell));
   const auto tasks = canonical_tasks(cells.size(), config.trials);
 
-  std::size_t done = 0;
+  const auto failures_path = options.out / "failures.csv";
+  std::size_t done = 0, failed = 0;
+  std::string first_failure;
   if (fs::exists(trials_path)) {
-    done = recover_prefix(trials_path, cells, tasks, config);
-    recover_timings(timings_path, done * config.estimators.size());
+    const auto listed = read_failures(failures_path);
+    std::set<TrialKey> failed_keys;
+    for (const auto& [key, line] : listed) failed_keys.insert(key);
+    done = recover_prefix(trials_path, cells, tasks, config, failed_keys);
+    // Keep the failures of the kept prefix (the others run again).
+    std::set<TrialKey> kept_keys;
+    for (std::size_t i = 0; i < done; ++i) kept_keys.insert(task_key(cells, tasks[i]));
+    std::string kept_failures = std::string(kFailuresHeader) + "\n";
+    std::size_t rows = 0;
+    for (const auto& [key, line] : listed)
+      if (kept_keys.contains(key)) {
+        kept_failures += line;
+        ++failed;
+        ++rows;
+      }
+    write_file_atomically(failures_path, kept_failures);
+    recover_timings(timings_path, (done - rows) * config.estimators.size());
   } else {
     write_file_atomically(trials_path, std::string(kTrialsHeader) + "\n");
     write_file_atomically(timings_path, std::string(kTimingsHeader) + "\n");
+    write_file_atomically(failures_path, std::string(kFailuresHeader) + "\n");
   }
   SweepReport report{tasks.size(), done, 0.0};
 
-  std::ofstream trials_file(trials_path, std::ios::app | std::ios::binary);
-  std::ofstream timings_file(timings_path, std::ios::app | std::ios::binary);
-  if (!trials_file || !timings_file)
-    throw InputError(fmt::format("{}: cannot open for appending", trials_path.string()));
+  AppendFile trials_file(trials_path), timings_file(timings_path), failures_file(failures_path);
+  auto last_sync = std::chrono::steady_clock::now();
+  const auto sync_all = [&] {
+    trials_file.sync();
+    failures_file.sync();
+    timings_file.sync();
+    last_sync = std::chrono::steady_clock::now();
+  };
 
   // Workers take tasks in canonical order and park results until the writer
   // reaches them; at most a few results wait, since the writer never blocks long.
@@ -193,6 +324,8 @@ SweepReport run_sweep(const SweepConfig& config, const SweepRunOptions& options)
   for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
 
   Progress progress(config.name, tasks.size(), done, options.progress);
+  // A write error ends the sweep: the workers stop before the pool is joined.
+  const StopOnExit stop_on_exit{stop};
   for (std::size_t i = done; i < tasks.size(); ++i) {
     detail::TrialOutput output;
     {
@@ -201,21 +334,36 @@ SweepReport run_sweep(const SweepConfig& config, const SweepRunOptions& options)
       if (!finished.contains(i)) break;
       output = std::move(finished.extract(i).mapped());
     }
-    std::string timings;
-    const std::string rows = format_block(output, timings);
-    append(trials_file, rows, trials_path);
-    append(timings_file, timings, timings_path);
+    if (output.failure) {
+      failures_file.append(format_failure(task_key(cells, tasks[i]), *output.failure));
+      if (failed++ == 0) first_failure = output.failure->message;
+    } else {
+      std::string timings;
+      const std::string rows = format_block(output, timings);
+      trials_file.append(rows);
+      timings_file.append(timings);
+    }
+    if (std::chrono::steady_clock::now() - last_sync >= kSyncInterval) sync_all();
     progress.update(i + 1);
   }
   stop = true;
   pool.clear();
   if (failure) std::rethrow_exception(failure);
+  sync_all();
   progress.finish(tasks.size());
-  trials_file.close();
-  timings_file.close();
 
   write_summaries(config, options.out, read_trials(trials_path));
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (failed > 0) {
+    if (first_failure.empty()) {  // all failures were resumed: quote the file's first line
+      first_failure = read_failures(failures_path).front().second;
+      first_failure.pop_back();
+    }
+    throw SolverError(fmt::format(
+        "{} of {} trials failed and were left out of trials.csv and the summaries (listed in {}); "
+        "the first: {}",
+        failed, tasks.size(), failures_path.string(), first_failure));
+  }
   return report;
 }
 

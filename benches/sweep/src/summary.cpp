@@ -139,6 +139,15 @@ json fit_entry(const SweepConfig& config, const Family& family, Algorithm estima
   }
   entry["saturated_cells_excluded"] = excluded;
   const auto seed = fit_seed(config.seed, family, estimator, metric);
+  // The largest cell mean of metric / rate: the constant an upper bound needs.
+  double worst = 0.0;
+  int zero_cells = 0;
+  for (const auto& c : ratios) {
+    double mean = 0.0;
+    for (const double v : c.values) mean += v / static_cast<double>(c.values.size());
+    worst = std::max(worst, mean);
+    zero_cells += mean == 0.0;
+  }
   try {
     const ExponentFit fit = fit_exponents(samples, kBootstrapReplicates, seed);
     entry["fit"] = fit_json(fit);
@@ -149,12 +158,6 @@ json fit_entry(const SweepConfig& config, const Family& family, Algorithm estima
     } else if (claim.kind == Claim::upper_bound) {
       // Bounded by c · rate means metric / rate does not grow with N or H.
       const ExponentFit ratio = fit_exponents(ratios, kBootstrapReplicates, seed + 1);
-      double worst = 0.0;
-      for (const auto& c : ratios) {
-        double mean = 0.0;
-        for (const double v : c.values) mean += v / static_cast<double>(c.values.size());
-        worst = std::max(worst, mean);
-      }
       entry["ratio_fit"] = fit_json(ratio);
       entry["measured_constant"] = worst;
       const bool grows = ratio.alpha_ci.lower > kExponentTolerance ||
@@ -170,9 +173,13 @@ json fit_entry(const SweepConfig& config, const Family& family, Algorithm estima
     const bool all_zero = std::all_of(samples.begin(), samples.end(), [](const CellSamples& c) {
       return std::all_of(c.values.begin(), c.values.end(), [](double v) { return v == 0.0; });
     });
-    if (all_zero && claim.kind == Claim::upper_bound)
-      entry["verdict"] = "consistent: the gap is 0 in every cell";
-    else if (claim.kind != Claim::none)
+    if (claim.kind == Claim::upper_bound) {
+      entry["measured_constant"] = worst;
+      entry["verdict"] = all_zero ? std::string("consistent: the gap is 0 in every cell")
+                                  : fmt::format("consistent: gap ≤ {:.3g} · rate (no exponent fit: "
+                                                "the mean gap is 0 in {} of {} cells)",
+                                                worst, zero_cells, ratios.size());
+    } else if (claim.kind != Claim::none)
       entry["verdict"] = all_zero ? "no fit: the metric is 0 in every cell" : "no fit: too few cells with a positive mean";
     else
       entry["note"] = all_zero ? "0 in every cell" : "too few cells with a positive mean";

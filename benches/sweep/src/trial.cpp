@@ -1,6 +1,14 @@
 #include "trial.hpp"
 
 #include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <tuple>
+
+#include <fmt/format.h>
+
+#include "ilgap/errors.hpp"
 
 #include "ilgap/rates.hpp"
 #include "ilgap/sweep.hpp"
@@ -22,6 +30,22 @@ Rate theory_rate_of(Algorithm algorithm) {
     case Algorithm::re: return Rate::re;
   }
   return Rate::bc;
+}
+
+// Test seam for the failure path (tests/unit/test_sweep.cpp): with
+// ILGAP_TEST_SOLVER_FAULT="H:N:trial" set, the LP estimators of that trial
+// (of every instance) raise the SolverError a failed solve would. The
+// paper's instances never make CLP fail, so this is the only way to reach the
+// path end to end. Unset (always, outside tests) it costs one getenv per process.
+std::optional<std::tuple<int, int, int>> injected_fault() {
+  static const auto fault = []() -> std::optional<std::tuple<int, int, int>> {
+    const char* text = std::getenv("ILGAP_TEST_SOLVER_FAULT");
+    int horizon = 0, n = 0, trial = 0;
+    if (text == nullptr || std::sscanf(text, "%d:%d:%d", &horizon, &n, &trial) != 3)
+      return std::nullopt;
+    return std::tuple{horizon, n, trial};
+  }();
+  return fault;
 }
 
 }  // namespace
@@ -48,8 +72,20 @@ TrialOutput run_trial(const SweepConfig& config, const CellContext& context, int
   // thread solved before (warm starts could pick another optimal vertex).
   TvMatchingLp lp(mdp);
   TrialOutput output;
+  const auto fault = injected_fault();
+  const bool inject = fault && *fault == std::tuple{horizon, n, trial};
   for (const auto algorithm : config.estimators) {
-    const Estimate e = estimate(algorithm, mdp, context.expert, data, options, lp);
+    Estimate e;
+    try {
+      if (inject && algorithm != Algorithm::bc)
+        throw SolverError("injected solver fault (ILGAP_TEST_SOLVER_FAULT)");
+      e = estimate(algorithm, mdp, context.expert, data, options, lp);
+    } catch (const SolverError& error) {
+      // The sweep goes on without this trial; the failure names it.
+      return {{}, {}, TrialFailure{algorithm, fmt::format("{}, H = {}, N = {}, trial {}, {}: {}",
+                                                          context.key, horizon, n, trial,
+                                                          to_string(algorithm), error.what())}};
+    }
     const Rate rate = theory_rate_of(algorithm);
     output.rows.push_back({mdp.name(), mdp.states(), mdp.actions(), horizon, n, trial, algorithm,
                            e.gap, e.worst_case_gap, e.estimation_error, e.objective,

@@ -1,6 +1,7 @@
 #pragma once
 // One trial of a sweep: sample the dataset, run every estimator on it.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,9 +21,17 @@ struct CellContext {
 
 CellContext make_cell_context(const SweepConfig& config, const SweepCell& cell);
 
+// A trial whose LP failed (non-optimal status or failed certificate): it has
+// no rows in trials.csv and one line in failures.csv instead.
+struct TrialFailure {
+  Algorithm estimator = Algorithm::mm;
+  std::string message;  // the SolverError's, prefixed by the trial
+};
+
 struct TrialOutput {
   std::vector<TrialRow> rows;        // one per estimator, in configuration order
   std::vector<double> lp_seconds;    // 0 for BC
+  std::optional<TrialFailure> failure;  // set: rows and lp_seconds are empty
 };
 
 TrialOutput run_trial(const SweepConfig& config, const CellContext& context, int trial);

@@ -7,6 +7,7 @@
 #include <limits>
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace ilgap {
@@ -14,6 +15,12 @@ namespace ilgap {
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 enum class LpStatus { optimal, infeasible, unbounded, failed };
+
+// The algorithm of a cold solve. `automatic` is CLP's initialSolve (presolve,
+// then its choice of simplex): the default, and the path the sweeps' results
+// were recorded with. Warm re-solves always use the dual simplex.
+enum class LpAlgorithm { automatic, dual, primal, barrier };
+std::string to_string(LpAlgorithm algorithm);
 
 struct LpSolution {
   LpStatus status = LpStatus::failed;
@@ -36,6 +43,7 @@ class LinearProgram {
   int add_row(std::span<const int> columns, std::span<const double> coefficients, double lower,
               double upper);
   void set_row_bounds(int row, double lower, double upper);
+  void set_algorithm(LpAlgorithm algorithm);
   int columns() const;
   int rows() const;
 

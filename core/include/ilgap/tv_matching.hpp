@@ -28,7 +28,8 @@ inline constexpr double kCertificateTolerance = 1e-9;
 // Keeps one LP model per instance; solve() changes only the right-hand side.
 class TvMatchingLp {
  public:
-  explicit TvMatchingLp(const TabularMDP& mdp);
+  // `algorithm` chooses the cold solves' algorithm (docs/performance.md).
+  explicit TvMatchingLp(const TabularMDP& mdp, LpAlgorithm algorithm = LpAlgorithm::automatic);
   // π_t(a|s) ∝ d_t(s,a) where d_t(s) > 0, else `fallback`'s row. Throws
   // SolverError on a non-optimal status or a failed certificate.
   TvMatchingSolution solve(const Occupancy& target, const Policy& fallback);

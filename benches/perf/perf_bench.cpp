@@ -1,0 +1,232 @@
+// Performance micro- and macro-benchmarks (Google Benchmark). Every figure the
+// performance page quotes is one of these, measured in the same run as its
+// baseline: warm vs cold TV-matching solves, CLP's algorithms on the scale
+// instance and the growth grid, exact occupancy evaluation against a memory
+// copy, and trajectory sampling. Run through benches/perf/run.sh.
+#include <cstdlib>
+#include <cstring>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "ilgap/dataset.hpp"
+#include "ilgap/instances.hpp"
+#include "ilgap/lp.hpp"
+#include "ilgap/tv_matching.hpp"
+
+namespace ilgap {
+namespace {
+
+// Successors per (s, a) of the random instances below (dense rows would make
+// the H = 1000, S = 100 LP 40 million nonzeros; see docs/performance.md).
+constexpr int kSuccessors = 5;
+constexpr int kDatasetSize = 100;
+
+TabularMDP random_mdp(int horizon, int states, int actions, int successors = kSuccessors,
+                      std::uint64_t seed = 8) {
+  InstanceParameters p;
+  p.horizon = horizon;
+  p.states = states;
+  p.actions = actions;
+  p.seed = seed;
+  return build_mdp(random_instance(p, successors));
+}
+
+// Empirical targets of `count` independent expert datasets of kDatasetSize.
+std::vector<Occupancy> targets(const TabularMDP& mdp, int count) {
+  std::vector<Occupancy> out;
+  for (int k = 0; k < count; ++k) {
+    Rng rng(trial_seed(8, mdp.name(), kDatasetSize, mdp.horizon(), k));
+    out.push_back(empirical_occupancy(mdp, sample_dataset(mdp, kDatasetSize, rng)));
+  }
+  return out;
+}
+
+Policy uniform_policy(const TabularMDP& mdp) {
+  Policy policy(mdp.horizon(), mdp.states(), mdp.actions());
+  for (int t = 0; t < mdp.horizon(); ++t) policy.at(t).setConstant(1.0 / mdp.actions());
+  return policy;
+}
+
+// ---- target 2: warm re-solve vs cold solve, H = 200, S = 50, A = 4
+// (ILGAP_PERF_WARM_H overrides H for a shorter run).
+int warm_horizon() {
+  const char* text = std::getenv("ILGAP_PERF_WARM_H");
+  return text ? std::atoi(text) : 200;
+}
+struct WarmCase {
+  TabularMDP mdp = random_mdp(warm_horizon(), 50, 4);
+  std::vector<Occupancy> taus = targets(mdp, 8);
+  Policy fallback = uniform_policy(mdp);
+};
+const WarmCase& warm_case() {
+  static const WarmCase c;
+  return c;
+}
+
+void report_lp(benchmark::State& state, double lp_seconds, double iterations, double solves) {
+  state.counters["lp_seconds"] = benchmark::Counter(lp_seconds / solves);
+  state.counters["lp_iterations"] = benchmark::Counter(iterations / solves);
+}
+
+// A fresh model per solve (what a sweep trial does): build, load, solve, certify.
+void BM_TvMatchingCold(benchmark::State& state) {
+  const auto& c = warm_case();
+  double lp_seconds = 0, iterations = 0, solves = 0;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    TvMatchingLp lp(c.mdp);
+    const auto solution = lp.solve(c.taus[k++ % c.taus.size()], c.fallback);
+    lp_seconds += solution.lp_seconds;
+    iterations += solution.lp_iterations;
+    solves += 1;
+    benchmark::DoNotOptimize(solution.objective);
+  }
+  report_lp(state, lp_seconds, iterations, solves);
+}
+BENCHMARK(BM_TvMatchingCold)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// One model kept across solves: only the cover rows' bounds change.
+void BM_TvMatchingWarm(benchmark::State& state) {
+  const auto& c = warm_case();
+  TvMatchingLp lp(c.mdp);
+  (void)lp.solve(c.taus.back(), c.fallback);
+  double lp_seconds = 0, iterations = 0, solves = 0;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const auto solution = lp.solve(c.taus[k++ % c.taus.size()], c.fallback);
+    lp_seconds += solution.lp_seconds;
+    iterations += solution.lp_iterations;
+    solves += 1;
+    benchmark::DoNotOptimize(solution.objective);
+  }
+  report_lp(state, lp_seconds, iterations, solves);
+}
+BENCHMARK(BM_TvMatchingWarm)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// ---- target 3: CLP's algorithms on the TV-matching LP (cold solves).
+void solve_cold_with(benchmark::State& state, const TabularMDP& mdp, LpAlgorithm algorithm) {
+  const auto taus = targets(mdp, 1);
+  const Policy fallback = uniform_policy(mdp);
+  double lp_seconds = 0, iterations = 0, solves = 0, residual = 0;
+  for (auto _ : state) {
+    TvMatchingLp lp(mdp, algorithm);
+    const auto solution = lp.solve(taus[0], fallback);
+    lp_seconds += solution.lp_seconds;
+    iterations += solution.lp_iterations;
+    residual = std::max(residual, solution.certificate_residual);
+    solves += 1;
+    benchmark::DoNotOptimize(solution.objective);
+  }
+  report_lp(state, lp_seconds, iterations, solves);
+  state.counters["H"] = mdp.horizon();
+  state.counters["S"] = mdp.states();
+  state.counters["A"] = mdp.actions();
+  state.counters["certificate"] = residual;
+}
+
+// Arguments: algorithm, H, S, A.
+void BM_TvMatchingSolver(benchmark::State& state) {
+  const TabularMDP mdp = random_mdp(static_cast<int>(state.range(1)),
+                                    static_cast<int>(state.range(2)),
+                                    static_cast<int>(state.range(3)));
+  solve_cold_with(state, mdp, static_cast<LpAlgorithm>(state.range(0)));
+  state.SetLabel(to_string(static_cast<LpAlgorithm>(state.range(0))));
+}
+void solver_arguments(benchmark::internal::Benchmark* b) {
+  for (const auto algorithm : {LpAlgorithm::automatic, LpAlgorithm::dual, LpAlgorithm::primal,
+                               LpAlgorithm::barrier})
+    b->Args({static_cast<long>(algorithm), 200, 50, 4});
+}
+BENCHMARK(BM_TvMatchingSolver)->Apply(solver_arguments)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The scale instance with the default algorithm: H = 1000, S = 100, A = 4.
+void BM_TvMatchingScale(benchmark::State& state) {
+  const TabularMDP mdp = random_mdp(1000, 100, 4);
+  solve_cold_with(state, mdp, LpAlgorithm::automatic);
+}
+BENCHMARK(BM_TvMatchingScale)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// Growth in H (S = 50) and in S (H = 200), default algorithm.
+void BM_TvMatchingGrowth(benchmark::State& state) {
+  const TabularMDP mdp = random_mdp(static_cast<int>(state.range(0)),
+                                    static_cast<int>(state.range(1)), 4);
+  solve_cold_with(state, mdp, LpAlgorithm::automatic);
+}
+BENCHMARK(BM_TvMatchingGrowth)
+    ->Args({100, 50})->Args({200, 50})->Args({400, 50})->Args({800, 50})
+    ->Args({200, 25})->Args({200, 100})->Args({200, 200})
+    ->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// ---- target 5: the floor. Exact occupancy evaluation streams every P_t once;
+// the bytes it must touch are the kernels (CSR), the policy and the output.
+struct FloorCase {
+  TabularMDP mdp = random_mdp(100, 200, 4, 20);
+  Policy policy = uniform_policy(mdp);
+  double bytes = 0.0;
+  FloorCase() {
+    double kernel_bytes = 0.0;
+    for (int t = 0; t + 1 < mdp.horizon(); ++t)
+      kernel_bytes += static_cast<double>(mdp.transitions(t).nonzeros() * sizeof(Successor) +
+                                          (static_cast<std::size_t>(mdp.states() * mdp.actions()) + 1) *
+                                              sizeof(std::size_t));
+    bytes = kernel_bytes + 2.0 * step_matrices_bytes(mdp.horizon(), mdp.states(), mdp.actions());
+  }
+};
+const FloorCase& floor_case() {
+  static const FloorCase c;
+  return c;
+}
+
+void BM_Occupancy(benchmark::State& state) {
+  const auto& c = floor_case();
+  for (auto _ : state) {
+    Occupancy d = occupancy(c.mdp, c.policy);
+    benchmark::DoNotOptimize(d.at(0).data());
+  }
+  state.counters["bytes_per_second"] = benchmark::Counter(
+      c.bytes * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["bytes"] = c.bytes;
+}
+BENCHMARK(BM_Occupancy)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
+// A plain copy of as many bytes (half read, half written), out of cache.
+void BM_MemoryCopy(benchmark::State& state) {
+  const auto& c = floor_case();
+  const auto doubles = static_cast<std::size_t>(c.bytes / 2.0 / sizeof(double));
+  std::vector<double> source(doubles, 1.0), destination(doubles, 0.0);
+  for (auto _ : state) {
+    std::memcpy(destination.data(), source.data(), doubles * sizeof(double));
+    benchmark::ClobberMemory();
+    benchmark::DoNotOptimize(destination.data());
+  }
+  state.counters["bytes_per_second"] = benchmark::Counter(
+      2.0 * static_cast<double>(doubles * sizeof(double)) * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_MemoryCopy)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
+// Trajectory sampling: expert steps per second. Arguments: instance (0
+// mm-lower-bound H = 32, 1 random H = 100, S = 200, A = 4), N.
+void BM_SampleDataset(benchmark::State& state) {
+  InstanceParameters p;
+  p.horizon = 32;
+  p.n = 6400;
+  const TabularMDP mdp =
+      state.range(0) == 0 ? build_mdp(mm_lower_bound(p)) : floor_case().mdp;
+  const int n = static_cast<int>(state.range(1));
+  Rng rng(8);
+  for (auto _ : state) {
+    Dataset data = sample_dataset(mdp, n, rng);
+    benchmark::DoNotOptimize(data);
+  }
+  state.counters["steps_per_second"] = benchmark::Counter(
+      static_cast<double>(n) * mdp.horizon() * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SampleDataset)->Args({0, 6400})->Args({1, 1000})->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
+}  // namespace
+}  // namespace ilgap
+
+BENCHMARK_MAIN();

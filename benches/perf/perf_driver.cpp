@@ -1,0 +1,164 @@
+// Whole-command timing drivers (run under /usr/bin/time -v by
+// benches/perf/run.sh):
+//   lp          one cold TV-matching solve (MM target) of an instance and dataset
+//               written by `ilgap instance` / `ilgap sample`, the same files the
+//               SciPy baseline solves;
+//   no-regret   the approximate solver's bounds against iterations, beside the
+//               LP optimum when --lp is given;
+//   large       the approximate solver where no LP fits: a stationary random
+//               instance with H·S·A cells (H = 10^4, S = 1000 by default).
+// Each prints one JSON object on stdout.
+#include <chrono>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "ilgap/dataset.hpp"
+#include "ilgap/errors.hpp"
+#include "ilgap/estimators.hpp"
+#include "ilgap/instances.hpp"
+#include "ilgap/io.hpp"
+#include "ilgap/no_regret.hpp"
+#include "ilgap/tv_matching.hpp"
+
+namespace ilgap {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+LpAlgorithm parse_lp_algorithm(const std::string& name) {
+  for (const auto a : {LpAlgorithm::automatic, LpAlgorithm::dual, LpAlgorithm::primal,
+                       LpAlgorithm::barrier})
+    if (to_string(a) == name) return a;
+  throw InputError(fmt::format("unknown LP algorithm '{}'", name));
+}
+
+nlohmann::json history_json(const NoRegretSolution& s) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& p : s.history)
+    rows.push_back({{"iteration", p.iteration}, {"upper", p.upper}, {"lower", p.lower},
+                    {"seconds", p.seconds}});
+  return rows;
+}
+
+// A random instance whose kernel, reward and expert are one table used at
+// every step, so an instance of any horizon costs S·A·successors entries.
+TabularMDP stationary_random(int horizon, int states, int actions, int successors,
+                             std::uint64_t seed) {
+  InstanceParameters p;
+  p.horizon = 2;
+  p.states = states;
+  p.actions = actions;
+  p.seed = seed;
+  InstanceSpec spec = random_instance(p, successors);
+  spec.name = "stationary-random";
+  spec.horizon = horizon;
+  spec.rewards.resize(1);
+  spec.expert.resize(1);
+  return build_mdp(spec);
+}
+
+}  // namespace
+}  // namespace ilgap
+
+int main(int argc, char** argv) {
+  using namespace ilgap;
+  CLI::App app("ilgap performance drivers");
+  app.require_subcommand(1);
+
+  std::string instance, data, algorithm = "automatic";
+  auto* lp = app.add_subcommand("lp", "One cold MM solve of an instance and dataset");
+  lp->add_option("--instance,-i", instance)->required();
+  lp->add_option("--data,-d", data)->required();
+  lp->add_option("--algorithm", algorithm, "automatic, dual, primal or barrier");
+
+  int horizon = 50, states = 20, actions = 4, successors = 5, iterations = 2000, every = 50,
+      n = 100;
+  double step = 1.0;
+  bool with_lp = false;
+  auto* nr = app.add_subcommand("no-regret", "Approximate solver's bounds against iterations");
+  auto* large = app.add_subcommand("large", "Approximate solver on a stationary instance");
+  for (auto* c : {nr, large}) {
+    c->add_option("-H", horizon);
+    c->add_option("-S", states);
+    c->add_option("-A", actions);
+    c->add_option("--successors", successors);
+    c->add_option("--n", n, "expert trajectories of the target");
+    c->add_option("--iterations", iterations);
+    c->add_option("--every", every, "record the bounds every so many iterations");
+    c->add_option("--step", step, "Hedge step: eta_k = step / sqrt(k)");
+  }
+  nr->add_flag("--lp", with_lp, "also solve the LP for the exact optimum");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    nlohmann::json out;
+    if (lp->parsed()) {
+      const auto start = std::chrono::steady_clock::now();
+      const TabularMDP mdp = read_instance(instance);
+      const Dataset d = read_dataset(data, mdp);
+      const double read_seconds = seconds_since(start);
+      const Occupancy target = empirical_occupancy(mdp, d);
+      const Policy fallback = behavioural_cloning(mdp, d, {});
+      const auto solve_start = std::chrono::steady_clock::now();
+      TvMatchingLp model(mdp, parse_lp_algorithm(algorithm));
+      const auto s = model.solve(target, fallback);
+      out = {{"H", mdp.horizon()},           {"S", mdp.states()},
+             {"A", mdp.actions()},           {"algorithm", algorithm},
+             {"read_seconds", read_seconds}, {"solve_seconds", seconds_since(solve_start)},
+             {"lp_seconds", s.lp_seconds},   {"lp_iterations", s.lp_iterations},
+             {"objective", s.objective},     {"lp_objective", s.lp_objective},
+             {"certificate_residual", s.certificate_residual}};
+    } else {
+      const auto start = std::chrono::steady_clock::now();
+      InstanceParameters p;
+      p.horizon = horizon;
+      p.states = states;
+      p.actions = actions;
+      p.seed = 8;
+      const TabularMDP mdp = nr->parsed() ? build_mdp(random_instance(p, successors))
+                                          : stationary_random(horizon, states, actions,
+                                                              successors, 8);
+      Rng rng(trial_seed(8, mdp.name(), n, horizon, 0));
+      const Dataset d = sample_dataset(mdp, n, rng);
+      const Occupancy target = empirical_occupancy(mdp, d);
+      const Policy fallback = behavioural_cloning(mdp, d, {});
+      const double setup_seconds = seconds_since(start);
+      NoRegretOptions options;
+      options.iterations = iterations;
+      options.report_every = every;
+      options.step = step;
+      const auto solve_start = std::chrono::steady_clock::now();
+      const NoRegretSolution s = solve_tv_matching_no_regret(mdp, target, fallback, options);
+      out = {{"H", horizon},
+             {"S", states},
+             {"A", actions},
+             {"successors", successors},
+             {"n", n},
+             {"cells", static_cast<double>(horizon) * states * actions},
+             {"table_bytes", step_matrices_bytes(horizon, states, actions)},
+             {"setup_seconds", setup_seconds},
+             {"solve_seconds", seconds_since(solve_start)},
+             {"iterations", iterations},
+             {"step", step},
+             {"objective", s.objective},
+             {"lower_bound", s.lower_bound},
+             {"history", history_json(s)}};
+      if (with_lp) {
+        TvMatchingLp model(mdp);
+        const auto exact = model.solve(target, fallback);
+        out["lp_objective"] = exact.objective;
+        out["lp_seconds"] = exact.lp_seconds;
+      }
+    }
+    std::cout << out.dump(1) << '\n';
+  } catch (const std::exception& e) {
+    std::cerr << "perf_driver: " << e.what() << '\n';
+    return 2;
+  }
+  return 0;
+}

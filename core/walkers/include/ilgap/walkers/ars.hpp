@@ -1,0 +1,52 @@
+#pragma once
+// Augmented Random Search, V2-t (Mania, Guy and Recht 2018, Algorithm 2):
+// a linear policy on observations normalised by running mean/std, updated
+// from the top-b of N antithetic random directions; during training the
+// per-step healthy bonus is subtracted from the reward ("survival-bonus shift").
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "ilgap/walkers/env.hpp"
+#include "ilgap/walkers/linear_policy.hpp"
+
+namespace ilgap::walkers {
+
+struct ArsConfig {
+  int iterations = 1000;
+  int directions = 8;       // N
+  int top = 4;              // b <= N
+  double step_size = 0.02;  // alpha
+  double noise = 0.03;      // nu
+  double shift = 1.0;       // subtracted from each training reward
+  int eval_every = 10;      // iterations between evaluations (noise-free env)
+  int eval_episodes = 10;
+  double target_return = HUGE_VAL;  // stop once an evaluation reaches it
+  double max_seconds = HUGE_VAL;    // wall-clock budget
+  int threads = 1;
+  std::uint64_t seed = 0;
+};
+
+struct ArsLogEntry {
+  int iteration = 0;
+  long long env_steps = 0;  // training steps so far (evaluation excluded)
+  double seconds = 0;
+  double eval_mean = 0, eval_std = 0;
+};
+
+struct ArsResult {
+  LinearPolicy best;    // the best evaluated policy (with its normalisation)
+  double best_return = 0;
+  int best_iteration = 0;
+  long long best_env_steps = 0;
+  int iterations = 0;
+  long long env_steps = 0;
+  double seconds = 0;
+  std::vector<ArsLogEntry> log;
+};
+
+ArsResult train_ars(const WalkerModel& model, const EnvOptions& options, const ArsConfig& config,
+                    const std::function<void(const ArsLogEntry&)>& on_log = {});
+
+}  // namespace ilgap::walkers

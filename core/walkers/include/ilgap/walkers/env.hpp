@@ -1,0 +1,123 @@
+#pragma once
+// Planar MuJoCo walkers (Hopper, Walker2d) with the rules of the Gym v4 tasks
+// (docs/walkers.md lists every difference). The model is immutable and shared
+// by threads; each thread simulates in its own WalkerEnv, which owns one mjData.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "ilgap/rng.hpp"
+
+struct mjModel_;
+struct mjData_;
+
+namespace ilgap::walkers {
+
+enum class Task { hopper, walker2d };
+
+std::string_view task_name(Task task);
+// "hopper" or "walker2d"; throws InputError otherwise.
+Task parse_task(std::string_view name);
+// instances/walkers/<task>.xml in the source tree.
+std::filesystem::path default_model_path(Task task);
+
+// Dimensions and health limits of a task (Gym v4 Hopper / Walker2d).
+struct TaskSpec {
+  int nq = 0, nv = 0, obs_dim = 0, act_dim = 0;
+  double z_min = 0, z_max = 0;  // healthy iff z_min < z < z_max
+  double angle_limit = 0;       // healthy iff |angle| < angle_limit
+  double state_limit = 0;       // Hopper: |qpos[2:], qvel| < state_limit (0 = no check)
+};
+const TaskSpec& task_spec(Task task);
+
+// Options of one environment; the defaults are the standard task.
+struct EnvOptions {
+  int frame_skip = 4;
+  int max_steps = 1000;
+  double reset_noise = 5e-3;           // U(-c, c) added to qpos and qvel at reset
+  double action_noise_sigma = 0.0;     // i.i.d. N(0, sigma^2) per action dimension
+  double init_velocity_sigma = 0.0;    // extra N(0, sigma^2) on every qvel at reset
+  double healthy_reward = 1.0;
+  double ctrl_cost_weight = 1e-3;
+  double forward_reward_weight = 1.0;
+};
+// The paper's noisy variant: sigma = 0.1 (Hopper) or 0.5 (Walker2d).
+double paper_action_noise(Task task);
+
+// Gym v4 rules as pure functions of a state, so they can be checked on
+// hand-set states. qpos = (x, z, angle, joints...), qvel likewise.
+bool is_healthy(Task task, std::span<const double> qpos, std::span<const double> qvel);
+// forward_weight * (x_after - x_before) / dt + healthy_reward - ctrl_weight * |a|^2.
+double step_reward(double x_before, double x_after, double dt, std::span<const double> action,
+                   const EnvOptions& options);
+// qpos without x, then qvel clipped to [-10, 10].
+Eigen::VectorXd make_observation(Task task, std::span<const double> qpos,
+                                 std::span<const double> qvel);
+
+struct ModelDeleter {
+  void operator()(mjModel_* model) const;
+};
+struct DataDeleter {
+  void operator()(mjData_* data) const;
+};
+
+// An MJCF model loaded once and checked against the task's dimensions.
+class WalkerModel {
+ public:
+  WalkerModel(Task task, const std::filesystem::path& mjcf);
+  explicit WalkerModel(Task task) : WalkerModel(task, default_model_path(task)) {}
+
+  Task task() const { return task_; }
+  const TaskSpec& spec() const { return task_spec(task_); }
+  int obs_dim() const { return spec().obs_dim; }
+  int act_dim() const { return spec().act_dim; }
+  double timestep() const;
+  const mjModel_* raw() const { return model_.get(); }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  Task task_;
+  std::filesystem::path path_;
+  std::unique_ptr<mjModel_, ModelDeleter> model_;
+};
+
+struct StepResult {
+  double reward = 0;
+  bool terminated = false;  // unhealthy after the step
+  bool truncated = false;   // reached max_steps while healthy
+};
+
+// One simulation workspace (one mjData) on a shared model.
+class WalkerEnv {
+ public:
+  WalkerEnv(const WalkerModel& model, EnvOptions options);
+
+  // Gym reset: init state + U(-c, c) noise (+ the velocity shift if enabled).
+  Eigen::VectorXd reset(Rng& rng);
+  // Applies clip(action + noise, -1, 1) for frame_skip physics steps.
+  StepResult step(const Eigen::VectorXd& action, Rng& rng);
+  // Sets the state exactly (tests, diagnostics) and recomputes derived quantities.
+  void set_state(std::span<const double> qpos, std::span<const double> qvel);
+
+  Eigen::VectorXd observation() const;
+  std::span<const double> qpos() const;
+  std::span<const double> qvel() const;
+  double dt() const { return dt_; }
+  int steps() const { return steps_; }
+  const EnvOptions& options() const { return options_; }
+  const WalkerModel& model() const { return *model_; }
+
+ private:
+  const WalkerModel* model_;
+  EnvOptions options_;
+  std::unique_ptr<mjData_, DataDeleter> data_;
+  double dt_ = 0;
+  int steps_ = 0;
+};
+
+}  // namespace ilgap::walkers

@@ -1,0 +1,71 @@
+#pragma once
+// Soft membership oracles of Section 5 (eqs. memexp, memrnd, memvar, memmax)
+// and prefix weights (Algorithm 1's product and the paper's running-average
+// variant). Every oracle is M(s) = sigmoid((mu - distance(s)) / beta).
+
+#include <Eigen/Core>
+#include <span>
+#include <string_view>
+
+#include "ilgap/walkers/bc.hpp"
+#include "ilgap/walkers/env.hpp"
+#include "ilgap/walkers/rollout.hpp"
+
+namespace ilgap::walkers {
+
+enum class OracleKind { exp, rnd, var, max };
+std::string_view oracle_name(OracleKind kind);
+OracleKind parse_oracle(std::string_view name);  // "exp", "rnd", "var", "max"
+inline constexpr OracleKind kAllOracles[] = {OracleKind::exp, OracleKind::rnd, OracleKind::var,
+                                             OracleKind::max};
+
+struct OracleParams {
+  double mu = 0, beta = 1;
+};
+// Table betamuparams of the paper (walker row used for Walker2d).
+OracleParams paper_oracle_params(Task task, OracleKind kind);
+
+double sigmoid(double x);
+// sigmoid((mu - distance) / beta)
+double membership(double distance, OracleParams params);
+
+// What the oracles read: the BC ensemble (member 0 is pi^BC), the RND
+// regressor (trained to imitate pi^BC on D1's states with another feature map)
+// and the expert (only M_EXP queries it).
+struct OracleModels {
+  const BcEnsemble* ensemble = nullptr;
+  const RidgeRegressor* rnd = nullptr;
+  const Policy* expert = nullptr;
+};
+
+// RND regressor: BC's outputs on D1's states as targets, features seeded with `seed`.
+RidgeRegressor train_rnd(const BcEnsemble& ensemble, std::span<const Trajectory> d1,
+                         const BcConfig& config, std::uint64_t seed);
+
+// The distance inside each oracle's sigmoid at one observation:
+//   exp: |pi^BC(s) - pi^E(s)|_2            rnd: |pi^BC(s) - pihat^BC(s)|_2
+//   var: (1/k) sum_i |pi_i(s) - mean_j pi_j(s)|^2  (trace of the ensemble covariance)
+//   max: max_{i,j} |pi_i(s) - pi_j(s)|_2
+double oracle_distance(OracleKind kind, const OracleModels& models, const Eigen::VectorXd& obs);
+// Distances at each column of observations.
+Eigen::VectorXd oracle_distances(OracleKind kind, const OracleModels& models,
+                                 const Eigen::MatrixXd& observations);
+
+enum class PrefixRule {
+  product,          // P_t = prod_{t' <= t} sigmoid((mu - d_t') / beta)  (Algorithm 1)
+  running_average,  // P_t = sigmoid((mu - (1/t) sum_{t' <= t} d_t') / beta)  (Section 5)
+};
+std::string_view prefix_rule_name(PrefixRule rule);
+PrefixRule parse_prefix_rule(std::string_view name);  // "product", "average"
+// Prefix weights of one trajectory from its per-step distances d_1..d_T.
+Eigen::VectorXd prefix_weights(const Eigen::VectorXd& distances, OracleParams params,
+                               PrefixRule rule);
+
+// Calibration against M_EXP (uses expert queries, so a tuning aid rather than
+// a deployable rule): matches the median and interquartile range of the
+// oracle's distances to those of M_EXP's on the same states, so that
+// sigmoid((mu - d) / beta) equals M_EXP's membership at the matched quantiles.
+OracleParams calibrate_to_exp(const Eigen::VectorXd& oracle_distances,
+                              const Eigen::VectorXd& exp_distances, OracleParams exp_params);
+
+}  // namespace ilgap::walkers

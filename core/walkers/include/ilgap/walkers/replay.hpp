@@ -1,0 +1,42 @@
+#pragma once
+// The replay estimate of the expert's state-action visitation (Algorithm 1,
+// lines 4-6): N_rep rollouts of pi^BC weighted by their prefix weights, plus
+// D2's expert trajectories weighted by one minus theirs,
+//   E^(f) = E_Drep[(1/H) sum_t f(s_t,a_t) P_t] + E_D2[(1/H) sum_t f(s_t,a_t) (1 - P_t)],
+// returned as a weighted sample of (s, a, t) for moment matching.
+
+#include <Eigen/Core>
+#include <span>
+#include <vector>
+
+#include "ilgap/walkers/oracles.hpp"
+
+namespace ilgap::walkers {
+
+struct WeightedSample {
+  Eigen::MatrixXd observations;  // obs_dim x n
+  Eigen::MatrixXd actions;       // act_dim x n
+  Eigen::VectorXi steps;         // t (0-based)
+  Eigen::VectorXi source;        // 0 = replay rollout, 1 = D2
+  Eigen::VectorXd weights;       // P_t / (N_rep H) or (1 - P_t) / (|D2| H)
+  double total_weight() const { return weights.sum(); }
+};
+
+struct ReplayConfig {
+  OracleKind oracle = OracleKind::max;
+  OracleParams params;
+  PrefixRule rule = PrefixRule::running_average;
+  int horizon = 1000;  // H in the 1/H normalisation
+};
+
+// replay: BC rollouts (member 0 of the ensemble); d2: expert trajectories.
+WeightedSample replay_estimate(std::span<const Trajectory> replay, std::span<const Trajectory> d2,
+                               const OracleModels& models, const ReplayConfig& config);
+
+// Unweighted empirical estimate (1/|D| H) sum over D: the plain moment target.
+WeightedSample empirical_sample(std::span<const Trajectory> trajectories, int horizon);
+
+// Moments sum_i w_i phi(s_i, a_i) with phi(s, a) = (s, a).
+Eigen::VectorXd state_action_moments(const WeightedSample& sample);
+
+}  // namespace ilgap::walkers

@@ -1,0 +1,127 @@
+#include "ilgap/walkers/bc.hpp"
+
+#include <Eigen/Cholesky>
+#include <array>
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <random>
+
+#include "ilgap/errors.hpp"
+
+namespace ilgap::walkers {
+
+FeatureMap FeatureMap::fit(FeatureKind kind, const Eigen::MatrixXd& states, int n_fourier,
+                           double lengthscale, std::uint64_t seed) {
+  if (states.cols() < 2) throw InputError("BC needs at least two states");
+  FeatureMap map;
+  map.kind = kind;
+  map.mean = states.rowwise().mean();
+  const Eigen::MatrixXd centred = states.colwise() - map.mean;
+  map.stddev = (centred.array().square().rowwise().sum() / static_cast<double>(states.cols()))
+                   .sqrt()
+                   .matrix();
+  for (Eigen::Index i = 0; i < map.stddev.size(); ++i)
+    if (!(map.stddev[i] > 1e-8)) map.stddev[i] = 1.0;
+  if (kind == FeatureKind::fourier) {
+    const auto d = states.rows();
+    const double ell = lengthscale > 0 ? lengthscale : std::sqrt(static_cast<double>(d));
+    Rng rng(seed);
+    std::normal_distribution<double> gauss(0.0, 1.0 / ell);
+    map.omega.resize(n_fourier, d);
+    for (Eigen::Index i = 0; i < map.omega.size(); ++i) map.omega.data()[i] = gauss(rng);
+    map.phase.resize(n_fourier);
+    for (Eigen::Index i = 0; i < n_fourier; ++i)
+      map.phase[i] = 2 * std::numbers::pi * uniform01(rng);
+  }
+  return map;
+}
+
+int FeatureMap::dim() const {
+  return static_cast<int>(mean.size() + 1 + (kind == FeatureKind::fourier ? phase.size() : 0));
+}
+
+Eigen::VectorXd FeatureMap::operator()(const Eigen::VectorXd& obs) const {
+  Eigen::VectorXd phi(dim());
+  const auto d = mean.size();
+  const Eigen::VectorXd z = (obs - mean).cwiseQuotient(stddev);
+  phi.head(d) = z;
+  phi[d] = 1.0;
+  if (kind == FeatureKind::fourier) {
+    const double scale = std::sqrt(2.0 / static_cast<double>(phase.size()));
+    phi.tail(phase.size()) = scale * (omega * z + phase).array().cos().matrix();
+  }
+  return phi;
+}
+
+RidgeRegressor RidgeRegressor::fit(const Eigen::MatrixXd& states, const Eigen::MatrixXd& targets,
+                                   const BcConfig& config, std::uint64_t seed) {
+  if (states.cols() != targets.cols()) throw InputError("BC: states and targets differ in count");
+  RidgeRegressor r;
+  r.features = FeatureMap::fit(config.features, states, config.n_fourier, config.lengthscale, seed);
+  const int p = r.features.dim();
+  const auto n = states.cols();
+  Eigen::MatrixXd phi(p, n);
+  for (Eigen::Index j = 0; j < n; ++j) phi.col(j) = r.features(states.col(j));
+  Eigen::MatrixXd gram = phi * phi.transpose();
+  gram.diagonal().array() += config.ridge * static_cast<double>(n);
+  r.coef = gram.ldlt().solve(phi * targets.transpose()).transpose();
+  return r;
+}
+
+Eigen::VectorXd RidgeRegressor::predict(const Eigen::VectorXd& obs) const {
+  return (coef * features(obs)).cwiseMax(-1.0).cwiseMin(1.0);
+}
+
+Policy RidgeRegressor::as_policy() const {
+  auto shared = std::make_shared<const RidgeRegressor>(*this);
+  return [shared](const Eigen::VectorXd& obs) { return shared->predict(obs); };
+}
+
+namespace {
+template <class Member>
+Eigen::MatrixXd stack(std::span<const Trajectory> trajectories, Member member) {
+  Eigen::Index rows = 0, cols = 0;
+  for (const auto& t : trajectories) {
+    rows = (t.*member).rows();
+    cols += (t.*member).cols();
+  }
+  Eigen::MatrixXd out(rows, cols);
+  Eigen::Index c = 0;
+  for (const auto& t : trajectories) {
+    out.middleCols(c, (t.*member).cols()) = t.*member;
+    c += (t.*member).cols();
+  }
+  return out;
+}
+}  // namespace
+
+Eigen::MatrixXd stack_observations(std::span<const Trajectory> trajectories) {
+  return stack(trajectories, &Trajectory::observations);
+}
+Eigen::MatrixXd stack_actions(std::span<const Trajectory> trajectories) {
+  return stack(trajectories, &Trajectory::actions);
+}
+
+BcEnsemble train_ensemble(std::span<const Trajectory> d1, const BcConfig& config, int k,
+                          std::uint64_t seed) {
+  if (d1.empty() || k < 1) throw InputError("an ensemble needs D1 and k >= 1");
+  BcEnsemble ensemble;
+  for (int i = 0; i < k; ++i) {
+    const std::array<std::uint64_t, 2> words{0x6263ULL /* "bc" */, static_cast<std::uint64_t>(i)};
+    const std::uint64_t member_seed = mix_seed(seed, words);
+    std::vector<Trajectory> sample;
+    if (i == 0) {
+      sample.assign(d1.begin(), d1.end());
+    } else {
+      Rng rng(member_seed ^ 0xb007ULL);
+      for (std::size_t j = 0; j < d1.size(); ++j)
+        sample.push_back(d1[static_cast<std::size_t>(uniform01(rng) * static_cast<double>(d1.size()))]);
+    }
+    ensemble.members.push_back(RidgeRegressor::fit(stack_observations(sample),
+                                                   stack_actions(sample), config, member_seed));
+  }
+  return ensemble;
+}
+
+}  // namespace ilgap::walkers

@@ -1,0 +1,193 @@
+#include "ilgap/walkers/env.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <random>
+
+#include "ilgap/errors.hpp"
+
+namespace ilgap::walkers {
+
+namespace {
+
+constexpr std::array<TaskSpec, 2> kSpecs{{
+    // Hopper-v4: z > 0.7, |angle| < 0.2, |state| < 100.
+    {6, 6, 11, 3, 0.7, HUGE_VAL, 0.2, 100.0},
+    // Walker2d-v4: 0.8 < z < 2.0, |angle| < 1.
+    {9, 9, 17, 6, 0.8, 2.0, 1.0, 0.0},
+}};
+
+}  // namespace
+
+std::string_view task_name(Task task) { return task == Task::hopper ? "hopper" : "walker2d"; }
+
+Task parse_task(std::string_view name) {
+  if (name == "hopper") return Task::hopper;
+  if (name == "walker2d" || name == "walker") return Task::walker2d;
+  throw InputError("unknown walker task '" + std::string(name) + "' (hopper or walker2d)");
+}
+
+std::filesystem::path default_model_path(Task task) {
+  return std::filesystem::path(ILGAP_WALKERS_DIR) / (std::string(task_name(task)) + ".xml");
+}
+
+const TaskSpec& task_spec(Task task) { return kSpecs[task == Task::hopper ? 0 : 1]; }
+
+double paper_action_noise(Task task) { return task == Task::hopper ? 0.1 : 0.5; }
+
+bool is_healthy(Task task, std::span<const double> qpos, std::span<const double> qvel) {
+  const TaskSpec& spec = task_spec(task);
+  const double z = qpos[1], angle = qpos[2];
+  if (!(spec.z_min < z && z < spec.z_max)) return false;
+  if (!(-spec.angle_limit < angle && angle < spec.angle_limit)) return false;
+  if (spec.state_limit > 0) {
+    const auto inside = [&](double v) { return -spec.state_limit < v && v < spec.state_limit; };
+    if (!std::all_of(qpos.begin() + 2, qpos.end(), inside)) return false;
+    if (!std::all_of(qvel.begin(), qvel.end(), inside)) return false;
+  }
+  return true;
+}
+
+double step_reward(double x_before, double x_after, double dt, std::span<const double> action,
+                   const EnvOptions& options) {
+  double squared = 0;
+  for (const double a : action) squared += a * a;
+  return options.forward_reward_weight * (x_after - x_before) / dt + options.healthy_reward -
+         options.ctrl_cost_weight * squared;
+}
+
+Eigen::VectorXd make_observation(Task task, std::span<const double> qpos,
+                                 std::span<const double> qvel) {
+  const TaskSpec& spec = task_spec(task);
+  Eigen::VectorXd obs(spec.obs_dim);
+  Eigen::Index k = 0;
+  for (std::size_t i = 1; i < qpos.size(); ++i) obs[k++] = qpos[i];
+  for (const double v : qvel) obs[k++] = std::clamp(v, -10.0, 10.0);
+  return obs;
+}
+
+void ModelDeleter::operator()(mjModel_* model) const { mj_deleteModel(model); }
+void DataDeleter::operator()(mjData_* data) const { mj_deleteData(data); }
+
+WalkerModel::WalkerModel(Task task, const std::filesystem::path& mjcf) : task_(task), path_(mjcf) {
+  std::array<char, 1000> error{};
+  model_.reset(mj_loadXML(mjcf.c_str(), nullptr, error.data(), static_cast<int>(error.size())));
+  if (!model_) throw InputError("cannot load MJCF " + mjcf.string() + ": " + error.data());
+  const TaskSpec& s = spec();
+  if (model_->nq != s.nq || model_->nv != s.nv || model_->nu != s.act_dim)
+    throw InputError("MJCF " + mjcf.string() + " does not have the dimensions of " +
+                     std::string(task_name(task)));
+}
+
+double WalkerModel::timestep() const { return model_->opt.timestep; }
+
+WalkerEnv::WalkerEnv(const WalkerModel& model, EnvOptions options)
+    : model_(&model), options_(options), data_(mj_makeData(model.raw())) {
+  if (!data_) throw InputError("mj_makeData failed");
+  if (options_.frame_skip < 1 || options_.max_steps < 1)
+    throw InputError("frame_skip and max_steps must be positive");
+  dt_ = model.timestep() * options_.frame_skip;
+}
+
+Eigen::VectorXd WalkerEnv::reset(Rng& rng) {
+  const mjModel* m = model_->raw();
+  mjData* d = data_.get();
+  mj_resetData(m, d);
+  const double c = options_.reset_noise;
+  for (int i = 0; i < m->nq; ++i) d->qpos[i] = m->qpos0[i] + c * (2 * uniform01(rng) - 1);
+  for (int i = 0; i < m->nv; ++i) d->qvel[i] = c * (2 * uniform01(rng) - 1);
+  if (options_.init_velocity_sigma > 0) {
+    std::normal_distribution<double> shift(0.0, options_.init_velocity_sigma);
+    for (int i = 0; i < m->nv; ++i) d->qvel[i] += shift(rng);
+  }
+  mj_forward(m, d);
+  steps_ = 0;
+  return observation();
+}
+
+StepResult WalkerEnv::step(const Eigen::VectorXd& action, Rng& rng) {
+  const mjModel* m = model_->raw();
+  mjData* d = data_.get();
+  std::array<double, 8> applied{};
+  const auto nu = static_cast<std::size_t>(m->nu);
+  std::normal_distribution<double> noise(0.0, options_.action_noise_sigma);
+  for (std::size_t i = 0; i < nu; ++i) {
+    double a = action[static_cast<Eigen::Index>(i)];
+    if (options_.action_noise_sigma > 0) a += noise(rng);
+    applied[i] = std::clamp(a, -1.0, 1.0);
+    d->ctrl[i] = applied[i];
+  }
+  const double x_before = d->qpos[0];
+  for (int k = 0; k < options_.frame_skip; ++k) mj_step(m, d);
+  ++steps_;
+  StepResult result;
+  result.reward = step_reward(x_before, d->qpos[0], dt_, std::span(applied.data(), nu), options_);
+  result.terminated = !is_healthy(model_->task(), qpos(), qvel());
+  result.truncated = !result.terminated && steps_ >= options_.max_steps;
+  return result;
+}
+
+void WalkerEnv::set_state(std::span<const double> qpos_in, std::span<const double> qvel_in) {
+  const mjModel* m = model_->raw();
+  if (qpos_in.size() != static_cast<std::size_t>(m->nq) ||
+      qvel_in.size() != static_cast<std::size_t>(m->nv))
+    throw InputError("set_state: wrong state size");
+  std::copy(qpos_in.begin(), qpos_in.end(), data_->qpos);
+  std::copy(qvel_in.begin(), qvel_in.end(), data_->qvel);
+  mj_forward(m, data_.get());
+}
+
+Eigen::VectorXd WalkerEnv::observation() const {
+  return make_observation(model_->task(), qpos(), qvel());
+}
+
+std::span<const double> WalkerEnv::qpos() const {
+  return {data_->qpos, static_cast<std::size_t>(model_->raw()->nq)};
+}
+std::span<const double> WalkerEnv::qvel() const {
+  return {data_->qvel, static_cast<std::size_t>(model_->raw()->nv)};
+}
+
+}  // namespace ilgap::walkers
+
+#include <chrono>
+
+#include "ilgap/walkers/rollout.hpp"
+
+namespace ilgap::walkers {
+
+StepTiming time_env_step(const WalkerModel& model, int steps, std::uint64_t seed) {
+  using clock = std::chrono::steady_clock;
+  const auto since = [](clock::time_point a) {
+    return std::chrono::duration<double>(clock::now() - a).count();
+  };
+  const EnvOptions options;
+  const Eigen::VectorXd action = Eigen::VectorXd::Constant(model.act_dim(), 0.1);
+  WalkerEnv env(model, options);
+  Rng rng(seed);
+  env.reset(rng);
+  auto start = clock::now();
+  for (int i = 0; i < steps; ++i)
+    if (env.step(action, rng).terminated) env.reset(rng);
+  StepTiming timing;
+  timing.env_steps_per_second = steps / since(start);
+  const mjModel* m = model.raw();
+  std::unique_ptr<mjData_, DataDeleter> data(mj_makeData(m));
+  mjData* d = data.get();
+  mj_resetData(m, d);
+  start = clock::now();
+  for (int i = 0; i < steps; ++i) {
+    for (int u = 0; u < m->nu; ++u) d->ctrl[u] = 0.1;
+    for (int k = 0; k < options.frame_skip; ++k) mj_step(m, d);
+    if (!is_healthy(model.task(), {d->qpos, static_cast<std::size_t>(m->nq)},
+                    {d->qvel, static_cast<std::size_t>(m->nv)}))
+      mj_resetData(m, d);
+  }
+  timing.raw_steps_per_second = steps / since(start);
+  return timing;
+}
+
+}  // namespace ilgap::walkers

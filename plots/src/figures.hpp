@@ -1,0 +1,38 @@
+#pragma once
+// The figure builders: each turns read results (or the bounds module) into
+// Figures, without drawing. docs/figures.md lists what each one makes.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ilgap/figure.hpp"
+#include "results.hpp"
+
+namespace ilgap::plots {
+
+struct FigureSet {
+  std::vector<Figure> figures;
+  std::vector<std::pair<std::string, std::string>> skipped;  // (figure name, why)
+};
+
+// rate-FAMILY-EST-METRIC-vs-n and -vs-h: log-log means with CIs, the summary's
+// fit and the theory slope.
+void add_rate_figures(const Results& results, FigureSet& set);
+// constant-FAMILY-EST-METRIC: metric / theory rate per cell, one panel per H.
+void add_constant_figures(const Results& results, FigureSet& set);
+// samp-FAMILY-H: BC, MM, RE gaps on the mixture (Figure samp, Remark bothbad);
+// estimation-error-FAMILY: MM's empirical and RE's replay target errors.
+void add_comparison_figures(const Results& results, FigureSet& set);
+// lemma7 and missing-mass: exact curves with Monte Carlo points (fixed seeds).
+void add_theory_figures(FigureSet& set);
+
+// Helpers shared by the builders.
+std::string format_number(double value);  // 0.512, 1.2e-05
+// Lower end of an error bar on a log axis: the CI's, or mean/10 if the CI
+// reaches 0 (`clipped` is set then).
+double log_safe_lower(double mean, double lower, bool& clipped);
+// Rows × columns for k panels.
+std::pair<int, int> panel_layout(int panels);
+
+}  // namespace ilgap::plots

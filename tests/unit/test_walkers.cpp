@@ -1,0 +1,327 @@
+// MuJoCo walkers, BC ensembles, membership oracles, prefix weights and the
+// replay estimate (core/walkers, docs/walkers.md). Fast: a few hundred steps.
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <vector>
+
+#include "ilgap/errors.hpp"
+#include "ilgap/walkers/ars.hpp"
+#include "ilgap/walkers/bc.hpp"
+#include "ilgap/walkers/env.hpp"
+#include "ilgap/walkers/linear_policy.hpp"
+#include "ilgap/walkers/oracles.hpp"
+#include "ilgap/walkers/replay.hpp"
+#include "ilgap/walkers/rollout.hpp"
+
+namespace {
+
+using namespace ilgap::walkers;
+
+bool identical(const std::vector<Trajectory>& a, const std::vector<Trajectory>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].length() != b[i].length() || a[i].total_return != b[i].total_return) return false;
+    if (a[i].observations != b[i].observations || a[i].actions != b[i].actions) return false;
+  }
+  return true;
+}
+
+// A constant-output regressor: linear features whose only non-zero weight is the bias.
+RidgeRegressor constant_regressor(int obs_dim, const Eigen::VectorXd& output) {
+  RidgeRegressor r;
+  r.features.kind = FeatureKind::linear;
+  r.features.mean = Eigen::VectorXd::Zero(obs_dim);
+  r.features.stddev = Eigen::VectorXd::Ones(obs_dim);
+  r.coef = Eigen::MatrixXd::Zero(output.size(), obs_dim + 1);
+  r.coef.col(obs_dim) = output;
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("walker models load with the Gym v4 dimensions", "[walkers]") {
+  const WalkerModel hopper(Task::hopper), walker(Task::walker2d);
+  CHECK(hopper.obs_dim() == 11);
+  CHECK(hopper.act_dim() == 3);
+  CHECK(walker.obs_dim() == 17);
+  CHECK(walker.act_dim() == 6);
+  CHECK(hopper.timestep() == 0.002);
+  CHECK(walker.timestep() == 0.002);
+  WalkerEnv env(hopper, EnvOptions{});
+  CHECK(env.dt() == Approx(0.008));
+  ilgap::Rng rng(3);
+  const Eigen::VectorXd obs = env.reset(rng);
+  REQUIRE(obs.size() == 11);
+  CHECK(obs[0] == Approx(1.25).margin(5e-3));  // z starts at 1.25 +- reset noise
+  CHECK(std::abs(obs[1]) <= 5e-3);
+  CHECK_THROWS_AS(WalkerModel(Task::walker2d, default_model_path(Task::hopper)), ilgap::InputError);
+  CHECK_THROWS_AS(parse_task("ant"), ilgap::InputError);
+}
+
+TEST_CASE("health rules on hand-set states", "[walkers]") {
+  std::vector<double> qpos(6, 0.0), qvel(6, 0.0);
+  qpos[1] = 0.71;
+  CHECK(is_healthy(Task::hopper, qpos, qvel));
+  qpos[1] = 0.69;
+  CHECK_FALSE(is_healthy(Task::hopper, qpos, qvel));
+  qpos[1] = 150.0;  // z is not in Hopper's |state| < 100 check
+  CHECK(is_healthy(Task::hopper, qpos, qvel));
+  qpos[1] = 1.2;
+  qpos[2] = 0.19;
+  CHECK(is_healthy(Task::hopper, qpos, qvel));
+  qpos[2] = -0.21;
+  CHECK_FALSE(is_healthy(Task::hopper, qpos, qvel));
+  qpos[2] = 0.0;
+  qvel[0] = 100.5;  // x velocity is part of the state check
+  CHECK_FALSE(is_healthy(Task::hopper, qpos, qvel));
+  qvel[0] = 99.5;
+  qpos[4] = -100.5;
+  CHECK_FALSE(is_healthy(Task::hopper, qpos, qvel));
+
+  std::vector<double> wq(9, 0.0), wv(9, 0.0);
+  wq[1] = 1.25;
+  wv[3] = 1000.0;  // Walker2d has no state-range check
+  CHECK(is_healthy(Task::walker2d, wq, wv));
+  wq[1] = 2.01;
+  CHECK_FALSE(is_healthy(Task::walker2d, wq, wv));
+  wq[1] = 0.79;
+  CHECK_FALSE(is_healthy(Task::walker2d, wq, wv));
+  wq[1] = 1.0;
+  wq[2] = 0.99;
+  CHECK(is_healthy(Task::walker2d, wq, wv));
+  wq[2] = -1.01;
+  CHECK_FALSE(is_healthy(Task::walker2d, wq, wv));
+}
+
+TEST_CASE("reward and observation formulas", "[walkers]") {
+  const EnvOptions options;
+  const std::vector<double> action{0.5, -1.0, 0.0};
+  CHECK(step_reward(0.0, 0.016, 0.008, action, options) ==
+        Approx(2.0 + 1.0 - 1e-3 * 1.25).epsilon(1e-12));
+  const std::vector<double> qpos{7.0, 1.1, 0.1, -0.2, -0.3, 0.4};
+  const std::vector<double> qvel{12.0, -11.0, 0.5, 1.0, -2.0, 9.5};
+  const Eigen::VectorXd obs = make_observation(Task::hopper, qpos, qvel);
+  REQUIRE(obs.size() == 11);
+  CHECK(obs[0] == 1.1);  // x is dropped
+  CHECK(obs[5] == 10.0);
+  CHECK(obs[6] == -10.0);
+  CHECK(obs[10] == 9.5);
+
+  // The environment's reward equals the formula on its own x displacement,
+  // with the action clipped to [-1, 1] before it is applied and costed.
+  const WalkerModel model(Task::hopper);
+  WalkerEnv env(model, options);
+  ilgap::Rng rng(1);
+  env.reset(rng);
+  const double x_before = env.qpos()[0];
+  Eigen::VectorXd a(3);
+  a << 2.0, -0.5, 0.25;
+  const StepResult r = env.step(a, rng);
+  const std::vector<double> applied{1.0, -0.5, 0.25};
+  CHECK(r.reward == Approx(step_reward(x_before, env.qpos()[0], env.dt(), applied, options))
+                        .epsilon(1e-12));
+  CHECK_FALSE(r.terminated);
+
+  // A hand-set fallen state terminates after one step.
+  std::vector<double> fallen{0.0, 0.3, 0.0, 0.0, 0.0, 0.0};
+  env.set_state(fallen, std::vector<double>(6, 0.0));
+  CHECK(env.step(Eigen::VectorXd::Zero(3), rng).terminated);
+}
+
+TEST_CASE("episodes truncate at max_steps", "[walkers]") {
+  const WalkerModel model(Task::hopper);
+  EnvOptions options;
+  options.max_steps = 5;
+  WalkerEnv env(model, options);
+  const LinearPolicy zero = LinearPolicy::zeros(11, 3);
+  const Trajectory t = rollout(env, zero.as_policy(), 9);
+  CHECK(t.length() == 5);
+  CHECK_FALSE(t.terminated);
+  CHECK(t.observations.cols() == 5);
+  CHECK(t.rewards.sum() == Approx(t.total_return));
+}
+
+TEST_CASE("rollouts are bit-identical across runs and thread counts", "[walkers]") {
+  const WalkerModel model(Task::hopper);
+  const LinearPolicy expert = read_linear_policy(default_expert_path(Task::hopper), Task::hopper);
+  EnvOptions options;
+  options.max_steps = 60;
+  options.action_noise_sigma = paper_action_noise(Task::hopper);
+  options.init_velocity_sigma = 1e-3;
+  const Policy policy = expert.as_policy();
+  const auto one = rollout_batch(model, options, policy, 4, 17, 1);
+  const auto two = rollout_batch(model, options, policy, 4, 17, 2);
+  const auto again = rollout_batch(model, options, policy, 4, 17, 2);
+  CHECK(identical(one, two));
+  CHECK(identical(two, again));
+  const auto other = rollout_batch(model, options, policy, 4, 18, 2);
+  CHECK_FALSE(identical(one, other));
+  CHECK(one[0].observations != one[1].observations);  // episodes draw distinct streams
+}
+
+TEST_CASE("ARS is deterministic per seed for any thread count", "[walkers]") {
+  const WalkerModel model(Task::hopper);
+  EnvOptions options;
+  options.max_steps = 40;
+  ArsConfig config;
+  config.iterations = 2;
+  config.directions = 2;
+  config.top = 1;
+  config.eval_every = 2;
+  config.eval_episodes = 1;
+  config.seed = 5;
+  config.threads = 1;
+  const ArsResult a = train_ars(model, options, config);
+  config.threads = 2;
+  const ArsResult b = train_ars(model, options, config);
+  CHECK(a.env_steps == b.env_steps);
+  CHECK(a.best.weights == b.best.weights);
+  CHECK(a.best.weights.norm() > 0);
+  config.top = 3;
+  CHECK_THROWS_AS(train_ars(model, options, config), ilgap::InputError);
+}
+
+TEST_CASE("linear policy files round-trip", "[walkers]") {
+  LinearPolicy p = LinearPolicy::zeros(11, 3);
+  p.weights(1, 2) = 0.5;
+  p.mean[3] = -0.25;
+  p.stddev[4] = 2.0;
+  const LinearPolicy q = linear_policy_from_json(to_json(p, Task::hopper, {}), Task::hopper);
+  CHECK(q.weights == p.weights);
+  CHECK(q.mean == p.mean);
+  CHECK(q.stddev == p.stddev);
+  CHECK_THROWS_AS(linear_policy_from_json(to_json(p, Task::hopper, {}), Task::walker2d),
+                  ilgap::InputError);
+  Eigen::VectorXd s = Eigen::VectorXd::Zero(11);
+  s[2] = 10.0;
+  CHECK(p.act(s)[1] == 1.0);  // 0.5 * 10 clipped to 1
+}
+
+TEST_CASE("ridge BC recovers a linear map inside the action box", "[walkers]") {
+  ilgap::Rng rng(2);
+  const int n = 200;
+  Eigen::MatrixXd states(4, n), targets(2, n);
+  Eigen::MatrixXd w(2, 4);
+  w << 0.1, -0.2, 0.05, 0.0, 0.0, 0.1, 0.1, -0.1;
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < 4; ++i) states(i, j) = 2 * ilgap::uniform01(rng) - 1;
+    targets.col(j) = w * states.col(j);
+  }
+  BcConfig config;
+  config.features = FeatureKind::linear;
+  config.ridge = 1e-10;
+  const RidgeRegressor r = RidgeRegressor::fit(states, targets, config, 0);
+  Eigen::VectorXd s(4);
+  s << 0.3, -0.4, 0.5, 0.1;
+  CHECK((r.predict(s) - w * s).norm() < 1e-6);
+  config.features = FeatureKind::fourier;
+  config.n_fourier = 16;
+  const RidgeRegressor f = RidgeRegressor::fit(states, targets, config, 0);
+  CHECK(f.features.dim() == 4 + 1 + 16);
+}
+
+TEST_CASE("membership oracles on constructed cases", "[walkers]") {
+  const OracleParams params{0.25, 0.1};
+  CHECK(sigmoid(0.0) == 0.5);
+  CHECK(membership(0.25, params) == 0.5);
+  double previous = 1.0;
+  for (double d = 0; d <= 2.0; d += 0.05) {  // in [0, 1] and decreasing in the distance
+    const double m = membership(d, params);
+    CHECK(m >= 0.0);
+    CHECK(m <= 1.0);
+    CHECK(m < previous);
+    previous = m;
+  }
+  CHECK(sigmoid(-800.0) >= 0.0);
+  CHECK(sigmoid(800.0) == 1.0);
+
+  Eigen::VectorXd out(3);
+  out << 0.3, 0.4, 0.0;
+  const Eigen::VectorXd s = Eigen::VectorXd::Constant(11, 0.7);
+  // Identical members: M_MAX = M_VAR = sigmoid(mu / beta); BC equal to the expert: same for M_EXP.
+  BcEnsemble same;
+  for (int i = 0; i < 5; ++i) same.members.push_back(constant_regressor(11, out));
+  const Policy expert = same.bc().as_policy();
+  const RidgeRegressor rnd = constant_regressor(11, out);
+  const OracleModels models{&same, &rnd, &expert};
+  const double top = sigmoid(params.mu / params.beta);
+  for (const OracleKind kind : kAllOracles) {
+    CHECK(oracle_distance(kind, models, s) == 0.0);
+    CHECK(membership(oracle_distance(kind, models, s), params) == Approx(top).epsilon(1e-15));
+  }
+  // Two members 0 and (0.3, 0.4, 0): max distance 0.5, ensemble variance 0.25^2.
+  BcEnsemble pair;
+  pair.members.push_back(constant_regressor(11, Eigen::VectorXd::Zero(3)));
+  pair.members.push_back(constant_regressor(11, out));
+  const OracleModels pair_models{&pair, &rnd, &expert};
+  CHECK(oracle_distance(OracleKind::max, pair_models, s) == Approx(0.5));
+  CHECK(oracle_distance(OracleKind::var, pair_models, s) == Approx(0.0625));
+  CHECK(oracle_distance(OracleKind::rnd, pair_models, s) == Approx(0.5));  // bc = member 0
+  CHECK(oracle_distance(OracleKind::exp, pair_models, s) == Approx(0.5));
+  const OracleModels no_expert{&pair, &rnd, nullptr};
+  CHECK_THROWS_AS(oracle_distance(OracleKind::exp, no_expert, s), ilgap::InputError);
+  CHECK(paper_oracle_params(Task::walker2d, OracleKind::max).mu == 0.35);
+  CHECK(paper_oracle_params(Task::hopper, OracleKind::exp).beta == 0.8);
+}
+
+TEST_CASE("prefix weights: product and running average on a hand sequence", "[walkers]") {
+  const OracleParams params{1.0, 1.0};
+  Eigen::VectorXd d(3);
+  d << 0.0, 1.0, 2.0;  // memberships sigmoid(1), 1/2, sigmoid(-1)
+  const double s1 = 1.0 / (1.0 + std::exp(-1.0));
+  const Eigen::VectorXd product = prefix_weights(d, params, PrefixRule::product);
+  CHECK(product[0] == Approx(s1));
+  CHECK(product[1] == Approx(s1 * 0.5));
+  CHECK(product[2] == Approx(s1 * 0.5 * (1.0 - s1)));
+  const Eigen::VectorXd average = prefix_weights(d, params, PrefixRule::running_average);
+  CHECK(average[0] == Approx(s1));                                // mean 0
+  CHECK(average[1] == Approx(1.0 / (1.0 + std::exp(-0.5))));      // mean 1/2
+  CHECK(average[2] == Approx(0.5));                               // mean 1
+}
+
+TEST_CASE("calibration maps an oracle's quantiles onto M_EXP's", "[walkers]") {
+  Eigen::VectorXd exp_d(5), other(5);
+  exp_d << 0.1, 0.2, 0.3, 0.4, 0.5;
+  other = 3.0 * exp_d.array() + 1.0;
+  const OracleParams e{0.3, 0.1};
+  const OracleParams c = calibrate_to_exp(other, exp_d, e);
+  for (Eigen::Index i = 0; i < 5; ++i)
+    CHECK(membership(other[i], c) == Approx(membership(exp_d[i], e)));
+}
+
+TEST_CASE("replay estimate weights D_rep by P and D2 by 1 - P", "[walkers]") {
+  auto make = [](int length, double value) {
+    Trajectory t;
+    t.observations = Eigen::MatrixXd::Constant(11, length, value);
+    t.actions = Eigen::MatrixXd::Constant(3, length, value);
+    t.rewards = Eigen::VectorXd::Zero(length);
+    return t;
+  };
+  const std::vector<Trajectory> replay{make(4, 1.0), make(2, 1.0)};
+  const std::vector<Trajectory> d2{make(4, 3.0)};
+  Eigen::VectorXd zero = Eigen::VectorXd::Zero(3), far(3);
+  far << 1.0, 0.0, 0.0;
+  BcEnsemble pair;
+  pair.members.push_back(constant_regressor(11, zero));
+  pair.members.push_back(constant_regressor(11, far));  // max distance 1 everywhere
+  const OracleModels models{&pair, nullptr, nullptr};
+  ReplayConfig config;
+  config.oracle = OracleKind::max;
+  config.rule = PrefixRule::product;
+  config.horizon = 4;
+  config.params = {1.0, 1.0};  // membership 1/2 at every state: P_t = 2^-(t+1)
+  const WeightedSample w = replay_estimate(replay, d2, models, config);
+  REQUIRE(w.weights.size() == 10);
+  CHECK(w.weights[0] == Approx(0.5 / (2 * 4)));
+  CHECK(w.weights[3] == Approx(0.0625 / (2 * 4)));
+  CHECK(w.weights[6] == Approx((1 - 0.5) / 4));
+  CHECK(w.weights[9] == Approx((1 - 0.0625) / 4));
+  CHECK(w.source[6] == 1);
+  CHECK(w.steps[9] == 3);
+  // Moments of a constant-observation sample are (sum of weights) x value.
+  const Eigen::VectorXd m = state_action_moments(w);
+  const double replay_mass = w.weights.head(6).sum(), d2_mass = w.weights.tail(4).sum();
+  CHECK(m[0] == Approx(replay_mass * 1.0 + d2_mass * 3.0));
+  CHECK(empirical_sample(d2, 4).total_weight() == Approx(1.0));
+}
