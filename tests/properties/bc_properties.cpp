@@ -1,5 +1,8 @@
 // The BC upper bound (Ross & Bagnell's reduction; Rajaraman et al. 2020, the
 // S·H²/N rate quoted before Theorem bclb).
+#include <algorithm>
+#include <vector>
+
 #include <rapidcheck/catch.h>
 
 #include "checks.hpp"
@@ -125,5 +128,46 @@ TEST_CASE("BC upper bound: mean gap over seeded datasets <= min(H, S H^2 / (e N)
         (2.0 * kDatasets);
     ILGAP_RC_LE(mean, std::min(static_cast<double>(H), rate), radius);
     ILGAP_RC_LE(mean, exact, radius);
+  });
+}
+
+// Tabular BC (eq. bc with the 0-1 loss; DESIGN.md "BC"): at every (t, s) seen in
+// D, π^BC_t(·|s) is one-hot on a minimiser of the empirical 0-1 loss (the most
+// frequent action, ties to the smallest; for expert data, the expert's action);
+// at unseen (t, s) it is the fallback: uniform over the A actions by default
+// (BcFallback{} and EstimatorOptions{}), else the fixed action. Every bound
+// above holds for any fallback, so this pins the documented default down.
+TEST_CASE("BC (eq. bc): the expert's action where D visits (t, s), the uniform fallback elsewhere",
+          "[property][bc]") {
+  rc::prop("seen rows one-hot on the majority action, unseen rows the fallback", [] {
+    const TabularMDP mdp = build_mdp(*random_or_bc_lower_bound());
+    const int H = mdp.horizon(), S = mdp.states(), A = mdp.actions();
+    const ExpertData d = *expert_data(mdp, 1, 20);
+    const int fixed = *rc::gen::inRange(-1, A);
+    RC_ASSERT(BcFallback{}.fixed_action == -1);
+    RC_ASSERT(EstimatorOptions{}.fallback.fixed_action == -1);
+    const Policy by_default = behavioural_cloning(mdp, d.data, BcFallback{});
+    const Policy with_fixed = behavioural_cloning(mdp, d.data, BcFallback{fixed});
+    for (int t = 0; t < H; ++t)
+      for (int s = 0; s < S; ++s) {
+        std::vector<int> counts(static_cast<std::size_t>(A), 0);
+        for (int i = 0; i < d.data.size(); ++i)
+          if (d.data.state(i, t) == s) ++counts[static_cast<std::size_t>(d.data.action(i, t))];
+        const auto best = std::max_element(counts.begin(), counts.end());
+        RC_LOG() << "t = " << t << ", s = " << s << ", counts [" << fmt::format("{}", fmt::join(counts, ","))
+                 << "]\n";
+        for (int a = 0; a < A; ++a) {
+          double expected = 0.0;
+          if (*best > 0) {
+            expected = a == static_cast<int>(best - counts.begin()) ? 1.0 : 0.0;
+            RC_ASSERT(with_fixed(t, s, a) == expected);
+            if (expected == 1.0) RC_ASSERT(a == mdp.expert_action(t, s));
+          } else {
+            expected = 1.0 / A;
+            RC_ASSERT(with_fixed(t, s, a) == (fixed < 0 ? 1.0 / A : (a == fixed ? 1.0 : 0.0)));
+          }
+          RC_ASSERT(by_default(t, s, a) == expected);
+        }
+      }
   });
 }

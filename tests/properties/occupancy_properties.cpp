@@ -159,3 +159,26 @@ TEST_CASE("eq. t: prefix-weighted and residual empirical terms sum to the empiri
     ILGAP_RC_LE(max_difference(total, empirical_occupancy(mdp, d.data)), 0.0, kExact);
   });
 }
+
+// eq. t's prefix weights are inclusive (DESIGN.md): P_t = Π_{t' ≤ t} M(s_{t'}, t'),
+// so P_0 = M(s_0, 0), not 1. prefix_weights equals the literal product
+// (relative 1e-14; the library keeps the product as mantissa · 2^exponent).
+TEST_CASE("eq. t: prefix weights are inclusive, P_t = prod_{t' <= t} M(s_t', t')",
+          "[property][occupancy][re]") {
+  rc::prop("prefix_weights = literal running product", [] {
+    const TabularMDP mdp = build_mdp(*tabular_spec());
+    const int H = mdp.horizon(), S = mdp.states();
+    const Membership m = *soft_membership(H, S);
+    const ExpertData d = *expert_data(mdp, 1, 10);
+    for (int i = 0; i < d.data.size(); ++i) {
+      const auto p = prefix_weights(m, d.data, i);
+      RC_ASSERT(p.size() == static_cast<std::size_t>(H));
+      double literal = 1.0;
+      for (int t = 0; t < H; ++t) {
+        literal *= m(d.data.state(i, t), t);
+        RC_LOG() << "trajectory " << i << ", t = " << t << "\n";
+        ILGAP_RC_NEAR(p[static_cast<std::size_t>(t)], literal, 1e-14 * literal);
+      }
+    }
+  });
+}

@@ -142,7 +142,7 @@ nlohmann::json pick_sweep_document() {
 //     are integers in [0, 8], so q ≤ 8/9 then, and the property draws
 //     N = ⌈ln(1e-9)/ln q⌉ ≤ 176 trajectories so that a spurious failure has
 //     probability ≤ 1e-9 per case.
-TEST_CASE("reproducibility: the same seed gives the same dataset; different seeds differ unless q = 1",
+TEST_CASE("reproducibility: the same seed gives the same dataset, and different seeds differ unless q = 1",
           "[property][reproducibility]") {
   rc::prop("random instances, N and seeds", [] {
     const InstanceSpec spec = *tabular_spec();
