@@ -129,7 +129,7 @@ TEST_CASE("sweep refuses to overwrite, mix configurations or read bad configs", 
   }
 }
 
-// ---- reliability (GitHub issue 9; docs/errors.md) ----------------------------
+// ---- reliability (docs/errors.md) --------------------------------------------
 
 namespace {
 
