@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "ilgap/certificate.hpp"
 #include "ilgap/errors.hpp"
 
 namespace ilgap {
@@ -65,30 +66,13 @@ TvMatchingLp::TvMatchingLp(const TabularMDP& mdp, LpAlgorithm algorithm) : mdp_(
 
 TvMatchingSolution TvMatchingLp::certify(const LpSolution& lp, const Occupancy& target,
                                          const Policy& fallback, double constant) const {
-  const auto& mdp = *mdp_;
-  const int H = mdp.horizon(), S = mdp.states(), A = mdp.actions();
   if (lp.status != LpStatus::optimal)
     throw SolverError(fmt::format("TV-matching LP on {}: solver status is not optimal ({})",
-                                  mdp.name(), static_cast<int>(lp.status)));
-  TvMatchingSolution solution;
-  solution.lp_objective = lp.objective + constant;
+                                  mdp_->name(), static_cast<int>(lp.status)));
+  TvMatchingSolution solution =
+      certify_tv_matching(*mdp_, target, fallback, lp.primal, lp.objective + constant);
   solution.lp_seconds = lp.seconds;
   solution.lp_iterations = lp.iterations;
-  solution.policy = Policy(H, S, A);
-  auto mass_at = [&](int t, int s, int a) {
-    return std::max(0.0, lp.primal[static_cast<std::size_t>(occupancy_column(t, s, a, S, A))]);
-  };
-  for (int t = 0; t < H; ++t)
-    for (int s = 0; s < S; ++s) {
-      double mass = 0.0;
-      for (int a = 0; a < A; ++a) mass += mass_at(t, s, a);
-      for (int a = 0; a < A; ++a)
-        solution.policy(t, s, a) = mass > 0.0 ? mass_at(t, s, a) / mass : fallback(t, s, a);
-    }
-  solution.occupancy = occupancy(mdp, solution.policy);
-  solution.objective = summed_total_variation(solution.occupancy, target);
-  solution.certificate_residual = std::abs(solution.objective - solution.lp_objective) /
-                                  std::max(1.0, std::abs(solution.lp_objective));
   return solution;
 }
 
