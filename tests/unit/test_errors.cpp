@@ -216,7 +216,7 @@ TEST_CASE("catalogue: a bad instance file is rejected by field, step, entry and 
 
 TEST_CASE("catalogue: the size check runs before any allocation", "[errors][cli]") {
 #if defined(__SANITIZE_ADDRESS__)
-  SKIP("AddressSanitizer reserves terabytes of address space; ulimit -v cannot apply");
+  WARN("skipped: AddressSanitizer reserves terabytes of address space, so ulimit -v cannot apply");
 #else
   TempDir dir("errors-size");
   auto document = tiny_instance();

@@ -156,7 +156,7 @@ SweepConfig load_sweep_config(const std::string& preset_or_path,
   json document;
   try {
     document = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
     throw InputError(fmt::format("{}: malformed JSON: {}", path.string(), e.what()));
   }
   return parse_sweep_config(document, path.string());
