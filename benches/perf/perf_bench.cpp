@@ -3,6 +3,7 @@
 // baseline: warm vs cold TV-matching solves, CLP's algorithms on the scale
 // instance and the growth grid, exact occupancy evaluation against a memory
 // copy, and trajectory sampling. Run through benches/perf/run.sh.
+#include <optional>
 #include <cstdlib>
 #include <cstring>
 #include <vector>
@@ -69,13 +70,19 @@ void report_lp(benchmark::State& state, double lp_seconds, double iterations, do
   state.counters["lp_iterations"] = benchmark::Counter(iterations / solves);
 }
 
-// A fresh model per solve (what a sweep trial does): build, load, solve, certify.
-void BM_TvMatchingCold(benchmark::State& state) {
+// Solves the case's targets in turn; `keep_model` reuses one LP (warm starts)
+// instead of building a fresh one per solve (cold).
+void solve_targets(benchmark::State& state, bool keep_model) {
   const auto& c = warm_case();
+  TvMatchingLp kept(c.mdp);
+  if (keep_model) (void)kept.solve(c.taus.back(), c.fallback);
   double lp_seconds = 0, iterations = 0, solves = 0;
   std::size_t k = 0;
   for (auto _ : state) {
-    TvMatchingLp lp(c.mdp);
+    // Cold: a fresh model per solve, as a sweep trial builds one.
+    std::optional<TvMatchingLp> fresh;
+    if (!keep_model) fresh.emplace(c.mdp);
+    auto& lp = keep_model ? kept : *fresh;
     const auto solution = lp.solve(c.taus[k++ % c.taus.size()], c.fallback);
     lp_seconds += solution.lp_seconds;
     iterations += solution.lp_iterations;
@@ -84,24 +91,12 @@ void BM_TvMatchingCold(benchmark::State& state) {
   }
   report_lp(state, lp_seconds, iterations, solves);
 }
+
+void BM_TvMatchingCold(benchmark::State& state) { solve_targets(state, false); }
 BENCHMARK(BM_TvMatchingCold)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 // One model kept across solves: only the cover rows' bounds change.
-void BM_TvMatchingWarm(benchmark::State& state) {
-  const auto& c = warm_case();
-  TvMatchingLp lp(c.mdp);
-  (void)lp.solve(c.taus.back(), c.fallback);
-  double lp_seconds = 0, iterations = 0, solves = 0;
-  std::size_t k = 0;
-  for (auto _ : state) {
-    const auto solution = lp.solve(c.taus[k++ % c.taus.size()], c.fallback);
-    lp_seconds += solution.lp_seconds;
-    iterations += solution.lp_iterations;
-    solves += 1;
-    benchmark::DoNotOptimize(solution.objective);
-  }
-  report_lp(state, lp_seconds, iterations, solves);
-}
+void BM_TvMatchingWarm(benchmark::State& state) { solve_targets(state, true); }
 BENCHMARK(BM_TvMatchingWarm)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 // ---- target 3: CLP's algorithms on the TV-matching LP (cold solves).
