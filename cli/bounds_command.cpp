@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "validators.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/estimators.hpp"
 #include "ilgap/instances.hpp"
@@ -280,13 +281,13 @@ void add_bounds_command(CLI::App& app) {
                "Theorem RE-tabular's bound");
   rates_command->add_option("--states,-S", rates->states, "Number of states S")
       ->required()
-      ->check(CLI::PositiveNumber);
+      ->check(positive);
   rates_command->add_option("--horizon,-H", rates->horizon, "Horizon H")
       ->required()
-      ->check(CLI::PositiveNumber);
+      ->check(positive);
   rates_command->add_option("--n", rates->n, "Number of expert trajectories N")
       ->required()
-      ->check(CLI::PositiveNumber);
+      ->check(positive);
   rates_command->add_option("--delta", rates->delta, "Failure probability in log(S H/delta)")
       ->default_val(0.05)
       ->check(CLI::Range(0.0, 1.0));
@@ -302,7 +303,7 @@ void add_bounds_command(CLI::App& app) {
       ->required();
   missing_command->add_option("--n", missing->n, "Number of samples n (e.g. |D1|)")
       ->required()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative);
   missing_command->add_flag("--json", missing->json, "Print one JSON object");
   missing_command->callback([missing] { run_missing_mass(*missing); });
 
@@ -313,13 +314,13 @@ void add_bounds_command(CLI::App& app) {
       "mean absolute deviation), beside sqrt((S-1)/n) and the uniform asymptote");
   auto* states_option = l1_command->add_option("--states,-S", l1->states,
                                                "Uniform distribution on S atoms")
-                            ->check(CLI::PositiveNumber);
+                            ->check(positive);
   l1_command->add_option("--probs", l1->probabilities, "Comma-separated probabilities p1,p2,...")
       ->delimiter(',')
       ->excludes(states_option);
   l1_command->add_option("--n", l1->n, "Number of samples n")
       ->required()
-      ->check(CLI::PositiveNumber);
+      ->check(positive);
   l1_command->add_flag("--json", l1->json, "Print one JSON object");
   l1_command->callback([l1] { run_l1_error(*l1); });
 
@@ -330,17 +331,17 @@ void add_bounds_command(CLI::App& app) {
       "optionally beside a Monte Carlo estimate on sampled datasets");
   lemma7_command->add_option("--n", lemma7->n, "Number of expert trajectories N")
       ->required()
-      ->check(CLI::PositiveNumber);
+      ->check(positive);
   lemma7_command
       ->add_option("--delta-multiplier", lemma7->delta_multiplier,
                    "c in E3's delta >= c/sqrt(N) (the paper: 2)")
       ->default_val(2.0)
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative);
   lemma7_command
       ->add_option("--monte-carlo", lemma7->monte_carlo,
                    "Also sample this many datasets of mm-lower-bound (0: exact only)")
       ->default_val(0)
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative);
   lemma7_command
       ->add_option("--seed", lemma7->seed,
                    "Base seed; the stream is trial_seed(seed, mm-lower-bound, N, H, 0)")
@@ -372,7 +373,7 @@ void add_bounds_command(CLI::App& app) {
       ->add_option("--n-rep", main_terms->replay_rollouts,
                    "N_rep for Theorem main-general's L3 (0: infinity)")
       ->default_val(0)
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative);
   main_command->add_flag("--json", main_terms->json, "Print one JSON object");
   main_command->callback([main_terms] { run_theorem_main(*main_terms); });
 }

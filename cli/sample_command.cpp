@@ -1,5 +1,6 @@
 // ilgap sample: draws N expert trajectories from an instance file.
 #include "commands.hpp"
+#include "validators.hpp"
 #include "ilgap/dataset.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/rng.hpp"
@@ -20,11 +21,11 @@ void add_sample_command(CLI::App& app) {
   command->add_option("--instance,-i", options->instance, "Instance JSON file")->required();
   command->add_option("--n", options->n, "Number of trajectories N")
       ->required()
-      ->check(CLI::PositiveNumber);
+      ->check(positive);
   command->add_option("--seed", options->seed, "Base seed")->default_val(0);
   command->add_option("--trial", options->trial, "Trial index within the seed's streams")
       ->default_val(0)
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative);
   command->add_option("--out,-o", options->out, "Output CSV file")->required();
   command->callback([options] {
     const TabularMDP mdp = read_instance(options->instance);

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "validators.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/sweep.hpp"
 
@@ -30,10 +31,10 @@ void add_sweep_command(CLI::App& app) {
   command->add_option("--out,-o", o->run.out, "Output directory")->required();
   command->add_option("--seeds,--trials", o->trials,
                       "Trials per cell (overrides the configuration's `trials`)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive);
   command->add_option("--threads,-j", o->run.threads, "Worker threads (results do not depend on it)")
       ->default_val(std::max(1u, std::thread::hardware_concurrency()))
-      ->check(CLI::PositiveNumber);
+      ->check(positive);
   command->add_flag("--resume", o->run.resume,
                     "Continue an interrupted sweep in --out (skips trials already written)");
   command->add_flag("--quiet,-q", o->quiet, "No progress on stderr");

@@ -20,6 +20,7 @@
 #include "ilgap/walkers/replay.hpp"
 #include "ilgap/walkers/rollout.hpp"
 #include "walker_commands.hpp"
+#include "validators.hpp"
 
 namespace ilgap::cli {
 
@@ -152,7 +153,7 @@ void add_walker_replay_commands(CLI::App& walker) {
     auto* c = walker.add_subcommand(
         "demos", "Write N expert trajectories as CSV (episode,t,obs_*,act_*,reward) plus <out>.json");
     add_common(c, *o);
-    c->add_option("--n", *n, "Trajectories")->required()->check(CLI::PositiveNumber);
+    c->add_option("--n", *n, "Trajectories")->required()->check(positive);
     c->add_option("--out,-o", *out_path, "CSV file")->required();
     c->callback([o, n, out_path] {
       check_variant(o->variant);

@@ -38,9 +38,8 @@ find_package(fmt 9 REQUIRED)
 add_subdirectory(${ILGAP_ROOT}/core core)
 add_subdirectory(${ILGAP_ROOT}/instances instances)
 add_subdirectory(${ILGAP_ROOT}/bounds bounds)
-# Only the configuration reader of the sweep library (the rest of it needs
-# nothing fuzzable, and summary.cpp uses lambda captures of structured
-# bindings, which clang 14 does not implement).
+# Only the configuration reader of the sweep library: the rest of it reads no
+# outside input.
 add_library(ilgap_sweep_config STATIC ${ILGAP_ROOT}/benches/sweep/src/sweep_config.cpp)
 target_include_directories(ilgap_sweep_config PUBLIC ${ILGAP_ROOT}/benches/sweep/include)
 target_link_libraries(ilgap_sweep_config PUBLIC ilgap_instances ilgap_core)

@@ -50,15 +50,20 @@ double step_matrices_bytes(int horizon, int states, int actions) {
          static_cast<double>(actions);
 }
 
-TabularMDP build_mdp(const InstanceSpec& spec) {
-  const int H = spec.horizon, S = spec.states, A = spec.actions;
-  if (H < 1) fail(fmt::format("horizon: {} must be at least 1", H));
-  if (S < 1) fail(fmt::format("states: {} must be at least 1", S));
-  if (A < 1) fail(fmt::format("actions: {} must be at least 1", A));
-  if (const double bytes = step_matrices_bytes(H, S, A); bytes > kMaxTableBytes)
+void require_tables_fit(int horizon, int states, int actions) {
+  if (horizon < 1) fail(fmt::format("horizon: {} must be at least 1", horizon));
+  if (states < 1) fail(fmt::format("states: {} must be at least 1", states));
+  if (actions < 1) fail(fmt::format("actions: {} must be at least 1", actions));
+  if (const double bytes = step_matrices_bytes(horizon, states, actions); bytes > kMaxTableBytes)
     fail(fmt::format("horizon x states x actions: {} x {} x {} needs {:.3g} GiB per policy table, "
                      "more than the {:.0f} GiB limit",
-                     H, S, A, bytes / (1024.0 * 1024 * 1024), kMaxTableBytes / (1024.0 * 1024 * 1024)));
+                     horizon, states, actions, bytes / (1024.0 * 1024 * 1024),
+                     kMaxTableBytes / (1024.0 * 1024 * 1024)));
+}
+
+TabularMDP build_mdp(const InstanceSpec& spec) {
+  const int H = spec.horizon, S = spec.states, A = spec.actions;
+  require_tables_fit(H, S, A);
 
   TabularMDP mdp;
   mdp.name_ = spec.name;

@@ -48,11 +48,7 @@ InstanceSpec disjoint_union(const InstanceSpec& first, const InstanceSpec& secon
 
   const int shift = first.states;
   const int H = first.horizon;
-  InstanceSpec spec;
-  spec.name = name;
-  spec.horizon = H;
-  spec.states = first.states + second.states;
-  spec.actions = first.actions;
+  InstanceSpec spec = detail::new_spec(name, H, first.states + second.states, first.actions);
   for (const double q : first.initial) spec.initial.push_back(weight * q);
   for (const double q : second.initial) spec.initial.push_back((1.0 - weight) * q);
 

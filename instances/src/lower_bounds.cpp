@@ -19,11 +19,7 @@ InstanceSpec mm_lower_bound(const InstanceParameters& p) {
   detail::require_at_least(kName, "horizon", p.horizon, 4);
   detail::require_at_least(kName, "n", p.n, 1);
 
-  InstanceSpec spec;
-  spec.name = std::string(kName);
-  spec.horizon = p.horizon;
-  spec.states = 2;
-  spec.actions = 2;
+  InstanceSpec spec = detail::new_spec(kName, p.horizon, 2, 2);
   const double minority = 1.0 / std::sqrt(static_cast<double>(p.n));
   spec.initial = {1.0 - minority, minority};
 
@@ -76,11 +72,7 @@ InstanceSpec bc_lower_bound(const InstanceParameters& p) {
   const int bad = S - 1;
   const double denominator = static_cast<double>(p.n) + 1.0;
 
-  InstanceSpec spec;
-  spec.name = std::string(kName);
-  spec.horizon = H;
-  spec.states = S;
-  spec.actions = A;
+  InstanceSpec spec = detail::new_spec(kName, H, S, A);
   spec.initial.assign(static_cast<std::size_t>(S), 0.0);
   for (int s = 0; s + 1 < bad; ++s) spec.initial[static_cast<std::size_t>(s)] = 1.0 / denominator;
   spec.initial[static_cast<std::size_t>(bad - 1)] =

@@ -68,6 +68,20 @@ std::vector<double> dirichlet_one(Rng& rng, int count) {
   return weights;
 }
 
+InstanceSpec new_spec(std::string_view instance, int horizon, int states, int actions) {
+  try {
+    require_tables_fit(horizon, states, actions);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: {}", instance, e.what()));
+  }
+  InstanceSpec spec;
+  spec.name = std::string(instance);
+  spec.horizon = horizon;
+  spec.states = states;
+  spec.actions = actions;
+  return spec;
+}
+
 void set_shared_transitions(InstanceSpec& spec, std::vector<TransitionEntry> list) {
   spec.transitions.clear();
   if (transition_steps(spec.horizon) > 0) spec.transitions.push_back(std::move(list));

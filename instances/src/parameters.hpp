@@ -43,6 +43,10 @@ std::vector<int> distinct_indices(Rng& rng, int population, int count);
 // std::gamma_distribution). Entries are > 0 and sum to 1 within 1e-12.
 std::vector<double> dirichlet_one(Rng& rng, int count);
 
+// An empty spec with its name and dimensions set, after require_tables_fit:
+// huge dimensions are refused (with the size) before anything is allocated.
+InstanceSpec new_spec(std::string_view instance, int horizon, int states, int actions);
+
 // The step count of a kernel list for horizon H: H − 1 (none when H = 1).
 inline int transition_steps(int horizon) { return horizon - 1; }
 

@@ -23,11 +23,7 @@ InstanceSpec random_instance(const InstanceParameters& p, int successors) {
   const int H = p.horizon;
 
   Rng rng(p.seed);
-  InstanceSpec spec;
-  spec.name = std::string(kName);
-  spec.horizon = H;
-  spec.states = S;
-  spec.actions = A;
+  InstanceSpec spec = detail::new_spec(kName, H, S, A);
   spec.initial = detail::dirichlet_one(rng, S);
 
   for (int t = 0; t < detail::transition_steps(H); ++t) {

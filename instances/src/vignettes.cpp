@@ -16,11 +16,7 @@ InstanceSpec fig2(const InstanceParameters& p) {
   detail::require_default_or(kName, "actions", p.actions, 2);
   detail::require_at_least(kName, "horizon", p.horizon, 1);
 
-  InstanceSpec spec;
-  spec.name = std::string(kName);
-  spec.horizon = p.horizon;
-  spec.states = 2;
-  spec.actions = 2;
+  InstanceSpec spec = detail::new_spec(kName, p.horizon, 2, 2);
   spec.initial = {0.5, 0.5};
   detail::set_shared_transitions(spec, {{0, 0, 0, 0.5},
                                         {0, 0, 1, 0.5},
@@ -49,11 +45,7 @@ InstanceSpec fig3(const InstanceParameters& p) {
 
   const int bad = S - 1;
   const double uniform_good = 1.0 / static_cast<double>(bad);
-  InstanceSpec spec;
-  spec.name = std::string(kName);
-  spec.horizon = p.horizon;
-  spec.states = S;
-  spec.actions = A;
+  InstanceSpec spec = detail::new_spec(kName, p.horizon, S, A);
   spec.initial.assign(static_cast<std::size_t>(S), uniform_good);
   spec.initial[static_cast<std::size_t>(bad)] = 0.0;
 

@@ -365,6 +365,36 @@ TEST_CASE("catalogue: unknown names and conflicting options", "[errors][cli]") {
                    {"trials.csv", "exists; pass --resume"});
     CHECK(slurp(out / "trials.csv") == before);
   }
+  SECTION("command-line usage errors name the command in one line") {
+    check_rejected(run_ilgap(solve + " --bogus"),
+                   {"ilgap: error: solve: The following argument was not expected: --bogus",
+                    "(see 'ilgap solve --help')"});
+    check_rejected(run_ilgap("solve --data " + quoted(data)),
+                   {"ilgap: error: solve: --instance is required"});
+    // The value and what is wrong with it, not CLI11 2.1's range up to DBL_MAX.
+    check_rejected(run_ilgap("sample --instance " + quoted(instance) + " --n 0 --out " +
+                             quoted(dir / "never.csv")),
+                   {"ilgap: error: sample: --n: 0 must be positive (see 'ilgap sample --help')"});
+    CHECK_FALSE(fs::exists(dir / "never.csv"));
+    check_rejected(run_ilgap("sample --instance " + quoted(instance) + " --n 2 --trial -1 --out " +
+                             quoted(dir / "never.csv")),
+                   {"sample: --trial: -1 must be non-negative"});
+    check_rejected(run_ilgap("no-such-command"),
+                   {"unknown command 'no-such-command' (known: instance, sample, solve,",
+                    "see 'ilgap --help'"});
+  }
+  SECTION("a sweep configuration whose horizon cannot fit is refused before building it") {
+    auto config = nlohmann::json::parse(slurp(ILGAP_SOURCE_DIR "/benches/sweeps/quick.json"));
+    // bc-lower-bound (S = 6, A = 2) at H = 10^9: 89 GiB per policy table. Building
+    // the instance first would need its H x S per-step good actions (24 GB).
+    config["grids"][1]["horizons"][0] = 1000000000;
+    write_text(dir / "huge-sweep.json", config.dump());
+    const auto out = dir / "huge-sweep";
+    check_rejected(run_ilgap("sweep " + quoted(dir / "huge-sweep.json") + " -q --out " + quoted(out)),
+                   {"huge-sweep.json", "grids[1]", "H = 1000000000",
+                    "needs 89.4 GiB per policy table, more than the 8 GiB limit"});
+    CHECK_FALSE(fs::exists(out / "trials.csv"));
+  }
   SECTION("a bad sweep configuration") {
     auto config = nlohmann::json::parse(slurp(ILGAP_SOURCE_DIR "/benches/sweeps/quick.json"));
     config["grids"][1]["n"][1] = -4;

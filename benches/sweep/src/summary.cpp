@@ -212,13 +212,16 @@ json mixture_comparison(const Grouped& grouped) {
     if (!by_estimator.contains(Algorithm::re) || !by_estimator.contains(Algorithm::bc) ||
         !by_estimator.contains(Algorithm::mm))
       continue;
+    // A parameter, not a capture: clang 14 cannot capture structured bindings.
+    const auto mean_gap = [](const std::vector<const TrialRow*>& rows) {
+      std::vector<double> values;
+      for (const auto* r : rows) values.push_back(r->gap);
+      return mean_with_ci(values);
+    };
     for (const auto& [key, re_rows] : by_estimator.at(Algorithm::re)) {
-      auto mean_of = [&](Algorithm a) {
-        std::vector<double> values;
-        for (const auto* r : by_estimator.at(a).at(key)) values.push_back(r->gap);
-        return mean_with_ci(values);
-      };
-      const auto bc = mean_of(Algorithm::bc), mm = mean_of(Algorithm::mm), re = mean_of(Algorithm::re);
+      const auto bc = mean_gap(by_estimator.at(Algorithm::bc).at(key));
+      const auto mm = mean_gap(by_estimator.at(Algorithm::mm).at(key));
+      const auto re = mean_gap(re_rows);
       const auto& best = bc.mean <= mm.mean ? bc : mm;
       std::string verdict = re.mean <= best.mean ? "RE ≤ min(BC, MM)" : "RE > min(BC, MM)";
       if (re.ci.upper < best.ci.lower) verdict += ", significant";

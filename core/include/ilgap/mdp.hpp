@@ -120,4 +120,9 @@ InstanceSpec describe(const TabularMDP& mdp);
 // Bytes a policy or occupancy table of this instance takes (H*S*A doubles).
 double step_matrices_bytes(int horizon, int states, int actions);
 
+// Throws InputError, with the size, when H, S or A is below 1 or one table of
+// step_matrices_bytes would exceed the 8 GiB limit. Instance generators call it
+// before they allocate anything, build_mdp before it validates.
+void require_tables_fit(int horizon, int states, int actions);
+
 }  // namespace ilgap
