@@ -10,6 +10,7 @@ void add_sample_command(CLI::App& app);
 void add_solve_command(CLI::App& app);
 void add_bounds_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
+void add_merge_command(CLI::App& app);
 void add_walker_command(CLI::App& app);
 void add_plot_command(CLI::App& app);
 

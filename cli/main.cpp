@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
   ilgap::cli::add_solve_command(app);
   ilgap::cli::add_bounds_command(app);
   ilgap::cli::add_sweep_command(app);
+  ilgap::cli::add_merge_command(app);
   ilgap::cli::add_walker_command(app);
   ilgap::cli::add_plot_command(app);
   try {

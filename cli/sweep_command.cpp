@@ -1,19 +1,35 @@
-// ilgap sweep PRESET|CONFIG.json --out DIR: the rate sweeps (the main job).
+// ilgap sweep PRESET|CONFIG.json --out DIR: the rate sweeps (the main job),
+// whole, as one shard (--shard i/K), or across the ranks of an MPI job.
+#include <cstdlib>
 #include <iostream>
 #include <thread>
 
 #include <fmt/format.h>
 
 #include "commands.hpp"
-#include "validators.hpp"
+#include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/sweep.hpp"
+#include "ilgap/sweep_merge.hpp"
+#include "sweep_ranks.hpp"
+#include "validators.hpp"
 
 namespace ilgap::cli {
+namespace {
+
+// The number of processes an MPI launcher (mpirun, mpiexec, srun) started, or
+// 0 if none did: OpenMPI's and PMI's environment.
+int launcher_world_size() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+    if (const char* value = std::getenv(name)) return std::max(1, std::atoi(value));
+  return 0;
+}
+
+}  // namespace
 
 void add_sweep_command(CLI::App& app) {
   struct Options {
-    std::string config;
+    std::string config, shard;
     SweepRunOptions run;
     int trials = 0;
     bool quiet = false;
@@ -25,26 +41,63 @@ void add_sweep_command(CLI::App& app) {
   auto* command = app.add_subcommand(
       "sweep",
       "Run a rate sweep: every (instance, H, N, trial) of a grid, every estimator on the same "
-      "dataset; writes trials.csv, summary.json and summary.md");
+      "dataset; writes trials.csv, summary.json and summary.md. Under mpirun each rank runs one "
+      "shard into DIR/shards/ and rank 0 merges them into DIR");
   command->add_option("config", o->config, "Preset (" + presets + ") or a sweep JSON file")
       ->required();
   command->add_option("--out,-o", o->run.out, "Output directory")->required();
   command->add_option("--seeds,--trials", o->trials,
                       "Trials per cell (overrides the configuration's `trials`)")
       ->check(positive);
-  command->add_option("--threads,-j", o->run.threads, "Worker threads (results do not depend on it)")
-      ->default_val(std::max(1u, std::thread::hardware_concurrency()))
-      ->check(positive);
+  auto* threads =
+      command->add_option("--threads,-j", o->run.threads,
+                          "Worker threads (results do not depend on it; under mpirun: the "
+                          "node's cores shared among its ranks)")
+          ->default_val(std::max(1u, std::thread::hardware_concurrency()))
+          ->check(positive);
+  command->add_option("--shard", o->shard,
+                      "Run only shard i of K (0-based, \"i/K\"): a cost-balanced share of the "
+                      "trials, for job arrays; `ilgap merge` joins the K directories");
   command->add_flag("--resume", o->run.resume,
-                    "Continue an interrupted sweep in --out (skips trials already written)");
+                    "Continue an interrupted sweep (or shard) in --out (skips trials already "
+                    "written)");
   command->add_flag("--quiet,-q", o->quiet, "No progress on stderr");
-  command->callback([o, preset_dir] {
+  command->callback([o, preset_dir, threads] {
     SweepConfig config = load_sweep_config(o->config, preset_dir);
     if (o->trials > 0) {
       config.trials = o->trials;
       config.document["trials"] = o->trials;
     }
     o->run.progress = !o->quiet;
+    if (!o->shard.empty()) {
+      o->run.shard = parse_shard(o->shard, "--shard");
+      const SweepReport report = run_sweep(config, o->run);
+      std::cerr << fmt::format(
+          "ilgap sweep {} shard {}: {} trials ({} resumed) in {:.1f} s, {:.1f} s busy; results in "
+          "{}; join the shards with `ilgap merge --out DIR SHARD_DIR...`\n",
+          config.name, o->shard, report.trials, report.trials_resumed, report.seconds,
+          report.busy_seconds, o->run.out.string());
+      return;
+    }
+    if (const int ranks = launcher_world_size(); ranks > 0) {
+#ifdef ILGAP_WITH_MPI
+      const auto report = run_sweep_on_ranks(config, o->run, threads->count() > 0);
+      if (!report) return;  // not rank 0: rank 0 reports
+      std::cout << read_text_file(o->run.out / "summary.md");
+      std::cerr << fmt::format("ilgap sweep {}: {} trials on {} ranks in {:.1f} s; results in {}\n",
+                               config.name, report->merge.trials, ranks, report->seconds,
+                               o->run.out.string())
+                << format_balance(report->merge);
+      return;
+#else
+      if (ranks > 1)
+        throw InputError(fmt::format(
+            "started as one of {} MPI processes, but this ilgap was built without MPI "
+            "(configure with -DILGAP_WITH_MPI=ON), so every process would run the whole sweep; "
+            "run shards with --shard i/K instead",
+            ranks));
+#endif
+    }
     const SweepReport report = run_sweep(config, o->run);
     std::cout << read_text_file(o->run.out / "summary.md");
     std::cerr << fmt::format("ilgap sweep {}: {} trials ({} resumed) in {:.1f} s; results in {}\n",

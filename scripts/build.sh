@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
-# Configures and builds ilgap (Release) in build/.
+# Configures and builds ilgap (Release) in build/, with MPI where it is installed.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+# Sweeps across MPI ranks (and their tests) wherever OpenMPI is installed.
+mpi=OFF
+if command -v mpicxx >/dev/null && command -v mpirun >/dev/null; then mpi=ON; fi
+cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release -DILGAP_WITH_MPI=$mpi >/dev/null
 cmake --build "$root/build" -j "$(nproc)"

@@ -12,6 +12,7 @@ packages=(
   coinor-libclp-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev
   libmujoco-dev libqhull-dev
+  libopenmpi-dev openmpi-bin
 )
 
 missing=()

@@ -9,6 +9,12 @@ file(GLOB ILGAP_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.
 add_executable(ilgap_unit_tests ${ILGAP_UNIT_TESTS})
 target_link_libraries(ilgap_unit_tests PRIVATE ilgap_test_main ilgap_bounds ilgap_instances ilgap_core)
 target_link_libraries(ilgap_unit_tests PRIVATE ilgap_walkers)
+# The sweep partition is tested in-process; the MPI tests exist where MPI is built.
+target_link_libraries(ilgap_unit_tests PRIVATE ilgap_sweep)
+if(ILGAP_WITH_MPI)
+  set_source_files_properties(unit/test_sweep_shards.cpp PROPERTIES
+    COMPILE_DEFINITIONS "ILGAP_MPIEXEC=\"${MPIEXEC_EXECUTABLE}\"")
+endif()
 target_compile_definitions(ilgap_unit_tests PRIVATE
   ILGAP_BINARY="$<TARGET_FILE:ilgap>" ILGAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(ilgap_unit_tests ilgap)
