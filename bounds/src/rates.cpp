@@ -44,6 +44,15 @@ double slower_terms(Rate rate, double states, double horizon, double n) {
 
 }  // namespace
 
+Rate estimator_rate(Algorithm algorithm) {
+  switch (algorithm) {
+    case Algorithm::bc: return Rate::bc;
+    case Algorithm::mm: return Rate::mm;
+    case Algorithm::re: return Rate::re;
+  }
+  return Rate::re;
+}
+
 double rate_value(Rate rate, double states, double horizon, double n) {
   require_positive(states, horizon, n);
   return std::min(fast_term(rate, states, horizon, n), slower_terms(rate, states, horizon, n));

@@ -7,6 +7,7 @@
 
 #include "ilgap/instances.hpp"
 #include "parameters.hpp"
+#include "shapes.hpp"
 
 namespace ilgap {
 
@@ -19,33 +20,11 @@ InstanceSpec mm_lower_bound(const InstanceParameters& p) {
   detail::require_at_least(kName, "horizon", p.horizon, 4);
   detail::require_at_least(kName, "n", p.n, 1);
 
-  InstanceSpec spec = detail::new_spec(kName, p.horizon, 2, 2);
-  const double minority = 1.0 / std::sqrt(static_cast<double>(p.n));
-  spec.initial = {1.0 - minority, minority};
-
-  // P_0: every (s, a) but (1, 1) re-draws the state from Unif{0, 1}; (1, 1) stays.
-  std::vector<TransitionEntry> first_step;
-  for (int s = 0; s < 2; ++s)
-    for (int a = 0; a < 2; ++a) {
-      if (s == 1 && a == 1) {
-        first_step.push_back({s, a, 1, 1.0});
-      } else {
-        first_step.push_back({s, a, 0, 0.5});
-        first_step.push_back({s, a, 1, 0.5});
-      }
-    }
-  // P_t, t ≥ 1: absorbing under every action.
-  std::vector<TransitionEntry> absorbing;
-  for (int s = 0; s < 2; ++s)
-    for (int a = 0; a < 2; ++a) absorbing.push_back({s, a, s, 1.0});
-  spec.transitions.push_back(std::move(first_step));
-  for (int t = 1; t < detail::transition_steps(p.horizon); ++t) spec.transitions.push_back(absorbing);
-
-  // eq. reward: r_0 = 0; r_t(0, a) = 1 for t ≥ 1 and every a.
-  spec.rewards.emplace_back();
-  for (int t = 1; t < p.horizon; ++t) spec.rewards.push_back({{0, 0, 1.0}, {0, 1, 1.0}});
-
-  spec.expert = {{0, 0}};
+  // ρ = (1 − 1/√N, 1/√N); P_0 re-draws from Unif{0, 1} except (1, 1), which
+  // stays; absorbing from t = 1; eq. reward: r_t(0, ·) = 1 for t ≥ 1.
+  detail::TwoStateShape shape;
+  shape.minority = 1.0 / std::sqrt(static_cast<double>(p.n));
+  InstanceSpec spec = detail::two_state_instance(kName, shape, p.horizon);
   spec.parameters = {{"n", p.n}, {"horizon", p.horizon}, {"states", 2}, {"actions", 2}};
   return spec;
 }

@@ -9,14 +9,16 @@
 namespace ilgap {
 
 const std::vector<std::string>& instance_names() {
-  static const std::vector<std::string> names{"mm-lower-bound", "bc-lower-bound", "mixture",
-                                              "fig2",           "fig3",           "random"};
+  static const std::vector<std::string> names{"mm-lower-bound", "bc-lower-bound", "re-lower-bound",
+                                              "mixture",        "fig2",           "fig3",
+                                              "random"};
   return names;
 }
 
 InstanceSpec make_instance(const std::string& name, const InstanceParameters& p) {
   if (name == "mm-lower-bound") return mm_lower_bound(p);
   if (name == "bc-lower-bound") return bc_lower_bound(p);
+  if (name == "re-lower-bound") return re_lower_bound(p);
   if (name == "mixture") return mixture(p);
   if (name == "fig2") return fig2(p);
   if (name == "fig3") return fig3(p);

@@ -463,6 +463,8 @@ TEST_CASE("make_instance dispatches to the builders", "[instances]") {
   const auto q = params(30, 8);
   CHECK(same_spec(ilgap::make_instance("mm-lower-bound", q), ilgap::mm_lower_bound(q)));
   CHECK(same_spec(ilgap::make_instance("fig2", q), ilgap::fig2(q)));
-  CHECK(ilgap::instance_names() == std::vector<std::string>{"mm-lower-bound", "bc-lower-bound",
-                                                            "mixture", "fig2", "fig3", "random"});
+  CHECK(same_spec(ilgap::make_instance("re-lower-bound", q), ilgap::re_lower_bound(q)));
+  CHECK(ilgap::instance_names() ==
+        std::vector<std::string>{"mm-lower-bound", "bc-lower-bound", "re-lower-bound", "mixture",
+                                 "fig2", "fig3", "random"});
 }

@@ -55,6 +55,8 @@ Claim claim_for(const std::string& instance, Algorithm estimator, Metric metric)
   if (instance == "bc-lower-bound" && estimator == Algorithm::re &&
       metric == Metric::estimation_error)
     return {Rate::re_estimation, Claim::exponents};  // the H^{3/2}/N term of Theorem main
+  if (instance == "re-lower-bound" && estimator == Algorithm::re && metric == Metric::gap)
+    return {Rate::re, Claim::exponents};  // docs/re-lower-bound.md
   if (estimator == Algorithm::re && metric == Metric::gap)
     return {Rate::re, Claim::upper_bound};  // Theorem RE-tabular
   const Rate rate = estimator == Algorithm::bc ? Rate::bc : estimator == Algorithm::mm ? Rate::mm : Rate::re;

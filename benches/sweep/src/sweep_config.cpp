@@ -1,6 +1,7 @@
 #include "ilgap/sweep_config.hpp"
 
 #include <algorithm>
+#include <map>
 
 #include <fmt/format.h>
 
@@ -25,28 +26,60 @@ std::vector<int> positive_ints(const json& value, const JsonLocation& where) {
   return out;
 }
 
+// A family point: every parameter of the family, by name.
+std::vector<double> parse_theta(const json& value, const InstanceFamily& family,
+                                const JsonLocation& where) {
+  json_object(value, where);
+  std::map<std::string, double> values;
+  for (const auto& [name, number] : value.items())
+    values[name] = json_number(number, where.member(name));
+  try {
+    return family_point(family, values);
+  } catch (const InputError& e) {
+    where.fail(e.what());
+  }
+}
+
 SweepGrid parse_grid(const json& value, const JsonLocation& where, std::uint64_t seed) {
   json_object(value, where);
-  json_reject_unknown(value, {"instance", "states", "actions", "instance_seed", "horizons", "n"},
-                      where);
+  json_reject_unknown(
+      value, {"instance", "family", "theta", "states", "actions", "instance_seed", "horizons", "n"},
+      where);
   SweepGrid grid;
-  grid.instance = json_string(json_required(value, "instance", where), where.member("instance"));
-  const auto& names = instance_names();
-  if (std::find(names.begin(), names.end(), grid.instance) == names.end())
-    where.member("instance").fail(fmt::format("unknown instance '{}'", grid.instance));
-  if (value.contains("states")) grid.states = json_int(value["states"], where.member("states"));
-  if (value.contains("actions")) grid.actions = json_int(value["actions"], where.member("actions"));
-  grid.instance_seed = seed;
-  if (value.contains("instance_seed"))
-    grid.instance_seed = static_cast<std::uint64_t>(
-        json_int(value["instance_seed"], where.member("instance_seed")));
+  if (value.contains("family")) {
+    // A family point: its S and A are the family's, and it has no random parts.
+    for (const auto* key : {"instance", "states", "actions", "instance_seed"})
+      if (value.contains(key))
+        where.member(key).fail("is not used with \"family\" (the family fixes it)");
+    grid.instance = json_string(value["family"], where.member("family"));
+    try {
+      find_family(grid.instance);
+    } catch (const InputError& e) {
+      where.member("family").fail(e.what());
+    }
+    grid.theta = parse_theta(json_required(value, "theta", where), find_family(grid.instance),
+                             where.member("theta"));
+  } else {
+    if (value.contains("theta")) where.member("theta").fail("needs \"family\"");
+    grid.instance = json_string(json_required(value, "instance", where), where.member("instance"));
+    const auto& names = instance_names();
+    if (std::find(names.begin(), names.end(), grid.instance) == names.end())
+      where.member("instance").fail(fmt::format("unknown instance '{}'", grid.instance));
+    if (value.contains("states")) grid.states = json_int(value["states"], where.member("states"));
+    if (value.contains("actions"))
+      grid.actions = json_int(value["actions"], where.member("actions"));
+    grid.instance_seed = seed;
+    if (value.contains("instance_seed"))
+      grid.instance_seed = static_cast<std::uint64_t>(
+          json_int(value["instance_seed"], where.member("instance_seed")));
+  }
   grid.horizons = positive_ints(json_required(value, "horizons", where), where.member("horizons"));
   grid.n = positive_ints(json_required(value, "n", where), where.member("n"));
   // Build every cell's instance once now, so a bad parameter fails before any trial runs.
   for (const int h : grid.horizons)
     for (const int n : grid.n) {
       try {
-        build_mdp(make_instance(grid.instance, {n, h, grid.states, grid.actions, grid.instance_seed}));
+        build_mdp(grid_instance(grid, n, h));
       } catch (const InputError& e) {
         where.fail(fmt::format("cell H = {}, N = {}: {}", h, n, e.what()));
       }
@@ -101,6 +134,12 @@ EstimatorOptions parse_options(const json& value, const JsonLocation& where) {
 }
 
 }  // namespace
+
+InstanceSpec grid_instance(const SweepGrid& grid, int n, int horizon) {
+  if (!grid.theta.empty())
+    return build_family_instance(find_family(grid.instance), grid.theta, n, horizon);
+  return make_instance(grid.instance, {n, horizon, grid.states, grid.actions, grid.instance_seed});
+}
 
 SweepConfig parse_sweep_config(const json& document, const std::string& source) {
   const JsonLocation root{source, ""};

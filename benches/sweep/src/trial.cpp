@@ -23,15 +23,6 @@ std::string sweep_instance_key(const TabularMDP& mdp) {
 namespace detail {
 namespace {
 
-Rate theory_rate_of(Algorithm algorithm) {
-  switch (algorithm) {
-    case Algorithm::bc: return Rate::bc;
-    case Algorithm::mm: return Rate::mm;
-    case Algorithm::re: return Rate::re;
-  }
-  return Rate::bc;
-}
-
 // Test seam for the failure path (tests/unit/test_sweep.cpp): with
 // ILGAP_TEST_SOLVER_FAULT="H:N:trial" set, the LP estimators of that trial
 // (of every instance) raise the SolverError a failed solve would. The
@@ -51,8 +42,8 @@ std::optional<std::tuple<int, int, int>> injected_fault() {
 }  // namespace
 
 CellContext make_cell_context(const SweepConfig& config, const SweepCell& cell) {
-  TabularMDP mdp = build_mdp(make_instance(config.grids[static_cast<std::size_t>(cell.grid)].instance,
-                                           cell.parameters));
+  TabularMDP mdp = build_mdp(grid_instance(config.grids[static_cast<std::size_t>(cell.grid)],
+                                           cell.parameters.n, cell.parameters.horizon));
   ExpertReference expert = expert_reference(mdp);
   std::string key = sweep_instance_key(mdp);
   return {cell, std::move(mdp), std::move(expert), std::move(key)};
@@ -86,7 +77,7 @@ TrialOutput run_trial(const SweepConfig& config, const CellContext& context, int
                                                           context.key, horizon, n, trial,
                                                           to_string(algorithm), error.what())}};
     }
-    const Rate rate = theory_rate_of(algorithm);
+    const Rate rate = estimator_rate(algorithm);
     output.rows.push_back({mdp.name(), mdp.states(), mdp.actions(), horizon, n, trial, algorithm,
                            e.gap, e.worst_case_gap, e.estimation_error, e.objective,
                            e.certificate_residual,

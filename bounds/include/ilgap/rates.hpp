@@ -3,6 +3,8 @@
 
 #include <string>
 
+#include "ilgap/estimators.hpp"
+
 namespace ilgap {
 
 // Which rate a (instance, estimator, metric) is compared with.
@@ -12,6 +14,9 @@ enum class Rate {
   re,             // min(H, S·H^{3/2}/N, H·√(S/N))  Theorem RE-tabular
   re_estimation,  // S·H^{3/2}/N                 the H^{3/2}/N term of Theorem main's proof
 };
+
+// The rate an estimator's gap is compared with: BC → bc, MM → mm, RE → re.
+Rate estimator_rate(Algorithm algorithm);
 
 double rate_value(Rate rate, double states, double horizon, double n);
 // True when the minimum is attained by the cap H (or the slower term for RE),

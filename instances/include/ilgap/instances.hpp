@@ -29,6 +29,12 @@ InstanceSpec mm_lower_bound(const InstanceParameters& p);
 // bad state; reward 1 for (good state, good action). Defaults S = 6, A = 2.
 InstanceSpec bc_lower_bound(const InstanceParameters& p);
 
+// docs/re-lower-bound.md: a common state that re-draws itself or one of
+// k = S − 3 rare states (mass 2/(N + 2k) each); a rare state's expert action
+// splits evenly between a rewarding sink and a bad sink, its other action goes
+// to the bad sink. Replay estimation's gap is Θ(H^{3/2}/N). Default S = 4, A = 2.
+InstanceSpec re_lower_bound(const InstanceParameters& p);
+
 // Remark bothbad: a fair coin between mm-lower-bound and bc-lower-bound as one
 // MDP (disjoint union, ρ halved). `states` is the bc part's S; A = 2.
 InstanceSpec mixture(const InstanceParameters& p);

@@ -9,17 +9,23 @@
 #include <nlohmann/json.hpp>
 
 #include "ilgap/estimators.hpp"
+#include "ilgap/families.hpp"
 #include "ilgap/instances.hpp"
 
 namespace ilgap {
 
 // One grid: an instance family over horizons × numbers of trajectories.
 struct SweepGrid {
-  std::string instance;
+  std::string instance;  // a named instance, or with `theta` a family (ilgap/families.hpp)
   int states = 0, actions = 0;  // 0: the instance's default
   std::uint64_t instance_seed = 0;
+  std::vector<double> theta;  // the family point; empty for a named instance
   std::vector<int> horizons, n;
 };
+
+// The grid's instance at one (N, H): make_instance for a named instance,
+// build_family_instance for a family point.
+InstanceSpec grid_instance(const SweepGrid& grid, int n, int horizon);
 
 struct SweepConfig {
   std::string name, description;
