@@ -29,6 +29,7 @@ add_subdirectory(core)
 add_subdirectory(instances)
 add_subdirectory(bounds)
 add_subdirectory(benches)
+add_subdirectory(search)
 add_subdirectory(plots)
 add_subdirectory(cli)
 
