@@ -6,6 +6,7 @@
 #include <fmt/ranges.h>
 
 #include "commands.hpp"
+#include "validators.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/search.hpp"
 
@@ -99,11 +100,11 @@ void add_search_command(CLI::App& app) {
       ->delimiter(',');
   command->add_option("--tolerance", o->settings.tolerance, "Relative tolerance on θ (LN_SBPLX)")
       ->default_val(1e-4)
-      ->check(CLI::PositiveNumber);
+      ->check(positive);
   command->add_option("--threads,-j", o->problem.threads,
                       "Worker threads per evaluation (results do not depend on it)")
       ->default_val(1)
-      ->check(CLI::PositiveNumber);
+      ->check(positive);
   command->add_option("--out,-o", o->out, "Output directory")->required();
   command->add_flag("--quiet,-q", o->quiet, "No progress on stderr");
   command->callback([o] {

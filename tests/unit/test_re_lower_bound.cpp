@@ -11,6 +11,7 @@
 #include "ilgap/estimators.hpp"
 #include "ilgap/instances.hpp"
 #include "ilgap/occupancy.hpp"
+#include "ilgap/rng.hpp"
 
 namespace {
 
@@ -131,4 +132,34 @@ TEST_CASE("D2's error on the sinks decides RE's action at the rare state", "[est
       ilgap::estimate(ilgap::Algorithm::re, mdp, expert, leaver_dataset(kGood), {}, lp);
   CHECK(*to_good.objective == Approx(*to_good.estimation_error).margin(1e-12));
   CHECK(to_good.gap == Approx(0.0).margin(1e-12));
+}
+
+// BC plays uniformly at a rare step no trajectory visited (probability
+// (1 − p(1 − p)^t)^N), which moves p(1 − p)^t/4 from the good sink to the bad one
+// for the H − 1 − t steps left; the losses add, so E[gap_BC] is a finite sum
+// (docs/re-lower-bound.md). Checked against 2000 seeded datasets within four
+// standard errors of their mean (a false failure has probability < 1e-4).
+TEST_CASE("BC's expected gap on re-lower-bound has a closed form", "[estimators]") {
+  const int n = 50, horizon = 12, datasets = 2000;
+  const auto mdp = ilgap::build_mdp(ilgap::re_lower_bound(params(n, horizon)));
+  const auto expert = ilgap::expert_reference(mdp);
+  const double p = 2.0 / (n + 2.0);
+  double expected = 0.0;
+  for (int t = 0; t + 1 < horizon; ++t) {
+    const double rare = p * std::pow(1.0 - p, t);
+    expected += std::pow(1.0 - rare, n) * rare / 4.0 * (horizon - 1 - t);
+  }
+  ilgap::Rng rng(20261213);
+  ilgap::TvMatchingLp lp(mdp);
+  double sum = 0.0, squares = 0.0;
+  for (int k = 0; k < datasets; ++k) {
+    const auto data = ilgap::sample_dataset(mdp, n, rng);
+    const double gap = ilgap::estimate(ilgap::Algorithm::bc, mdp, expert, data, {}, lp).gap;
+    sum += gap;
+    squares += gap * gap;
+  }
+  const double mean = sum / datasets;
+  const double standard_error = std::sqrt((squares / datasets - mean * mean) / (datasets - 1));
+  INFO("mean " << mean << " ± " << standard_error << ", closed form " << expected);
+  CHECK(std::abs(mean - expected) < 4.0 * standard_error);
 }
