@@ -223,6 +223,15 @@ TEST_CASE("ilgap search writes a loadable instance and a sweep that repeats its 
   }
   CHECK(count == 6);
   CHECK(sum / count == Approx(best_gap).margin(1e-12));
+  // Shards of a family sweep merge into the same trials.csv.
+  for (const std::string shard : {"0", "1"})
+    REQUIRE(run_ilgap("sweep " + quoted(out / "sweep.json") + " -q --shard " + shard + "/2 --out " +
+                      quoted(dir / ("shard" + shard)))
+                .exit_code == 0);
+  REQUIRE(run_ilgap("merge --out " + quoted(dir / "merged") + " " + quoted(dir / "shard0") + " " +
+                    quoted(dir / "shard1"))
+              .exit_code == 0);
+  CHECK(ilgap::test::slurp(dir / "merged" / "trials.csv") == trials);
 }
 
 TEST_CASE("ilgap search rejects bad input without writing", "[search][cli]") {
