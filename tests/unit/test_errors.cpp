@@ -22,6 +22,7 @@
 
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
+using ilgap::test::quoted;
 using ilgap::test::Run;
 using ilgap::test::run_ilgap;
 using ilgap::test::slurp;
@@ -30,14 +31,6 @@ using ilgap::test::TempDir;
 namespace {
 
 namespace fs = std::filesystem;
-
-// Built by appending: g++ 12 warns (-Wrestrict, a false positive) on "'" + s + "'".
-std::string quoted(const fs::path& path) {
-  std::string text(1, '\'');
-  text += path.string();
-  text += '\'';
-  return text;
-}
 
 void write_text(const fs::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
