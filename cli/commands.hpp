@@ -14,5 +14,6 @@ void add_merge_command(CLI::App& app);
 void add_walker_command(CLI::App& app);
 void add_plot_command(CLI::App& app);
 void add_search_command(CLI::App& app);
+void add_linear_command(CLI::App& app);
 
 }  // namespace ilgap::cli

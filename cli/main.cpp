@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
   ilgap::cli::add_walker_command(app);
   ilgap::cli::add_plot_command(app);
   ilgap::cli::add_search_command(app);
+  ilgap::cli::add_linear_command(app);
   try {
     reject_unknown_command(app, argc, argv);
     app.parse(argc, argv);

@@ -1,6 +1,7 @@
 // Exponent fitting (fit.hpp): ordinary least squares of log(cell mean) on
-// [1, log N, log H] (or [1, log N] when every cell has the same H), with a
-// percentile bootstrap that resamples trials within each cell.
+// [1, log N, log H, log d], leaving out log H when every cell has the same H
+// and log d unless the cells carry two distinct d, with a percentile bootstrap
+// that resamples trials within each cell.
 #include "ilgap/fit.hpp"
 
 #include <algorithm>
@@ -19,11 +20,11 @@ namespace ilgap {
 namespace {
 
 struct LogPoint {
-  double log_n, log_h, log_mean;
+  double log_n, log_h, log_d, log_mean;
 };
 
 struct Coefficients {
-  double log_constant = 0, alpha = 0, beta = 0;
+  double log_constant = 0, alpha = 0, beta = 0, gamma = 0;
 };
 
 double mean_of(const std::vector<double>& values) {
@@ -31,24 +32,27 @@ double mean_of(const std::vector<double>& values) {
 }
 
 // Least squares by column-pivoting QR; empty if the design is rank deficient
-// (fewer than two distinct N, or log N and log H collinear over the points).
-std::optional<Coefficients> least_squares(const std::vector<LogPoint>& points, bool with_beta) {
+// (fewer than two distinct N, or the regressors collinear over the points).
+std::optional<Coefficients> least_squares(const std::vector<LogPoint>& points, bool with_beta,
+                                          bool with_gamma) {
   const auto rows = static_cast<Eigen::Index>(points.size());
-  const Eigen::Index cols = with_beta ? 3 : 2;
+  const Eigen::Index cols = 2 + (with_beta ? 1 : 0) + (with_gamma ? 1 : 0);
   if (rows < cols) return std::nullopt;
   Eigen::MatrixXd design(rows, cols);
   Eigen::VectorXd response(rows);
   for (Eigen::Index i = 0; i < rows; ++i) {
     const auto& p = points[static_cast<std::size_t>(i)];
-    design(i, 0) = 1.0;
-    design(i, 1) = p.log_n;
-    if (with_beta) design(i, 2) = p.log_h;
+    Eigen::Index c = 0;
+    design(i, c++) = 1.0;
+    design(i, c++) = p.log_n;
+    if (with_beta) design(i, c++) = p.log_h;
+    if (with_gamma) design(i, c++) = p.log_d;
     response(i) = p.log_mean;
   }
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(design);
   if (qr.rank() < cols) return std::nullopt;
   const Eigen::VectorXd x = qr.solve(response);
-  return Coefficients{x(0), x(1), with_beta ? x(2) : 0.0};
+  return Coefficients{x(0), x(1), with_beta ? x(2) : 0.0, with_gamma ? x(cols - 1) : 0.0};
 }
 
 // Percentile of sorted values, linear interpolation between order statistics
@@ -84,12 +88,14 @@ ExponentFit fit_exponents(const std::vector<CellSamples>& cells, int bootstrap_r
     const double mean = mean_of(cell.values);
     if (!(mean > 0.0) || !std::isfinite(mean)) continue;
     used.push_back(&cell);
-    points.push_back({std::log(cell.n), std::log(cell.horizon), std::log(mean)});
+    points.push_back({std::log(cell.n), std::log(cell.horizon),
+                      cell.dimension > 0.0 ? std::log(cell.dimension) : 0.0, std::log(mean)});
   }
-  std::set<double> distinct_n, distinct_h;
+  std::set<double> distinct_n, distinct_h, distinct_d;
   for (const auto* cell : used) {
     distinct_n.insert(cell->n);
     distinct_h.insert(cell->horizon);
+    if (cell->dimension > 0.0) distinct_d.insert(cell->dimension);
   }
   if (distinct_n.size() < 2)
     throw std::invalid_argument(fmt::format(
@@ -97,15 +103,18 @@ ExponentFit fit_exponents(const std::vector<CellSamples>& cells, int bootstrap_r
         "distinct N are needed",
         used.size(), cells.size(), distinct_n.size()));
   const bool with_beta = distinct_h.size() >= 2;
-  const auto point = least_squares(points, with_beta);
+  const bool with_gamma = distinct_d.size() >= 2;
+  const auto point = least_squares(points, with_beta, with_gamma);
   if (!point)
     throw std::invalid_argument(fmt::format(
-        "fit_exponents: log N and log H are collinear over the {} usable cells", used.size()));
+        "fit_exponents: log N, log H{} are collinear over the {} usable cells",
+        with_gamma ? " and log d" : "", used.size()));
 
   ExponentFit fit;
   fit.alpha = point->alpha;
   fit.constant = std::exp(point->log_constant);
   if (with_beta) fit.beta = point->beta;
+  if (with_gamma) fit.gamma = point->gamma;
   fit.cells_used = static_cast<int>(used.size());
 
   // Bootstrap. Every replicate resamples every used cell in order, drawing index
@@ -115,7 +124,7 @@ ExponentFit fit_exponents(const std::vector<CellSamples>& cells, int bootstrap_r
   // the replicates kept). With no replicate kept, the intervals collapse to the
   // point estimates.
   Rng rng(seed);
-  std::vector<double> alphas, betas;
+  std::vector<double> alphas, betas, gammas;
   std::vector<LogPoint> resampled;
   for (int b = 0; b < bootstrap_replicates; ++b) {
     resampled.clear();
@@ -128,20 +137,24 @@ ExponentFit fit_exponents(const std::vector<CellSamples>& cells, int bootstrap_r
         sum += values[static_cast<std::size_t>(index)];
       }
       const double mean = sum / k;
-      if (mean > 0.0) resampled.push_back({points[c].log_n, points[c].log_h, std::log(mean)});
+      if (mean > 0.0)
+        resampled.push_back({points[c].log_n, points[c].log_h, points[c].log_d, std::log(mean)});
     }
-    if (const auto replicate = least_squares(resampled, with_beta)) {
+    if (const auto replicate = least_squares(resampled, with_beta, with_gamma)) {
       alphas.push_back(replicate->alpha);
       betas.push_back(replicate->beta);
+      gammas.push_back(replicate->gamma);
     }
   }
   fit.bootstrap_replicates = static_cast<int>(alphas.size());
   if (alphas.empty()) {
     fit.alpha_ci = {fit.alpha, fit.alpha};
     if (with_beta) fit.beta_ci = Interval{*fit.beta, *fit.beta};
+    if (with_gamma) fit.gamma_ci = Interval{*fit.gamma, *fit.gamma};
   } else {
     fit.alpha_ci = percentile_interval(std::move(alphas), level);
     if (with_beta) fit.beta_ci = percentile_interval(std::move(betas), level);
+    if (with_gamma) fit.gamma_ci = percentile_interval(std::move(gammas), level);
   }
   return fit;
 }

@@ -9,9 +9,9 @@ namespace {
 // Σ_i weight_i(t) 1{(s_t^i, a_t^i) = (s, a)} / |data|, with weight_i(t) given by
 // the trajectory's inclusive prefix weights mapped through `map`.
 template <class Map>
-Occupancy prefix_weighted_visits(const TabularMDP& mdp, const Membership& m, const Dataset& data,
+Occupancy prefix_weighted_visits(int states, int actions, const Membership& m, const Dataset& data,
                                  Map map) {
-  Occupancy visits(mdp.horizon(), mdp.states(), mdp.actions());
+  Occupancy visits(m.horizon(), states, actions);
   const double scale = 1.0 / data.size();
   for (int i = 0; i < data.size(); ++i) {
     const auto weights = prefix_weights(m, data, i);
@@ -72,12 +72,18 @@ Occupancy replay_term_exact(const TabularMDP& mdp, const Policy& bc, const Membe
 Occupancy replay_term_sampled(const TabularMDP& mdp, const Policy& bc, const Membership& m,
                               int rollouts, Rng& rng) {
   const Dataset replay = sample_rollouts(mdp, bc, rollouts, rng);
-  return prefix_weighted_visits(mdp, m, replay, [](double p) { return p; });
+  return prefix_weighted_visits(mdp.states(), mdp.actions(), m, replay,
+                                [](double p) { return p; });
 }
 
 Occupancy empirical_residual_term(const TabularMDP& mdp, const Membership& m,
                                   const Dataset& data) {
-  return prefix_weighted_visits(mdp, m, data, [](double p) { return 1.0 - p; });
+  return empirical_residual_term(mdp.states(), mdp.actions(), m, data);
+}
+
+Occupancy empirical_residual_term(int states, int actions, const Membership& m,
+                                  const Dataset& data) {
+  return prefix_weighted_visits(states, actions, m, data, [](double p) { return 1.0 - p; });
 }
 
 }  // namespace ilgap

@@ -1,7 +1,7 @@
 #pragma once
-// Exponent fitting: log E[metric] = c + α log N + β log H by least squares over
-// grid cells, with percentile bootstrap confidence intervals that resample
-// trials within each cell.
+// Exponent fitting: log E[metric] = c + α log N + β log H (+ γ log d) by least
+// squares over grid cells, with percentile bootstrap confidence intervals that
+// resample trials within each cell.
 
 #include <cstdint>
 #include <optional>
@@ -12,6 +12,7 @@ namespace ilgap {
 struct CellSamples {
   double n = 0, horizon = 0;
   std::vector<double> values;  // one per trial
+  double dimension = 0;        // feature dimension d; 0: the cell has none
 };
 
 struct Interval {
@@ -24,11 +25,14 @@ struct ExponentFit {
   double constant = 0;              // e^c
   Interval alpha_ci;
   std::optional<Interval> beta_ci;
+  std::optional<double> gamma;      // exponent of d; absent unless two distinct d are given
+  std::optional<Interval> gamma_ci;
   int cells_used = 0;               // cells with a positive mean
   int bootstrap_replicates = 0;
 };
 
-// Needs at least two distinct N (and two distinct H to fit β). Cells whose mean
+// Needs at least two distinct N (and two distinct H to fit β, two distinct
+// positive d to fit γ). Cells whose mean
 // is not positive cannot be logged and are left out (cells_used says how many
 // remain). Throws std::invalid_argument if too few cells remain.
 ExponentFit fit_exponents(const std::vector<CellSamples>& cells, int bootstrap_replicates,

@@ -54,6 +54,9 @@ Occupancy replay_term_sampled(const TabularMDP& mdp, const Policy& bc, const Mem
 // (1/|data|) Σ_data 1{(s_t,a_t)=(s,a)} (1 − P_t).
 Occupancy empirical_residual_term(const TabularMDP& mdp, const Membership& m,
                                   const Dataset& data);
+// The same for any model with `states` x `actions` tables (e.g. a LinearMDP).
+Occupancy empirical_residual_term(int states, int actions, const Membership& m,
+                                  const Dataset& data);
 
 enum class SecondTerm { d2, all };
 

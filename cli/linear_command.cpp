@@ -1,0 +1,165 @@
+// ilgap linear {instance,run,sweep}: the linear-expert setting (docs/linear.md).
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "ilgap/errors.hpp"
+#include "ilgap/io.hpp"
+#include "ilgap/linear_sweep.hpp"
+#include "ilgap/linear_theory.hpp"
+
+namespace ilgap::cli {
+namespace {
+
+nlohmann::json read_json(const std::filesystem::path& path) {
+  const std::string text = read_text_file(path);
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(fmt::format("{}: malformed JSON: {}", path.string(), e.what()));
+  }
+}
+
+// A preset name in `dir` or a path to a JSON file.
+std::filesystem::path resolve_preset(const std::string& name, const std::filesystem::path& dir) {
+  if (std::filesystem::exists(name)) return name;
+  const auto candidate = dir / (name + ".json");
+  if (std::filesystem::exists(candidate)) return candidate;
+  std::string known;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    if (entry.path().extension() == ".json")
+      known += (known.empty() ? "" : ", ") + entry.path().stem().string();
+  throw InputError(fmt::format("unknown linear preset '{}' (known: {}; or give a path to a .json "
+                               "file)",
+                               name, known));
+}
+
+MarginOracleOptions parse_epsilon_option(const std::string& text) {
+  MarginOracleOptions o;
+  if (text == "exact") return o;
+  if (text == "bound") {
+    o.rule = EpsilonRule::bound;
+    return o;
+  }
+  try {
+    std::size_t used = 0;
+    o.value = std::stod(text, &used);
+    if (used == text.size() && o.value >= 0.0) {
+      o.rule = EpsilonRule::fixed;
+      return o;
+    }
+  } catch (const std::exception&) {
+  }
+  throw InputError(fmt::format("--epsilon: '{}' is not exact, bound or a non-negative number", text));
+}
+
+}  // namespace
+
+void add_linear_command(CLI::App& app) {
+  auto* linear = app.add_subcommand(
+      "linear", "The linear-expert setting: linear BC, the margin membership oracle, RE and MM "
+                "with linear discriminators, sweeps over N, d and H");
+  linear->require_subcommand(1);
+
+  struct InstanceOptions {
+    std::string config, tabular;
+  };
+  auto io = std::make_shared<InstanceOptions>();
+  auto* instance = linear->add_subcommand(
+      "instance", "Build a linear instance from its JSON description and describe it");
+  instance->add_option("config", io->config, "Instance description (JSON file)")->required();
+  instance->add_option("--tabular", io->tabular,
+                       "Also write the equivalent tabular instance JSON here (small S only)");
+  instance->callback([io] {
+    const auto p = parse_linear_instance(read_json(io->config), io->config);
+    const LinearMDP mdp = build_linear_mdp(linear_instance(p));
+    const BoundedDensity density = bounded_density(p);
+    nlohmann::json out = linear_instance_to_json(p);
+    out["name"] = mdp.name();
+    out["lipschitz"] = mdp.lipschitz();
+    out["bounded_density"] = {{"holds", density.holds}, {"c_min", density.c_min},
+                              {"c_max", density.holds ? nlohmann::json(density.c_max)
+                                                      : nlohmann::json(nullptr)}};
+    if (density.holds) out["weak_margin_lemma_mu"] = weak_margin_lemma_mu(p.dimension, density.c_max);
+    out["expert_value"] =
+        linear_expected_reward(mdp, linear_occupancy(mdp, linear_expert_policy(mdp)));
+    if (!io->tabular.empty()) write_instance(build_mdp(linear_to_tabular(mdp)), io->tabular);
+    std::cout << out.dump(2) << '\n';
+  });
+
+  struct RunOptions {
+    std::string config, epsilon = "exact";
+    int n = 0;
+    std::uint64_t seed = 0;
+    bool no_lp = false;
+  };
+  auto ro = std::make_shared<RunOptions>();
+  auto* run = linear->add_subcommand(
+      "run", "Sample N expert trajectories and run BC, MM and RE once; prints the outcome as JSON");
+  run->add_option("config", ro->config, "Instance description (JSON file)")->required();
+  run->add_option("-n,--n", ro->n, "Number of expert trajectories")->required()->check(
+      CLI::Range(2, 1 << 24));
+  run->add_option("--seed", ro->seed, "Seed of the dataset")->default_val(0);
+  run->add_option("--epsilon", ro->epsilon,
+                  "ε of the margin oracle: exact (‖θ̂ − θ*‖₂), bound (Lemma Etheta) or a number")
+      ->default_val("exact");
+  run->add_flag("--no-lp", ro->no_lp, "Targets and estimation errors only (no MM/RE LP)");
+  run->callback([ro] {
+    const auto p = parse_linear_instance(read_json(ro->config), ro->config);
+    const LinearMDP mdp = build_linear_mdp(linear_instance(p));
+    LinearEstimatorOptions options;
+    options.oracle = parse_epsilon_option(ro->epsilon);
+    options.solve_lp = !ro->no_lp;
+    const Occupancy expert = linear_occupancy(mdp, linear_expert_policy(mdp));
+    Rng rng(ro->seed);
+    const Dataset data = sample_linear_dataset(mdp, ro->n, rng);
+    std::optional<LinearMatchingLp> lp;
+    if (options.solve_lp) lp.emplace(mdp);
+    const LinearOutcome o = run_linear_estimators(mdp, expert, data, options, lp ? &*lp : nullptr);
+    const auto optional = [](const std::optional<double>& v) {
+      return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+    };
+    nlohmann::json out = {
+        {"expert_value", o.expert_value},
+        {"bc", {{"gap", o.bc_gap}, {"parameter_error", o.bc_parameter_error},
+                {"angle", o.bc_angle}, {"disagreement", o.bc_disagreement}}},
+        {"re", {{"estimation_error", o.re_estimation_error}, {"gap", optional(o.re_gap)},
+                {"objective", optional(o.re_objective)}, {"unmasked", o.re_unmasked},
+                {"epsilon", o.re_epsilon}, {"parameter_error", o.re_parameter_error},
+                {"agreement_violations", o.re_agreement_violations}}},
+        {"mm", {{"estimation_error", o.mm_estimation_error}, {"gap", optional(o.mm_gap)},
+                {"objective", optional(o.mm_objective)}}}};
+    std::cout << out.dump(2) << '\n';
+  });
+
+  struct SweepOptions {
+    std::string config;
+    std::filesystem::path out;
+    int trials = 0;
+    bool quiet = false;
+  };
+  auto so = std::make_shared<SweepOptions>();
+  const std::filesystem::path preset_dir = std::filesystem::path(ILGAP_PRESET_DIR) / "linear";
+  auto* sweep = linear->add_subcommand(
+      "sweep", "Run a linear sweep over N, d and H; writes trials.csv, summary.json, summary.md");
+  sweep->add_option("config", so->config,
+                    "Preset in benches/sweeps/linear (e.g. linear-quick) or a JSON file")
+      ->required();
+  sweep->add_option("--out,-o", so->out, "Output directory")->required();
+  sweep->add_option("--trials", so->trials, "Trials per cell (overrides the configuration)")
+      ->check(CLI::PositiveNumber);
+  sweep->add_flag("--quiet,-q", so->quiet, "No progress on stderr");
+  sweep->callback([so, preset_dir] {
+    const auto path = resolve_preset(so->config, preset_dir);
+    LinearSweepConfig config = parse_linear_sweep_config(read_json(path), path.string());
+    if (so->trials > 0) {
+      config.trials = so->trials;
+      config.document["trials"] = so->trials;
+    }
+    run_linear_sweep(config, so->out, so->quiet ? nullptr : &std::cerr);
+    std::cout << read_text_file(so->out / "summary.md");
+  });
+}
+
+}  // namespace ilgap::cli
