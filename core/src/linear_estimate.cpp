@@ -75,10 +75,12 @@ LinearOutcome run_linear_estimators(const LinearMDP& mdp, const Occupancy& exper
           empirical_residual_term(mdp.states(), mdp.actions(), m, second));
   const Eigen::MatrixXd re_moments = reward_feature_moments(mdp, target);
   out.re_estimation_error = linear_ipm(expert_moments, re_moments);
+  out.re_estimation_error_l2 = linear_ipm_l2(expert_moments, re_moments);
 
   // MM: the empirical moments of D.
   const Eigen::MatrixXd mm_moments = reward_feature_moments(mdp, empirical_visits(mdp, data));
   out.mm_estimation_error = linear_ipm(expert_moments, mm_moments);
+  out.mm_estimation_error_l2 = linear_ipm_l2(expert_moments, mm_moments);
 
   if (options.solve_lp) {
     if (!lp) throw InputError("linear estimators: solve_lp needs a LinearMatchingLp");

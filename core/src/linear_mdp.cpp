@@ -221,6 +221,10 @@ double linear_ipm(const Eigen::MatrixXd& moments, const Eigen::MatrixXd& other) 
   return (moments - other).cwiseAbs().sum();
 }
 
+double linear_ipm_l2(const Eigen::MatrixXd& moments, const Eigen::MatrixXd& other) {
+  return (moments - other).colwise().norm().sum();
+}
+
 namespace {
 
 int draw_from(const std::vector<double>& cumulative, double u) {

@@ -26,6 +26,9 @@ void add_constant_figures(const Results& results, FigureSet& set);
 void add_comparison_figures(const Results& results, FigureSet& set);
 // lemma7 and missing-mass: exact curves with Monte Carlo points (fixed seeds).
 void add_theory_figures(FigureSet& set);
+// weak-margin and lemma-etheta: the linear-expert lemmas on sphere instances
+// (linear_figures.cpp, fixed seed).
+void add_linear_theory_figures(FigureSet& set);
 
 // Helpers shared by the builders.
 std::string format_number(double value);  // 0.512, 1.2e-05

@@ -158,6 +158,7 @@ Figure missing_mass_figure() {
 void add_theory_figures(FigureSet& set) {
   set.figures.push_back(lemma7_figure());
   set.figures.push_back(missing_mass_figure());
+  add_linear_theory_figures(set);
 }
 
 }  // namespace ilgap::plots

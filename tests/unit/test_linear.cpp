@@ -174,6 +174,11 @@ TEST_CASE("linear moment matching is exact on the expert's moments and certified
     CHECK(*out.mm_gap <= out.mm_estimation_error + *out.mm_objective + 1e-9);
     CHECK(*out.re_gap <= out.re_estimation_error + *out.re_objective + 1e-9);
     CHECK(out.re_agreement_violations == 0.0);  // ε = ‖θ̂ − θ*‖: memdef's lemma
+    // ‖·‖₂ ≤ ‖·‖₁ ≤ √(d+1)‖·‖₂ step by step, so the same for the sums.
+    const double root = std::sqrt(mdp.dimension() + 1.0);
+    CHECK(out.re_estimation_error_l2 <= out.re_estimation_error + 1e-15);
+    CHECK(out.re_estimation_error <= root * out.re_estimation_error_l2 + 1e-12);
+    CHECK(out.mm_estimation_error_l2 <= out.mm_estimation_error + 1e-15);
   }
 }
 

@@ -56,10 +56,15 @@ std::vector<Metric> metrics(const LinearSweepConfig& config) {
                   "E[1 − M] ≈ μ·2Lε with μ ∝ √d, ε ∝ d/N"});
   list.push_back({"re_estimation_error", field(&LinearOutcome::re_estimation_error), Kind::bound,
                   -1.0, 1.5, 1.25, "Theorem linear: H^{3/2}·d^{5/4}/N"});
+  list.push_back({"re_estimation_error_l2", field(&LinearOutcome::re_estimation_error_l2),
+                  Kind::bound, -1.0, 1.5, 1.25,
+                  "Theorem linear (its class ‖ω‖₂ ≤ 1): H^{3/2}·d^{5/4}/N"});
   list.push_back({"re_gap", [](const LinearTrialRow& r) { return r.outcome.re_gap; }, Kind::bound,
                   -1.0, 1.5, 1.25, "Theorem linear: H^{3/2}·d^{5/4}/N"});
   list.push_back({"mm_estimation_error", field(&LinearOutcome::mm_estimation_error), Kind::rate,
                   -0.5, 1.0, {}, "H/√N per moment"});
+  list.push_back({"mm_estimation_error_l2", field(&LinearOutcome::mm_estimation_error_l2),
+                  Kind::rate, -0.5, 1.0, {}, "H/√N"});
   list.push_back({"mm_gap", [](const LinearTrialRow& r) { return r.outcome.mm_gap; }, Kind::bound,
                   -0.5, 1.0, {}, "H/√N (Theorem folklore)"});
   return list;
@@ -111,6 +116,12 @@ json summarise_linear_sweep(const LinearSweepConfig& config,
     entry["theory_exponents"] = {{"alpha", metric.alpha ? json(*metric.alpha) : json(nullptr)},
                                  {"beta", metric.beta ? json(*metric.beta) : json(nullptr)},
                                  {"gamma", metric.gamma ? json(*metric.gamma) : json(nullptr)}};
+    if (samples.empty()) {  // e.g. gaps with "solve_lp": false
+      entry["fit"] = nullptr;
+      entry["note"] = "not measured";
+      summary["fits"].push_back(entry);
+      continue;
+    }
     try {
       const std::uint64_t words[] = {fnv1a(metric.name), salt++};
       const ExponentFit fit = fit_exponents(samples, kReplicates, mix_seed(config.seed, words));

@@ -193,17 +193,19 @@ std::string linear_trials_csv(const std::vector<LinearTrialRow>& rows) {
   std::string out =
       "dimension,horizon,n,trial,seed,bc_gap,bc_parameter_error,bc_angle,bc_disagreement,"
       "re_estimation_error,re_gap,re_objective,re_unmasked,re_epsilon,re_parameter_error,"
-      "re_agreement_violations,mm_estimation_error,mm_gap,mm_objective,weak_margin_mu,seconds\n";
+      "re_agreement_violations,mm_estimation_error,mm_gap,mm_objective,weak_margin_mu,seconds,"
+      "re_estimation_error_l2,mm_estimation_error_l2\n";
   for (const auto& r : rows) {
     const auto& o = r.outcome;
     out += fmt::format(
         "{},{},{},{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{:.17g},{:.17g},{:.17g},"
-        "{:.17g},{:.17g},{},{},{:.17g},{:.3f}\n",
+        "{:.17g},{:.17g},{},{},{:.17g},{:.3f},{:.17g},{:.17g}\n",
         r.dimension, r.horizon, r.n, r.trial, r.seed, o.bc_gap, o.bc_parameter_error, o.bc_angle,
         o.bc_disagreement, o.re_estimation_error, optional_number(o.re_gap),
         optional_number(o.re_objective), o.re_unmasked, o.re_epsilon, o.re_parameter_error,
         o.re_agreement_violations, o.mm_estimation_error, optional_number(o.mm_gap),
-        optional_number(o.mm_objective), r.weak_margin_mu, r.seconds);
+        optional_number(o.mm_objective), r.weak_margin_mu, r.seconds, o.re_estimation_error_l2,
+        o.mm_estimation_error_l2);
   }
   return out;
 }

@@ -122,14 +122,15 @@ struct LinearOutcome {
   // BC on D.
   double bc_gap = 0, bc_parameter_error = 0, bc_angle = 0, bc_disagreement = 0;  // step means
   // RE.
-  double re_estimation_error = 0;  // Σ_t ‖Ψᵀ(d^E_t − τ_t)‖₁
+  double re_estimation_error = 0;  // Σ_t ‖Ψᵀ(d^E_t − τ_t)‖₁ (the class ‖ω‖∞ ≤ 1)
+  double re_estimation_error_l2 = 0;  // Σ_t ‖Ψᵀ(d^E_t − τ_t)‖₂ (Definition linreward's ‖ω‖₂ ≤ 1)
   double re_unmasked = 0;          // Σ_t E_{π^E}[1 − M(s_t, t)] / H
   double re_epsilon = 0;           // mean ε_t
   double re_parameter_error = 0;   // mean ‖θ̂_t − θ*_t‖₂ of BC on D1
   double re_agreement_violations = 0;  // mass with M = 1 and π^BC ≠ π^E (0 under memdef's lemma)
   std::optional<double> re_gap, re_objective;
   // MM (target d^D).
-  double mm_estimation_error = 0;
+  double mm_estimation_error = 0, mm_estimation_error_l2 = 0;
   std::optional<double> mm_gap, mm_objective;
   LinearBc bc_d1;  // RE's BC, for the weak-margin measurement
 };

@@ -123,6 +123,8 @@ double linear_expected_reward(const LinearMDP& mdp, const Occupancy& d);
 Eigen::MatrixXd reward_feature_moments(const LinearMDP& mdp, const Occupancy& d);
 // Σ_t ‖m_t − m'_t‖₁: the IPM of the class {⟨ω, ψ_t⟩ : ‖ω‖∞ ≤ 1} summed over steps.
 double linear_ipm(const Eigen::MatrixXd& moments, const Eigen::MatrixXd& other);
+// Σ_t ‖m_t − m'_t‖₂: the IPM of Definition linreward's class ‖ω‖₂ ≤ 1.
+double linear_ipm_l2(const Eigen::MatrixXd& moments, const Eigen::MatrixXd& other);
 
 // N expert trajectories (s_0 ~ ρ, a_t = π^E_t(s_t), s_{t+1} ~ P_t).
 Dataset sample_linear_dataset(const LinearMDP& mdp, int n, Rng& rng);
