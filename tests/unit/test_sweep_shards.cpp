@@ -308,9 +308,11 @@ TEST_CASE("the SLURM job-array script runs shards and merges them as one process
 #ifdef ILGAP_MPIEXEC
 namespace {
 
+// Bounded in time: OpenMPI's mpirun can hang when a rank dies inside
+// MPI_Init; then TERM (which mpirun passes on to its ranks), KILL 5 s later.
 std::string mpirun(int ranks, const std::string& program) {
-  return fmt::format("{} --allow-run-as-root --oversubscribe -np {} {}", ILGAP_MPIEXEC, ranks,
-                     program);
+  return fmt::format("timeout -k 5 60 {} --allow-run-as-root --oversubscribe -np {} {}",
+                     ILGAP_MPIEXEC, ranks, program);
 }
 
 }  // namespace
@@ -348,6 +350,11 @@ TEST_CASE("an MPI rank killed mid-run and then resumed ends identical", "[sweep]
   const double shard_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   const std::string clean = slurp(dir / "clean" / "trials.csv");
+  // MPI's start-up: rank 1 is killed after it, inside its shard.
+  const auto mpi_started = std::chrono::steady_clock::now();
+  REQUIRE(std::system((mpirun(2, std::string(ILGAP_BINARY) + " --version") + " >/dev/null 2>&1").c_str()) == 0);
+  const double startup_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - mpi_started).count();
   const auto out = dir / "ranks";
   const auto shard1 = out / "shards" / "shard-1-of-2" / "trials.csv";
   const std::string sweep = fmt::format("{} sweep {} -q --threads 1 --resume --out {}", ILGAP_BINARY,
@@ -359,7 +366,7 @@ TEST_CASE("an MPI rank killed mid-run and then resumed ends identical", "[sweep]
     const std::string rank_program = fmt::format(
         "bash -c 'if [ \"$OMPI_COMM_WORLD_RANK\" = 1 ]; then exec timeout -s KILL {:.3f} {}; "
         "else exec {}; fi'",
-        0.3 + fraction * shard_seconds, sweep, sweep);
+        startup_seconds + fraction * shard_seconds, sweep, sweep);
     const int status = std::system((mpirun(2, rank_program) + " >/dev/null 2>&1").c_str());
     CHECK(status != 0);
     if (!fs::exists(shard1)) continue;
