@@ -2,7 +2,7 @@
 // binary: every class exits with code 2 and one line "ilgap: error: ..." that
 // names the file, the field, the step or entry and the value, and no output
 // file is created (a fresh name does not appear) or truncated (an existing one
-// keeps its content). Also the other library-level checks: the LP
+// keeps its content). Also the other reliability checks at library level: the LP
 // certificate on corrupted solutions, and prefix weights at H = 10^5.
 #include <algorithm>
 #include <cmath>
