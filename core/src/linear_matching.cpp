@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "ilgap/certificate.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/linear_estimators.hpp"
 #include "ilgap/tv_matching.hpp"
@@ -126,21 +127,9 @@ LinearMatchingSolution LinearMatchingLp::solve(const Eigen::MatrixXd& target_mom
     for (int j = 0; j < rows; ++j)
       lp_.set_row_bounds(first_moment_row_ + t * rows + j, target_moments(j, t),
                          target_moments(j, t));
-  // As TvMatchingLp: a warm re-solve that fails the certificate is redone cold.
-  const LpSolution warm = lp_.solve();
-  if (warm.status == LpStatus::optimal) {
-    LinearMatchingSolution solution = certify(warm, target_moments, fallback);
-    if (solution.certificate_residual <= kCertificateTolerance) return solution;
-  }
-  LinearMatchingSolution solution = certify(lp_.solve_cold(), target_moments, fallback);
-  solution.lp_seconds += warm.seconds;
-  if (!(solution.certificate_residual <= kCertificateTolerance))
-    throw SolverError(fmt::format(
-        "linear moment-matching LP on {}: certificate failed, the extracted policy's objective "
-        "{:.17g} differs from the LP optimum {:.17g} (relative residual {:.3g} > {:g})",
-        mdp.name(), solution.objective, solution.lp_objective, solution.certificate_residual,
-        kCertificateTolerance));
-  return solution;
+  return solve_certified(
+      lp_, [&](const LpSolution& lp) { return certify(lp, target_moments, fallback); },
+      fmt::format("linear moment-matching LP on {}", mdp.name()));
 }
 
 }  // namespace ilgap

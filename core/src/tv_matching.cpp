@@ -87,22 +87,9 @@ TvMatchingSolution TvMatchingLp::solve(const Occupancy& target, const Policy& fa
         lp_.set_row_bounds(first_cover_row_ + occupancy_column(t, s, a, S, A), target(t, s, a),
                            kInfinity);
   }
-  // A warm re-solve may end at a vertex whose small primal residuals fail the
-  // certificate (or with a non-optimal status); it is then repeated from scratch.
-  const LpSolution warm = lp_.solve();
-  if (warm.status == LpStatus::optimal) {
-    TvMatchingSolution solution = certify(warm, target, fallback, constant);
-    if (solution.certificate_residual <= kCertificateTolerance) return solution;
-  }
-  TvMatchingSolution solution = certify(lp_.solve_cold(), target, fallback, constant);
-  solution.lp_seconds += warm.seconds;
-  if (!(solution.certificate_residual <= kCertificateTolerance))
-    throw SolverError(fmt::format(
-        "TV-matching LP on {}: certificate failed, the extracted policy's objective {:.17g} "
-        "differs from the LP optimum {:.17g} (relative residual {:.3g} > {:g})",
-        mdp.name(), solution.objective, solution.lp_objective, solution.certificate_residual,
-        kCertificateTolerance));
-  return solution;
+  return solve_certified(
+      lp_, [&](const LpSolution& lp) { return certify(lp, target, fallback, constant); },
+      fmt::format("TV-matching LP on {}", mdp.name()));
 }
 
 }  // namespace ilgap

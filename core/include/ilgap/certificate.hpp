@@ -5,7 +5,12 @@
 // solver. TvMatchingLp::solve applies the same check to every solve.
 
 #include <span>
+#include <string_view>
 
+#include <fmt/format.h>
+
+#include "ilgap/errors.hpp"
+#include "ilgap/lp.hpp"
 #include "ilgap/occupancy.hpp"
 #include "ilgap/tv_matching.hpp"
 
@@ -27,6 +32,29 @@ TvMatchingSolution certify_tv_matching(const TabularMDP& mdp, const Occupancy& t
 // certify_tv_matching's residual is within kCertificateTolerance.
 inline bool certificate_holds(const TvMatchingSolution& solution) {
   return solution.certificate_residual <= kCertificateTolerance;
+}
+
+// Solves `lp` warm and certifies the result; a warm re-solve may end at a
+// vertex whose small primal residuals fail the certificate (or with a
+// non-optimal status), and is then repeated from scratch. `certify` maps an
+// LpSolution to a solution with certificate_residual, objective, lp_objective
+// and lp_seconds. Throws SolverError naming `what` when the cold solve fails too.
+template <typename Certify>
+auto solve_certified(LinearProgram& lp, Certify certify, std::string_view what) {
+  const LpSolution warm = lp.solve();
+  if (warm.status == LpStatus::optimal) {
+    auto solution = certify(warm);
+    if (solution.certificate_residual <= kCertificateTolerance) return solution;
+  }
+  auto solution = certify(lp.solve_cold());
+  solution.lp_seconds += warm.seconds;
+  if (!(solution.certificate_residual <= kCertificateTolerance))
+    throw SolverError(fmt::format(
+        "{}: certificate failed, the extracted policy's objective {:.17g} differs from the LP "
+        "optimum {:.17g} (relative residual {:.3g} > {:g})",
+        what, solution.objective, solution.lp_objective, solution.certificate_residual,
+        kCertificateTolerance));
+  return solution;
 }
 
 }  // namespace ilgap
