@@ -43,10 +43,11 @@ void walker_write_json(const json& j, const std::string& path) {
 
 void add_walker_command(CLI::App& app) {
   auto* walker = app.add_subcommand(
-      "walker", "MuJoCo Hopper/Walker2d: ARS experts, demonstrations, BC ensembles, membership "
-                "oracles and the replay estimate (docs/walkers.md)");
+      "walker", "MuJoCo Hopper/Walker2d and the compass gait: ARS experts, demonstrations, BC "
+                "ensembles, membership oracles and the replay estimate (docs/walkers.md, docs/compass.md)");
   walker->require_subcommand(1);
   add_walker_replay_commands(*walker);
+  add_walker_compass_commands(*walker);
 
   // --- train-expert -------------------------------------------------------
   {
@@ -86,13 +87,14 @@ void add_walker_command(CLI::App& app) {
         log.open(o->log);
         log << "iteration,env_steps,seconds,eval_mean,eval_std\n";
       }
-      const auto result = w::train_ars(model, w::EnvOptions{}, o->ars, [&](const w::ArsLogEntry& e) {
+      const w::MujocoWalker env(model, w::EnvOptions{});
+      const auto result = w::train_ars(env, env, o->ars, [&](const w::ArsLogEntry& e) {
         std::cerr << fmt::format("iter {:5d} steps {:9d} {:7.1f}s return {:8.1f} +- {:6.1f}\n",
                                  e.iteration, e.env_steps, e.seconds, e.eval_mean, e.eval_std);
         if (log) log << fmt::format("{},{},{:.3f},{:.6g},{:.6g}\n", e.iteration, e.env_steps,
                                     e.seconds, e.eval_mean, e.eval_std) << std::flush;
       });
-      const auto finals = w::rollout_batch(model, w::EnvOptions{}, result.best.as_policy(),
+      const auto finals = w::rollout_batch(env, result.best.as_policy(),
                                            o->final_episodes, 0xe7a1ULL, o->ars.threads, false);
       const auto s = w::return_stats(finals);
       const json metadata = {

@@ -24,4 +24,7 @@ void walker_write_json(const nlohmann::json& j, const std::string& path);
 // Registers the BC / oracle / replay / bench subcommands (walker_replay_command.cpp).
 void add_walker_replay_commands(CLI::App& walker);
 
+// Registers `walker compass` and its subcommands (walker_compass_command.cpp).
+void add_walker_compass_commands(CLI::App& walker);
+
 }  // namespace ilgap::cli

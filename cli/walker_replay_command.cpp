@@ -135,7 +135,7 @@ void add_walker_replay_commands(CLI::App& walker) {
       const w::Task task = w::parse_task(o->env);
       const w::WalkerModel model(task);
       const Variant v{o->variant, o->shift_sigma};
-      const auto eps = w::rollout_batch(model, v.learner_env(task), load_expert(*o, task).as_policy(),
+      const auto eps = w::rollout_batch(w::MujocoWalker(model, v.learner_env(task)), load_expert(*o, task).as_policy(),
                                         *episodes, o->seed, o->threads, false);
       const auto s = w::return_stats(eps);
       json out = common_json(*o);
@@ -160,7 +160,7 @@ void add_walker_replay_commands(CLI::App& walker) {
       const w::Task task = w::parse_task(o->env);
       const w::WalkerModel model(task);
       const Variant v{o->variant, o->shift_sigma};
-      const auto eps = w::rollout_batch(model, v.expert_env(task), load_expert(*o, task).as_policy(),
+      const auto eps = w::rollout_batch(w::MujocoWalker(model, v.expert_env(task)), load_expert(*o, task).as_policy(),
                                         *n, stream(o->seed, 0xde305ULL), o->threads, true);
       std::ofstream csv(*out_path);
       if (!csv) throw InputError("cannot write " + *out_path);
@@ -217,7 +217,7 @@ void add_walker_replay_commands(CLI::App& walker) {
       const w::Policy expert_policy = expert.as_policy();
       const int n1 = o->n1 > 0 ? o->n1 : default_d1(o->n, task, o->variant);
       if (n1 >= o->n) throw InputError("need |D1| < N");
-      const auto demos = w::rollout_batch(model, v.expert_env(task), expert_policy, o->n,
+      const auto demos = w::rollout_batch(w::MujocoWalker(model, v.expert_env(task)), expert_policy, o->n,
                                           stream(o->seed, 0xde305ULL), o->threads, true);
       const std::vector<w::Trajectory> d1(demos.begin(), demos.begin() + n1);
       const std::vector<w::Trajectory> d2(demos.begin() + n1, demos.end());
@@ -225,9 +225,9 @@ void add_walker_replay_commands(CLI::App& walker) {
       const w::BcEnsemble ensemble = w::train_ensemble(d1, config, o->k, stream(o->seed, 0xbcULL));
       const w::RidgeRegressor rnd = w::train_rnd(ensemble, d1, config, stream(o->seed, 0x2dULL));
       const w::OracleModels models{&ensemble, &rnd, &expert_policy};
-      const auto replay = w::rollout_batch(model, v.learner_env(task), ensemble.bc().as_policy(),
+      const auto replay = w::rollout_batch(w::MujocoWalker(model, v.learner_env(task)), ensemble.bc().as_policy(),
                                            o->n_rep, stream(o->seed, 0x4e9ULL), o->threads, true);
-      const auto truth = w::rollout_batch(model, v.learner_env(task), expert_policy,
+      const auto truth = w::rollout_batch(w::MujocoWalker(model, v.learner_env(task)), expert_policy,
                                           o->truth_episodes, stream(o->seed, 0x7a7ULL), o->threads, true);
       // Distances of every oracle on the BC rollouts.
       std::array<std::vector<Eigen::VectorXd>, 4> dist;
@@ -345,14 +345,14 @@ void add_walker_replay_commands(CLI::App& walker) {
         const Variant v{name, o->shift_sigma};
         for (int s = 0; s < o->seeds; ++s) {
           const std::uint64_t seed = o->seed + static_cast<std::uint64_t>(s);
-          const auto demos = w::rollout_batch(model, v.expert_env(task), expert.as_policy(), max_n,
+          const auto demos = w::rollout_batch(w::MujocoWalker(model, v.expert_env(task)), expert.as_policy(), max_n,
                                               stream(seed, 0xde305ULL), o->threads, true);
           for (const int n : o->ns) {
             const int n1 = default_d1(n, task, name);
             const std::vector<w::Trajectory> d1(demos.begin(), demos.begin() + n1);
             const auto bc = w::RidgeRegressor::fit(w::stack_observations(d1), w::stack_actions(d1), config,
                                                    mix_seed(stream(seed, 0xbcULL), std::array<std::uint64_t, 2>{0x6263ULL, 0}));
-            const auto eps = w::rollout_batch(model, v.learner_env(task), bc.as_policy(), o->episodes,
+            const auto eps = w::rollout_batch(w::MujocoWalker(model, v.learner_env(task)), bc.as_policy(), o->episodes,
                                               stream(seed, 0x4e9ULL), o->threads, false);
             const auto st = w::return_stats(eps);
             csv << fmt::format("{},{},{},{},{},{:.6g},{:.6g},{:.6g}\n", w::task_name(task), name, n, n1,
@@ -387,7 +387,7 @@ void add_walker_replay_commands(CLI::App& walker) {
       out["env_overhead"] = timing.raw_steps_per_second / timing.env_steps_per_second - 1.0;
       for (const int t : {1, o->threads}) {
         const auto t0 = clock::now();
-        const auto eps = w::rollout_batch(model, options, expert.as_policy(), *episodes, o->seed, t, false);
+        const auto eps = w::rollout_batch(w::MujocoWalker(model, options), expert.as_policy(), *episodes, o->seed, t, false);
         const double s = seconds(t0);
         long long total = 0;
         for (const auto& e : eps) total += e.length();

@@ -1,11 +1,18 @@
-# Continuous-control walkers (MuJoCo). A separate target so that ilgap_core,
-# the tabular library, never depends on MuJoCo.
-find_package(mujoco 2.2 REQUIRED)
+# Continuous-control walkers. ilgap_walkers holds the environment interface,
+# rollouts, ARS, BC, the membership oracles, the replay estimate and the
+# compass-gait walker (Boost.Odeint), and needs no MuJoCo; ilgap_mujoco_walkers
+# adds the MuJoCo Hopper and Walker2d. ilgap_core, the tabular library, depends
+# on neither.
 file(GLOB ILGAP_WALKERS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(REMOVE_ITEM ILGAP_WALKERS_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/mujoco_env.cpp)
 add_library(ilgap_walkers STATIC ${ILGAP_WALKERS_SOURCES})
 target_include_directories(ilgap_walkers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ilgap_walkers
-  PUBLIC ilgap_core Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt
-  PRIVATE mujoco::mujoco Threads::Threads)
+  PUBLIC ilgap_core Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Boost::headers
+  PRIVATE Threads::Threads)
 target_compile_definitions(ilgap_walkers PRIVATE
   ILGAP_WALKERS_DIR="${PROJECT_SOURCE_DIR}/instances/walkers")
+
+find_package(mujoco 2.2 REQUIRED)
+add_library(ilgap_mujoco_walkers STATIC ${CMAKE_CURRENT_SOURCE_DIR}/src/mujoco_env.cpp)
+target_link_libraries(ilgap_mujoco_walkers PUBLIC ilgap_walkers PRIVATE mujoco::mujoco)

@@ -155,6 +155,9 @@ std::string series_clause(const Series& series) {
       return fmt::format("'-' using 1:2 with lines {} dt (2,4) lw 2.2 {}", colour, title);
     case Series::Style::open_points:
       return fmt::format("'-' using 1:2 with points {} pt 6 ps 2.4 lw 1.2 {}", colour, title);
+    case Series::Style::dots:
+      return fmt::format("'-' using 1:2 with points {} pt {} ps 0.35 {}", colour,
+                         series.point_type, title);
   }
   return "";
 }

@@ -150,12 +150,12 @@ TEST_CASE("rollouts are bit-identical across runs and thread counts", "[walkers]
   options.action_noise_sigma = paper_action_noise(Task::hopper);
   options.init_velocity_sigma = 1e-3;
   const Policy policy = expert.as_policy();
-  const auto one = rollout_batch(model, options, policy, 4, 17, 1);
-  const auto two = rollout_batch(model, options, policy, 4, 17, 2);
-  const auto again = rollout_batch(model, options, policy, 4, 17, 2);
+  const auto one = rollout_batch(MujocoWalker(model, options), policy, 4, 17, 1);
+  const auto two = rollout_batch(MujocoWalker(model, options), policy, 4, 17, 2);
+  const auto again = rollout_batch(MujocoWalker(model, options), policy, 4, 17, 2);
   CHECK(identical(one, two));
   CHECK(identical(two, again));
-  const auto other = rollout_batch(model, options, policy, 4, 18, 2);
+  const auto other = rollout_batch(MujocoWalker(model, options), policy, 4, 18, 2);
   CHECK_FALSE(identical(one, other));
   CHECK(one[0].observations != one[1].observations);  // episodes draw distinct streams
 }
@@ -172,14 +172,15 @@ TEST_CASE("ARS is deterministic per seed for any thread count", "[walkers]") {
   config.eval_episodes = 1;
   config.seed = 5;
   config.threads = 1;
-  const ArsResult a = train_ars(model, options, config);
+  const MujocoWalker env(model, options);
+  const ArsResult a = train_ars(env, env, config);
   config.threads = 2;
-  const ArsResult b = train_ars(model, options, config);
+  const ArsResult b = train_ars(env, env, config);
   CHECK(a.env_steps == b.env_steps);
   CHECK(a.best.weights == b.best.weights);
   CHECK(a.best.weights.norm() > 0);
   config.top = 3;
-  CHECK_THROWS_AS(train_ars(model, options, config), ilgap::InputError);
+  CHECK_THROWS_AS(train_ars(env, env, config), ilgap::InputError);
 }
 
 TEST_CASE("linear policy files round-trip", "[walkers]") {

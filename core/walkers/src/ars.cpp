@@ -39,7 +39,8 @@ struct RunningStats {
 
 }  // namespace
 
-ArsResult train_ars(const WalkerModel& model, const EnvOptions& options, const ArsConfig& config,
+ArsResult train_ars(const EnvironmentFactory& training, const EnvironmentFactory& evaluation,
+                    const ArsConfig& config,
                     const std::function<void(const ArsLogEntry&)>& on_log) {
   if (config.directions < 1 || config.top < 1 || config.top > config.directions)
     throw InputError("ARS needs 1 <= top <= directions");
@@ -47,10 +48,10 @@ ArsResult train_ars(const WalkerModel& model, const EnvOptions& options, const A
   const auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  const int obs_dim = model.obs_dim(), act_dim = model.act_dim();
+  const int obs_dim = training.obs_dim(), act_dim = training.act_dim();
   const int threads = std::max(1, config.threads);
-  std::vector<std::unique_ptr<WalkerEnv>> envs;
-  for (int w = 0; w < threads; ++w) envs.push_back(std::make_unique<WalkerEnv>(model, options));
+  std::vector<std::unique_ptr<Environment>> envs;
+  for (int w = 0; w < threads; ++w) envs.push_back(training.make());
 
   LinearPolicy current = LinearPolicy::zeros(obs_dim, act_dim);
   RunningStats stats(obs_dim);
@@ -123,12 +124,9 @@ ArsResult train_ars(const WalkerModel& model, const EnvOptions& options, const A
 
     const bool last = iteration == config.iterations || elapsed() > config.max_seconds;
     if (iteration % config.eval_every == 0 || last) {
-      EnvOptions eval_options = options;
-      eval_options.action_noise_sigma = 0;
-      eval_options.init_velocity_sigma = 0;
       const std::array<std::uint64_t, 2> eval_words{0x6576616cULL /* "eval" */,
                                                     static_cast<std::uint64_t>(iteration)};
-      const auto evals = rollout_batch(model, eval_options, current.as_policy(),
+      const auto evals = rollout_batch(evaluation, current.as_policy(),
                                        config.eval_episodes, mix_seed(config.seed, eval_words),
                                        threads, false);
       const ReturnStats s = return_stats(evals);

@@ -9,7 +9,7 @@ namespace {
 struct Builder {
   std::vector<Eigen::VectorXd> obs, act;
   std::vector<int> steps, source;
-  std::vector<double> weights;
+  std::vector<double> weights, rewards;
   void add(const Trajectory& tr, const Eigen::VectorXd& w, int src) {
     for (int t = 0; t < tr.length(); ++t) {
       obs.push_back(tr.observations.col(t));
@@ -17,6 +17,7 @@ struct Builder {
       steps.push_back(t);
       source.push_back(src);
       weights.push_back(w[t]);
+      rewards.push_back(tr.rewards[t]);
     }
   }
   WeightedSample finish() const {
@@ -28,6 +29,7 @@ struct Builder {
     s.steps.resize(n);
     s.source.resize(n);
     s.weights.resize(n);
+    s.rewards.resize(n);
     for (Eigen::Index i = 0; i < n; ++i) {
       const auto k = static_cast<std::size_t>(i);
       s.observations.col(i) = obs[k];
@@ -35,6 +37,7 @@ struct Builder {
       s.steps[i] = steps[k];
       s.source[i] = source[k];
       s.weights[i] = weights[k];
+      s.rewards[i] = rewards[k];
     }
     return s;
   }
@@ -67,6 +70,10 @@ WeightedSample empirical_sample(std::span<const Trajectory> trajectories, int ho
   const double scale = 1.0 / (static_cast<double>(trajectories.size()) * horizon);
   for (const auto& tr : trajectories) b.add(tr, Eigen::VectorXd::Constant(tr.length(), scale), 1);
   return b.finish();
+}
+
+double estimated_return(const WeightedSample& sample, int horizon) {
+  return sample.weights.size() == 0 ? 0.0 : horizon * sample.weights.dot(sample.rewards);
 }
 
 Eigen::VectorXd state_action_moments(const WeightedSample& sample) {

@@ -16,21 +16,17 @@ std::uint64_t episode_seed(std::uint64_t base, std::uint64_t index) {
   return mix_seed(base, words);
 }
 
-Trajectory rollout(WalkerEnv& env, const Policy& policy, std::uint64_t seed, bool record) {
+Trajectory rollout(Environment& env, const Policy& policy, std::uint64_t seed, bool record) {
   Rng rng(seed);
-  const auto& spec = env.model().spec();
   std::vector<double> observations, actions, rewards;
-  if (record) {
-    const auto reserve = static_cast<std::size_t>(env.options().max_steps);
-    observations.reserve(reserve * static_cast<std::size_t>(spec.obs_dim));
-    actions.reserve(reserve * static_cast<std::size_t>(spec.act_dim));
-    rewards.reserve(reserve);
-  }
   Trajectory out;
   Eigen::VectorXd obs = env.reset(rng);
+  const auto obs_dim = obs.size();
+  Eigen::Index act_dim = 0;
   int length = 0;
   while (true) {
     const Eigen::VectorXd action = policy(obs);
+    act_dim = action.size();
     if (record) {
       observations.insert(observations.end(), obs.data(), obs.data() + obs.size());
       actions.insert(actions.end(), action.data(), action.data() + action.size());
@@ -46,8 +42,8 @@ Trajectory rollout(WalkerEnv& env, const Policy& policy, std::uint64_t seed, boo
     obs = env.observation();
   }
   if (record) {
-    out.observations = Eigen::Map<const Eigen::MatrixXd>(observations.data(), spec.obs_dim, length);
-    out.actions = Eigen::Map<const Eigen::MatrixXd>(actions.data(), spec.act_dim, length);
+    out.observations = Eigen::Map<const Eigen::MatrixXd>(observations.data(), obs_dim, length);
+    out.actions = Eigen::Map<const Eigen::MatrixXd>(actions.data(), act_dim, length);
     out.rewards = Eigen::Map<const Eigen::VectorXd>(rewards.data(), length);
   } else {
     out.rewards = Eigen::VectorXd::Zero(length);
@@ -81,14 +77,14 @@ void parallel_for(int n, int threads, const std::function<void(int, int)>& body)
   if (failure) std::rethrow_exception(failure);
 }
 
-std::vector<Trajectory> rollout_batch(const WalkerModel& model, const EnvOptions& options,
-                                      const Policy& policy, std::span<const std::uint64_t> seeds,
-                                      int threads, bool record) {
+std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const Policy& policy,
+                                      std::span<const std::uint64_t> seeds, int threads,
+                                      bool record) {
   const int n = static_cast<int>(seeds.size());
   std::vector<Trajectory> out(seeds.size());
   threads = std::max(1, std::min(threads, n));
-  std::vector<std::unique_ptr<WalkerEnv>> envs;
-  for (int w = 0; w < threads; ++w) envs.push_back(std::make_unique<WalkerEnv>(model, options));
+  std::vector<std::unique_ptr<Environment>> envs;
+  for (int w = 0; w < threads; ++w) envs.push_back(factory.make());
   parallel_for(n, threads, [&](int i, int worker) {
     out[static_cast<std::size_t>(i)] =
         rollout(*envs[static_cast<std::size_t>(worker)], policy, seeds[static_cast<std::size_t>(i)],
@@ -97,13 +93,12 @@ std::vector<Trajectory> rollout_batch(const WalkerModel& model, const EnvOptions
   return out;
 }
 
-std::vector<Trajectory> rollout_batch(const WalkerModel& model, const EnvOptions& options,
-                                      const Policy& policy, int n, std::uint64_t base,
-                                      int threads, bool record) {
+std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const Policy& policy,
+                                      int n, std::uint64_t base, int threads, bool record) {
   std::vector<std::uint64_t> seeds(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i)
     seeds[static_cast<std::size_t>(i)] = episode_seed(base, static_cast<std::uint64_t>(i));
-  return rollout_batch(model, options, policy, seeds, threads, record);
+  return rollout_batch(factory, policy, seeds, threads, record);
 }
 
 ReturnStats return_stats(std::span<const Trajectory> episodes) {

@@ -22,8 +22,10 @@ struct Series {
   // points_with_ci: markers joined by a line, with error bars; markers_with_ci:
   // the same without the line (Monte Carlo); line: an exact curve; fit_line:
   // dashed; reference_line: a theory slope, dotted; open_points: a large open
-  // circle around marked cells (e.g. saturated ones).
-  enum class Style { points_with_ci, markers_with_ci, line, fit_line, reference_line, open_points };
+  // circle around marked cells (e.g. saturated ones); dots: small filled
+  // points without error bars (scatter plots, phase portraits).
+  enum class Style { points_with_ci, markers_with_ci, line, fit_line, reference_line, open_points,
+                     dots };
   std::string label;   // gnuplot enhanced text; empty: not in the key
   std::string colour;  // "#rrggbb"
   Style style = Style::points_with_ci;

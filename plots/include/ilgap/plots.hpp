@@ -44,3 +44,16 @@ std::filesystem::path find_gnuplot();
 PlotReport plot_figures(const PlotOptions& options);
 
 }  // namespace ilgap
+
+namespace ilgap {
+
+// The phase portrait of a walker experiment (its phase.csv, written by
+// `ilgap walker compass experiment`): three panels of (angle, angular velocity)
+// for both legs — the demonstrations, BC's rollouts coloured by prefix weight,
+// and the replay estimate's sample (BC rollouts weighted by P_t, D2 by 1 - P_t).
+// Writes out/phase-portrait.EXT and its caption file; `title` heads the figure.
+// Throws InputError naming the file if phase.csv is missing or malformed.
+void plot_phase_portrait(const std::filesystem::path& phase_csv, const std::filesystem::path& out,
+                         ImageFormat format, const std::string& title, const std::string& command);
+
+}  // namespace ilgap

@@ -4,11 +4,12 @@
 // from the top-b of N antithetic random directions; during training the
 // per-step healthy bonus is subtracted from the reward ("survival-bonus shift").
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <vector>
 
-#include "ilgap/walkers/env.hpp"
+#include "ilgap/walkers/environment.hpp"
 #include "ilgap/walkers/linear_policy.hpp"
 
 namespace ilgap::walkers {
@@ -20,7 +21,7 @@ struct ArsConfig {
   double step_size = 0.02;  // alpha
   double noise = 0.03;      // nu
   double shift = 1.0;       // subtracted from each training reward
-  int eval_every = 10;      // iterations between evaluations (noise-free env)
+  int eval_every = 10;      // iterations between evaluations (in the evaluation factory)
   int eval_episodes = 10;
   double target_return = HUGE_VAL;  // stop once an evaluation reaches it
   double max_seconds = HUGE_VAL;    // wall-clock budget
@@ -46,7 +47,10 @@ struct ArsResult {
   std::vector<ArsLogEntry> log;
 };
 
-ArsResult train_ars(const WalkerModel& model, const EnvOptions& options, const ArsConfig& config,
+// Trains in `training`; evaluates (and picks the best policy) in `evaluation`,
+// usually the same task without action noise or initial shift.
+ArsResult train_ars(const EnvironmentFactory& training, const EnvironmentFactory& evaluation,
+                    const ArsConfig& config,
                     const std::function<void(const ArsLogEntry&)>& on_log = {});
 
 }  // namespace ilgap::walkers

@@ -2,6 +2,8 @@
 // Planar MuJoCo walkers (Hopper, Walker2d) with the rules of the Gym v4 tasks
 // (docs/walkers.md lists every difference). The model is immutable and shared
 // by threads; each thread simulates in its own WalkerEnv, which owns one mjData.
+// The task rules below are pure functions (task.cpp, no MuJoCo); WalkerModel,
+// WalkerEnv and MujocoWalker need MuJoCo (target ilgap_mujoco_walkers).
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -11,7 +13,7 @@
 #include <string>
 #include <string_view>
 
-#include "ilgap/rng.hpp"
+#include "ilgap/walkers/environment.hpp"
 
 struct mjModel_;
 struct mjData_;
@@ -86,25 +88,20 @@ class WalkerModel {
   std::unique_ptr<mjModel_, ModelDeleter> model_;
 };
 
-struct StepResult {
-  double reward = 0;
-  bool terminated = false;  // unhealthy after the step
-  bool truncated = false;   // reached max_steps while healthy
-};
-
 // One simulation workspace (one mjData) on a shared model.
-class WalkerEnv {
+// terminated = unhealthy after the step; truncated = reached max_steps while healthy.
+class WalkerEnv : public Environment {
  public:
   WalkerEnv(const WalkerModel& model, EnvOptions options);
 
   // Gym reset: init state + U(-c, c) noise (+ the velocity shift if enabled).
-  Eigen::VectorXd reset(Rng& rng);
+  Eigen::VectorXd reset(Rng& rng) override;
   // Applies clip(action + noise, -1, 1) for frame_skip physics steps.
-  StepResult step(const Eigen::VectorXd& action, Rng& rng);
+  StepResult step(const Eigen::VectorXd& action, Rng& rng) override;
   // Sets the state exactly (tests, diagnostics) and recomputes derived quantities.
   void set_state(std::span<const double> qpos, std::span<const double> qvel);
 
-  Eigen::VectorXd observation() const;
+  Eigen::VectorXd observation() const override;
   std::span<const double> qpos() const;
   std::span<const double> qvel() const;
   double dt() const { return dt_; }
@@ -119,5 +116,29 @@ class WalkerEnv {
   double dt_ = 0;
   int steps_ = 0;
 };
+
+// A MuJoCo task variant as an EnvironmentFactory: the shared model (which must
+// outlive it) and one set of options.
+class MujocoWalker : public EnvironmentFactory {
+ public:
+  MujocoWalker(const WalkerModel& model, EnvOptions options) : model_(&model), options_(options) {}
+  std::unique_ptr<Environment> make() const override;
+  int obs_dim() const override { return model_->obs_dim(); }
+  int act_dim() const override { return model_->act_dim(); }
+  int max_steps() const override { return options_.max_steps; }
+  const WalkerModel& model() const { return *model_; }
+  const EnvOptions& options() const { return options_; }
+
+ private:
+  const WalkerModel* model_;
+  EnvOptions options_;
+};
+
+// Steps per second of WalkerEnv::step against raw mj_step x frame_skip on the
+// same model with the same constant action (resetting when the walker falls).
+struct StepTiming {
+  double env_steps_per_second = 0, raw_steps_per_second = 0;
+};
+StepTiming time_env_step(const WalkerModel& model, int steps, std::uint64_t seed);
 
 }  // namespace ilgap::walkers

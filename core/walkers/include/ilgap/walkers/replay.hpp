@@ -19,6 +19,7 @@ struct WeightedSample {
   Eigen::VectorXi steps;         // t (0-based)
   Eigen::VectorXi source;        // 0 = replay rollout, 1 = D2
   Eigen::VectorXd weights;       // P_t / (N_rep H) or (1 - P_t) / (|D2| H)
+  Eigen::VectorXd rewards;       // r_t recorded with (s_t, a_t)
   double total_weight() const { return weights.sum(); }
 };
 
@@ -35,6 +36,9 @@ WeightedSample replay_estimate(std::span<const Trajectory> replay, std::span<con
 
 // Unweighted empirical estimate (1/|D| H) sum over D: the plain moment target.
 WeightedSample empirical_sample(std::span<const Trajectory> trajectories, int horizon);
+
+// The estimate of the expert's return, H sum_i w_i r_i (E^ applied to f = r).
+double estimated_return(const WeightedSample& sample, int horizon);
 
 // Moments sum_i w_i phi(s_i, a_i) with phi(s, a) = (s, a).
 Eigen::VectorXd state_action_moments(const WeightedSample& sample);

@@ -1,5 +1,5 @@
 #pragma once
-// Episodes of a policy in a walker, alone or as a parallel batch. Each episode
+// Episodes of a policy in any walker (environment.hpp), alone or as a parallel batch. Each episode
 // draws from its own stream (seeded by its own seed), and a batch stores
 // episode i at index i, so a batch is bit-identical for any thread count.
 
@@ -9,7 +9,7 @@
 #include <span>
 #include <vector>
 
-#include "ilgap/walkers/env.hpp"
+#include "ilgap/walkers/environment.hpp"
 
 namespace ilgap::walkers {
 
@@ -24,7 +24,7 @@ struct Trajectory {
   Eigen::MatrixXd actions;       // act_dim x T
   Eigen::VectorXd rewards;       // T
   double total_return = 0;
-  bool terminated = false;  // ended unhealthy before max_steps
+  bool terminated = false;  // failed before max_steps
   int length() const { return static_cast<int>(rewards.size()); }
 };
 
@@ -32,17 +32,16 @@ struct Trajectory {
 std::uint64_t episode_seed(std::uint64_t base, std::uint64_t index);
 
 // Runs one episode in env; record = false keeps only the return and length.
-Trajectory rollout(WalkerEnv& env, const Policy& policy, std::uint64_t seed, bool record = true);
+Trajectory rollout(Environment& env, const Policy& policy, std::uint64_t seed, bool record = true);
 
 // Episodes seeds[i] -> result[i], in parallel on `threads` threads, each with
-// its own WalkerEnv on the shared model.
-std::vector<Trajectory> rollout_batch(const WalkerModel& model, const EnvOptions& options,
-                                      const Policy& policy, std::span<const std::uint64_t> seeds,
-                                      int threads, bool record = true);
+// its own Environment from the factory.
+std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const Policy& policy,
+                                      std::span<const std::uint64_t> seeds, int threads,
+                                      bool record = true);
 // n episodes with seeds episode_seed(base, 0..n-1).
-std::vector<Trajectory> rollout_batch(const WalkerModel& model, const EnvOptions& options,
-                                      const Policy& policy, int n, std::uint64_t base,
-                                      int threads, bool record = true);
+std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const Policy& policy,
+                                      int n, std::uint64_t base, int threads, bool record = true);
 
 // Runs body(i, worker) for i in [0, n) on `threads` threads; worker in
 // [0, threads) identifies the calling thread (for per-thread workspaces).
@@ -52,16 +51,5 @@ struct ReturnStats {
   double mean = 0, stddev = 0, min = 0, max = 0, mean_length = 0;
 };
 ReturnStats return_stats(std::span<const Trajectory> episodes);
-
-}  // namespace ilgap::walkers
-
-namespace ilgap::walkers {
-
-// Steps per second of WalkerEnv::step against raw mj_step x frame_skip on the
-// same model with the same constant action (resetting when the walker falls).
-struct StepTiming {
-  double env_steps_per_second = 0, raw_steps_per_second = 0;
-};
-StepTiming time_env_step(const WalkerModel& model, int steps, std::uint64_t seed);
 
 }  // namespace ilgap::walkers

@@ -1,0 +1,83 @@
+#pragma once
+// The walker rate experiment: over N and many seeds, behaviour cloning's return
+// gap and the error of the replay estimate of the expert's return with each
+// membership oracle, against the plain empirical estimates from D and D2.
+// Generic over the environment interface (ilgap/walkers/environment.hpp).
+// Seed s's work depends only on (base seed, s), and results are stored by
+// index, so the output is bit-identical for any thread count.
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "ilgap/walkers/bc.hpp"
+#include "ilgap/walkers/environment.hpp"
+#include "ilgap/walkers/oracles.hpp"
+#include "ilgap/walkers/rollout.hpp"
+
+namespace ilgap {
+
+struct WalkerExperiment {
+  const walkers::EnvironmentFactory* expert_env = nullptr;   // demonstrations
+  const walkers::EnvironmentFactory* learner_env = nullptr;  // BC evaluation, replay rollouts
+  walkers::Policy expert;
+  std::array<walkers::OracleParams, 4> oracles{};  // indexed by OracleKind
+  walkers::PrefixRule rule = walkers::PrefixRule::running_average;
+  walkers::BcConfig bc;
+  int ensemble = 5;           // k
+  int n_rep = 50;             // BC rollouts in the replay estimate
+  int eval_episodes = 20;     // episodes per BC policy evaluation
+  int truth_episodes = 2000;  // expert episodes for J(pi^E)
+  double split = 0.5;         // |D1| = floor(split N) clamped to [1, N - 1]
+  std::vector<int> ns{4, 8, 16, 32};
+  int seeds = 200;
+  std::uint64_t base_seed = 0;
+  int threads = 1;
+  int bootstrap = 2000;       // replicates of the exponent fits
+};
+
+struct WalkerTrial {
+  int n = 0, n1 = 0, seed = 0;
+  double bc_return = 0;     // BC trained on all of D
+  double bc_d1_return = 0;  // BC trained on D1 (the replayed policy): mean of its N_rep rollouts
+  double value_d = 0;       // mean return of D
+  double value_d2 = 0;      // mean return of D2
+  std::array<double, 4> value_re{};     // H sum_i w_i r_i of the replay estimate, per oracle
+  std::array<double, 4> prefix_mean{};  // mean prefix weight on the BC rollouts, per oracle
+};
+
+struct WalkerExperimentResult {
+  double expert_return = 0, expert_return_std = 0;  // over truth_episodes in learner_env
+  std::vector<WalkerTrial> trials;                  // seed-major, then N in order
+  double seconds = 0;
+};
+
+WalkerExperimentResult run_walker_experiment(const WalkerExperiment& experiment);
+
+// One seed's data for the phase portrait: the demonstrations, BC's rollouts
+// (BC on D1) with their prefix weights under `oracle`, and the replay
+// estimate's weighted sample.
+struct PhaseData {
+  std::vector<walkers::Trajectory> demos, bc_rollouts, d2;
+  std::vector<Eigen::VectorXd> bc_prefix, d2_prefix;
+};
+PhaseData phase_data(const WalkerExperiment& experiment, int n, int seed,
+                     walkers::OracleKind oracle);
+
+// trials.csv, summary.json (expert return with CI; per metric and N the mean
+// with a 95% CI; fitted exponent of N with a bootstrap CI) and summary.md.
+// `config` is stamped into summary.json.
+nlohmann::json write_walker_results(const WalkerExperiment& experiment,
+                                    const WalkerExperimentResult& result,
+                                    const nlohmann::json& config,
+                                    const std::filesystem::path& out_dir);
+
+// phase.csv: panel,episode,t,weight,obs_0,...,obs_{d-1} (panel demos, bc or
+// d2; weight: the prefix weight P_t for bc, 1 - P_t for d2, 1 for demos).
+void write_phase_csv(const PhaseData& data, const std::filesystem::path& path);
+
+}  // namespace ilgap

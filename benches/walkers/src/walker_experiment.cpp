@@ -1,0 +1,261 @@
+#include "ilgap/walker_experiment.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <sstream>
+
+#include "ilgap/errors.hpp"
+#include "ilgap/fit.hpp"
+#include "ilgap/io.hpp"
+#include "ilgap/walkers/replay.hpp"
+
+namespace ilgap {
+
+namespace {
+
+namespace w = walkers;
+using nlohmann::json;
+
+enum class Stream : std::uint64_t { demos = 0xde305, bc = 0xbc, eval = 0xe7a1, ensemble = 0xe25,
+                                    rnd = 0x2d, replay = 0x4e9, truth = 0x7a7 };
+
+std::uint64_t stream(const WalkerExperiment& e, Stream tag, int seed, int n = 0) {
+  const std::array<std::uint64_t, 3> words{static_cast<std::uint64_t>(tag),
+                                           static_cast<std::uint64_t>(seed),
+                                           static_cast<std::uint64_t>(n)};
+  return mix_seed(e.base_seed, words);
+}
+
+int d1_size(const WalkerExperiment& e, int n) {
+  return std::clamp(static_cast<int>(std::floor(e.split * n)), 1, n - 1);
+}
+
+double mean_return(const std::vector<w::Trajectory>& episodes) {
+  return w::return_stats(episodes).mean;
+}
+
+void check(const WalkerExperiment& e) {
+  if (!e.expert_env || !e.learner_env || !e.expert) throw InputError("walker experiment: no environment or expert");
+  if (e.ns.empty() || e.seeds < 1) throw InputError("walker experiment: needs N values and seeds >= 1");
+  for (const int n : e.ns)
+    if (n < 2) throw InputError(fmt::format("walker experiment: N = {} (need N >= 2 to split)", n));
+  if (e.ensemble < 2 || e.n_rep < 1 || e.eval_episodes < 1 || e.truth_episodes < 2)
+    throw InputError("walker experiment: needs ensemble >= 2, n_rep, eval and truth episodes >= 1");
+}
+
+// The BC ensemble, RND regressor and oracle models of one (seed, N).
+struct Learners {
+  w::BcEnsemble ensemble;
+  w::RidgeRegressor rnd;
+};
+
+Learners train_learners(const WalkerExperiment& e, const std::vector<w::Trajectory>& d1, int seed,
+                        int n) {
+  Learners l;
+  l.ensemble = w::train_ensemble(d1, e.bc, e.ensemble, stream(e, Stream::ensemble, seed, n));
+  l.rnd = w::train_rnd(l.ensemble, d1, e.bc, stream(e, Stream::rnd, seed, n));
+  return l;
+}
+
+}  // namespace
+
+WalkerExperimentResult run_walker_experiment(const WalkerExperiment& e) {
+  check(e);
+  const auto start = std::chrono::steady_clock::now();
+  WalkerExperimentResult result;
+  const auto truth = w::rollout_batch(*e.learner_env, e.expert, e.truth_episodes,
+                                      stream(e, Stream::truth, 0), e.threads, false);
+  const w::ReturnStats truth_stats = w::return_stats(truth);
+  result.expert_return = truth_stats.mean;
+  result.expert_return_std = truth_stats.stddev;
+  const int max_n = *std::max_element(e.ns.begin(), e.ns.end());
+  const int horizon = e.learner_env->max_steps();
+  const std::size_t per_seed = e.ns.size();
+  result.trials.resize(per_seed * static_cast<std::size_t>(e.seeds));
+  w::parallel_for(e.seeds, e.threads, [&](int seed, int) {
+    const auto demos = w::rollout_batch(*e.expert_env, e.expert, max_n,
+                                        stream(e, Stream::demos, seed), 1, true);
+    for (std::size_t k = 0; k < per_seed; ++k) {
+      const int n = e.ns[k];
+      WalkerTrial& trial = result.trials[static_cast<std::size_t>(seed) * per_seed + k];
+      trial.n = n;
+      trial.seed = seed;
+      trial.n1 = d1_size(e, n);
+      const std::vector<w::Trajectory> d(demos.begin(), demos.begin() + n);
+      const std::vector<w::Trajectory> d1(d.begin(), d.begin() + trial.n1), d2(d.begin() + trial.n1, d.end());
+      const w::RidgeRegressor bc = w::RidgeRegressor::fit(
+          w::stack_observations(d), w::stack_actions(d), e.bc, stream(e, Stream::bc, seed, n));
+      trial.bc_return = mean_return(w::rollout_batch(*e.learner_env, bc.as_policy(), e.eval_episodes,
+                                                     stream(e, Stream::eval, seed, n), 1, false));
+      const Learners l = train_learners(e, d1, seed, n);
+      const w::OracleModels models{&l.ensemble, &l.rnd, &e.expert};
+      const auto replay = w::rollout_batch(*e.learner_env, l.ensemble.bc().as_policy(), e.n_rep,
+                                           stream(e, Stream::replay, seed, n), 1, true);
+      trial.bc_d1_return = mean_return(replay);
+      trial.value_d = mean_return(d);
+      trial.value_d2 = mean_return(d2);
+      for (const w::OracleKind kind : w::kAllOracles) {
+        const auto i = static_cast<std::size_t>(kind);
+        const w::WeightedSample sample =
+            w::replay_estimate(replay, d2, models, {kind, e.oracles[i], e.rule, horizon});
+        trial.value_re[i] = w::estimated_return(sample, horizon);
+        double total = 0;
+        Eigen::Index count = 0;
+        for (Eigen::Index j = 0; j < sample.weights.size(); ++j)
+          if (sample.source[j] == 0) total += sample.weights[j], ++count;
+        trial.prefix_mean[i] = count > 0 ? total * e.n_rep * horizon / static_cast<double>(count) : 0;
+      }
+    }
+  });
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+PhaseData phase_data(const WalkerExperiment& e, int n, int seed, w::OracleKind oracle) {
+  check(e);
+  PhaseData p;
+  const auto demos = w::rollout_batch(*e.expert_env, e.expert, n, stream(e, Stream::demos, seed), 1, true);
+  const int n1 = d1_size(e, n);
+  const std::vector<w::Trajectory> d1(demos.begin(), demos.begin() + n1);
+  p.demos = demos;
+  p.d2.assign(demos.begin() + n1, demos.end());
+  const Learners l = train_learners(e, d1, seed, n);
+  const w::OracleModels models{&l.ensemble, &l.rnd, &e.expert};
+  p.bc_rollouts = w::rollout_batch(*e.learner_env, l.ensemble.bc().as_policy(), e.n_rep,
+                                   stream(e, Stream::replay, seed, n), 1, true);
+  const auto i = static_cast<std::size_t>(oracle);
+  for (const auto& tr : p.bc_rollouts)
+    p.bc_prefix.push_back(w::prefix_weights(w::oracle_distances(oracle, models, tr.observations),
+                                            e.oracles[i], e.rule));
+  for (const auto& tr : p.d2)
+    p.d2_prefix.push_back(w::prefix_weights(w::oracle_distances(oracle, models, tr.observations),
+                                            e.oracles[i], e.rule));
+  return p;
+}
+
+namespace {
+
+struct Metric {
+  std::string name, description;
+  std::function<double(const WalkerTrial&)> value;
+};
+
+std::vector<Metric> metrics(double expert_return) {
+  std::vector<Metric> m{
+      {"bc_gap", "J(pi^E) - J(BC on D)",
+       [=](const WalkerTrial& t) { return expert_return - t.bc_return; }},
+      {"bc_d1_gap", "J(pi^E) - J(BC on D1)",
+       [=](const WalkerTrial& t) { return expert_return - t.bc_d1_return; }},
+      {"value_error_d", "|mean return of D - J(pi^E)|",
+       [=](const WalkerTrial& t) { return std::abs(t.value_d - expert_return); }},
+      {"value_error_d2", "|mean return of D2 - J(pi^E)|",
+       [=](const WalkerTrial& t) { return std::abs(t.value_d2 - expert_return); }}};
+  for (const w::OracleKind kind : w::kAllOracles) {
+    const auto i = static_cast<std::size_t>(kind);
+    m.push_back({fmt::format("value_error_re_{}", w::oracle_name(kind)),
+                 fmt::format("|replay estimate (M_{}) of the return - J(pi^E)|", w::oracle_name(kind)),
+                 [=](const WalkerTrial& t) { return std::abs(t.value_re[i] - expert_return); }});
+  }
+  return m;
+}
+
+}  // namespace
+
+json write_walker_results(const WalkerExperiment& e, const WalkerExperimentResult& r,
+                          const json& config, const std::filesystem::path& out_dir) {
+  std::filesystem::create_directories(out_dir);
+  std::ostringstream csv;
+  csv << "n,n1,seed,bc_return,bc_d1_return,value_d,value_d2";
+  for (const auto kind : w::kAllOracles) csv << ",value_re_" << w::oracle_name(kind);
+  for (const auto kind : w::kAllOracles) csv << ",prefix_mean_" << w::oracle_name(kind);
+  csv << '\n';
+  for (const auto& t : r.trials) {
+    csv << fmt::format("{},{},{},{:.17g},{:.17g},{:.17g},{:.17g}", t.n, t.n1, t.seed, t.bc_return,
+                       t.bc_d1_return, t.value_d, t.value_d2);
+    for (const double v : t.value_re) csv << fmt::format(",{:.17g}", v);
+    for (const double v : t.prefix_mean) csv << fmt::format(",{:.17g}", v);
+    csv << '\n';
+  }
+  write_file_atomically(out_dir / "trials.csv", csv.str());
+
+  const double sem = r.expert_return_std / std::sqrt(static_cast<double>(e.truth_episodes));
+  json summary = {{"config", config},
+                  {"expert_return",
+                   {{"mean", r.expert_return}, {"std", r.expert_return_std},
+                    {"ci95", {r.expert_return - 1.96 * sem, r.expert_return + 1.96 * sem}},
+                    {"episodes", e.truth_episodes}}},
+                  {"horizon", e.learner_env->max_steps()},
+                  {"seconds", r.seconds},
+                  {"metrics", json::object()}};
+  std::ostringstream md;
+  md << "# Walker experiment\n\n"
+     << fmt::format("Expert return J(pi^E) = {:.4f} (std {:.4f}, {} episodes). {} seeds per N; "
+                    "95% CIs (normal for means, percentile bootstrap for exponents).\n\n",
+                    r.expert_return, r.expert_return_std, e.truth_episodes, e.seeds)
+     << "| metric | N | mean | 95% CI |\n|---|---|---|---|\n";
+  std::ostringstream fits;
+  fits << "\n| metric | fitted exponent of N | 95% CI | cells used |\n|---|---|---|---|\n";
+  const int horizon = e.learner_env->max_steps();
+  for (const Metric& m : metrics(r.expert_return)) {
+    json entry = {{"description", m.description}, {"by_n", json::array()}};
+    std::vector<CellSamples> cells;
+    for (const int n : e.ns) {
+      CellSamples cell{static_cast<double>(n), static_cast<double>(horizon), {}};
+      for (const auto& t : r.trials)
+        if (t.n == n) cell.values.push_back(m.value(t));
+      const MeanEstimate est = mean_with_ci(cell.values);
+      entry["by_n"].push_back({{"n", n}, {"mean", est.mean}, {"ci95", {est.ci.lower, est.ci.upper}}});
+      md << fmt::format("| {} | {} | {:.4g} | [{:.4g}, {:.4g}] |\n", m.name, n, est.mean, est.ci.lower,
+                        est.ci.upper);
+      cells.push_back(std::move(cell));
+    }
+    try {
+      const ExponentFit fit = fit_exponents(cells, e.bootstrap, e.base_seed ^ 0xf17ULL);
+      entry["fit"] = {{"alpha", fit.alpha},
+                      {"alpha_ci95", {fit.alpha_ci.lower, fit.alpha_ci.upper}},
+                      {"constant", fit.constant},
+                      {"cells_used", fit.cells_used}};
+      fits << fmt::format("| {} | {:.3f} | [{:.3f}, {:.3f}] | {} |\n", m.name, fit.alpha,
+                          fit.alpha_ci.lower, fit.alpha_ci.upper, fit.cells_used);
+    } catch (const std::invalid_argument& error) {
+      entry["fit"] = {{"error", error.what()}};
+      fits << fmt::format("| {} | — | — | {} |\n", m.name, error.what());
+    }
+    summary["metrics"][m.name] = entry;
+  }
+  md << fits.str();
+  md << fmt::format("\nRun time {:.1f} s. Configuration: `{}`\n", r.seconds, config.dump());
+  write_file_atomically(out_dir / "summary.json", summary.dump(1) + "\n");
+  write_file_atomically(out_dir / "summary.md", md.str());
+  return summary;
+}
+
+void write_phase_csv(const PhaseData& data, const std::filesystem::path& path) {
+  std::ostringstream csv;
+  const auto dim = data.demos.empty() ? 0 : data.demos.front().observations.rows();
+  csv << "panel,episode,t,weight";
+  for (Eigen::Index i = 0; i < dim; ++i) csv << ",obs_" << i;
+  csv << '\n';
+  const auto emit = [&](const char* panel, const std::vector<w::Trajectory>& eps,
+                        const std::vector<Eigen::VectorXd>* weights, bool complement) {
+    for (std::size_t k = 0; k < eps.size(); ++k)
+      for (int t = 0; t < eps[k].length(); ++t) {
+        double weight = 1;
+        if (weights) weight = (*weights)[k][t];
+        if (complement) weight = 1 - weight;
+        csv << fmt::format("{},{},{},{:.6g}", panel, k, t, weight);
+        for (Eigen::Index i = 0; i < dim; ++i) csv << fmt::format(",{:.9g}", eps[k].observations(i, t));
+        csv << '\n';
+      }
+  };
+  emit("demos", data.demos, nullptr, false);
+  emit("bc", data.bc_rollouts, &data.bc_prefix, false);
+  emit("d2", data.d2, &data.d2_prefix, true);
+  write_file_atomically(path, csv.str());
+}
+
+}  // namespace ilgap
