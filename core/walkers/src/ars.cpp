@@ -53,7 +53,10 @@ ArsResult train_ars(const EnvironmentFactory& training, const EnvironmentFactory
   std::vector<std::unique_ptr<Environment>> envs;
   for (int w = 0; w < threads; ++w) envs.push_back(training.make());
 
-  LinearPolicy current = LinearPolicy::zeros(obs_dim, act_dim);
+  LinearPolicy current = config.initial ? *config.initial : LinearPolicy::zeros(obs_dim, act_dim);
+  if (current.weights.rows() != act_dim || current.weights.cols() != obs_dim ||
+      current.mean.size() != obs_dim || current.stddev.size() != obs_dim)
+    throw InputError("ARS: the initial policy's dimensions do not match the environment");
   RunningStats stats(obs_dim);
   ArsResult result;
   result.best = current;
@@ -118,12 +121,14 @@ ArsResult train_ars(const EnvironmentFactory& training, const EnvironmentFactory
     }
     if (sigma_r > 1e-12) current.weights += config.step_size / (config.top * sigma_r) * step;
     // V2: the next iteration normalises with the statistics of every state seen so far.
-    current.mean = stats.mean;
-    current.stddev = stats.stddev();
+    if (config.normalise) {
+      current.mean = stats.mean;
+      current.stddev = stats.stddev();
+    }
     result.iterations = iteration;
 
     const bool last = iteration == config.iterations || elapsed() > config.max_seconds;
-    if (iteration % config.eval_every == 0 || last) {
+    if (config.eval_episodes > 0 && (iteration % config.eval_every == 0 || last)) {
       const std::array<std::uint64_t, 2> eval_words{0x6576616cULL /* "eval" */,
                                                     static_cast<std::uint64_t>(iteration)};
       const auto evals = rollout_batch(evaluation, current.as_policy(),
@@ -143,6 +148,7 @@ ArsResult train_ars(const EnvironmentFactory& training, const EnvironmentFactory
     }
     if (last) break;
   }
+  result.last = current;
   result.seconds = elapsed();
   return result;
 }

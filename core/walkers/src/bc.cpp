@@ -23,7 +23,7 @@ FeatureMap FeatureMap::fit(FeatureKind kind, const Eigen::MatrixXd& states, int 
                    .matrix();
   for (Eigen::Index i = 0; i < map.stddev.size(); ++i)
     if (!(map.stddev[i] > 1e-8)) map.stddev[i] = 1.0;
-  if (kind == FeatureKind::fourier) {
+  if (kind != FeatureKind::linear) {
     const auto d = states.rows();
     const double ell = lengthscale > 0 ? lengthscale : std::sqrt(static_cast<double>(d));
     Rng rng(seed);
@@ -38,16 +38,21 @@ FeatureMap FeatureMap::fit(FeatureKind kind, const Eigen::MatrixXd& states, int 
 }
 
 int FeatureMap::dim() const {
-  return static_cast<int>(mean.size() + 1 + (kind == FeatureKind::fourier ? phase.size() : 0));
+  switch (kind) {
+    case FeatureKind::linear: return static_cast<int>(mean.size() + 1);
+    case FeatureKind::fourier: return static_cast<int>(mean.size() + 1 + phase.size());
+    case FeatureKind::bounded_fourier: return static_cast<int>(1 + phase.size());
+  }
+  return 0;
 }
 
 Eigen::VectorXd FeatureMap::operator()(const Eigen::VectorXd& obs) const {
   Eigen::VectorXd phi(dim());
-  const auto d = mean.size();
+  const auto d = kind == FeatureKind::bounded_fourier ? 0 : mean.size();
   const Eigen::VectorXd z = (obs - mean).cwiseQuotient(stddev);
   phi.head(d) = z;
   phi[d] = 1.0;
-  if (kind == FeatureKind::fourier) {
+  if (kind != FeatureKind::linear) {
     const double scale = std::sqrt(2.0 / static_cast<double>(phase.size()));
     phi.tail(phase.size()) = scale * (omega * z + phase).array().cos().matrix();
   }

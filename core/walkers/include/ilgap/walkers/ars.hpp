@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "ilgap/walkers/environment.hpp"
@@ -22,11 +23,17 @@ struct ArsConfig {
   double noise = 0.03;      // nu
   double shift = 1.0;       // subtracted from each training reward
   int eval_every = 10;      // iterations between evaluations (in the evaluation factory)
-  int eval_episodes = 10;
+  int eval_episodes = 10;   // 0: no evaluation (best stays the initial policy)
   double target_return = HUGE_VAL;  // stop once an evaluation reaches it
   double max_seconds = HUGE_VAL;    // wall-clock budget
   int threads = 1;
   std::uint64_t seed = 0;
+  // Warm start (e.g. from BC): the first iterate, normalisation included.
+  std::optional<LinearPolicy> initial;
+  // V2 (true): normalise by the running statistics of the visited states, which
+  // replace the initial normalisation after the first iteration. V1 (false):
+  // keep the initial normalisation fixed.
+  bool normalise = true;
 };
 
 struct ArsLogEntry {
@@ -38,6 +45,7 @@ struct ArsLogEntry {
 
 struct ArsResult {
   LinearPolicy best;    // the best evaluated policy (with its normalisation)
+  LinearPolicy last;    // the last iterate
   double best_return = 0;
   int best_iteration = 0;
   long long best_env_steps = 0;

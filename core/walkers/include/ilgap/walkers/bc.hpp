@@ -14,6 +14,7 @@ namespace ilgap::walkers {
 enum class FeatureKind {
   linear,   // (z, 1) with z = (s - mean) / std
   fourier,  // (z, 1, sqrt(2/D) cos(Omega z + b)): linear plus D random Fourier features
+  bounded_fourier,  // (1, sqrt(2/D) cos(Omega z + b)): |phi|^2 <= 3 (the game's discriminator)
 };
 
 // Observation -> feature vector; the normalisation is fitted on training states.

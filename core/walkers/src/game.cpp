@@ -1,0 +1,99 @@
+#include "ilgap/walkers/game.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "ilgap/errors.hpp"
+#include "ilgap/walkers/environment_maps.hpp"
+
+namespace ilgap::walkers {
+
+namespace {
+
+enum class GameStream : std::uint64_t { features = 0x9f, ars = 0xa25, rollouts = 0x2011 };
+
+std::uint64_t game_stream(std::uint64_t seed, GameStream tag, int round = 0) {
+  const std::array<std::uint64_t, 2> words{static_cast<std::uint64_t>(tag),
+                                           static_cast<std::uint64_t>(round)};
+  return mix_seed(seed, words);
+}
+
+struct Measurement {
+  Eigen::VectorXd gap;  // mu_pi - mu^
+  double true_return = 0;
+};
+
+}  // namespace
+
+GameResult play_moment_game(const EnvironmentFactory& env, const RidgeRegressor& start,
+                            const WeightedSample& target, const GameConfig& config) {
+  if (config.rounds < 0 || config.ars_iterations < 1 || config.rollouts < 1)
+    throw InputError("moment game: needs rounds >= 0, ars_iterations >= 1, rollouts >= 1");
+  if (target.weights.size() == 0) throw InputError("moment game: empty target");
+  const int horizon = env.max_steps();
+  const MomentFeatures features = MomentFeatures::fit(
+      target, config.n_features, config.lengthscale, game_stream(config.seed, GameStream::features));
+  const Eigen::VectorXd target_moments = feature_moments(features, target);
+
+  // The current policy's rollouts (the same seeds every round: common random
+  // numbers make the rounds' IPM values comparable).
+  const auto measure = [&](const RidgeRegressor& policy) {
+    const auto episodes = rollout_batch(env, policy.as_policy(), config.rollouts,
+                                        game_stream(config.seed, GameStream::rollouts),
+                                        config.threads, true);
+    return Measurement{feature_moments(features, empirical_sample(episodes, horizon)) - target_moments,
+                       return_stats(episodes).mean};
+  };
+
+  GameResult result;
+  result.policy = start;
+  result.last = start;
+  BallAscent discriminator(Eigen::VectorXd::Zero(features.dim()), 0.0, config.optimistic);
+  const int p = start.features.dim();
+  const ObservationFeatures player_features = [&start](const Eigen::VectorXd& s) {
+    return start.features(s);
+  };
+  LinearPolicy player{Eigen::VectorXd::Zero(p), Eigen::VectorXd::Ones(p), start.coef};
+  long long env_steps = 0;
+  double best_ipm = HUGE_VAL;
+  for (int round = 0; round <= config.rounds; ++round) {
+    const Eigen::VectorXd w = discriminator.play();
+    if (round > 0) {
+      // The policy player: ARS on -w . phi from the current iterate, in BC's class.
+      const RewardMap game_env(env, [&features, w](const Eigen::VectorXd& s, const Eigen::VectorXd& a) {
+        return -w.dot(features(s, a));
+      });
+      const ObservationMap player_env(game_env, player_features, p);
+      ArsConfig ars;
+      ars.iterations = config.ars_iterations;
+      ars.directions = config.directions;
+      ars.top = config.top;
+      ars.step_size = config.step_size;
+      ars.noise = config.noise;
+      ars.shift = 0;
+      ars.eval_episodes = 0;
+      ars.threads = config.threads;
+      ars.seed = game_stream(config.seed, GameStream::ars, round);
+      ars.initial = player;
+      ars.normalise = false;
+      const ArsResult trained = train_ars(player_env, player_env, ars);
+      player = trained.last;
+      env_steps += trained.env_steps;
+      result.last.coef = player.weights;
+    }
+    const Measurement m = measure(result.last);
+    const double ipm = m.gap.norm();
+    if (round == 0) discriminator.set_step(config.discriminator_step / std::max(ipm, 1e-12));
+    discriminator.update(m.gap);
+    result.curve.push_back({round, env_steps, ipm, m.true_return, w.norm()});
+    if (ipm < best_ipm) {
+      best_ipm = ipm;
+      result.policy = result.last;
+      result.policy_round = round;
+    }
+  }
+  return result;
+}
+
+}  // namespace ilgap::walkers
