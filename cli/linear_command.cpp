@@ -1,5 +1,6 @@
 // ilgap linear {instance,run,sweep}: the linear-expert setting (docs/linear.md).
 #include <iostream>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -137,20 +138,26 @@ void add_linear_command(CLI::App& app) {
 
   struct SweepOptions {
     std::string config;
-    std::filesystem::path out;
+    SweepRunOptions run;
     int trials = 0;
     bool quiet = false;
   };
   auto so = std::make_shared<SweepOptions>();
   const std::filesystem::path preset_dir = std::filesystem::path(ILGAP_PRESET_DIR) / "linear";
   auto* sweep = linear->add_subcommand(
-      "sweep", "Run a linear sweep over N, d and H; writes trials.csv, summary.json, summary.md");
+      "sweep", "Run a linear sweep over N, d and H; writes trials.csv, timings.csv, summary.json "
+               "and summary.md");
   sweep->add_option("config", so->config,
                     "Preset in benches/sweeps/linear (e.g. linear-quick) or a JSON file")
       ->required();
-  sweep->add_option("--out,-o", so->out, "Output directory")->required();
+  sweep->add_option("--out,-o", so->run.out, "Output directory")->required();
   sweep->add_option("--trials", so->trials, "Trials per cell (overrides the configuration)")
       ->check(CLI::PositiveNumber);
+  sweep->add_option("--threads,-j", so->run.threads, "Worker threads (results do not depend on it)")
+      ->default_val(std::max(1u, std::thread::hardware_concurrency()))
+      ->check(CLI::PositiveNumber);
+  sweep->add_flag("--resume", so->run.resume,
+                  "Continue an interrupted sweep in --out (skips trials already written)");
   sweep->add_flag("--quiet,-q", so->quiet, "No progress on stderr");
   sweep->callback([so, preset_dir] {
     const auto path = resolve_preset(so->config, preset_dir);
@@ -159,8 +166,12 @@ void add_linear_command(CLI::App& app) {
       config.trials = so->trials;
       config.document["trials"] = so->trials;
     }
-    run_linear_sweep(config, so->out, so->quiet ? nullptr : &std::cerr);
-    std::cout << read_text_file(so->out / "summary.md");
+    so->run.progress = !so->quiet;
+    const SweepReport report = run_linear_sweep(config, so->run);
+    std::cout << read_text_file(so->run.out / "summary.md");
+    std::cerr << fmt::format(
+        "ilgap linear sweep {}: {} trials ({} resumed) in {:.1f} s; results in {}\n", config.name,
+        report.trials, report.trials_resumed, report.seconds, so->run.out.string());
   });
 }
 

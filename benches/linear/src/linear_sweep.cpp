@@ -1,8 +1,8 @@
-// Linear sweeps: configuration, the trial loop and trials.csv (linear_sweep.hpp).
+// Linear sweeps: configuration, the trials and the run (linear_sweep.hpp).
 #include "ilgap/linear_sweep.hpp"
 
 #include <chrono>
-#include <ostream>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -10,7 +10,9 @@
 #include "ilgap/io.hpp"
 #include "ilgap/json_fields.hpp"
 #include "ilgap/linear_theory.hpp"
+#include "ilgap/progress.hpp"
 #include "ilgap/rng.hpp"
+#include "ilgap/sweep_runner.hpp"
 
 namespace ilgap {
 namespace {
@@ -57,10 +59,6 @@ MarginOracleOptions parse_epsilon(const nlohmann::json& value, const JsonLocatio
         fmt::format("expected \"exact\", \"fixed\" or \"bound\", got \"{}\"", rule));
   }
   return o;
-}
-
-std::string optional_number(const std::optional<double>& value) {
-  return value ? fmt::format("{:.17g}", *value) : std::string();
 }
 
 }  // namespace
@@ -133,81 +131,165 @@ LinearSweepConfig parse_linear_sweep_config(const nlohmann::json& document,
   return c;
 }
 
-std::vector<LinearTrialRow> run_linear_sweep(const LinearSweepConfig& config,
-                                             const std::filesystem::path& out_dir,
-                                             std::ostream* log) {
-  std::vector<LinearTrialRow> rows;
+namespace {
+
+constexpr const char* kTimingsHeader = "dimension,horizon,n,trial,seconds";
+
+// Everything the trials of one (grid, d, H) share, built once and then read-only.
+struct LinearCell {
+  LinearMDP mdp;
+  Occupancy expert;
+  std::string identity;  // names the trial's random stream
+  std::vector<int> n;
+};
+
+struct LinearTask {
+  std::size_t cell;
+  int n, trial;
+};
+
+std::vector<LinearCell> linear_cells(const LinearSweepConfig& config) {
+  std::vector<LinearCell> cells;
   for (const auto& grid : config.grids)
     for (const int d : grid.dimensions)
       for (const int H : grid.horizons) {
         LinearInstanceParameters p = config.instance;
         p.dimension = d;
         p.horizon = H;
-        const LinearMDP mdp = build_linear_mdp(linear_instance(p));
-        const Occupancy expert = linear_occupancy(mdp, linear_expert_policy(mdp));
-        std::optional<LinearMatchingLp> lp;
-        if (config.options.solve_lp) lp.emplace(mdp);
-        const std::string identity = fmt::format("{}-d{}", mdp.name(), d);
-        const auto cell_start = std::chrono::steady_clock::now();
-        for (const int n : grid.n)
-          for (int trial = 0; trial < config.trials; ++trial) {
-            const auto start = std::chrono::steady_clock::now();
-            LinearTrialRow row;
-            row.dimension = d;
-            row.horizon = H;
-            row.n = n;
-            row.trial = trial;
-            row.seed = trial_seed(config.seed, identity, n, H, trial);
-            Rng rng(row.seed);
-            const Dataset data = sample_linear_dataset(mdp, n, rng);
-            row.outcome = run_linear_estimators(mdp, expert, data, config.options,
-                                                lp ? &*lp : nullptr);
-            std::vector<double> margins, weights;
-            for (int s = 0; s < mdp.good_states(); ++s) {
-              margins.push_back(linear_margin(mdp, 0, s, row.outcome.bc_d1.at(0).theta));
-              weights.push_back(mdp.initial()(s));
-            }
-            row.weak_margin_mu = measured_weak_margin(margins, weights, config.margin_floor);
-            row.outcome.bc_d1 = {};  // not needed past this point
-            row.seconds =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            rows.push_back(std::move(row));
-          }
-        if (log)
-          *log << fmt::format("linear sweep {}: d = {}, H = {} done in {:.1f} s\n", config.name,
-                              d, H,
-                              std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                                            cell_start)
-                                  .count())
-               << std::flush;
+        LinearMDP mdp = build_linear_mdp(linear_instance(p));
+        Occupancy expert = linear_occupancy(mdp, linear_expert_policy(mdp));
+        std::string identity = fmt::format("{}-d{}", mdp.name(), d);
+        cells.push_back({std::move(mdp), std::move(expert), std::move(identity), grid.n});
       }
-  std::filesystem::create_directories(out_dir);
-  const nlohmann::json summary = summarise_linear_sweep(config, rows);
-  write_file_atomically(out_dir / "trials.csv", linear_trials_csv(rows));
-  write_file_atomically(out_dir / "summary.json", summary.dump(2) + "\n");
-  write_file_atomically(out_dir / "summary.md", linear_summary_markdown(summary));
-  return rows;
+  return cells;
 }
 
-std::string linear_trials_csv(const std::vector<LinearTrialRow>& rows) {
-  std::string out =
-      "dimension,horizon,n,trial,seed,bc_gap,bc_parameter_error,bc_angle,bc_disagreement,"
-      "re_estimation_error,re_gap,re_objective,re_unmasked,re_epsilon,re_parameter_error,"
-      "re_agreement_violations,mm_estimation_error,mm_gap,mm_objective,weak_margin_mu,seconds,"
-      "re_estimation_error_l2,mm_estimation_error_l2\n";
-  for (const auto& r : rows) {
-    const auto& o = r.outcome;
-    out += fmt::format(
-        "{},{},{},{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{:.17g},{:.17g},{:.17g},"
-        "{:.17g},{:.17g},{},{},{:.17g},{:.3f},{:.17g},{:.17g}\n",
-        r.dimension, r.horizon, r.n, r.trial, r.seed, o.bc_gap, o.bc_parameter_error, o.bc_angle,
-        o.bc_disagreement, o.re_estimation_error, optional_number(o.re_gap),
-        optional_number(o.re_objective), o.re_unmasked, o.re_epsilon, o.re_parameter_error,
-        o.re_agreement_violations, o.mm_estimation_error, optional_number(o.mm_gap),
-        optional_number(o.mm_objective), r.weak_margin_mu, r.seconds, o.re_estimation_error_l2,
-        o.mm_estimation_error_l2);
+// Canonical order: cell by cell, then N as listed, then trials.
+std::vector<LinearTask> linear_tasks(const std::vector<LinearCell>& cells, int trials) {
+  std::vector<LinearTask> tasks;
+  for (std::size_t c = 0; c < cells.size(); ++c)
+    for (const int n : cells[c].n)
+      for (int k = 0; k < trials; ++k) tasks.push_back({c, n, k});
+  return tasks;
+}
+
+LinearTrialRow run_linear_trial(const LinearSweepConfig& config, const LinearCell& cell,
+                                const LinearTask& task) {
+  const LinearMDP& mdp = cell.mdp;
+  LinearTrialRow row;
+  row.dimension = mdp.dimension();
+  row.horizon = mdp.horizon();
+  row.n = task.n;
+  row.trial = task.trial;
+  row.seed = trial_seed(config.seed, cell.identity, task.n, mdp.horizon(), task.trial);
+  Rng rng(row.seed);
+  const Dataset data = sample_linear_dataset(mdp, task.n, rng);
+  // A fresh LP per trial: the solution must not depend on which trials a
+  // thread solved before (warm starts could pick another optimal vertex).
+  std::optional<LinearMatchingLp> lp;
+  if (config.options.solve_lp) lp.emplace(mdp);
+  row.outcome = run_linear_estimators(mdp, cell.expert, data, config.options, lp ? &*lp : nullptr);
+  std::vector<double> margins, weights;
+  for (int s = 0; s < mdp.good_states(); ++s) {
+    margins.push_back(linear_margin(mdp, 0, s, row.outcome.bc_d1.at(0).theta));
+    weights.push_back(mdp.initial()(s));
   }
-  return out;
+  row.weak_margin_mu = measured_weak_margin(margins, weights, config.margin_floor);
+  row.outcome.bc_d1 = {};
+  return row;
+}
+
+// The number of leading tasks whose rows trials.csv holds complete and in
+// order, and the bytes they take (header included); InputError at a row of
+// another sweep or position.
+struct LinearPrefix {
+  std::size_t trials = 0, bytes = 0;
+  bool torn_header = false;
+};
+LinearPrefix scan_linear_prefix(const std::filesystem::path& path,
+                                const std::vector<LinearCell>& cells,
+                                const std::vector<LinearTask>& tasks) {
+  const std::string text = read_text_file(path);
+  const std::string header = linear_trials_header() + "\n";
+  if (text.compare(0, header.size(), header) != 0) {
+    if (header.compare(0, text.size(), text) == 0) return {0, 0, true};
+    throw InputError(fmt::format("{}: line 1: not a linear trials.csv header", path.string()));
+  }
+  LinearPrefix prefix{0, header.size(), false};
+  while (prefix.trials < tasks.size()) {
+    const auto newline = text.find('\n', prefix.bytes);
+    if (newline == std::string::npos) break;  // a torn last row: that trial runs again
+    const std::size_t line_number = prefix.trials + 2;
+    const LinearTrialRow row = parse_linear_trial_row(
+        text.substr(prefix.bytes, newline - prefix.bytes), path.string(), line_number);
+    const auto& task = tasks[prefix.trials];
+    const auto& mdp = cells[task.cell].mdp;
+    if (row.dimension != mdp.dimension() || row.horizon != mdp.horizon() || row.n != task.n ||
+        row.trial != task.trial)
+      throw InputError(fmt::format("{}: line {}: row does not belong to this sweep at this "
+                                   "position; use a new --out directory",
+                                   path.string(), line_number));
+    prefix.bytes = newline + 1;
+    ++prefix.trials;
+  }
+  return prefix;
+}
+
+}  // namespace
+
+SweepReport run_linear_sweep(const LinearSweepConfig& config, const SweepRunOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  if (options.shard) throw InputError("linear sweeps run whole: --shard is not supported");
+  open_sweep_directory(options.out, options.resume);
+  stamp_or_check(options.out, config.document, std::nullopt);
+  const std::vector<LinearCell> cells = linear_cells(config);
+  const std::vector<LinearTask> tasks = linear_tasks(cells, config.trials);
+
+  const auto trials_path = options.out / "trials.csv", timings_path = options.out / "timings.csv";
+  std::size_t done = 0;
+  if (std::filesystem::exists(trials_path)) {
+    const LinearPrefix prefix = scan_linear_prefix(trials_path, cells, tasks);
+    keep_file_prefix(trials_path, prefix.bytes, prefix.torn_header, linear_trials_header());
+    done = prefix.trials;
+    keep_rows(timings_path, done, kTimingsHeader);
+  } else {
+    write_file_atomically(trials_path, linear_trials_header() + "\n");
+    write_file_atomically(timings_path, std::string(kTimingsHeader) + "\n");
+  }
+  SweepReport report{tasks.size(), done, 0.0, 0.0};
+
+  struct Timed {
+    LinearTrialRow row;
+    double seconds = 0;
+  };
+  AppendFile trials_file(trials_path), timings_file(timings_path);
+  PeriodicSync sync({&trials_file, &timings_file});
+  Progress progress("linear " + config.name, tasks.size(), done, options.progress);
+  report.busy_seconds = run_in_order<Timed>(
+      done, tasks.size(), options.threads,
+      [&](std::size_t i) {
+        const auto trial_start = std::chrono::steady_clock::now();
+        LinearTrialRow row = run_linear_trial(config, cells[tasks[i].cell], tasks[i]);
+        return Timed{std::move(row), std::chrono::duration<double>(
+                                         std::chrono::steady_clock::now() - trial_start)
+                                         .count()};
+      },
+      [&](std::size_t i, Timed& result) {
+        const auto& r = result.row;
+        trials_file.append(format_linear_trial_row(r));
+        timings_file.append(
+            fmt::format("{},{},{},{},{:.3f}\n", r.dimension, r.horizon, r.n, r.trial, result.seconds));
+        sync.sync_if_due();
+        progress.update(i + 1);
+      });
+  sync.sync();
+  progress.finish(tasks.size());
+
+  const nlohmann::json summary = summarise_linear_sweep(config, read_linear_trials(trials_path));
+  write_file_atomically(options.out / "summary.json", summary.dump(2) + "\n");
+  write_file_atomically(options.out / "summary.md", linear_summary_markdown(summary));
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return report;
 }
 
 }  // namespace ilgap

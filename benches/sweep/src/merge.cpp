@@ -13,6 +13,7 @@
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/summary.hpp"
+#include "ilgap/sweep_runner.hpp"
 #include "ilgap/trials_file.hpp"
 #include "sweep_files.hpp"
 
@@ -41,8 +42,8 @@ std::vector<ShardDirectory> read_shard_stamps(const std::vector<fs::path>& dirs)
   if (dirs.empty()) throw InputError("merge: no shard directories given");
   std::vector<ShardDirectory> shards;
   for (const auto& dir : dirs) {
-    json stamp = detail::read_stamp(dir);
-    const auto shard = detail::stamp_shard(stamp, dir);
+    json stamp = read_stamp(dir);
+    const auto shard = stamp_shard(stamp, dir);
     if (!shard)
       throw InputError(fmt::format("{}: not a shard (sweep.json names no shard); a whole sweep "
                                    "needs no merge",
@@ -243,10 +244,10 @@ MergeReport merge_shards(const std::vector<fs::path>& shard_dirs, const fs::path
   if (error || !fs::is_directory(out))
     throw InputError(fmt::format("{}: cannot create the output directory: {}", out.string(),
                                  error.message()));
-  if (fs::exists(out / "sweep.json") && detail::stamp_shard(detail::read_stamp(out), out))
+  if (fs::exists(out / "sweep.json") && stamp_shard(read_stamp(out), out))
     throw InputError(fmt::format("merge: --out {} holds a shard; choose another directory",
                                  out.string()));
-  detail::stamp_or_check(out, config, std::nullopt);
+  stamp_or_check(out, config.document, std::nullopt);
   write_file_atomically(out / "trials.csv", trials);
   write_file_atomically(out / "timings.csv", timings);
   write_file_atomically(out / "failures.csv", failures);

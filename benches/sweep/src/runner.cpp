@@ -1,22 +1,13 @@
-// The sweep driver: a pool of workers computes trials in any order; one writer
-// appends them to trials.csv strictly in canonical order, one trial's rows per
-// write, so the file is always a prefix of the uninterrupted run's file. A
-// shard runs the same way over its own trials (still in canonical order).
-// Trials whose LP fails go to failures.csv, in the same order, and the sweep
-// goes on. Both files are fsynced every second (and at the end), so a power
-// cut loses at most the last second of trials.
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <atomic>
-#include <cerrno>
-#include <condition_variable>
-#include <cstring>
-#include <map>
+// The tabular sweep driver: through run_in_order (sweep_runner.hpp) a pool of
+// workers computes trials in any order and one writer appends them to
+// trials.csv strictly in canonical order, one trial's rows per write, so the
+// file is always a prefix of the uninterrupted run's file. A shard runs the
+// same way over its own trials (still in canonical order). Trials whose LP
+// fails go to failures.csv, in the same order, and the sweep goes on. The
+// files are fsynced every second (and at the end), so a power cut loses at
+// most the last second of trials.
 #include <optional>
-#include <mutex>
 #include <set>
-#include <thread>
 
 #include <fmt/format.h>
 
@@ -26,6 +17,7 @@
 #include "ilgap/summary.hpp"
 #include "ilgap/sweep.hpp"
 #include "ilgap/sweep_partition.hpp"
+#include "ilgap/sweep_runner.hpp"
 #include "ilgap/trials_file.hpp"
 #include "sweep_files.hpp"
 #include "trial.hpp"
@@ -34,9 +26,6 @@ namespace ilgap {
 namespace {
 
 namespace fs = std::filesystem;
-
-// trials.csv and failures.csv reach the disk at least this often.
-constexpr auto kSyncInterval = std::chrono::seconds(1);
 
 using detail::Task;
 using detail::TrialKey;
@@ -50,28 +39,8 @@ std::size_t recover_prefix(const fs::path& path, const std::vector<detail::CellC
                            const std::set<TrialKey>& failed) {
   const auto prefix =
       detail::scan_trials_prefix(read_text_file(path), path, cells, tasks, config, failed);
-  if (prefix.torn_header) {
-    write_file_atomically(path, std::string(kTrialsHeader) + "\n");
-    return 0;
-  }
-  fs::resize_file(path, prefix.bytes);
+  keep_file_prefix(path, prefix.bytes, prefix.torn_header, kTrialsHeader);
   return prefix.trials;
-}
-
-// timings.csv follows trials.csv; on resume it is cut to the same trials.
-void recover_timings(const fs::path& path, std::size_t rows) {
-  if (!fs::exists(path)) return write_file_atomically(path, std::string(detail::kTimingsHeader) + "\n");
-  const std::string text = read_text_file(path);
-  std::size_t offset = 0;
-  for (std::size_t line = 0; line <= rows; ++line) {
-    const auto newline = text.find('\n', offset);
-    if (newline == std::string::npos) {
-      // Fewer rows than trials: start the timings over rather than misalign them.
-      return write_file_atomically(path, std::string(detail::kTimingsHeader) + "\n");
-    }
-    offset = newline + 1;
-  }
-  fs::resize_file(path, offset);
 }
 
 std::string format_block(const detail::TrialOutput& output, std::string& timings) {
@@ -84,48 +53,6 @@ std::string format_block(const detail::TrialOutput& output, std::string& timings
   }
   return rows;
 }
-
-// Raises the workers' stop flag when the writer leaves, normally or by an
-// exception (declared after the pool, so it runs before the pool joins).
-struct StopOnExit {
-  std::atomic<bool>& flag;
-  ~StopOnExit() { flag = true; }
-};
-
-// An append-only file written with write(2) (one call per block, retried on
-// short writes) and fsynced on request.
-class AppendFile {
- public:
-  explicit AppendFile(fs::path path) : path_(std::move(path)) {
-    fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
-    if (fd_ < 0)
-      throw InputError(fmt::format("{}: cannot open for appending: {}", path_.string(),
-                                   std::strerror(errno)));
-  }
-  ~AppendFile() { ::close(fd_); }
-  AppendFile(const AppendFile&) = delete;
-  AppendFile& operator=(const AppendFile&) = delete;
-
-  void append(std::string_view text) {
-    while (!text.empty()) {
-      const auto written = ::write(fd_, text.data(), text.size());
-      if (written < 0 && errno == EINTR) continue;
-      if (written <= 0)
-        throw InputError(fmt::format("{}: write failed: {} (the file keeps the trials written "
-                                     "before; --resume continues it)",
-                                     path_.string(), std::strerror(errno)));
-      text.remove_prefix(static_cast<std::size_t>(written));
-    }
-  }
-  void sync() {
-    if (::fsync(fd_) != 0)
-      throw InputError(fmt::format("{}: fsync failed: {}", path_.string(), std::strerror(errno)));
-  }
-
- private:
-  fs::path path_;
-  int fd_ = -1;
-};
 
 // shard.json: what this run of the shard predicted and measured (times are
 // this run's only; a resumed shard's cover the trials it computed).
@@ -152,15 +79,8 @@ void write_shard_report(const fs::path& dir, const Shard& shard, const SweepPart
 
 SweepReport run_sweep(const SweepConfig& config, const SweepRunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  std::error_code error;
-  fs::create_directories(options.out, error);
-  if (error || !fs::is_directory(options.out))
-    throw InputError(fmt::format("{}: cannot create the output directory: {}",
-                                 options.out.string(), error.message()));
+  open_sweep_directory(options.out, options.resume);
   const auto trials_path = options.out / "trials.csv", timings_path = options.out / "timings.csv";
-  if (fs::exists(trials_path) && !options.resume)
-    throw InputError(fmt::format("{}: exists; pass --resume to continue it, or choose another --out",
-                                 trials_path.string()));
   std::optional<SweepPartition> partition;
   if (options.shard) {
     if (options.shard->count < 1 || options.shard->index < 0 ||
@@ -168,7 +88,7 @@ SweepReport run_sweep(const SweepConfig& config, const SweepRunOptions& options)
       throw InputError(fmt::format("shard {}: needs 0 <= i < K", to_string(*options.shard)));
     partition = partition_sweep(config, options.shard->count);
   }
-  detail::stamp_or_check(options.out, config, options.shard);
+  stamp_or_check(options.out, config.document, options.shard);
 
   std::vector<detail::CellContext> cells;
   for (const auto& cell : sweep_cells(config)) cells.push_back(detail::make_cell_context(config, cell));
@@ -195,7 +115,7 @@ SweepReport run_sweep(const SweepConfig& config, const SweepRunOptions& options)
         ++rows;
       }
     write_file_atomically(failures_path, kept_failures);
-    recover_timings(timings_path, (done - rows) * config.estimators.size());
+    keep_rows(timings_path, (done - rows) * config.estimators.size(), detail::kTimingsHeader);
   } else {
     write_file_atomically(trials_path, std::string(kTrialsHeader) + "\n");
     write_file_atomically(timings_path, std::string(detail::kTimingsHeader) + "\n");
@@ -204,78 +124,34 @@ SweepReport run_sweep(const SweepConfig& config, const SweepRunOptions& options)
   SweepReport report{tasks.size(), done, 0.0, 0.0};
 
   AppendFile trials_file(trials_path), timings_file(timings_path), failures_file(failures_path);
-  auto last_sync = std::chrono::steady_clock::now();
-  const auto sync_all = [&] {
-    trials_file.sync();
-    failures_file.sync();
-    timings_file.sync();
-    last_sync = std::chrono::steady_clock::now();
-  };
-
-  // Workers take tasks in canonical order and park results until the writer
-  // reaches them; at most a few results wait, since the writer never blocks long.
-  std::mutex mutex;
-  std::condition_variable ready;
-  std::map<std::size_t, detail::TrialOutput> finished;
-  std::exception_ptr failure;
-  std::atomic<std::size_t> next{done};
-  std::atomic<bool> stop{false};
-  double busy_seconds = 0.0;  // summed over the workers: the load this run put on its cores
-  auto worker = [&] {
-    for (std::size_t i; !stop && (i = next++) < tasks.size();) {
-      try {
-        const auto trial_start = std::chrono::steady_clock::now();
-        auto output = detail::run_trial(config, cells[tasks[i].cell], tasks[i].trial);
-        const std::chrono::duration<double> trial_time = std::chrono::steady_clock::now() - trial_start;
-        std::lock_guard lock(mutex);
-        finished.emplace(i, std::move(output));
-        busy_seconds += trial_time.count();
-      } catch (...) {
-        std::lock_guard lock(mutex);
-        if (!failure) failure = std::current_exception();
-        stop = true;
-      }
-      ready.notify_one();
-    }
-  };
-  const int threads = std::max(1, options.threads);
-  std::vector<std::jthread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-
+  PeriodicSync sync({&trials_file, &failures_file, &timings_file});
   Progress progress(options.shard ? config.name + " shard " + to_string(*options.shard) : config.name,
                     tasks.size(), done, options.progress);
-  // A write error ends the sweep: the workers stop before the pool is joined.
-  const StopOnExit stop_on_exit{stop};
-  for (std::size_t i = done; i < tasks.size(); ++i) {
-    detail::TrialOutput output;
-    {
-      std::unique_lock lock(mutex);
-      ready.wait(lock, [&] { return finished.contains(i) || failure; });
-      if (!finished.contains(i)) break;
-      output = std::move(finished.extract(i).mapped());
-    }
-    if (output.failure) {
-      failures_file.append(detail::format_failure(detail::task_key(cells, tasks[i]), *output.failure));
-      if (failed++ == 0) first_failure = output.failure->message;
-    } else {
-      std::string timings;
-      const std::string rows = format_block(output, timings);
-      trials_file.append(rows);
-      timings_file.append(timings);
-    }
-    if (std::chrono::steady_clock::now() - last_sync >= kSyncInterval) sync_all();
-    progress.update(i + 1);
-  }
-  stop = true;
-  pool.clear();
-  if (failure) std::rethrow_exception(failure);
-  sync_all();
+  const double busy_seconds = run_in_order<detail::TrialOutput>(
+      done, tasks.size(), options.threads,
+      [&](std::size_t i) { return detail::run_trial(config, cells[tasks[i].cell], tasks[i].trial); },
+      [&](std::size_t i, detail::TrialOutput& output) {
+        if (output.failure) {
+          failures_file.append(
+              detail::format_failure(detail::task_key(cells, tasks[i]), *output.failure));
+          if (failed++ == 0) first_failure = output.failure->message;
+        } else {
+          std::string timings;
+          const std::string rows = format_block(output, timings);
+          trials_file.append(rows);
+          timings_file.append(timings);
+        }
+        sync.sync_if_due();
+        progress.update(i + 1);
+      });
+  sync.sync();
   progress.finish(tasks.size());
 
   report.busy_seconds = busy_seconds;
   if (options.shard) {
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    write_shard_report(options.out, *options.shard, *partition, report, failed, threads);
+    write_shard_report(options.out, *options.shard, *partition, report, failed,
+                       std::max(1, options.threads));
   } else {
     write_summaries(config, options.out, read_trials(trials_path));
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -26,53 +26,6 @@ std::vector<Task> shard_tasks(const SweepPartition& partition, const Shard& shar
   return tasks;
 }
 
-nlohmann::json sweep_stamp(const SweepConfig& config, const std::optional<Shard>& shard) {
-  nlohmann::json stamp = {{"ilgap_version", ILGAP_VERSION}, {"config", config.document}};
-  if (shard) stamp["shard"] = {{"index", shard->index}, {"count", shard->count}};
-  return stamp;
-}
-
-nlohmann::json read_stamp(const fs::path& dir) {
-  const auto path = dir / "sweep.json";
-  if (!fs::exists(path))
-    throw InputError(fmt::format("{}: missing; not a sweep directory", path.string()));
-  try {
-    return nlohmann::json::parse(read_text_file(path));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(fmt::format("{}: malformed JSON: {}", path.string(), e.what()));
-  }
-}
-
-std::optional<Shard> stamp_shard(const nlohmann::json& stamp, const fs::path& dir) {
-  if (!stamp.is_object() || !stamp.contains("shard")) return std::nullopt;
-  const auto& shard = stamp["shard"];
-  if (!shard.is_object() || !shard.value("index", nlohmann::json()).is_number_integer() ||
-      !shard.value("count", nlohmann::json()).is_number_integer())
-    throw InputError(fmt::format("{}: shard: expected {{\"index\": i, \"count\": K}}, got {}",
-                                 (dir / "sweep.json").string(), shard.dump()));
-  return Shard{shard["index"].get<int>(), shard["count"].get<int>()};
-}
-
-void stamp_or_check(const fs::path& dir, const SweepConfig& config,
-                    const std::optional<Shard>& shard) {
-  const auto path = dir / "sweep.json";
-  if (!fs::exists(path)) return write_file_atomically(path, sweep_stamp(config, shard).dump(2) + "\n");
-  const nlohmann::json previous = read_stamp(dir);
-  if (previous.value("config", nlohmann::json()) != config.document)
-    throw InputError(fmt::format("{}: this directory holds a different sweep configuration; "
-                                 "use a new --out directory",
-                                 path.string()));
-  const auto previous_shard = stamp_shard(previous, dir);
-  if (previous_shard != shard) {
-    const auto name = [](const std::optional<Shard>& s) {
-      return s ? "shard " + to_string(*s) : std::string("the whole sweep");
-    };
-    throw InputError(fmt::format("{}: this directory holds {} of this configuration, not {}; "
-                                 "use a new --out directory",
-                                 path.string(), name(previous_shard), name(shard)));
-  }
-}
-
 TrialKey task_key(const std::vector<CellContext>& cells, const Task& task) {
   const auto& mdp = cells[task.cell].mdp;
   return {mdp.name(), mdp.states(), mdp.actions(), mdp.horizon(), cells[task.cell].cell.parameters.n,

@@ -1,7 +1,7 @@
 #pragma once
-// The files of a sweep directory as the runner writes them and the merger
-// reads them: the sweep.json stamp, the canonical order of trials, the rows of
-// trials.csv grouped by trial, and failures.csv.
+// The files of a tabular sweep directory as the runner writes them and the
+// merger reads them: the canonical order of trials, the rows of trials.csv
+// grouped by trial, and failures.csv (the sweep.json stamp is sweep_runner.hpp's).
 
 #include <cstddef>
 #include <filesystem>
@@ -33,17 +33,6 @@ struct Task {
 std::vector<Task> canonical_tasks(std::size_t cells, int trials);
 // The tasks of one shard, in canonical order.
 std::vector<Task> shard_tasks(const SweepPartition& partition, const Shard& shard, int trials);
-
-// sweep.json: the version, the configuration and, for a shard, which one.
-nlohmann::json sweep_stamp(const SweepConfig& config, const std::optional<Shard>& shard);
-// Reads DIR/sweep.json; throws InputError if it is missing or malformed.
-nlohmann::json read_stamp(const std::filesystem::path& dir);
-// The shard a stamp names (none for a whole sweep); InputError if malformed.
-std::optional<Shard> stamp_shard(const nlohmann::json& stamp, const std::filesystem::path& dir);
-// Writes the stamp into a new directory, or checks that an existing one holds
-// the same configuration (and the same shard); a resumed run must match.
-void stamp_or_check(const std::filesystem::path& dir, const SweepConfig& config,
-                    const std::optional<Shard>& shard);
 
 // (instance, S, A, H, N, trial): a trial as failures.csv names it.
 using TrialKey = std::tuple<std::string, int, int, int, int, int>;

@@ -1,9 +1,11 @@
 #pragma once
 // Rate sweeps of the linear-expert setting over N, d and H (docs/linear.md):
-// presets in benches/sweeps/linear-*.json, one row per trial in trials.csv,
+// presets in benches/sweeps/linear/*.json, one row per trial in trials.csv,
 // and summary.json / summary.md with exponents fitted in N, H and d beside the
 // theory's (BC d·H²/N; RE's moment-estimation error and gap at most
 // H^{3/2}·d^{5/4}/N) and the measured weak-margin μ beside 2·c_max·√d.
+// They run on the tabular sweeps' machinery (sweep_runner.hpp): threads,
+// trials appended in canonical order and fsynced every second, --resume.
 
 #include <cstdint>
 #include <filesystem>
@@ -14,6 +16,7 @@
 
 #include "ilgap/linear_estimators.hpp"
 #include "ilgap/linear_instances.hpp"
+#include "ilgap/sweep.hpp"
 
 namespace ilgap {
 
@@ -36,23 +39,30 @@ struct LinearSweepConfig {
 LinearSweepConfig parse_linear_sweep_config(const nlohmann::json& document,
                                             const std::string& source);
 
-// One trial's row of trials.csv.
+// One trial's row of trials.csv (its wall time goes to timings.csv, so that
+// trials.csv is the same bits for any thread count and after a resume).
 struct LinearTrialRow {
   int dimension = 0, horizon = 0, n = 0, trial = 0;
   std::uint64_t seed = 0;
-  LinearOutcome outcome;
+  LinearOutcome outcome;      // without bc_d1, which the row does not keep
   double weak_margin_mu = 0;  // measured μ of RE's θ̂_0 (BC on D1, step 0)
-  double seconds = 0;
 };
 
-// Runs every (grid, d, H, N, trial) in order, writing trials.csv, summary.json
-// and summary.md into `out_dir` (created; files written atomically). `log`
-// receives one line per cell. Returns the rows.
-std::vector<LinearTrialRow> run_linear_sweep(const LinearSweepConfig& config,
-                                             const std::filesystem::path& out_dir,
-                                             std::ostream* log);
+// The header of trials.csv; a row as written (17 significant digits, with
+// trailing newline) and parsed back exactly (InputError naming file and line).
+const std::string& linear_trials_header();
+std::string format_linear_trial_row(const LinearTrialRow& row);
+LinearTrialRow parse_linear_trial_row(const std::string& line, const std::string& source,
+                                      std::size_t line_number);
+std::vector<LinearTrialRow> read_linear_trials(const std::filesystem::path& path);
 
-std::string linear_trials_csv(const std::vector<LinearTrialRow>& rows);
+// Runs (or, with options.resume, continues) every (grid, d, H, N, trial) in
+// canonical order on options.threads workers: trials.csv and timings.csv in
+// options.out, then summary.json and summary.md from the rows read back.
+// InputError if options.out holds another configuration, or trials.csv
+// without resume, or options.shard is set (linear sweeps are not sharded).
+SweepReport run_linear_sweep(const LinearSweepConfig& config, const SweepRunOptions& options);
+
 nlohmann::json summarise_linear_sweep(const LinearSweepConfig& config,
                                       const std::vector<LinearTrialRow>& rows);
 std::string linear_summary_markdown(const nlohmann::json& summary);
