@@ -59,6 +59,16 @@ std::vector<Outcome> gather(const Outcome& mine, int rank, int size) {
   return outcomes;
 }
 
+// Returns once every rank has called it, without spinning: OpenMPI's blocking
+// collectives poll, which takes CPU from ranks still computing on the same
+// cores (and from other jobs on an oversubscribed node).
+void wait_for_all_ranks() {
+  MPI_Request request;
+  MPI_Ibarrier(MPI_COMM_WORLD, &request);
+  for (int done = 0; MPI_Test(&request, &done, MPI_STATUS_IGNORE), !done;)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+}
+
 // Cores of this node divided among its ranks.
 int threads_per_rank() {
   MPI_Comm node;
@@ -92,6 +102,7 @@ std::optional<RanksReport> run_sweep_on_ranks(const SweepConfig& config, SweepRu
     options.progress = options.progress && rank == 0;
     run_sweep(config, options);
   });
+  wait_for_all_ranks();
   const auto outcomes = gather(mine, rank, size);
   int worst = mine.severity;
   MPI_Allreduce(MPI_IN_PLACE, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
@@ -115,6 +126,7 @@ std::optional<RanksReport> run_sweep_on_ranks(const SweepConfig& config, SweepRu
     }
   }
   int exit_code = result.severity == stopped ? 2 : result.severity == trials_failed ? 3 : 0;
+  wait_for_all_ranks();  // the other ranks, while rank 0 merges
   MPI_Bcast(&exit_code, 1, MPI_INT, 0, MPI_COMM_WORLD);
   MPI_Finalize();
   if (rank != 0) {

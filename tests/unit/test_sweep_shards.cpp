@@ -69,6 +69,9 @@ TEST_CASE("three shards merged give the single-process trials.csv and summaries"
     const auto report = nlohmann::json::parse(slurp(shard / "shard.json"));
     CHECK(report["shard"]["index"] == k);
     CHECK(report["busy_seconds"].get<double>() > 0.0);
+    // One thread: its CPU time in trials cannot exceed the wall time spent in them.
+    CHECK(report["cpu_seconds"].get<double>() > 0.0);
+    CHECK(report["cpu_seconds"].get<double>() <= report["busy_seconds"].get<double>() + 1e-3);
     const auto rows = count_lines(slurp(shard / "trials.csv")) - 1;
     CHECK(rows > 0);
     shard_rows += rows;

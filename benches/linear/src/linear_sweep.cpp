@@ -281,7 +281,7 @@ SweepReport run_linear_sweep(const LinearSweepConfig& config, const SweepRunOpti
             fmt::format("{},{},{},{},{:.3f}\n", r.dimension, r.horizon, r.n, r.trial, result.seconds));
         sync.sync_if_due();
         progress.update(i + 1);
-      });
+      }).busy_seconds;
   sync.sync();
   progress.finish(tasks.size());
 

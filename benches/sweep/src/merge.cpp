@@ -82,6 +82,7 @@ void read_balance(ShardBalance& balance) {
     const json report = json::parse(read_text_file(path));
     balance.seconds = report.at("seconds").get<double>();
     balance.busy_seconds = report.at("busy_seconds").get<double>();
+    balance.cpu_seconds = report.at("cpu_seconds").get<double>();
     balance.trials_resumed = report.at("trials_resumed").get<std::size_t>();
   } catch (const json::exception& e) {
     throw InputError(fmt::format("{}: malformed shard report: {}", path.string(), e.what()));
@@ -94,6 +95,19 @@ struct ShardContent {
   std::map<detail::TrialKey, std::string> failures;
   std::size_t complete = 0;                  // tasks covered
 };
+
+// max / mean − 1 of one measurement over the shards, if every shard has it.
+std::optional<double> imbalance(const std::vector<ShardBalance>& shards,
+                                std::optional<double> ShardBalance::*seconds) {
+  double largest = 0.0, sum = 0.0;
+  for (const auto& b : shards) {
+    if (!(b.*seconds)) return std::nullopt;
+    largest = std::max(largest, *(b.*seconds));
+    sum += *(b.*seconds);
+  }
+  if (sum <= 0.0) return std::nullopt;
+  return largest / (sum / static_cast<double>(shards.size())) - 1.0;
+}
 
 std::size_t count_lines(const std::string& text) {
   return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
@@ -253,37 +267,31 @@ MergeReport merge_shards(const std::vector<fs::path>& shard_dirs, const fs::path
   write_file_atomically(out / "failures.csv", failures);
   write_summaries(config, out, read_trials(out / "trials.csv"));
 
-  if (std::all_of(report.shards.begin(), report.shards.end(),
-                  [](const ShardBalance& b) { return b.busy_seconds.has_value(); })) {
-    double largest = 0.0, sum = 0.0;
-    for (const auto& b : report.shards) {
-      largest = std::max(largest, *b.busy_seconds);
-      sum += *b.busy_seconds;
-    }
-    if (sum > 0.0) report.measured_imbalance = largest / (sum / count) - 1.0;
-  }
+  report.measured_imbalance = imbalance(report.shards, &ShardBalance::busy_seconds);
+  report.measured_cpu_imbalance = imbalance(report.shards, &ShardBalance::cpu_seconds);
   if (failed > 0)
     throw SolverError(detail::failed_trials_message(failed, report.trials, out / "failures.csv", ""));
   return report;
 }
 
 std::string format_balance(const MergeReport& report) {
-  std::string text = "shard   trials  predicted share  busy s   wall s   resumed\n";
+  std::string text = "shard   trials  predicted share   busy s    cpu s   wall s  resumed\n";
   const auto seconds = [](const std::optional<double>& value) {
     return value ? fmt::format("{:8.2f}", *value) : std::string("       -");
   };
   for (const auto& b : report.shards)
-    text += fmt::format("{:<7} {:>6}  {:>14.1f}%  {} {}  {:>7}\n", to_string(b.shard), b.trials,
-                        100.0 * b.predicted_share, seconds(b.busy_seconds), seconds(b.seconds),
-                        b.trials_resumed);
+    text += fmt::format("{:<7} {:>6}  {:>14.1f}%  {} {} {}  {:>7}\n", to_string(b.shard),
+                        b.trials, 100.0 * b.predicted_share, seconds(b.busy_seconds),
+                        seconds(b.cpu_seconds), seconds(b.seconds), b.trials_resumed);
   const bool reported = std::all_of(report.shards.begin(), report.shards.end(),
                                     [](const ShardBalance& b) { return b.busy_seconds.has_value(); });
   const auto resumed = std::count_if(report.shards.begin(), report.shards.end(),
                                      [](const ShardBalance& b) { return b.trials_resumed > 0; });
   std::string measured = !reported ? "- (a shard.json is missing)"
                          : !report.measured_imbalance ? "- (the shards' last runs computed no trials)"
-                                                      : fmt::format("{:.1f}% (busy time)",
-                                                                    100.0 * *report.measured_imbalance);
+                                                      : fmt::format("{:.1f}% (busy time), {:.1f}% (CPU time)",
+                                                                    100.0 * *report.measured_imbalance,
+                                                                    100.0 * report.measured_cpu_imbalance.value_or(0.0));
   if (report.measured_imbalance && resumed > 0)
     measured += fmt::format(", of the last runs: {} shards were resumed", resumed);
   text += fmt::format("imbalance (max / mean - 1): predicted {:.1f}%, measured {}\n",

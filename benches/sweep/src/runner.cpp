@@ -71,7 +71,8 @@ void write_shard_report(const fs::path& dir, const Shard& shard, const SweepPart
       {"predicted_imbalance", partition.predicted_imbalance()},
       {"threads", threads},
       {"seconds", report.seconds},
-      {"busy_seconds", report.busy_seconds}};
+      {"busy_seconds", report.busy_seconds},
+      {"cpu_seconds", report.cpu_seconds}};
   write_file_atomically(dir / "shard.json", shard_report.dump(2) + "\n");
 }
 
@@ -127,7 +128,7 @@ SweepReport run_sweep(const SweepConfig& config, const SweepRunOptions& options)
   PeriodicSync sync({&trials_file, &failures_file, &timings_file});
   Progress progress(options.shard ? config.name + " shard " + to_string(*options.shard) : config.name,
                     tasks.size(), done, options.progress);
-  const double busy_seconds = run_in_order<detail::TrialOutput>(
+  const RunLoad load = run_in_order<detail::TrialOutput>(
       done, tasks.size(), options.threads,
       [&](std::size_t i) { return detail::run_trial(config, cells[tasks[i].cell], tasks[i].trial); },
       [&](std::size_t i, detail::TrialOutput& output) {
@@ -147,7 +148,8 @@ SweepReport run_sweep(const SweepConfig& config, const SweepRunOptions& options)
   sync.sync();
   progress.finish(tasks.size());
 
-  report.busy_seconds = busy_seconds;
+  report.busy_seconds = load.busy_seconds;
+  report.cpu_seconds = load.cpu_seconds;
   if (options.shard) {
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     write_shard_report(options.out, *options.shard, *partition, report, failed,

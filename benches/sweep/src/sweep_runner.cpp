@@ -3,6 +3,7 @@
 #include "ilgap/sweep_runner.hpp"
 
 #include <fcntl.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -119,6 +120,12 @@ void AppendFile::append(std::string_view text) {
 void AppendFile::sync() {
   if (::fsync(fd_) != 0)
     throw InputError(fmt::format("{}: fsync failed: {}", path_.string(), std::strerror(errno)));
+}
+
+double thread_cpu_seconds() {
+  timespec now{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
 }
 
 PeriodicSync::PeriodicSync(std::vector<AppendFile*> files,

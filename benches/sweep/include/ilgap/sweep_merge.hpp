@@ -19,7 +19,8 @@ struct ShardBalance {
   std::filesystem::path dir;
   std::size_t trials = 0;
   double predicted_share = 0.0;                  // of the sweep's predicted cost
-  std::optional<double> seconds, busy_seconds;   // of the run that finished it
+  // Of the run that finished it: wall time, wall and CPU time in trials.
+  std::optional<double> seconds, busy_seconds, cpu_seconds;
   std::size_t trials_resumed = 0;                // found done by that run
 };
 
@@ -28,8 +29,9 @@ struct MergeReport {
   std::size_t trials = 0;
   std::vector<ShardBalance> shards;  // by index
   double predicted_imbalance = 0.0;
-  // max / mean − 1 of the shards' busy time (none if a shard.json is missing).
-  std::optional<double> measured_imbalance;
+  // max / mean − 1 of the shards' busy and CPU times (none if a shard.json
+  // is missing or the last runs computed nothing).
+  std::optional<double> measured_imbalance, measured_cpu_imbalance;
 };
 
 // Checks that `shard_dirs` are the K shards of one configuration (same

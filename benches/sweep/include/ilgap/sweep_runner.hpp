@@ -86,15 +86,25 @@ class PeriodicSync {
   std::chrono::steady_clock::time_point last_;
 };
 
+// Time in the tasks, summed over the workers: wall time (what the run waited
+// for, on a loaded machine too) and the threads' CPU time (the work itself).
+struct RunLoad {
+  double busy_seconds = 0.0;
+  double cpu_seconds = 0.0;
+};
+
+// The calling thread's CPU time so far.
+double thread_cpu_seconds();
+
 // Computes tasks first, …, count − 1 with `compute(i)` on `threads` workers
 // (taken in increasing order, finished in any) and hands each result to
 // `write(i, result)` on the calling thread strictly in order of i. An
 // exception from `compute` stops the workers and is rethrown once they have
 // joined (results after the failed task are not written); one from `write`
-// stops them too and propagates. Returns the seconds spent in `compute`,
-// summed over the workers: the load the run put on its cores.
+// stops them too and propagates. Returns the time spent in `compute`, summed
+// over the workers.
 template <class Result, class Compute, class Write>
-double run_in_order(std::size_t first, std::size_t count, int threads, Compute compute,
+RunLoad run_in_order(std::size_t first, std::size_t count, int threads, Compute compute,
                     Write write) {
   std::mutex mutex;
   std::condition_variable ready;
@@ -102,16 +112,19 @@ double run_in_order(std::size_t first, std::size_t count, int threads, Compute c
   std::exception_ptr failure;
   std::atomic<std::size_t> next{first};
   std::atomic<bool> stop{false};
-  double busy_seconds = 0.0;
+  RunLoad load;
   auto worker = [&] {
     for (std::size_t i; !stop && (i = next++) < count;) {
       try {
         const auto start = std::chrono::steady_clock::now();
+        const double cpu_start = thread_cpu_seconds();
         Result result = compute(i);
+        const double cpu = thread_cpu_seconds() - cpu_start;
         const std::chrono::duration<double> took = std::chrono::steady_clock::now() - start;
         std::lock_guard lock(mutex);
         finished.emplace(i, std::move(result));
-        busy_seconds += took.count();
+        load.busy_seconds += took.count();
+        load.cpu_seconds += cpu;
       } catch (...) {
         std::lock_guard lock(mutex);
         if (!failure) failure = std::current_exception();
@@ -142,7 +155,7 @@ double run_in_order(std::size_t first, std::size_t count, int threads, Compute c
     }
   }
   if (failure) std::rethrow_exception(failure);
-  return busy_seconds;
+  return load;
 }
 
 }  // namespace ilgap
