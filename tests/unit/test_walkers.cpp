@@ -142,6 +142,23 @@ TEST_CASE("episodes truncate at max_steps", "[walkers]") {
   CHECK(t.rewards.sum() == Approx(t.total_return));
 }
 
+TEST_CASE("the shipped experts walk", "[walkers]") {
+  // 300 noise-free steps from a reset: healthy throughout, and a return above
+  // the healthy bonus alone (300), i.e. the walker moves forward.
+  for (const Task task : {Task::hopper, Task::walker2d}) {
+    const WalkerModel model(task);
+    const LinearPolicy expert = read_linear_policy(default_expert_path(task), task);
+    EnvOptions options;
+    options.max_steps = 300;
+    WalkerEnv env(model, options);
+    const Trajectory t = rollout(env, expert.as_policy(), 3);
+    INFO(std::string(task_name(task)));
+    CHECK(t.length() == 300);
+    CHECK_FALSE(t.terminated);
+    CHECK(t.total_return > 450.0);
+  }
+}
+
 TEST_CASE("rollouts are bit-identical across runs and thread counts", "[walkers]") {
   const WalkerModel model(Task::hopper);
   const LinearPolicy expert = read_linear_policy(default_expert_path(Task::hopper), Task::hopper);
