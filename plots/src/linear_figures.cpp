@@ -69,8 +69,9 @@ Figure weak_margin_figure() {
   Figure figure;
   figure.name = "weak-margin";
   figure.title = "Weak-margin lemma under A:bd on the sphere family";
-  figure.subtitle = fmt::format("Pr(|⟨θ, U⟩| < η)/η: population I_{{η²}}(½, (d−1)/2) and {} states, "
-                                "seed {}; dotted: the lemma's μ = 2·c_max·√d (c_max = 1)",
+  // Enhanced text: c_{max}, not c_max (which would subscript only the m).
+  figure.subtitle = fmt::format("Pr(|⟨θ, U⟩| < η)/η: population I_{{η²}}(½, (d−1)/2), {} states "
+                                "(seed {}); dotted: the lemma's 2·c_{{max}}·√d, c_{{max}} = 1",
                                 kStates, kLinearSeed);
   figure.caption =
       "A:wm with α = 1 asks Pr(margin < η) ≤ μη for η ≤ 1/μ; the curves are Pr(margin < η)/η for "
@@ -98,7 +99,7 @@ Figure etheta_figure() {
   panel.x_label = "angle between θ̂ and θ* (radians)";
   panel.y_label = "disagreement mass Pr_ρ(π^θ̂ ≠ π^E)";
   panel.log_x = panel.log_y = true;
-  Series arc{"angle/π (Lemma Etheta, c_min = c_max = 1)", kColours[0], Series::Style::line, 0, {}};
+  Series arc{"angle/π (Lemma Etheta, c_{min} = c_{max} = 1)", kColours[0], Series::Style::line, 0, {}};
   Series chord{"‖θ̂ − θ*‖₂/π (the lemma's lower bound)", kColours[1], Series::Style::reference_line, 0, {}};
   Series measured{fmt::format("{} states, d = {}", kStates, kDimension), kColours[2],
                   Series::Style::markers_with_ci, 7, {}};
