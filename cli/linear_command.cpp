@@ -123,15 +123,18 @@ void add_linear_command(CLI::App& app) {
     };
     nlohmann::json out = {
         {"expert_value", o.expert_value},
-        {"bc", {{"gap", o.bc_gap}, {"parameter_error", o.bc_parameter_error},
+        {"bc", {{"gap", o.bc_gap}, {"worst_case_gap", o.bc_worst_case_gap},
+                {"parameter_error", o.bc_parameter_error},
                 {"angle", o.bc_angle}, {"disagreement", o.bc_disagreement}}},
         {"re", {{"estimation_error", o.re_estimation_error},
                 {"estimation_error_l2", o.re_estimation_error_l2}, {"gap", optional(o.re_gap)},
+                {"worst_case_gap", optional(o.re_worst_case_gap)},
                 {"objective", optional(o.re_objective)}, {"unmasked", o.re_unmasked},
                 {"epsilon", o.re_epsilon}, {"parameter_error", o.re_parameter_error},
                 {"agreement_violations", o.re_agreement_violations}}},
         {"mm", {{"estimation_error", o.mm_estimation_error},
                 {"estimation_error_l2", o.mm_estimation_error_l2}, {"gap", optional(o.mm_gap)},
+                {"worst_case_gap", optional(o.mm_worst_case_gap)},
                 {"objective", optional(o.mm_objective)}}}};
     std::cout << out.dump(2) << '\n';
   });

@@ -69,8 +69,9 @@ LinearBc linear_behavioural_cloning(const LinearMDP& mdp, const Dataset& data) {
   std::vector<std::vector<LabelledState>> steps(mdp.shared_expert() ? 1 : H);
   for (int i = 0; i < data.size(); ++i)
     for (int t = 0; t < H; ++t)
-      steps[mdp.shared_expert() ? 0 : static_cast<std::size_t>(t)].push_back(
-          {t, data.state(i, t), data.action(i, t)});
+      if (data.state(i, t) < mdp.good_states())  // b has no features: nothing to classify
+        steps[mdp.shared_expert() ? 0 : static_cast<std::size_t>(t)].push_back(
+            {t, data.state(i, t), data.action(i, t)});
   LinearBc bc;
   for (const auto& examples : steps) bc.classifiers.push_back(max_margin_classifier(mdp, examples));
   bc.policy = classifier_policy(mdp, bc.thetas());

@@ -46,7 +46,9 @@ LinearOutcome run_linear_estimators(const LinearMDP& mdp, const Occupancy& exper
 
   // BC on all of D.
   const LinearBc bc = linear_behavioural_cloning(mdp, data);
-  out.bc_gap = out.expert_value - linear_expected_reward(mdp, linear_occupancy(mdp, bc.policy));
+  const Occupancy bc_occupancy = linear_occupancy(mdp, bc.policy);
+  out.bc_gap = out.expert_value - linear_expected_reward(mdp, bc_occupancy);
+  out.bc_worst_case_gap = linear_ipm(expert_moments, reward_feature_moments(mdp, bc_occupancy));
   describe_bc(mdp, bc, out.bc_parameter_error, out.bc_angle, &out.bc_disagreement);
 
   // RE: BC and M on D1, replay term by the exact forward pass, residual on D2.
@@ -87,9 +89,11 @@ LinearOutcome run_linear_estimators(const LinearMDP& mdp, const Occupancy& exper
     const auto re = lp->solve(re_moments, out.bc_d1.policy);
     out.re_gap = out.expert_value - linear_expected_reward(mdp, re.occupancy);
     out.re_objective = re.objective;
+    out.re_worst_case_gap = linear_ipm(expert_moments, reward_feature_moments(mdp, re.occupancy));
     const auto mm = lp->solve(mm_moments, bc.policy);
     out.mm_gap = out.expert_value - linear_expected_reward(mdp, mm.occupancy);
     out.mm_objective = mm.objective;
+    out.mm_worst_case_gap = linear_ipm(expert_moments, reward_feature_moments(mdp, mm.occupancy));
   }
   return out;
 }

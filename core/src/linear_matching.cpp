@@ -48,13 +48,14 @@ LinearMatchingLp::LinearMatchingLp(const LinearMDP& mdp) : mdp_(&mdp) {
         lp_.add_row(columns, coefficients, rho, rho);
       }
     }
-    // g_t − Σ_s d_{t−1}(s, π^E_{t−1}(s)) = 0: only the expert's action survives.
+    // g_t − (1 − q) Σ_s d_{t−1}(s, π^E_{t−1}(s)) = 0: only the expert's action
+    // survives, with probability 1 − q.
     if (const int g = alive[static_cast<std::size_t>(t)]; g >= 0) {
       columns.assign(1, g);
       coefficients.assign(1, 1.0);
       for (int s = 0; s < S; ++s) {
         columns.push_back(occupancy_column(mdp, t - 1, s, mdp.expert_action(t - 1, s)));
-        coefficients.push_back(-1.0);
+        coefficients.push_back(-(1.0 - mdp.expert_failure()));
       }
       lp_.add_row(columns, coefficients, 0.0, 0.0);
     }

@@ -44,6 +44,10 @@ LinearMDP build_linear_mdp(LinearSpec spec) {
                                                                spec.initial(s)));
   if (std::abs(spec.initial.sum() - 1.0) > 1e-9)
     reject(spec, "initial", fmt::format("sums to {:.17g}, not 1", spec.initial.sum()));
+  if (!(spec.expert_failure >= 0.0 && spec.expert_failure < 1.0))
+    reject(spec, "expert_failure", fmt::format("{} is not in [0, 1)", spec.expert_failure));
+  if (spec.expert_failure > 0.0 && spec.dynamics != LinearDynamics::absorbing)
+    reject(spec, "expert_failure", "needs absorbing dynamics (redraw has no bad state)");
   check_steps(spec, spec.features, "features");
   check_steps(spec, spec.expert_parameters, "expert_parameters");
   check_steps(spec, spec.reward_weights, "reward_weights");
@@ -174,13 +178,14 @@ Occupancy weighted_forward(const LinearMDP& mdp, const Policy& policy, Weight we
       continue;
     }
     // Survivors and failures summed apart (not total − survivors), so that a
-    // policy that never fails puts exactly 0 at b.
-    double survived = 0.0, failed = term.at(t).row(mdp.bad_state()).sum();
+    // policy that never fails puts exactly 0 at b when q = 0.
+    double expert = 0.0, failed = term.at(t).row(mdp.bad_state()).sum();
     for (int s = 0; s < S; ++s)
       for (int a = 0; a < A; ++a)
-        (a == mdp.expert_action(t, s) ? survived : failed) += term(t, s, a);
-    carried = mdp.initial() * survived;
-    carried(mdp.bad_state()) = failed;
+        (a == mdp.expert_action(t, s) ? expert : failed) += term(t, s, a);
+    const double q = mdp.expert_failure();
+    carried = mdp.initial() * (expert * (1.0 - q));
+    carried(mdp.bad_state()) = failed + expert * q;
   }
   return term;
 }
@@ -244,13 +249,17 @@ Dataset sample_linear_dataset(const LinearMDP& mdp, int n, Rng& rng) {
   std::vector<int> states, actions;
   states.reserve(static_cast<std::size_t>(n) * static_cast<std::size_t>(H));
   actions.reserve(states.capacity());
-  for (int i = 0; i < n; ++i)
+  const double q = mdp.expert_failure();
+  for (int i = 0; i < n; ++i) {
+    bool alive = true;
     for (int t = 0; t < H; ++t) {
-      // The expert never leaves the good states, and every good step redraws from ρ.
-      const int s = draw_from(cumulative, uniform01(rng) * running);
+      // The expert's action redraws from ρ, or (probability q) fails for good.
+      const int s = alive ? draw_from(cumulative, uniform01(rng) * running) : mdp.bad_state();
       states.push_back(s);
       actions.push_back(mdp.expert_action(t, s));
+      if (alive && q > 0.0 && t + 1 < H && uniform01(rng) < q) alive = false;
     }
+  }
   return Dataset(H, std::move(states), std::move(actions));
 }
 
@@ -277,8 +286,11 @@ InstanceSpec linear_to_tabular(const LinearMDP& mdp) {
           list.push_back({s, a, mdp.bad_state(), 1.0});
           continue;
         }
+        const double survive = 1.0 - mdp.expert_failure();
         for (int next = 0; next < S; ++next)
-          if (const double q = mdp.initial()(next); q > 0.0) list.push_back({s, a, next, q});
+          if (const double p = mdp.initial()(next); p > 0.0) list.push_back({s, a, next, p * survive});
+        if (mdp.expert_failure() > 0.0)
+          list.push_back({s, a, mdp.bad_state(), mdp.expert_failure()});
       }
     if (mdp.has_bad_state())
       for (int a = 0; a < A; ++a) list.push_back({mdp.bad_state(), a, mdp.bad_state(), 1.0});

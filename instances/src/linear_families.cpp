@@ -73,6 +73,7 @@ LinearSpec linear_instance(const LinearInstanceParameters& p) {
   spec.actions = A;
   spec.dimension = d;
   spec.dynamics = p.dynamics;
+  spec.expert_failure = p.expert_failure;
   spec.initial = Eigen::VectorXd::Constant(S, 1.0 / S);
   Rng rng(p.seed);
   for (int t = 0; t < (p.shared_features ? 1 : H); ++t) {
@@ -99,6 +100,7 @@ LinearSpec linear_instance(const LinearInstanceParameters& p) {
                      {"horizon", H},
                      {"subspace_dimension", f == "subspace" ? k : 0},
                      {"seed", static_cast<double>(p.seed)}};
+  if (p.expert_failure > 0.0) spec.parameters["expert_failure"] = p.expert_failure;
   return spec;
 }
 
@@ -108,7 +110,7 @@ LinearInstanceParameters parse_linear_instance(const nlohmann::json& document,
   json_object(document, root);
   json_reject_unknown(document,
                       {"family", "states", "dimension", "horizon", "subspace_dimension",
-                       "dynamics", "expert", "features", "reward", "seed"},
+                       "dynamics", "expert", "features", "reward", "expert_failure", "seed"},
                       root);
   LinearInstanceParameters p;
   const auto text = [&](const char* key, std::string& out) {
@@ -135,6 +137,14 @@ LinearInstanceParameters parse_linear_instance(const nlohmann::json& document,
   p.shared_expert = !choice("expert", "per-step", "shared");
   p.shared_features = choice("features", "shared", "per-step");
   text("reward", p.reward);
+  if (document.contains("expert_failure")) {
+    const JsonLocation at = root.member("expert_failure");
+    p.expert_failure = json_number(document["expert_failure"], at);
+    if (!(p.expert_failure >= 0.0 && p.expert_failure < 1.0))
+      at.fail(fmt::format("{} is not in [0, 1)", p.expert_failure));
+    if (p.expert_failure > 0.0 && p.dynamics != LinearDynamics::absorbing)
+      at.fail("needs \"dynamics\": \"absorbing\"");
+  }
   if (document.contains("seed")) {
     const int seed = json_int(document["seed"], root.member("seed"));
     if (seed < 0) root.member("seed").fail(fmt::format("{} is negative", seed));
@@ -155,6 +165,7 @@ nlohmann::json linear_instance_to_json(const LinearInstanceParameters& p) {
                    {"seed", p.seed}};
   if (p.family == "subspace") j["subspace_dimension"] = p.subspace_dimension;
   if (!p.reward.empty()) j["reward"] = p.reward;
+  if (p.expert_failure > 0.0) j["expert_failure"] = p.expert_failure;
   return j;
 }
 

@@ -21,8 +21,10 @@ using namespace ilgap;
 namespace {
 
 LinearMDP small_instance(LinearDynamics dynamics, bool shared_expert, std::uint64_t seed,
-                         int states = 7, int dimension = 3, int horizon = 5) {
+                         int states = 7, int dimension = 3, int horizon = 5,
+                         double expert_failure = 0.0) {
   LinearInstanceParameters p;
+  p.expert_failure = expert_failure;
   p.states = states;
   p.dimension = dimension;
   p.horizon = horizon;
@@ -51,10 +53,17 @@ double max_difference(const StepMatrices& p, const StepMatrices& q) {
 }  // namespace
 
 TEST_CASE("linear forward passes equal the tabular core's on the exported MDP", "[linear]") {
-  for (const auto dynamics : {LinearDynamics::redraw, LinearDynamics::absorbing})
+  struct Shape {
+    LinearDynamics dynamics;
+    double expert_failure;
+  };
+  for (const auto& [dynamics, failure] : {Shape{LinearDynamics::redraw, 0.0},
+                                         Shape{LinearDynamics::absorbing, 0.0},
+                                         Shape{LinearDynamics::absorbing, 0.3}})
     for (const bool shared : {false, true})
       for (std::uint64_t seed = 0; seed < 4; ++seed) {
-        const LinearMDP mdp = small_instance(dynamics, shared, seed);
+        INFO(to_string(dynamics) << ", expert_failure " << failure);
+        const LinearMDP mdp = small_instance(dynamics, shared, seed, 7, 3, 5, failure);
         const TabularMDP tabular = build_mdp(linear_to_tabular(mdp));
         REQUIRE(tabular.states() == mdp.states());
         Rng rng(seed);
@@ -149,8 +158,11 @@ TEST_CASE("the margin oracle with θ̂ = θ* makes RE's target the expert's occu
 }
 
 TEST_CASE("linear moment matching is exact on the expert's moments and certified", "[linear]") {
-  for (const auto dynamics : {LinearDynamics::absorbing, LinearDynamics::redraw}) {
-    const LinearMDP mdp = small_instance(dynamics, false, 2, 200, 3, 6);
+  for (const auto& [dynamics, failure] :
+       {std::pair{LinearDynamics::absorbing, 0.0}, std::pair{LinearDynamics::redraw, 0.0},
+        std::pair{LinearDynamics::absorbing, 0.1}}) {
+    INFO(to_string(dynamics) << ", expert_failure " << failure);
+    const LinearMDP mdp = small_instance(dynamics, false, 2, 200, 3, 6, failure);
     const Policy expert = linear_expert_policy(mdp);
     const Occupancy d_expert = linear_occupancy(mdp, expert);
     LinearMatchingLp lp(mdp);
@@ -174,12 +186,57 @@ TEST_CASE("linear moment matching is exact on the expert's moments and certified
     CHECK(*out.mm_gap <= out.mm_estimation_error + *out.mm_objective + 1e-9);
     CHECK(*out.re_gap <= out.re_estimation_error + *out.re_objective + 1e-9);
     CHECK(out.re_agreement_violations == 0.0);  // ε = ‖θ̂ − θ*‖: memdef's lemma
+    // The worst-case gap is the sup over a class that holds ω* (‖ω*‖∞ ≤ 1), so
+    // it bounds the gap; and by the triangle inequality it is at most the
+    // target's distance to the expert plus the LP's distance to the target.
+    REQUIRE(out.re_worst_case_gap);
+    CHECK(out.bc_worst_case_gap >= std::abs(out.bc_gap) - 1e-12);
+    CHECK(*out.mm_worst_case_gap >= std::abs(*out.mm_gap) - 1e-12);
+    CHECK(*out.re_worst_case_gap >= std::abs(*out.re_gap) - 1e-12);
+    CHECK(*out.mm_worst_case_gap <= out.mm_estimation_error + *out.mm_objective + 1e-9);
+    CHECK(*out.re_worst_case_gap <= out.re_estimation_error + *out.re_objective + 1e-9);
     // ‖·‖₂ ≤ ‖·‖₁ ≤ √(d+1)‖·‖₂ step by step, so the same for the sums.
     const double root = std::sqrt(mdp.dimension() + 1.0);
     CHECK(out.re_estimation_error_l2 <= out.re_estimation_error + 1e-15);
     CHECK(out.re_estimation_error <= root * out.re_estimation_error_l2 + 1e-12);
     CHECK(out.mm_estimation_error_l2 <= out.mm_estimation_error + 1e-15);
   }
+}
+
+TEST_CASE("with expert failure the demonstrations die at rate q and the LP keeps its row",
+          "[linear]") {
+  // The expert's survival to step t is (1 − q)^t exactly, and so is the
+  // fraction of 20000 sampled trajectories alive at t, within 4 binomial
+  // standard errors (a false alarm about once in 15000 checks).
+  constexpr double q = 0.2;
+  constexpr int n = 20000;
+  const LinearMDP mdp = small_instance(LinearDynamics::absorbing, false, 3, 50, 3, 6, q);
+  const Occupancy expert = linear_occupancy(mdp, linear_expert_policy(mdp));
+  Rng rng(12);
+  const Dataset data = sample_linear_dataset(mdp, n, rng);
+  for (int t = 0; t < mdp.horizon(); ++t) {
+    const double alive = std::pow(1.0 - q, t);
+    CHECK(expert.at(t).topRows(mdp.good_states()).sum() == Approx(alive).epsilon(1e-12));
+    int sampled = 0;
+    for (int i = 0; i < n; ++i) sampled += data.state(i, t) < mdp.good_states() ? 1 : 0;
+    const double se = std::sqrt(alive * (1 - alive) / n);
+    CHECK(std::abs(sampled / double(n) - alive) <= 4 * se + 1e-12);
+  }
+  // J(π^E) = Σ_t (1 − q)^t under the survival reward.
+  double value = 0.0;
+  for (int t = 0; t < mdp.horizon(); ++t) value += std::pow(1.0 - q, t);
+  CHECK(linear_expected_reward(mdp, expert) == Approx(value).epsilon(1e-12));
+  // BC ignores the features-free steps at b and still learns from the rest.
+  const LinearBc bc = linear_behavioural_cloning(mdp, data.slice(0, 200));
+  CHECK(bc.at(mdp.horizon() - 1).margin > 0.0);
+
+  LinearInstanceParameters p;
+  p.dynamics = LinearDynamics::redraw;
+  p.expert_failure = 0.1;
+  CHECK_THROWS_WITH(build_linear_mdp(linear_instance(p)), Catch::Contains("expert_failure"));
+  p.dynamics = LinearDynamics::absorbing;
+  p.expert_failure = 1.0;
+  CHECK_THROWS_WITH(build_linear_mdp(linear_instance(p)), Catch::Contains("not in [0, 1)"));
 }
 
 TEST_CASE("weak-margin and covering quantities match closed forms", "[linear]") {

@@ -47,6 +47,10 @@ std::vector<Metric> metrics(const LinearSweepConfig& config) {
   else
     list.push_back({"bc_gap", field(&LinearOutcome::bc_gap), Kind::none, {}, {}, {},
                     "no compounding under redraw dynamics"});
+  if (absorbing)
+    list.push_back({"bc_worst_case_gap", field(&LinearOutcome::bc_worst_case_gap), Kind::rate,
+                    -1.0, shared ? 1.0 : 2.0, 1.0,
+                    shared ? "sup over ‖ω‖∞ ≤ 1: d·H/N" : "sup over ‖ω‖∞ ≤ 1: d·H²/N"});
   list.push_back({"bc_disagreement", field(&LinearOutcome::bc_disagreement), Kind::rate, -1.0,
                   shared ? -1.0 : 0.0, 1.0, shared ? "d/(N·H)" : "d/N (eq. generr)"});
   list.push_back({"bc_parameter_error", field(&LinearOutcome::bc_parameter_error), Kind::bound,
@@ -61,12 +65,18 @@ std::vector<Metric> metrics(const LinearSweepConfig& config) {
                   "Theorem linear (its class ‖ω‖₂ ≤ 1): H^{3/2}·d^{5/4}/N"});
   list.push_back({"re_gap", [](const LinearTrialRow& r) { return r.outcome.re_gap; }, Kind::bound,
                   -1.0, 1.5, 1.25, "Theorem linear: H^{3/2}·d^{5/4}/N"});
+  list.push_back({"re_worst_case_gap",
+                  [](const LinearTrialRow& r) { return r.outcome.re_worst_case_gap; }, Kind::bound,
+                  -1.0, 1.5, 1.25, "sup over ‖ω‖∞ ≤ 1; Theorem linear: H^{3/2}·d^{5/4}/N"});
   list.push_back({"mm_estimation_error", field(&LinearOutcome::mm_estimation_error), Kind::rate,
                   -0.5, 1.0, {}, "H/√N per moment"});
   list.push_back({"mm_estimation_error_l2", field(&LinearOutcome::mm_estimation_error_l2),
                   Kind::rate, -0.5, 1.0, {}, "H/√N"});
   list.push_back({"mm_gap", [](const LinearTrialRow& r) { return r.outcome.mm_gap; }, Kind::bound,
                   -0.5, 1.0, {}, "H/√N (Theorem folklore)"});
+  list.push_back({"mm_worst_case_gap",
+                  [](const LinearTrialRow& r) { return r.outcome.mm_worst_case_gap; }, Kind::bound,
+                  -0.5, 1.0, {}, "sup over ‖ω‖∞ ≤ 1: H/√N (Theorem folklore)"});
   return list;
 }
 

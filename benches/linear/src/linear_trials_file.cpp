@@ -51,6 +51,11 @@ const std::vector<Column>& columns() {
       {"mm_estimation_error_l2",
        +[](Row& r) -> double& { return r.outcome.mm_estimation_error_l2; }},
       {"expert_value", +[](Row& r) -> double& { return r.outcome.expert_value; }},
+      {"bc_worst_case_gap", +[](Row& r) -> double& { return r.outcome.bc_worst_case_gap; }},
+      {"re_worst_case_gap",
+       +[](Row& r) -> std::optional<double>& { return r.outcome.re_worst_case_gap; }},
+      {"mm_worst_case_gap",
+       +[](Row& r) -> std::optional<double>& { return r.outcome.mm_worst_case_gap; }},
   };
   return list;
 }

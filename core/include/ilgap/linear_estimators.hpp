@@ -121,6 +121,10 @@ struct LinearOutcome {
   double expert_value = 0;
   // BC on D.
   double bc_gap = 0, bc_parameter_error = 0, bc_angle = 0, bc_disagreement = 0;  // step means
+  // Worst-case gaps over the class, sup_{‖ω‖∞ ≤ 1} of the value difference:
+  // Σ_t ‖Ψᵀ(d^E_t − d^π_t)‖₁ (what Theorem main bounds for every reward in F).
+  double bc_worst_case_gap = 0;
+  std::optional<double> re_worst_case_gap, mm_worst_case_gap;
   // RE.
   double re_estimation_error = 0;  // Σ_t ‖Ψᵀ(d^E_t − τ_t)‖₁ (the class ‖ω‖∞ ≤ 1)
   double re_estimation_error_l2 = 0;  // Σ_t ‖Ψᵀ(d^E_t − τ_t)‖₂ (Definition linreward's ‖ω‖₂ ≤ 1)

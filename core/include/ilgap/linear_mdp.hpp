@@ -7,7 +7,10 @@
 // Two kinds of transitions, both the bc-lower-bound shape:
 //   redraw     s_{t+1} ~ ρ whatever (s_t, a_t);
 //   absorbing  s_{t+1} ~ ρ after the expert's action, else the bad state b,
-//              which is absorbing (state index good_states(), features 0).
+//              which is absorbing (state index good_states(), features 0);
+//              with expert_failure q > 0 the expert's action too leads to b
+//              with probability q (and to ρ with 1 − q), so that the
+//              demonstrations' alive mass is noisy instead of exactly 1.
 // Both kernels are rank one plus an absorbing state, so every forward pass
 // here costs O(H·S·A) where a dense TabularMDP kernel would hold S² entries per
 // step (10^8 at S = 10^4); linear_to_tabular gives the equivalent TabularMDP
@@ -41,6 +44,7 @@ struct LinearSpec {
   std::string name;
   int horizon = 0, states = 0, actions = 0, dimension = 0;  // states: good states
   LinearDynamics dynamics = LinearDynamics::redraw;
+  double expert_failure = 0.0;                    // absorbing: q in [0, 1)
   Eigen::VectorXd initial;                        // ρ over the good states
   std::vector<Eigen::MatrixXd> features;          // (S·A) x d, row s·A + a
   std::vector<Eigen::VectorXd> expert_parameters; // θ*_t ∈ R^d
@@ -59,6 +63,8 @@ class LinearMDP {
   int dimension() const { return spec_.dimension; }
   LinearDynamics dynamics() const { return spec_.dynamics; }
   bool has_bad_state() const { return spec_.dynamics == LinearDynamics::absorbing; }
+  // Pr(s_{t+1} = b | the expert's action) under absorbing dynamics (0: never).
+  double expert_failure() const { return spec_.expert_failure; }
   int bad_state() const { return spec_.states; }
   // ρ over all states (0 at b).
   const Eigen::VectorXd& initial() const { return initial_; }
@@ -95,7 +101,8 @@ class LinearMDP {
 };
 
 // Validates and builds: sizes, ρ a distribution (1e-9), finite features with
-// ‖φ‖₂ ≤ 1 + 1e-12, ‖θ*_t‖₂ = 1 (1e-9), rewards in [0, 1]. Throws InputError
+// ‖φ‖₂ ≤ 1 + 1e-12, ‖θ*_t‖₂ = 1 (1e-9), rewards in [0, 1], expert_failure
+// in [0, 1) and 0 unless absorbing. Throws InputError
 // naming the field, step and entry.
 LinearMDP build_linear_mdp(LinearSpec spec);
 
@@ -126,7 +133,9 @@ double linear_ipm(const Eigen::MatrixXd& moments, const Eigen::MatrixXd& other);
 // Σ_t ‖m_t − m'_t‖₂: the IPM of Definition linreward's class ‖ω‖₂ ≤ 1.
 double linear_ipm_l2(const Eigen::MatrixXd& moments, const Eigen::MatrixXd& other);
 
-// N expert trajectories (s_0 ~ ρ, a_t = π^E_t(s_t), s_{t+1} ~ P_t).
+// N expert trajectories (s_0 ~ ρ, a_t = π^E_t(s_t), s_{t+1} ~ P_t; at b the
+// recorded action is 0). With expert_failure = 0 no failure draw is made, so
+// such datasets are the ones drawn before the parameter existed.
 Dataset sample_linear_dataset(const LinearMDP& mdp, int n, Rng& rng);
 
 // The same MDP as a TabularMDP spec (dense kernels), for cross-checks on small

@@ -3,7 +3,7 @@
 // object such as
 //   { "family": "sphere", "states": 10000, "dimension": 8, "horizon": 16,
 //     "dynamics": "absorbing", "expert": "per-step", "features": "shared",
-//     "reward": "survival", "seed": 1 }
+//     "reward": "survival", "expert_failure": 0, "seed": 1 }
 // Two actions; state s carries a direction u_s ∈ S^{d−1} and the features
 // φ(s, 0) = u_s / 2, φ(s, 1) = −u_s / 2, so the feature difference at s is ±u_s
 // and the expert plays 0 iff ⟨θ*_t, u_s⟩ ≥ 0. ρ is uniform on the S states.
@@ -19,7 +19,8 @@
 // Rewards: "survival" ω* = (0, 1) (1 at good states, 0 at b; the default for
 // absorbing dynamics) or "aligned" ω*_t = (θ*_t, 1/2), r = 1/2 + ⟨θ*_t, φ⟩
 // (the default for redraw dynamics, where survival would give every policy
-// the same value).
+// the same value). "expert_failure" q (absorbing only, default 0): the
+// expert's action too fails with probability q (linear_mdp.hpp).
 
 #include <cstdint>
 #include <string>
@@ -35,6 +36,7 @@ struct LinearInstanceParameters {
   int states = 1000, dimension = 4, horizon = 16;
   int subspace_dimension = 0;  // subspace: k (0: ⌈d/2⌉)
   LinearDynamics dynamics = LinearDynamics::absorbing;
+  double expert_failure = 0.0;  // absorbing: Pr(b | the expert's action)
   bool shared_expert = false;
   bool shared_features = true;
   std::string reward;  // survival | aligned; empty: the dynamics' default
