@@ -75,15 +75,19 @@ json cycle_json(const w::LimitCycle& c) {
 }
 
 struct ExperimentOptions : CompassCommon {
-  std::string preset = "compass", out_dir, format = "png", rule = "average", phase_oracle = "max";
+  std::string preset = "compass", out_dir, format = "png", rule = "average", phase_oracle = "max",
+              bc_features;
   std::vector<int> ns;
-  int seeds = 0, phase_n = 0;
-  bool no_plot = false;
+  int seeds = 0, phase_n = 0, rounds = -1, ars_iterations = 0;
+  double step_size = 0;
+  bool no_plot = false, no_game = false;
 };
 
 // Presets: `compass` is the full experiment, `quick` a seconds-long check.
-w::BcConfig compass_bc() {
+w::BcConfig compass_bc(const std::string& features) {
   w::BcConfig bc;
+  if (features == "linear") bc.features = w::FeatureKind::linear;
+  else if (features != "fourier") throw InputError("unknown --bc-features '" + features + "' (linear, fourier)");
   bc.n_fourier = 64;
   bc.ridge = 1e-5;  // actions are O(0.3); 1e-3 over-regularises (docs/compass.md)
   return bc;
@@ -141,11 +145,12 @@ void add_walker_compass_commands(CLI::App& walker) {
     auto o = std::make_shared<ExperimentOptions>();
     auto* c = compass->add_subcommand(
         "experiment",
-        "BC's return gap and the replay estimate's error (each oracle) over N and seeds, fitted "
-        "trends, phase portrait. Writes trials.csv, summary.json, summary.md, phase.csv, "
-        "phase-portrait.png");
+        "Return gaps of BC, MM and RE (each oracle; the moment-matching game) and the replay "
+        "estimate's value error over N and seeds, fitted trends, learning curves, phase portrait. "
+        "Writes trials.csv, curves.csv, summary.json, summary.md, phase.csv, phase-portrait.png, "
+        "learning-curves.png");
     add_common(c, *o);
-    c->add_option("--preset", o->preset, "compass (N = 2,4,8,16,32 x 200 seeds) or quick")->default_val("compass");
+    c->add_option("--preset", o->preset, "compass (N = 2,4,8,16 x 100 seeds, standard variant, linear BC, MM and RE games) or quick")->default_val("compass");
     c->add_option("--out-dir", o->out_dir, "Output directory")->required();
     c->add_option("--ns", o->ns, "Override the preset's N values")->delimiter(',');
     c->add_option("--seeds", o->seeds, "Override the preset's number of seeds");
@@ -154,12 +159,24 @@ void add_walker_compass_commands(CLI::App& walker) {
     c->add_option("--phase-oracle", o->phase_oracle, "Oracle colouring the phase portrait")->default_val("max");
     c->add_option("--format", o->format, "png, svg or pdf")->default_val("png");
     c->add_flag("--no-plot", o->no_plot, "Skip the figure (no gnuplot needed)");
-    c->callback([o] {
-      const CompassSetup s = make_setup(*o);
+    c->add_option("--bc-features", o->bc_features, "BC's (and the games' policy) class: linear or fourier (default: the preset's)");
+    c->add_option("--rounds", o->rounds, "Override the games' number of rounds");
+    c->add_option("--ars-iterations", o->ars_iterations, "Override the policy player's ARS iterations per round");
+    c->add_option("--step-size", o->step_size, "Override the policy player's ARS step size");
+    c->add_flag("--no-game", o->no_game, "Skip the MM and RE games (BC and the value estimates only)");
+    c->callback([o, c] {
       WalkerExperiment e;
+      std::string variant, features;
+      w::GameConfig game;
       if (o->preset == "compass") {
-        e.ns = {2, 4, 8, 16, 32};
-        e.seeds = 200;
+        e.ns = {2, 4, 8, 16};
+        e.seeds = 100;
+        variant = "standard";
+        features = "linear";
+        // The linear class on the noise-free task: BC's gap shrinks with N
+        // and comes from falls the game's constant feature sees (docs/compass.md).
+        game.rounds = 10;
+        game.step_size = 0.03;
       } else if (o->preset == "quick") {
         e.ns = {4, 8};
         e.seeds = 4;
@@ -167,17 +184,32 @@ void add_walker_compass_commands(CLI::App& walker) {
         e.eval_episodes = 4;
         e.truth_episodes = 40;
         e.bootstrap = 100;
+        variant = "noisy";
+        features = "fourier";
+        game.rounds = 2;
+        game.directions = 2;
+        game.top = 1;
+        game.rollouts = 3;
+        game.n_features = 16;
       } else {
         throw InputError("unknown preset '" + o->preset + "' (compass, quick)");
       }
+      if (c->count("--variant") > 0) variant = o->variant;
+      if (!o->bc_features.empty()) features = o->bc_features;
+      o->variant = variant;
+      const CompassSetup s = make_setup(*o);
       if (!o->ns.empty()) e.ns = o->ns;
       if (o->seeds > 0) e.seeds = o->seeds;
+      if (o->rounds >= 0) game.rounds = o->rounds;
+      if (o->ars_iterations > 0) game.ars_iterations = o->ars_iterations;
+      if (o->step_size > 0) game.step_size = o->step_size;
+      if (!o->no_game) e.game = game;
       e.expert_env = s.expert_env.get();
       e.learner_env = s.learner_env.get();
       e.expert = s.expert.as_policy();
       e.oracles = s.instance.oracles;
       e.rule = w::parse_prefix_rule(o->rule);
-      e.bc = compass_bc();
+      e.bc = compass_bc(features);
       e.base_seed = o->seed;
       e.threads = o->threads;
       const ImageFormat format = parse_image_format(o->format);
@@ -198,8 +230,15 @@ void add_walker_compass_commands(CLI::App& walker) {
                      {"eval_episodes", e.eval_episodes},
                      {"truth_episodes", e.truth_episodes},
                      {"rule", w::prefix_rule_name(e.rule)},
-                     {"bc", {{"features", "fourier"}, {"n_fourier", e.bc.n_fourier}, {"ridge", e.bc.ridge}}},
+                     {"bc", {{"features", features}, {"n_fourier", e.bc.n_fourier}, {"ridge", e.bc.ridge}}},
                      {"limit_cycle", cycle_json(s.model->limit_cycle())}};
+      if (e.game)
+        config["game"] = {{"rounds", game.rounds}, {"ars_iterations", game.ars_iterations},
+                          {"directions", game.directions}, {"top", game.top},
+                          {"step_size", game.step_size}, {"noise", game.noise},
+                          {"discriminator_step", game.discriminator_step},
+                          {"optimistic", game.optimistic}, {"n_features", game.n_features},
+                          {"rollouts", game.rollouts}};
       for (const auto kind : w::kAllOracles)
         config["oracles"][std::string(w::oracle_name(kind))] = {
             {"mu", e.oracles[static_cast<std::size_t>(kind)].mu},
@@ -212,6 +251,10 @@ void add_walker_compass_commands(CLI::App& walker) {
                             fmt::format("Compass walker ({} variant), N = {}, seed 0, oracle M_{{{}}}",
                                         o->variant, phase_n, w::oracle_name(phase_oracle)),
                             walker_invocation());
+      if (!o->no_plot && e.game)
+        plot_learning_curves(out / "curves.csv", e.ns.front(), out, format,
+                             fmt::format("Compass walker ({} variant, {} BC): MM and RE games", o->variant, features),
+                             walker_invocation());
       std::cout << fmt::format("compass experiment: {} seeds x {} N in {:.1f} s -> {}\n", e.seeds,
                                e.ns.size(), result.seconds, out.string());
     });

@@ -43,7 +43,7 @@ std::vector<PhaseRow> read_phase_csv(const std::filesystem::path& path) {
     } catch (const std::exception&) {
       throw InputError(fmt::format("{}: line {}: not a number", path.string(), number));
     }
-    if (row.panel != "demos" && row.panel != "bc" && row.panel != "d2")
+    if (row.panel != "demos" && row.panel != "bc" && row.panel != "d2" && row.panel != "re")
       throw InputError(fmt::format("{}: line {}: unknown panel '{}'", path.string(), number, row.panel));
     rows.push_back(row);
   }
@@ -79,6 +79,7 @@ void plot_phase_portrait(const std::filesystem::path& phase_csv, const std::file
   f.key = false;
   Panel demos = phase_panel("expert demonstrations");
   Series expert{"", "#000000", Series::Style::dots, 7, {}};
+  Series re_policy{"", "#000000", Series::Style::dots, 7, {}};
   std::array<Series, 5> bc_bins, replay_bins, d2_bins;
   for (int b = 0; b < 5; ++b) {
     bc_bins[b] = {"", kWeightColours[b], Series::Style::dots, 7, {}};
@@ -90,6 +91,8 @@ void plot_phase_portrait(const std::filesystem::path& phase_csv, const std::file
       const double theta = r.obs[leg], omega = r.obs[2 + leg];
       if (r.panel == "demos") {
         add_point(expert, theta, omega);
+      } else if (r.panel == "re") {
+        add_point(re_policy, theta, omega);
       } else if (r.panel == "bc") {
         add_point(bc_bins[weight_bin(r.weight)], theta, omega);
         add_point(replay_bins[weight_bin(r.weight)], theta, omega);
@@ -105,12 +108,20 @@ void plot_phase_portrait(const std::filesystem::path& phase_csv, const std::file
   for (auto& s : replay_bins) replay.series.push_back(s);
   for (auto& s : d2_bins) replay.series.push_back(s);
   f.panels = {demos, bc, replay};
+  if (!re_policy.points.empty()) {
+    Panel re = phase_panel("rollouts of RE's policy (the game's output)");
+    re.series.push_back(re_policy);
+    f.panels.push_back(re);
+    f.rows = 2;
+    f.columns = 2;
+  }
   f.caption =
       "Phase portrait of the compass walker: each point is one leg's (angle, angular velocity) at "
       "one control step, for both legs. Left: the expert's demonstrations. Middle: rollouts of BC "
-      "(trained on D1) coloured by their prefix weight under the chosen membership oracle. Right: "
+      "(trained on D1) coloured by their prefix weight under the chosen membership oracle. Third: "
       "the replay estimate's weighted sample, BC rollouts weighted by P_t and D2's demonstrations "
-      "by 1 - P_t.";
+      "by 1 - P_t. Fourth panel (when the games ran): rollouts of the policy the RE game returned "
+      "with that oracle.";
   f.provenance = phase_csv.string();
   std::filesystem::create_directories(out);
   render_figure(f, out, format, find_gnuplot(), command);

@@ -271,6 +271,8 @@ TEST_CASE("ilgap walker compass: cycle, the quick experiment, bad instance files
   REQUIRE(quick.exit_code == 0);
   const auto summary = nlohmann::json::parse(ilgap::test::slurp(dir / "out" / "summary.json"));
   CHECK(summary["metrics"].contains("value_error_re_max"));
+  for (const char* game : {"mm_gap", "re_exp_gap", "re_rnd_gap", "re_var_gap", "re_max_gap"})
+    CHECK(summary["metrics"].contains(game));
   CHECK(summary["expert_return"]["mean"].get<double>() > 5.0);  // the expert walks ~7 m
   const std::string trials = ilgap::test::slurp(dir / "out" / "trials.csv");
   CHECK(std::count(trials.begin(), trials.end(), '\n') == 1 + 2 * 2);  // header + seeds x N
@@ -278,6 +280,19 @@ TEST_CASE("ilgap walker compass: cycle, the quick experiment, bad instance files
   REQUIRE(run_ilgap("walker compass experiment --preset quick --seeds 2 --no-plot --threads 1 --out-dir " +
                     quoted(dir / "one")).exit_code == 0);
   CHECK(ilgap::test::slurp(dir / "one" / "trials.csv") == trials);
+  // Learning curves: 2 seeds x 2 N x 5 games x (rounds + 1) rows, identical too.
+  const std::string curves = ilgap::test::slurp(dir / "out" / "curves.csv");
+  CHECK(std::count(curves.begin(), curves.end(), '\n') == 1 + 2 * 2 * 5 * 3);
+  CHECK(ilgap::test::slurp(dir / "one" / "curves.csv") == curves);
+  // The game's output on fresh rollouts and its IPM are in trials.csv.
+  CHECK(trials.find(",mm_return,mm_ipm,mm_bc_ipm,") != std::string::npos);
+  const auto no_game = run_ilgap("walker compass experiment --preset quick --seeds 1 --ns 4 --no-game --no-plot --out-dir " +
+                                 quoted(dir / "bc"));
+  REQUIRE(no_game.exit_code == 0);
+  CHECK_FALSE(std::filesystem::exists(dir / "bc" / "curves.csv"));
+  CHECK(run_ilgap("walker compass experiment --preset quick --bc-features cubic --no-plot --out-dir " +
+                  quoted(dir / "bad")).exit_code == 2);
+  CHECK_FALSE(std::filesystem::exists(dir / "bad"));
 
   std::ofstream(dir / "bad.json") << R"({"format": "ilgap-compass-1", "control": {"control_period": -1}})";
   const auto bad = run_ilgap("walker compass cycle --instance " + quoted(dir / "bad.json"));

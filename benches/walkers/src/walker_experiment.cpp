@@ -21,7 +21,7 @@ namespace w = walkers;
 using nlohmann::json;
 
 enum class Stream : std::uint64_t { demos = 0xde305, bc = 0xbc, eval = 0xe7a1, ensemble = 0xe25,
-                                    rnd = 0x2d, replay = 0x4e9, truth = 0x7a7 };
+                                    rnd = 0x2d, replay = 0x4e9, truth = 0x7a7, game = 0x9a3e };
 
 std::uint64_t stream(const WalkerExperiment& e, Stream tag, int seed, int n = 0) {
   const std::array<std::uint64_t, 3> words{static_cast<std::uint64_t>(tag),
@@ -45,6 +45,22 @@ void check(const WalkerExperiment& e) {
     if (n < 2) throw InputError(fmt::format("walker experiment: N = {} (need N >= 2 to split)", n));
   if (e.ensemble < 2 || e.n_rep < 1 || e.eval_episodes < 1 || e.truth_episodes < 2)
     throw InputError("walker experiment: needs ensemble >= 2, n_rep, eval and truth episodes >= 1");
+}
+
+// BC on all of D: the BC row of the results and every game's start.
+w::RidgeRegressor fit_bc(const WalkerExperiment& e, const std::vector<w::Trajectory>& d, int seed, int n) {
+  return w::RidgeRegressor::fit(w::stack_observations(d), w::stack_actions(d), e.bc,
+                                stream(e, Stream::bc, seed, n));
+}
+
+// Every game of one (seed, N) uses the same streams (features, ARS
+// directions, measurement episodes): the estimators differ only in the target.
+w::GameResult play_game(const WalkerExperiment& e, const w::RidgeRegressor& bc,
+                        const w::WeightedSample& target, int seed, int n) {
+  w::GameConfig config = *e.game;
+  config.seed = stream(e, Stream::game, seed, n);
+  config.threads = 1;  // seeds run in parallel
+  return w::play_moment_game(*e.learner_env, bc, target, config);
 }
 
 // The BC ensemble, RND regressor and oracle models of one (seed, N).
@@ -87,10 +103,12 @@ WalkerExperimentResult run_walker_experiment(const WalkerExperiment& e) {
       trial.n1 = d1_size(e, n);
       const std::vector<w::Trajectory> d(demos.begin(), demos.begin() + n);
       const std::vector<w::Trajectory> d1(d.begin(), d.begin() + trial.n1), d2(d.begin() + trial.n1, d.end());
-      const w::RidgeRegressor bc = w::RidgeRegressor::fit(
-          w::stack_observations(d), w::stack_actions(d), e.bc, stream(e, Stream::bc, seed, n));
-      trial.bc_return = mean_return(w::rollout_batch(*e.learner_env, bc.as_policy(), e.eval_episodes,
-                                                     stream(e, Stream::eval, seed, n), 1, false));
+      const w::RidgeRegressor bc = fit_bc(e, d, seed, n);
+      const auto evaluate = [&](const w::RidgeRegressor& policy) {
+        return mean_return(w::rollout_batch(*e.learner_env, policy.as_policy(), e.eval_episodes,
+                                            stream(e, Stream::eval, seed, n), 1, false));
+      };
+      trial.bc_return = evaluate(bc);
       const Learners l = train_learners(e, d1, seed, n);
       const w::OracleModels models{&l.ensemble, &l.rnd, &e.expert};
       const auto replay = w::rollout_batch(*e.learner_env, l.ensemble.bc().as_policy(), e.n_rep,
@@ -98,9 +116,11 @@ WalkerExperimentResult run_walker_experiment(const WalkerExperiment& e) {
       trial.bc_d1_return = mean_return(replay);
       trial.value_d = mean_return(d);
       trial.value_d2 = mean_return(d2);
+      std::array<w::WeightedSample, kGameCount> targets;
+      targets[0] = w::empirical_sample(d, horizon);
       for (const w::OracleKind kind : w::kAllOracles) {
         const auto i = static_cast<std::size_t>(kind);
-        const w::WeightedSample sample =
+        const w::WeightedSample& sample = targets[1 + i] =
             w::replay_estimate(replay, d2, models, {kind, e.oracles[i], e.rule, horizon});
         trial.value_re[i] = w::estimated_return(sample, horizon);
         double total = 0;
@@ -109,6 +129,14 @@ WalkerExperimentResult run_walker_experiment(const WalkerExperiment& e) {
           if (sample.source[j] == 0) total += sample.weights[j], ++count;
         trial.prefix_mean[i] = count > 0 ? total * e.n_rep * horizon / static_cast<double>(count) : 0;
       }
+      if (e.game)
+        for (std::size_t g = 0; g < kGameCount; ++g) {
+          const w::GameResult r = play_game(e, bc, targets[g], seed, n);
+          trial.game_return[g] = evaluate(r.policy);
+          trial.game_ipm[g] = r.curve[static_cast<std::size_t>(r.policy_round)].ipm;
+          trial.bc_ipm[g] = r.curve.front().ipm;
+          trial.curves[g] = r.curve;
+        }
     }
   });
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -134,7 +162,19 @@ PhaseData phase_data(const WalkerExperiment& e, int n, int seed, w::OracleKind o
   for (const auto& tr : p.d2)
     p.d2_prefix.push_back(w::prefix_weights(w::oracle_distances(oracle, models, tr.observations),
                                             e.oracles[i], e.rule));
+  if (e.game) {
+    const int horizon = e.learner_env->max_steps();
+    const w::WeightedSample target =
+        w::replay_estimate(p.bc_rollouts, p.d2, models, {oracle, e.oracles[i], e.rule, horizon});
+    const w::GameResult r = play_game(e, fit_bc(e, demos, seed, n), target, seed, n);
+    p.re_rollouts = w::rollout_batch(*e.learner_env, r.policy.as_policy(), e.eval_episodes,
+                                     stream(e, Stream::eval, seed, n), 1, true);
+  }
   return p;
+}
+
+std::string game_name(int game) {
+  return game == 0 ? "mm" : fmt::format("re_{}", w::oracle_name(static_cast<w::OracleKind>(game - 1)));
 }
 
 namespace {
@@ -144,7 +184,7 @@ struct Metric {
   std::function<double(const WalkerTrial&)> value;
 };
 
-std::vector<Metric> metrics(double expert_return) {
+std::vector<Metric> metrics(const WalkerExperiment& e, double expert_return) {
   std::vector<Metric> m{
       {"bc_gap", "J(pi^E) - J(BC on D)",
        [=](const WalkerTrial& t) { return expert_return - t.bc_return; }},
@@ -160,6 +200,13 @@ std::vector<Metric> metrics(double expert_return) {
                  fmt::format("|replay estimate (M_{}) of the return - J(pi^E)|", w::oracle_name(kind)),
                  [=](const WalkerTrial& t) { return std::abs(t.value_re[i] - expert_return); }});
   }
+  if (e.game)
+    for (int g = 0; g < kGameCount; ++g) {
+      const auto k = static_cast<std::size_t>(g);
+      m.push_back({game_name(g) + "_gap",
+                   fmt::format("J(pi^E) - J({} game's policy)", game_name(g)),
+                   [=](const WalkerTrial& t) { return expert_return - t.game_return[k]; }});
+    }
   return m;
 }
 
@@ -172,15 +219,31 @@ json write_walker_results(const WalkerExperiment& e, const WalkerExperimentResul
   csv << "n,n1,seed,bc_return,bc_d1_return,value_d,value_d2";
   for (const auto kind : w::kAllOracles) csv << ",value_re_" << w::oracle_name(kind);
   for (const auto kind : w::kAllOracles) csv << ",prefix_mean_" << w::oracle_name(kind);
+  if (e.game)
+    for (int g = 0; g < kGameCount; ++g)
+      csv << fmt::format(",{0}_return,{0}_ipm,{0}_bc_ipm", game_name(g));
   csv << '\n';
   for (const auto& t : r.trials) {
     csv << fmt::format("{},{},{},{:.17g},{:.17g},{:.17g},{:.17g}", t.n, t.n1, t.seed, t.bc_return,
                        t.bc_d1_return, t.value_d, t.value_d2);
     for (const double v : t.value_re) csv << fmt::format(",{:.17g}", v);
     for (const double v : t.prefix_mean) csv << fmt::format(",{:.17g}", v);
+    if (e.game)
+      for (std::size_t g = 0; g < kGameCount; ++g)
+        csv << fmt::format(",{:.17g},{:.17g},{:.17g}", t.game_return[g], t.game_ipm[g], t.bc_ipm[g]);
     csv << '\n';
   }
   write_file_atomically(out_dir / "trials.csv", csv.str());
+  if (e.game) {
+    std::ostringstream curves;
+    curves << "n,seed,estimator,round,env_steps,ipm,true_return\n";
+    for (const auto& t : r.trials)
+      for (int g = 0; g < kGameCount; ++g)
+        for (const w::GameRound& c : t.curves[static_cast<std::size_t>(g)])
+          curves << fmt::format("{},{},{},{},{},{:.17g},{:.17g}\n", t.n, t.seed, game_name(g), c.round,
+                                c.env_steps, c.ipm, c.true_return);
+    write_file_atomically(out_dir / "curves.csv", curves.str());
+  }
 
   const double sem = r.expert_return_std / std::sqrt(static_cast<double>(e.truth_episodes));
   json summary = {{"config", config},
@@ -200,7 +263,7 @@ json write_walker_results(const WalkerExperiment& e, const WalkerExperimentResul
   std::ostringstream fits;
   fits << "\n| metric | fitted exponent of N | 95% CI | cells used |\n|---|---|---|---|\n";
   const int horizon = e.learner_env->max_steps();
-  for (const Metric& m : metrics(r.expert_return)) {
+  for (const Metric& m : metrics(e, r.expert_return)) {
     json entry = {{"description", m.description}, {"by_n", json::array()}};
     std::vector<CellSamples> cells;
     for (const int n : e.ns) {
@@ -255,6 +318,7 @@ void write_phase_csv(const PhaseData& data, const std::filesystem::path& path) {
   emit("demos", data.demos, nullptr, false);
   emit("bc", data.bc_rollouts, &data.bc_prefix, false);
   emit("d2", data.d2, &data.d2_prefix, true);
+  emit("re", data.re_rollouts, nullptr, false);
   write_file_atomically(path, csv.str());
 }
 

@@ -50,10 +50,20 @@ namespace ilgap {
 // The phase portrait of a walker experiment (its phase.csv, written by
 // `ilgap walker compass experiment`): three panels of (angle, angular velocity)
 // for both legs — the demonstrations, BC's rollouts coloured by prefix weight,
-// and the replay estimate's sample (BC rollouts weighted by P_t, D2 by 1 - P_t).
+// and the replay estimate's sample (BC rollouts weighted by P_t, D2 by 1 - P_t)
+// — and, if phase.csv has them, a fourth with the rollouts of RE's policy.
 // Writes out/phase-portrait.EXT and its caption file; `title` heads the figure.
 // Throws InputError naming the file if phase.csv is missing or malformed.
 void plot_phase_portrait(const std::filesystem::path& phase_csv, const std::filesystem::path& out,
                          ImageFormat format, const std::string& title, const std::string& command);
+
+// The moment-matching games' learning curves (curves.csv of the walker
+// experiment) at one N: the measured IPM and the true return against the
+// round, mean over seeds with a 95% CI, one series per estimator (MM, RE-*).
+// Writes out/learning-curves.EXT and its caption file. Throws InputError
+// naming the file if curves.csv is missing or malformed or has no row at N.
+void plot_learning_curves(const std::filesystem::path& curves_csv, int n,
+                          const std::filesystem::path& out, ImageFormat format,
+                          const std::string& title, const std::string& command);
 
 }  // namespace ilgap

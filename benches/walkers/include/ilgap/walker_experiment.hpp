@@ -1,7 +1,9 @@
 #pragma once
 // The walker rate experiment: over N and many seeds, behaviour cloning's return
 // gap and the error of the replay estimate of the expert's return with each
-// membership oracle, against the plain empirical estimates from D and D2.
+// membership oracle, against the plain empirical estimates from D and D2; and,
+// when a game is configured, the return gaps of MM (target D) and RE (target
+// the replay estimate, each oracle) as policy optimisation (walkers/game.hpp).
 // Generic over the environment interface (ilgap/walkers/environment.hpp).
 // Seed s's work depends only on (base seed, s), and results are stored by
 // index, so the output is bit-identical for any thread count.
@@ -9,6 +11,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +19,7 @@
 
 #include "ilgap/walkers/bc.hpp"
 #include "ilgap/walkers/environment.hpp"
+#include "ilgap/walkers/game.hpp"
 #include "ilgap/walkers/oracles.hpp"
 #include "ilgap/walkers/rollout.hpp"
 
@@ -38,7 +42,14 @@ struct WalkerExperiment {
   std::uint64_t base_seed = 0;
   int threads = 1;
   int bootstrap = 2000;       // replicates of the exponent fits
+  // MM and RE games, all started from BC on D (the game's seed and threads are
+  // set per trial); none: BC and the value estimates only.
+  std::optional<walkers::GameConfig> game;
 };
+
+// The games of one trial: index 0 is MM, 1 + OracleKind is RE with that oracle.
+constexpr int kGameCount = 5;
+std::string game_name(int game);  // "mm", "re_exp", ...
 
 struct WalkerTrial {
   int n = 0, n1 = 0, seed = 0;
@@ -48,6 +59,10 @@ struct WalkerTrial {
   double value_d2 = 0;      // mean return of D2
   std::array<double, 4> value_re{};     // H sum_i w_i r_i of the replay estimate, per oracle
   std::array<double, 4> prefix_mean{};  // mean prefix weight on the BC rollouts, per oracle
+  // With a game: the returned policy's mean return over eval_episodes (the
+  // same episode seeds as BC's), its measured IPM, and the learning curve.
+  std::array<double, kGameCount> game_return{}, game_ipm{}, bc_ipm{};
+  std::array<std::vector<walkers::GameRound>, kGameCount> curves;
 };
 
 struct WalkerExperimentResult {
@@ -59,16 +74,17 @@ struct WalkerExperimentResult {
 WalkerExperimentResult run_walker_experiment(const WalkerExperiment& experiment);
 
 // One seed's data for the phase portrait: the demonstrations, BC's rollouts
-// (BC on D1) with their prefix weights under `oracle`, and the replay
-// estimate's weighted sample.
+// (BC on D1) with their prefix weights under `oracle`, the replay estimate's
+// weighted sample and, with a game, rollouts of RE's policy (that oracle).
 struct PhaseData {
-  std::vector<walkers::Trajectory> demos, bc_rollouts, d2;
+  std::vector<walkers::Trajectory> demos, bc_rollouts, d2, re_rollouts;
   std::vector<Eigen::VectorXd> bc_prefix, d2_prefix;
 };
 PhaseData phase_data(const WalkerExperiment& experiment, int n, int seed,
                      walkers::OracleKind oracle);
 
-// trials.csv, summary.json (expert return with CI; per metric and N the mean
+// trials.csv, curves.csv (with a game: n,seed,estimator,round,env_steps,ipm,
+// true_return), summary.json (expert return with CI; per metric and N the mean
 // with a 95% CI; fitted exponent of N with a bootstrap CI) and summary.md.
 // `config` is stamped into summary.json.
 nlohmann::json write_walker_results(const WalkerExperiment& experiment,
@@ -76,8 +92,8 @@ nlohmann::json write_walker_results(const WalkerExperiment& experiment,
                                     const nlohmann::json& config,
                                     const std::filesystem::path& out_dir);
 
-// phase.csv: panel,episode,t,weight,obs_0,...,obs_{d-1} (panel demos, bc or
-// d2; weight: the prefix weight P_t for bc, 1 - P_t for d2, 1 for demos).
+// phase.csv: panel,episode,t,weight,obs_0,...,obs_{d-1} (panel demos, bc, d2
+// or re; weight: the prefix weight P_t for bc, 1 - P_t for d2, 1 otherwise).
 void write_phase_csv(const PhaseData& data, const std::filesystem::path& path);
 
 }  // namespace ilgap

@@ -1,0 +1,109 @@
+// The moment-matching games' learning curves (plots.hpp: plot_learning_curves)
+// from the walker experiment's curves.csv.
+#include <fmt/format.h>
+
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "ilgap/errors.hpp"
+#include "ilgap/figure.hpp"
+#include "ilgap/fit.hpp"
+#include "ilgap/io.hpp"
+#include "ilgap/plots.hpp"
+#include "style.hpp"
+
+namespace ilgap {
+
+namespace {
+
+// estimator -> round -> the seeds' values.
+using Curves = std::map<std::string, std::map<int, std::vector<double>>>;
+
+struct CurveData {
+  Curves ipm, true_return;
+};
+
+CurveData read_curves_csv(const std::filesystem::path& path, int n) {
+  std::istringstream in(read_text_file(path));
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("n,seed,estimator,round,env_steps,ipm,true_return", 0) != 0)
+    throw InputError(path.string() + ": expected the header n,seed,estimator,round,env_steps,ipm,true_return");
+  CurveData data;
+  for (int number = 2; std::getline(in, line); ++number) {
+    std::istringstream fields(line);
+    std::string cell;
+    std::vector<std::string> cells;
+    while (std::getline(fields, cell, ',')) cells.push_back(cell);
+    if (cells.size() != 7) throw InputError(fmt::format("{}: line {}: expected 7 fields", path.string(), number));
+    try {
+      if (std::stoi(cells[0]) != n) continue;
+      const int round = std::stoi(cells[3]);
+      data.ipm[cells[2]][round].push_back(std::stod(cells[5]));
+      data.true_return[cells[2]][round].push_back(std::stod(cells[6]));
+    } catch (const std::exception&) {
+      throw InputError(fmt::format("{}: line {}: not a number", path.string(), number));
+    }
+  }
+  if (data.ipm.empty()) throw InputError(fmt::format("{}: no rows with n = {}", path.string(), n));
+  return data;
+}
+
+// MM in MM's colour; RE with each oracle in shades of RE's.
+std::string curve_colour(const std::string& estimator, int re_index, int re_count) {
+  if (estimator == "mm") return style::estimator_colour(Algorithm::mm);
+  return style::shade(style::estimator_colour(Algorithm::re), re_index, re_count);
+}
+
+std::string curve_label(const std::string& estimator) {
+  if (estimator == "mm") return "MM";
+  std::string oracle = estimator.substr(estimator.find('_') + 1);
+  for (char& c : oracle) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return "RE, M_{" + oracle + "}";
+}
+
+Panel curve_panel(const Curves& curves, const std::string& title, const std::string& y_label) {
+  Panel p;
+  p.title = title;
+  p.x_label = "round";
+  p.y_label = y_label;
+  const int re_count = static_cast<int>(curves.size()) - (curves.count("mm") ? 1 : 0);
+  int re_index = 0, index = 0;
+  for (const auto& [estimator, rounds] : curves) {
+    Series s{curve_label(estimator), curve_colour(estimator, re_index, std::max(re_count, 1)),
+             Series::Style::points_with_ci, style::point_type(index++), {}};
+    if (estimator != "mm") ++re_index;
+    for (const auto& [round, values] : rounds) {
+      const MeanEstimate m = mean_with_ci(values);
+      s.points.push_back({static_cast<double>(round), m.mean, m.ci.lower, m.ci.upper});
+    }
+    p.series.push_back(s);
+  }
+  return p;
+}
+
+}  // namespace
+
+void plot_learning_curves(const std::filesystem::path& curves_csv, int n,
+                          const std::filesystem::path& out, ImageFormat format,
+                          const std::string& title, const std::string& command) {
+  const CurveData data = read_curves_csv(curves_csv, n);
+  Figure f;
+  f.name = "learning-curves";
+  f.title = title;
+  f.subtitle = fmt::format("N = {}; mean over seeds with 95% CI; round 0 is BC", n);
+  f.columns = 2;
+  f.panels = {curve_panel(data.ipm, "IPM ‖μ_π − μ̂‖_2 to the game's target", "IPM (10 rollouts)"),
+              curve_panel(data.true_return, "true return of the current policy", "return J(π) (10 rollouts)")};
+  f.caption =
+      "Learning curves of the moment-matching games: at each round the current policy's 10 "
+      "measurement rollouts give the IPM to the game's target (MM: the demonstrations; RE: the "
+      "replay estimate with the named oracle) and the true task return. Round 0 is BC on D, "
+      "the start of every game.";
+  f.provenance = curves_csv.string();
+  std::filesystem::create_directories(out);
+  render_figure(f, out, format, find_gnuplot(), command);
+}
+
+}  // namespace ilgap
