@@ -55,6 +55,11 @@ MarginOracleOptions parse_epsilon_option(const std::string& text) {
   throw InputError(fmt::format("--epsilon: '{}' is not exact, bound or a non-negative number", text));
 }
 
+BcLearner parse_bc_option(const std::string& text) {
+  if (const auto learner = bc_learner_named(text)) return *learner;
+  throw InputError(fmt::format("--bc: '{}' is not max-margin or logistic", text));
+}
+
 }  // namespace
 
 void add_linear_command(CLI::App& app) {
@@ -90,7 +95,7 @@ void add_linear_command(CLI::App& app) {
   });
 
   struct RunOptions {
-    std::string config, epsilon = "exact";
+    std::string config, epsilon = "exact", bc = "max-margin";
     int n = 0;
     std::uint64_t seed = 0;
     bool no_lp = false;
@@ -105,12 +110,16 @@ void add_linear_command(CLI::App& app) {
   run->add_option("--epsilon", ro->epsilon,
                   "ε of the margin oracle: exact (‖θ̂ − θ*‖₂), bound (Lemma Etheta) or a number")
       ->default_val("exact");
+  run->add_option("--bc", ro->bc,
+                  "BC's classifier: max-margin (the LP) or logistic (softmax regression, NLopt)")
+      ->default_val("max-margin");
   run->add_flag("--no-lp", ro->no_lp, "Targets and estimation errors only (no MM/RE LP)");
   run->callback([ro] {
     const auto p = parse_linear_instance(read_json(ro->config), ro->config);
     const LinearMDP mdp = build_linear_mdp(linear_instance(p));
     LinearEstimatorOptions options;
     options.oracle = parse_epsilon_option(ro->epsilon);
+    options.bc = parse_bc_option(ro->bc);
     options.solve_lp = !ro->no_lp;
     const Occupancy expert = linear_occupancy(mdp, linear_expert_policy(mdp));
     Rng rng(ro->seed);

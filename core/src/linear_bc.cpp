@@ -64,7 +64,14 @@ std::vector<Eigen::VectorXd> LinearBc::thetas() const {
   return result;
 }
 
-LinearBc linear_behavioural_cloning(const LinearMDP& mdp, const Dataset& data) {
+std::optional<BcLearner> bc_learner_named(const std::string& name) {
+  if (name == "max-margin") return BcLearner::max_margin;
+  if (name == "logistic") return BcLearner::logistic;
+  return std::nullopt;
+}
+
+LinearBc linear_behavioural_cloning(const LinearMDP& mdp, const Dataset& data,
+                                    BcLearner learner) {
   const int H = mdp.horizon();
   std::vector<std::vector<LabelledState>> steps(mdp.shared_expert() ? 1 : H);
   for (int i = 0; i < data.size(); ++i)
@@ -73,7 +80,9 @@ LinearBc linear_behavioural_cloning(const LinearMDP& mdp, const Dataset& data) {
         steps[mdp.shared_expert() ? 0 : static_cast<std::size_t>(t)].push_back(
             {t, data.state(i, t), data.action(i, t)});
   LinearBc bc;
-  for (const auto& examples : steps) bc.classifiers.push_back(max_margin_classifier(mdp, examples));
+  for (const auto& examples : steps)
+    bc.classifiers.push_back(learner == BcLearner::logistic ? logistic_classifier(mdp, examples)
+                                                            : max_margin_classifier(mdp, examples));
   bc.policy = classifier_policy(mdp, bc.thetas());
   return bc;
 }

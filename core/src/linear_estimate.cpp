@@ -45,7 +45,7 @@ LinearOutcome run_linear_estimators(const LinearMDP& mdp, const Occupancy& exper
   const Eigen::MatrixXd expert_moments = reward_feature_moments(mdp, expert_occupancy);
 
   // BC on all of D.
-  const LinearBc bc = linear_behavioural_cloning(mdp, data);
+  const LinearBc bc = linear_behavioural_cloning(mdp, data, options.bc);
   const Occupancy bc_occupancy = linear_occupancy(mdp, bc.policy);
   out.bc_gap = out.expert_value - linear_expected_reward(mdp, bc_occupancy);
   out.bc_worst_case_gap = linear_ipm(expert_moments, reward_feature_moments(mdp, bc_occupancy));
@@ -54,7 +54,7 @@ LinearOutcome run_linear_estimators(const LinearMDP& mdp, const Occupancy& exper
   // RE: BC and M on D1, replay term by the exact forward pass, residual on D2.
   const int n1 = split_size(data.size(), options.split);
   const Dataset d1 = data.slice(0, n1);
-  out.bc_d1 = linear_behavioural_cloning(mdp, d1);
+  out.bc_d1 = linear_behavioural_cloning(mdp, d1, options.bc);
   double unused_angle = 0.0;
   describe_bc(mdp, out.bc_d1, out.re_parameter_error, unused_angle, nullptr);
   const std::vector<double> epsilons = oracle_epsilons(mdp, out.bc_d1, options.oracle);

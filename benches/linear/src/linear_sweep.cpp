@@ -94,11 +94,18 @@ LinearSweepConfig parse_linear_sweep_config(const nlohmann::json& document,
     const auto& e = document["estimators"];
     const JsonLocation at = root.member("estimators");
     json_object(e, at);
-    json_reject_unknown(e, {"split", "epsilon", "solve_lp", "re_second_term"}, at);
+    json_reject_unknown(e, {"split", "bc", "epsilon", "solve_lp", "re_second_term"}, at);
     if (e.contains("split")) {
       c.options.split = json_number(e["split"], at.member("split"));
       if (!(c.options.split > 0.0 && c.options.split < 1.0))
         at.member("split").fail(fmt::format("{} is not in (0, 1)", c.options.split));
+    }
+    if (e.contains("bc")) {
+      const std::string name = json_string(e["bc"], at.member("bc"));
+      const auto learner = bc_learner_named(name);
+      if (!learner)
+        at.member("bc").fail(fmt::format("expected \"max-margin\" or \"logistic\", got \"{}\"", name));
+      c.options.bc = *learner;
     }
     if (e.contains("epsilon")) c.options.oracle = parse_epsilon(e["epsilon"], at.member("epsilon"));
     if (e.contains("solve_lp")) {

@@ -2,12 +2,14 @@
 // BC, MM and RE in the linear-expert setting (paper Section 4 and Appendix
 // "Bounds on RE in the linear expert setting"):
 //  - BC is a proper linear classifier per step (Assumption A:classorc's
-//    oracle): the maximum-margin consistent classifier, an LP;
+//    oracle): the maximum-margin consistent classifier, an LP, or as an
+//    option a multiclass logistic regression fitted by NLopt;
 //  - the membership oracle is the margin oracle of eq. memdef;
 //  - the moment class is F_t = {⟨ω, ψ_t⟩ : ‖ω‖∞ ≤ 1} over the reward features
 //    ψ = (φ, 1), whose IPM Σ_t ‖Ψ_tᵀ(d_t − τ_t)‖₁ keeps moment matching an LP.
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -40,6 +42,45 @@ struct LabelledState {
 LinearClassifier max_margin_classifier(const LinearMDP& mdp,
                                        const std::vector<LabelledState>& examples);
 
+// Multiclass logistic regression of labelled states, Section 4's optional BC
+// learner: scores ⟨θ, φ_t(s_i, a)⟩ over the actions, the softmax likelihood of
+// the demonstrated action and a ridge term,
+//   f(θ) = (1/n) [Σ_i (log Σ_a e^{⟨θ, φ_t(s_i, a)⟩} − ⟨θ, φ_t(s_i, a_i)⟩) + (λ/2)‖θ‖²].
+// The ridge is needed because the demonstrations of a linear expert are
+// separable: without it f has no minimiser (it falls along every consistent
+// direction as ‖θ‖ → ∞). As λ → 0 the minimiser's direction tends to the ℓ2
+// maximum-margin separator's (Rosset, Zhu and Hastie 2004), which is
+// consistent; λ = 1e-6 is small enough for that on the sphere family (with
+// λ = 1 about 1% of the training states are misclassified, with 1e-6 none in
+// the tests' samples) and keeps the minimiser finite. The loss and its
+// analytic gradient are exposed for the finite-difference test.
+class LogisticLoss {
+ public:
+  LogisticLoss(const LinearMDP& mdp, const std::vector<LabelledState>& examples, double ridge);
+  double operator()(const Eigen::VectorXd& theta, Eigen::VectorXd* gradient) const;
+
+ private:
+  Eigen::MatrixXd features_;  // row i·A + a: φ_{t_i}(s_i, a)
+  std::vector<int> labels_;
+  int actions_;
+  double ridge_;
+};
+constexpr double kLogisticRidge = 1e-6;
+
+// Minimises f by NLopt's LD_LBFGS from θ = 0 with the analytic gradient; θ̂ is
+// normalised to the unit ℓ2 sphere like the max-margin classifier's, so that
+// ‖θ̂ − θ*‖₂ and the angle compare. `margin` is the smallest training margin of
+// θ̂ scaled to ‖θ̂‖∞ = 1 (the LP's γ is its maximum over θ). InputError without
+// examples, SolverError if NLopt fails.
+LinearClassifier logistic_classifier(const LinearMDP& mdp,
+                                     const std::vector<LabelledState>& examples,
+                                     double ridge = kLogisticRidge);
+
+// Which classifier BC fits, and its name in the CLI and sweep configurations
+// ("max-margin", "logistic"; nullopt for any other text).
+enum class BcLearner { max_margin, logistic };
+std::optional<BcLearner> bc_learner_named(const std::string& name);
+
 // BC on a dataset: one classifier per step, or one for all steps pooled when
 // the instance shares θ* across steps; π^BC = π^θ̂ (Definition pilc).
 struct LinearBc {
@@ -50,7 +91,8 @@ struct LinearBc {
     return classifiers.size() == 1 ? classifiers[0] : classifiers[static_cast<std::size_t>(t)];
   }
 };
-LinearBc linear_behavioural_cloning(const LinearMDP& mdp, const Dataset& data);
+LinearBc linear_behavioural_cloning(const LinearMDP& mdp, const Dataset& data,
+                                    BcLearner learner = BcLearner::max_margin);
 
 // ‖θ̂ − θ*‖₂ and the angle between them (both unit vectors).
 struct ParameterError {
@@ -110,6 +152,7 @@ class LinearMatchingLp {
 
 struct LinearEstimatorOptions {
   double split = 0.5;  // |D1| as in the tabular RE (split_size)
+  BcLearner bc = BcLearner::max_margin;  // BC on D and RE's BC on D1
   MarginOracleOptions oracle;
   bool solve_lp = true;  // false: targets and estimation errors only, no MM/RE policy
   SecondTerm second_term = SecondTerm::d2;
