@@ -36,18 +36,42 @@ int draw_initial(const TabularMDP& mdp, Rng& rng) {
 }  // namespace
 
 Dataset::Dataset(int horizon, std::vector<int> states, std::vector<int> actions)
-    : horizon_(horizon), states_(std::move(states)), actions_(std::move(actions)) {}
+    : horizon_(horizon),
+      size_(horizon == 0 ? 0 : static_cast<int>(states.size()) / horizon),
+      steps_(std::make_shared<const Steps>(Steps{std::move(states), std::move(actions)})) {}
 
 Dataset Dataset::slice(int begin, int end) const {
-  const auto first = index(begin, 0), last = index(end, 0);
-  return Dataset(horizon_, {states_.begin() + static_cast<std::ptrdiff_t>(first),
-                            states_.begin() + static_cast<std::ptrdiff_t>(last)},
-                 {actions_.begin() + static_cast<std::ptrdiff_t>(first),
-                  actions_.begin() + static_cast<std::ptrdiff_t>(last)});
+  Dataset part = *this;
+  part.first_ = first_ + begin;
+  part.size_ = end - begin;
+  return part;
 }
 
+bool Dataset::operator==(const Dataset& other) const {
+  if (horizon_ != other.horizon_ || size_ != other.size_) return false;
+  for (int i = 0; i < size_; ++i)
+    for (int t = 0; t < horizon_; ++t)
+      if (state(i, t) != other.state(i, t) || action(i, t) != other.action(i, t)) return false;
+  return true;
+}
+
+// The expert is deterministic: one draw per step, for the successor (the same
+// stream as sample_rollouts with expert_policy(mdp)).
 Dataset sample_dataset(const TabularMDP& mdp, int n, Rng& rng) {
-  return sample_rollouts(mdp, expert_policy(mdp), n, rng);
+  const int H = mdp.horizon();
+  std::vector<int> states(static_cast<std::size_t>(n) * static_cast<std::size_t>(H));
+  std::vector<int> actions(states.size());
+  std::size_t k = 0;
+  for (int i = 0; i < n; ++i) {
+    int s = draw_initial(mdp, rng);
+    for (int t = 0; t < H; ++t, ++k) {
+      const int action = mdp.expert_action(t, s);
+      states[k] = s;
+      actions[k] = action;
+      if (t + 1 < H) s = draw_successor(mdp.transitions(t).successors(s, action), uniform01(rng));
+    }
+  }
+  return Dataset(H, std::move(states), std::move(actions));
 }
 
 Dataset sample_rollouts(const TabularMDP& mdp, const Policy& policy, int n, Rng& rng) {

@@ -6,6 +6,8 @@
 // fails go to failures.csv, in the same order, and the sweep goes on. The
 // files are fsynced every second (and at the end), so a power cut loses at
 // most the last second of trials.
+#include <malloc.h>
+
 #include <optional>
 #include <set>
 
@@ -80,6 +82,12 @@ void write_shard_report(const fs::path& dir, const Shard& shard, const SweepPart
 
 SweepReport run_sweep(const SweepConfig& config, const SweepRunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  // Every trial allocates and frees the same datasets, tables and LP work
+  // arrays. By default glibc returns freed memory to the kernel and maps large
+  // blocks afresh, so each trial page-faults them in again (a third of a small
+  // trial's time); keep them in the process instead.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   open_sweep_directory(options.out, options.resume);
   const auto trials_path = options.out / "trials.csv", timings_path = options.out / "timings.csv";
   std::optional<SweepPartition> partition;

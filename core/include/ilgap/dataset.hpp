@@ -1,6 +1,7 @@
 #pragma once
 // Expert datasets: N trajectories of length H, states and actions per step.
 
+#include <memory>
 #include <vector>
 
 #include "ilgap/mdp.hpp"
@@ -9,26 +10,32 @@
 
 namespace ilgap {
 
+// Immutable; copies and slices share one storage, so splitting a dataset (RE's
+// D1 and D2) costs no copy of its steps.
 class Dataset {
  public:
   Dataset() = default;
   // states and actions hold N*H entries, trajectory-major.
   Dataset(int horizon, std::vector<int> states, std::vector<int> actions);
-  int size() const { return horizon_ == 0 ? 0 : static_cast<int>(states_.size()) / horizon_; }
+  int size() const { return size_; }
   int horizon() const { return horizon_; }
-  int state(int trajectory, int t) const { return states_[index(trajectory, t)]; }
-  int action(int trajectory, int t) const { return actions_[index(trajectory, t)]; }
-  // Trajectories [begin, end) as a new dataset.
+  int state(int trajectory, int t) const { return steps_->states[index(trajectory, t)]; }
+  int action(int trajectory, int t) const { return steps_->actions[index(trajectory, t)]; }
+  // Trajectories [begin, end) as a dataset sharing this one's storage.
   Dataset slice(int begin, int end) const;
-  bool operator==(const Dataset&) const = default;
+  // Same horizon and the same steps.
+  bool operator==(const Dataset& other) const;
 
  private:
+  struct Steps {
+    std::vector<int> states, actions;
+  };
   std::size_t index(int trajectory, int t) const {
-    return static_cast<std::size_t>(trajectory) * static_cast<std::size_t>(horizon_) +
+    return static_cast<std::size_t>(first_ + trajectory) * static_cast<std::size_t>(horizon_) +
            static_cast<std::size_t>(t);
   }
-  int horizon_ = 0;
-  std::vector<int> states_, actions_;
+  int horizon_ = 0, first_ = 0, size_ = 0;
+  std::shared_ptr<const Steps> steps_;
 };
 
 // N expert rollouts: s_0 ~ ρ, a_t = π^E_t(s_t), s_{t+1} ~ P_t(·|s_t,a_t).
