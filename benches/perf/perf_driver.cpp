@@ -37,6 +37,12 @@ LpAlgorithm parse_lp_algorithm(const std::string& name) {
   throw InputError(fmt::format("unknown LP algorithm '{}'", name));
 }
 
+TvMatchingForm parse_form(const std::string& name) {
+  for (const auto f : {TvMatchingForm::cover_rows, TvMatchingForm::capped_split})
+    if (to_string(f) == name) return f;
+  throw InputError(fmt::format("unknown LP form '{}' (cover-rows, capped-split)", name));
+}
+
 nlohmann::json history_json(const NoRegretSolution& s) {
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& p : s.history)
@@ -70,11 +76,12 @@ int main(int argc, char** argv) {
   CLI::App app("ilgap performance drivers");
   app.require_subcommand(1);
 
-  std::string instance, data, algorithm = "automatic";
+  std::string instance, data, algorithm = "automatic", form = "cover-rows";
   auto* lp = app.add_subcommand("lp", "One cold MM solve of an instance and dataset");
   lp->add_option("--instance,-i", instance)->required();
   lp->add_option("--data,-d", data)->required();
   lp->add_option("--algorithm", algorithm, "automatic, dual, primal or barrier");
+  lp->add_option("--form", form, "cover-rows or capped-split (tv_matching.hpp)");
 
   int horizon = 50, states = 20, actions = 4, successors = 5, iterations = 2000, every = 50,
       n = 100;
@@ -105,10 +112,11 @@ int main(int argc, char** argv) {
       const Occupancy target = empirical_occupancy(mdp, d);
       const Policy fallback = behavioural_cloning(mdp, d, {});
       const auto solve_start = std::chrono::steady_clock::now();
-      TvMatchingLp model(mdp, parse_lp_algorithm(algorithm));
+      TvMatchingLp model(mdp, parse_lp_algorithm(algorithm), parse_form(form));
       const auto s = model.solve(target, fallback);
       out = {{"H", mdp.horizon()},           {"S", mdp.states()},
              {"A", mdp.actions()},           {"algorithm", algorithm},
+             {"form", form},
              {"read_seconds", read_seconds}, {"solve_seconds", seconds_since(solve_start)},
              {"lp_seconds", s.lp_seconds},   {"lp_iterations", s.lp_iterations},
              {"objective", s.objective},     {"lp_objective", s.lp_objective},

@@ -20,8 +20,8 @@ double to_clp(double bound) {
 }  // namespace
 
 // Rows and columns are collected until the first solve, which loads the model
-// into CLP; later solves change bounds in place and warm-start the dual simplex
-// from the previous basis (a right-hand-side change keeps it dual feasible).
+// into CLP; later solves change bounds in place (and add columns, nonbasic) and
+// warm-start the dual simplex from the previous basis.
 struct LinearProgram::Backend {
   std::vector<double> column_lower, column_upper, cost;
   std::vector<double> row_lower, row_upper;
@@ -78,6 +78,21 @@ int LinearProgram::add_column(double lower, double upper, double cost) {
   return static_cast<int>(b.cost.size()) - 1;
 }
 
+int LinearProgram::add_column(double lower, double upper, double cost, std::span<const int> rows,
+                              std::span<const double> coefficients) {
+  auto& b = *backend_;
+  const int column = add_column(lower, upper, cost);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    b.entry_row.push_back(rows[k]);
+    b.entry_column.push_back(column);
+    b.entry_value.push_back(coefficients[k]);
+  }
+  if (b.loaded)
+    b.model.addColumn(static_cast<int>(rows.size()), rows.data(), coefficients.data(),
+                      to_clp(lower), to_clp(upper), cost);
+  return column;
+}
+
 int LinearProgram::add_row(std::span<const int> columns, std::span<const double> coefficients,
                            double lower, double upper) {
   auto& b = *backend_;
@@ -97,6 +112,13 @@ void LinearProgram::set_row_bounds(int row, double lower, double upper) {
   b.row_lower[static_cast<std::size_t>(row)] = to_clp(lower);
   b.row_upper[static_cast<std::size_t>(row)] = to_clp(upper);
   if (b.loaded) b.model.setRowBounds(row, to_clp(lower), to_clp(upper));
+}
+
+void LinearProgram::set_column_bounds(int column, double lower, double upper) {
+  auto& b = *backend_;
+  b.column_lower[static_cast<std::size_t>(column)] = to_clp(lower);
+  b.column_upper[static_cast<std::size_t>(column)] = to_clp(upper);
+  if (b.loaded) b.model.setColumnBounds(column, to_clp(lower), to_clp(upper));
 }
 
 void LinearProgram::set_algorithm(LpAlgorithm algorithm) { backend_->algorithm = algorithm; }

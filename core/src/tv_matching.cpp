@@ -1,8 +1,5 @@
 #include "ilgap/tv_matching.hpp"
 
-#include <algorithm>
-#include <cmath>
-
 #include <fmt/format.h>
 
 #include "ilgap/certificate.hpp"
@@ -13,14 +10,23 @@ namespace {
 
 int occupancy_column(int t, int s, int a, int S, int A) { return (t * S + s) * A + a; }
 
+// Row of (t, s): Σ_a d_0(s,a) = ρ(s) at t = 0, flow conservation into s at t ≥ 1.
+int state_row(int t, int s, int S) { return t * S + s; }
+
 }  // namespace
 
-TvMatchingLp::TvMatchingLp(const TabularMDP& mdp, LpAlgorithm algorithm) : mdp_(&mdp) {
+std::string to_string(TvMatchingForm form) {
+  return form == TvMatchingForm::cover_rows ? "cover-rows" : "capped-split";
+}
+
+TvMatchingLp::TvMatchingLp(const TabularMDP& mdp, LpAlgorithm algorithm, TvMatchingForm form)
+    : mdp_(&mdp), form_(form) {
   lp_.set_algorithm(algorithm);
   const int H = mdp.horizon(), S = mdp.states(), A = mdp.actions();
   const int cells = H * S * A;
-  for (int k = 0; k < cells; ++k) lp_.add_column(0.0, kInfinity, 0.0);  // d_t(s,a)
-  for (int k = 0; k < cells; ++k) lp_.add_column(0.0, kInfinity, 1.0);  // w_t(s,a)
+  for (int k = 0; k < cells; ++k) lp_.add_column(0.0, kInfinity, 0.0);  // d_t(s,a) (x)
+  if (form == TvMatchingForm::cover_rows)
+    for (int k = 0; k < cells; ++k) lp_.add_column(0.0, kInfinity, 1.0);  // w_t(s,a)
 
   std::vector<int> columns;
   std::vector<double> coefficients;
@@ -55,6 +61,10 @@ TvMatchingLp::TvMatchingLp(const TabularMDP& mdp, LpAlgorithm algorithm) : mdp_(
       lp_.add_row(columns, coefficients, 0.0, 0.0);
     }
   }
+  if (form == TvMatchingForm::capped_split) {
+    capped_column_.assign(static_cast<std::size_t>(cells), -1);  // u: added per target
+    return;
+  }
   // Cover rows w + d ≥ τ; their lower bounds are set per solve.
   first_cover_row_ = lp_.rows();
   const double ones[2] = {1.0, 1.0};
@@ -64,32 +74,73 @@ TvMatchingLp::TvMatchingLp(const TabularMDP& mdp, LpAlgorithm algorithm) : mdp_(
   }
 }
 
+int TvMatchingLp::add_capped_column(int t, int s, int a, double cap) {
+  const auto& mdp = *mdp_;
+  const int S = mdp.states();
+  std::vector<int> rows{state_row(t, s, S)};
+  std::vector<double> coefficients{1.0};
+  if (t + 1 < mdp.horizon())
+    for (const auto& succ : mdp.transitions(t).successors(s, a)) {
+      rows.push_back(state_row(t + 1, succ.state, S));
+      coefficients.push_back(-succ.probability);
+    }
+  return lp_.add_column(0.0, cap, -1.0, rows, coefficients);
+}
+
 TvMatchingSolution TvMatchingLp::certify(const LpSolution& lp, const Occupancy& target,
                                          const Policy& fallback, double constant) const {
   if (lp.status != LpStatus::optimal)
     throw SolverError(fmt::format("TV-matching LP on {}: solver status is not optimal ({})",
                                   mdp_->name(), static_cast<int>(lp.status)));
-  TvMatchingSolution solution =
-      certify_tv_matching(*mdp_, target, fallback, lp.primal, lp.objective + constant);
-  solution.lp_seconds = lp.seconds;
-  solution.lp_iterations = lp.iterations;
-  return solution;
+  auto certified = [&](std::span<const double> occupancy) {
+    TvMatchingSolution solution =
+        certify_tv_matching(*mdp_, target, fallback, occupancy, lp.objective + constant);
+    solution.lp_seconds = lp.seconds;
+    solution.lp_iterations = lp.iterations;
+    return solution;
+  };
+  if (form_ == TvMatchingForm::cover_rows) return certified(lp.primal);
+  // d = x + u.
+  std::vector<double> occupancy(lp.primal.begin(),
+                                lp.primal.begin() + static_cast<std::ptrdiff_t>(capped_column_.size()));
+  for (std::size_t k = 0; k < capped_column_.size(); ++k)
+    if (capped_column_[k] >= 0) occupancy[k] += lp.primal[static_cast<std::size_t>(capped_column_[k])];
+  return certified(occupancy);
 }
 
-TvMatchingSolution TvMatchingLp::solve(const Occupancy& target, const Policy& fallback) {
-  const auto& mdp = *mdp_;
-  const int H = mdp.horizon(), S = mdp.states(), A = mdp.actions();
+double TvMatchingLp::set_target(const Occupancy& target) {
+  const int H = mdp_->horizon(), S = mdp_->states(), A = mdp_->actions();
   double constant = 0.0;
   for (int t = 0; t < H; ++t) {
     constant += 0.5 * (1.0 - target.at(t).sum());
     for (int s = 0; s < S; ++s)
-      for (int a = 0; a < A; ++a)
-        lp_.set_row_bounds(first_cover_row_ + occupancy_column(t, s, a, S, A), target(t, s, a),
-                           kInfinity);
+      for (int a = 0; a < A; ++a) {
+        const int cell = occupancy_column(t, s, a, S, A);
+        const double tau = target(t, s, a);
+        if (form_ == TvMatchingForm::cover_rows) {
+          lp_.set_row_bounds(first_cover_row_ + cell, tau, kInfinity);
+          continue;
+        }
+        int& column = capped_column_[static_cast<std::size_t>(cell)];
+        if (tau > 0.0) {
+          constant += tau;
+          if (column < 0)
+            column = add_capped_column(t, s, a, tau);
+          else
+            lp_.set_column_bounds(column, 0.0, tau);
+        } else if (column >= 0) {
+          lp_.set_column_bounds(column, 0.0, 0.0);  // off this target's support
+        }
+      }
   }
+  return constant;
+}
+
+TvMatchingSolution TvMatchingLp::solve(const Occupancy& target, const Policy& fallback) {
+  const double constant = set_target(target);
   return solve_certified(
       lp_, [&](const LpSolution& lp) { return certify(lp, target, fallback, constant); },
-      fmt::format("TV-matching LP on {}", mdp.name()));
+      fmt::format("TV-matching LP on {}", mdp_->name()));
 }
 
 }  // namespace ilgap

@@ -16,8 +16,9 @@
 
 namespace ilgap {
 
-// Column of d_t(s, a) in the TV-matching LP's primal vector (tv_matching.hpp):
-// the H·S·A occupancy columns come first, then the slacks w in the same order.
+// Index of d_t(s, a) in the occupancy vector certify_tv_matching reads: the
+// H·S·A occupancies in (t, s, a) order, as the LP's first columns (any further
+// entries, such as the cover rows' slacks w, are ignored).
 int tv_matching_occupancy_column(const TabularMDP& mdp, int t, int s, int a);
 
 // Reads the policy off `primal` (π_t(a|s) ∝ max(0, d_t(s,a)), `fallback`'s row

@@ -39,10 +39,15 @@ class LinearProgram {
 
   // Minimisation. Returns the column index.
   int add_column(double lower, double upper, double cost);
+  // A column with entries in existing rows; after a solve it joins the kept
+  // model nonbasic, so the next solve still warm-starts.
+  int add_column(double lower, double upper, double cost, std::span<const int> rows,
+                 std::span<const double> coefficients);
   // Σ coefficients[k] x[columns[k]] in [lower, upper]. Returns the row index.
   int add_row(std::span<const int> columns, std::span<const double> coefficients, double lower,
               double upper);
   void set_row_bounds(int row, double lower, double upper);
+  void set_column_bounds(int column, double lower, double upper);
   void set_algorithm(LpAlgorithm algorithm);
   int columns() const;
   int rows() const;
