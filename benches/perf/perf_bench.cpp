@@ -71,17 +71,18 @@ void report_lp(benchmark::State& state, double lp_seconds, double iterations, do
 }
 
 // Solves the case's targets in turn; `keep_model` reuses one LP (warm starts)
-// instead of building a fresh one per solve (cold).
+// instead of building a fresh one per solve (cold). Argument: the LP form.
 void solve_targets(benchmark::State& state, bool keep_model) {
   const auto& c = warm_case();
-  TvMatchingLp kept(c.mdp);
+  const auto form = static_cast<TvMatchingForm>(state.range(0));
+  TvMatchingLp kept(c.mdp, LpAlgorithm::automatic, form);
   if (keep_model) (void)kept.solve(c.taus.back(), c.fallback);
   double lp_seconds = 0, iterations = 0, solves = 0;
   std::size_t k = 0;
   for (auto _ : state) {
     // Cold: a fresh model per solve, as a sweep trial builds one.
     std::optional<TvMatchingLp> fresh;
-    if (!keep_model) fresh.emplace(c.mdp);
+    if (!keep_model) fresh.emplace(c.mdp, LpAlgorithm::automatic, form);
     auto& lp = keep_model ? kept : *fresh;
     const auto solution = lp.solve(c.taus[k++ % c.taus.size()], c.fallback);
     lp_seconds += solution.lp_seconds;
@@ -90,22 +91,25 @@ void solve_targets(benchmark::State& state, bool keep_model) {
     benchmark::DoNotOptimize(solution.objective);
   }
   report_lp(state, lp_seconds, iterations, solves);
+  state.SetLabel(to_string(form));
 }
 
 void BM_TvMatchingCold(benchmark::State& state) { solve_targets(state, false); }
-BENCHMARK(BM_TvMatchingCold)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_TvMatchingCold)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
-// One model kept across solves: only the cover rows' bounds change.
+// One model kept across solves: only bounds change (and, capped split, the u
+// columns of cells new to the support are added).
 void BM_TvMatchingWarm(benchmark::State& state) { solve_targets(state, true); }
-BENCHMARK(BM_TvMatchingWarm)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_TvMatchingWarm)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 // ---- target 3: CLP's algorithms on the TV-matching LP (cold solves).
-void solve_cold_with(benchmark::State& state, const TabularMDP& mdp, LpAlgorithm algorithm) {
+void solve_cold_with(benchmark::State& state, const TabularMDP& mdp, LpAlgorithm algorithm,
+                     TvMatchingForm form) {
   const auto taus = targets(mdp, 1);
   const Policy fallback = uniform_policy(mdp);
   double lp_seconds = 0, iterations = 0, solves = 0, residual = 0;
   for (auto _ : state) {
-    TvMatchingLp lp(mdp, algorithm);
+    TvMatchingLp lp(mdp, algorithm, form);
     const auto solution = lp.solve(taus[0], fallback);
     lp_seconds += solution.lp_seconds;
     iterations += solution.lp_iterations;
@@ -118,35 +122,42 @@ void solve_cold_with(benchmark::State& state, const TabularMDP& mdp, LpAlgorithm
   state.counters["S"] = mdp.states();
   state.counters["A"] = mdp.actions();
   state.counters["certificate"] = residual;
+  state.SetLabel(to_string(algorithm) + "/" + to_string(form));
 }
 
-// Arguments: algorithm, H, S, A.
+// Arguments: algorithm, form, H, S, A.
 void BM_TvMatchingSolver(benchmark::State& state) {
-  const TabularMDP mdp = random_mdp(static_cast<int>(state.range(1)),
-                                    static_cast<int>(state.range(2)),
-                                    static_cast<int>(state.range(3)));
-  solve_cold_with(state, mdp, static_cast<LpAlgorithm>(state.range(0)));
-  state.SetLabel(to_string(static_cast<LpAlgorithm>(state.range(0))));
+  const TabularMDP mdp = random_mdp(static_cast<int>(state.range(2)),
+                                    static_cast<int>(state.range(3)),
+                                    static_cast<int>(state.range(4)));
+  solve_cold_with(state, mdp, static_cast<LpAlgorithm>(state.range(0)),
+                  static_cast<TvMatchingForm>(state.range(1)));
 }
 void solver_arguments(benchmark::internal::Benchmark* b) {
-  for (const auto algorithm : {LpAlgorithm::automatic, LpAlgorithm::dual, LpAlgorithm::primal,
-                               LpAlgorithm::barrier})
-    b->Args({static_cast<long>(algorithm), 200, 50, 4});
+  for (const auto form : {TvMatchingForm::cover_rows, TvMatchingForm::capped_split})
+    for (const auto algorithm : {LpAlgorithm::automatic, LpAlgorithm::dual, LpAlgorithm::primal,
+                                 LpAlgorithm::barrier})
+      b->Args({static_cast<long>(algorithm), static_cast<long>(form), 50, 50, 4});
 }
-BENCHMARK(BM_TvMatchingSolver)->Apply(solver_arguments)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_TvMatchingSolver)->Apply(solver_arguments)->Unit(benchmark::kMillisecond)->Iterations(1);
 
-// The scale instance with the default algorithm: H = 1000, S = 100, A = 4.
+// The scale instance, H = 1000, S = 100, A = 4, on the capped split (the cover
+// rows' simplex does not finish in minutes). Argument: algorithm.
 void BM_TvMatchingScale(benchmark::State& state) {
   const TabularMDP mdp = random_mdp(1000, 100, 4);
-  solve_cold_with(state, mdp, LpAlgorithm::automatic);
+  solve_cold_with(state, mdp, static_cast<LpAlgorithm>(state.range(0)),
+                  TvMatchingForm::capped_split);
 }
-BENCHMARK(BM_TvMatchingScale)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_TvMatchingScale)
+    ->Arg(static_cast<long>(LpAlgorithm::barrier))->Arg(static_cast<long>(LpAlgorithm::dual))
+    ->Arg(static_cast<long>(LpAlgorithm::primal))
+    ->Unit(benchmark::kMillisecond)->Iterations(1);
 
-// Growth in H (S = 50) and in S (H = 200), default algorithm.
+// Growth in H (S = 50) and in S (H = 200): capped split, barrier.
 void BM_TvMatchingGrowth(benchmark::State& state) {
   const TabularMDP mdp = random_mdp(static_cast<int>(state.range(0)),
                                     static_cast<int>(state.range(1)), 4);
-  solve_cold_with(state, mdp, LpAlgorithm::automatic);
+  solve_cold_with(state, mdp, LpAlgorithm::barrier, TvMatchingForm::capped_split);
 }
 BENCHMARK(BM_TvMatchingGrowth)
     ->Args({100, 50})->Args({200, 50})->Args({400, 50})->Args({800, 50})

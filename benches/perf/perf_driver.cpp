@@ -6,9 +6,14 @@
 //   no-regret   the approximate solver's bounds against iterations, beside the
 //               LP optimum when --lp is given;
 //   large       the approximate solver where no LP fits: a stationary random
-//               instance with H·S·A cells (H = 10^4, S = 1000 by default).
+//               instance with H·S·A cells (H = 10^4, S = 1000 by default);
+//   growth      cold solves of random instances over H at fixed S and over S at
+//               fixed H, and the exponents of CPU time in H and S fitted by
+//               log t = c + α log S + β log H (bounds/fit.hpp).
 // Each prints one JSON object on stdout.
+#include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -18,6 +23,7 @@
 #include "ilgap/dataset.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/estimators.hpp"
+#include "ilgap/fit.hpp"
 #include "ilgap/instances.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/no_regret.hpp"
@@ -68,6 +74,52 @@ TabularMDP stationary_random(int horizon, int states, int actions, int successor
   return build_mdp(spec);
 }
 
+// CPU seconds of this (single-threaded) process: the machine is shared, so
+// wall times measure the load more than the solver.
+double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
+// Solves `repeats` targets (independent datasets of `n`) per grid point on
+// fresh models; one CellSamples per point with n = S and horizon = H.
+nlohmann::json growth(const std::vector<std::pair<int, int>>& points, int actions, int n,
+                      int repeats, LpAlgorithm algorithm, TvMatchingForm form) {
+  nlohmann::json rows = nlohmann::json::array();
+  std::vector<CellSamples> cells;
+  for (const auto& [horizon, states] : points) {
+    InstanceParameters p;
+    p.horizon = horizon;
+    p.states = states;
+    p.actions = actions;
+    p.seed = 8;
+    const TabularMDP mdp = build_mdp(random_instance(p, 5));
+    CellSamples cell{static_cast<double>(states), static_cast<double>(horizon), {}};
+    for (int k = 0; k < repeats; ++k) {
+      Rng rng(trial_seed(8, mdp.name(), n, horizon, k));
+      const Dataset d = sample_dataset(mdp, n, rng);
+      const Occupancy target = empirical_occupancy(mdp, d);
+      const Policy fallback = behavioural_cloning(mdp, d, {});
+      const double start = cpu_seconds();
+      TvMatchingLp model(mdp, algorithm, form);
+      const auto s = model.solve(target, fallback);
+      const double cpu = cpu_seconds() - start;
+      cell.values.push_back(cpu);
+      rows.push_back({{"H", horizon}, {"S", states}, {"A", actions}, {"repeat", k},
+                      {"cpu_seconds", cpu}, {"lp_seconds", s.lp_seconds},
+                      {"lp_iterations", s.lp_iterations},
+                      {"certificate_residual", s.certificate_residual}});
+    }
+    cells.push_back(std::move(cell));
+  }
+  const ExponentFit fit = fit_exponents(cells, 1000, 8);
+  nlohmann::json out = {{"algorithm", to_string(algorithm)}, {"form", to_string(form)},
+                        {"solves", rows}, {"exponent_S", fit.alpha},
+                        {"exponent_S_ci", {fit.alpha_ci.lower, fit.alpha_ci.upper}}};
+  if (fit.beta) {
+    out["exponent_H"] = *fit.beta;
+    out["exponent_H_ci"] = {fit.beta_ci->lower, fit.beta_ci->upper};
+  }
+  return out;
+}
+
 }  // namespace
 }  // namespace ilgap
 
@@ -100,11 +152,32 @@ int main(int argc, char** argv) {
     c->add_option("--step", step, "Hedge step: eta_k = step / sqrt(k)");
   }
   nr->add_flag("--lp", with_lp, "also solve the LP for the exact optimum");
+
+  std::vector<int> horizons{100, 200, 400, 800}, state_counts{25, 50, 100, 200};
+  int fixed_states = 50, fixed_horizon = 200, repeats = 3;
+  auto* gr = app.add_subcommand("growth", "Solve time over H and S, with fitted exponents");
+  gr->add_option("--horizons", horizons, "H at S = --fixed-S");
+  gr->add_option("--states", state_counts, "S at H = --fixed-H");
+  gr->add_option("--fixed-S", fixed_states);
+  gr->add_option("--fixed-H", fixed_horizon);
+  gr->add_option("-A", actions);
+  gr->add_option("--n", n, "expert trajectories per target");
+  gr->add_option("--repeats", repeats, "targets per grid point");
+  gr->add_option("--algorithm", algorithm, "automatic, dual, primal or barrier");
+  gr->add_option("--form", form, "cover-rows or capped-split");
   CLI11_PARSE(app, argc, argv);
 
   try {
     nlohmann::json out;
-    if (lp->parsed()) {
+    if (gr->parsed()) {
+      std::vector<std::pair<int, int>> points;
+      for (const int h : horizons) points.emplace_back(h, fixed_states);
+      for (const int s : state_counts)
+        if (s != fixed_states || std::find(horizons.begin(), horizons.end(), fixed_horizon) ==
+                                     horizons.end())
+          points.emplace_back(fixed_horizon, s);
+      out = growth(points, actions, n, repeats, parse_lp_algorithm(algorithm), parse_form(form));
+    } else if (lp->parsed()) {
       const auto start = std::chrono::steady_clock::now();
       const TabularMDP mdp = read_instance(instance);
       const Dataset d = read_dataset(data, mdp);
