@@ -61,12 +61,17 @@ echo "== 2-5. Google Benchmark (warm/cold, CLP algorithms, scale, growth, floor,
 echo "== 3b. scale instance vs SciPy-HiGHS on the same LP (peak memory by /usr/bin/time -v)"
 "$ILGAP" instance random -H 1000 -S 100 -A 4 --successors 5 --seed 8 -o "$OUT/scale.json"
 "$ILGAP" sample -i "$OUT/scale.json" --n 100 -o "$OUT/scale.csv"
-for a in automatic barrier; do
-  $TIME "$DRIVER" lp -i "$OUT/scale.json" -d "$OUT/scale.csv" --algorithm $a \
+for a in barrier dual; do
+  $TIME "$DRIVER" lp -i "$OUT/scale.json" -d "$OUT/scale.csv" --algorithm $a --form capped-split \
     >"$OUT/scale-ilgap-$a.json" 2>"$OUT/scale-ilgap-$a.time" || true
 done
 $TIME "$PY" "$ROOT/benches/perf/baseline.py" lp "$OUT/scale.json" "$OUT/scale.csv" \
   >"$OUT/scale-highs.json" 2>"$OUT/scale-highs.time" || true
+
+echo "== 3c. growth of solve time in H and S (capped split, barrier; CPU seconds, fitted exponents)"
+"$DRIVER" growth --horizons 50 100 200 400 --states 25 50 100 --fixed-S 25 --fixed-H 50 \
+  --repeats 2 --algorithm barrier --form capped-split >"$OUT/growth.json"
+grep -E '"exponent_' "$OUT/growth.json"
 
 echo "== 4. approximate solver: bounds vs iterations beside the LP, then where no LP fits"
 "$DRIVER" no-regret -H 10 -S 10 -A 3 --successors 3 --n 50 --iterations 2000 --every 250 --lp \
