@@ -378,8 +378,8 @@ void add_walker_replay_commands(CLI::App& walker) {
       const auto seconds = [](clock::time_point a) {
         return std::chrono::duration<double>(clock::now() - a).count();
       };
-      // (a) env.step vs raw mj_step x frame skip, same model, same constant action.
-      const w::StepTiming timing = w::time_env_step(model, 4000, o->seed);
+      // (a) env.step vs the bare mj_step x frame skip on the same trajectories.
+      const w::StepTiming timing = w::time_env_step(model, 20000, o->seed);
       // (b) rollout throughput.
       json out = common_json(*o);
       out["env_steps_per_second"] = timing.env_steps_per_second;

@@ -100,32 +100,59 @@ std::unique_ptr<Environment> MujocoWalker::make() const {
 
 StepTiming time_env_step(const WalkerModel& model, int steps, std::uint64_t seed) {
   using clock = std::chrono::steady_clock;
-  const auto since = [](clock::time_point a) {
-    return std::chrono::duration<double>(clock::now() - a).count();
-  };
   const EnvOptions options;
   const Eigen::VectorXd action = Eigen::VectorXd::Constant(model.act_dim(), 0.1);
-  WalkerEnv env(model, options);
-  Rng rng(seed);
-  env.reset(rng);
-  auto start = clock::now();
-  for (int i = 0; i < steps; ++i)
-    if (env.step(action, rng).terminated) env.reset(rng);
-  StepTiming timing;
-  timing.env_steps_per_second = steps / since(start);
   const mjModel* m = model.raw();
+
+  WalkerEnv env(model, options);
+  Rng env_rng(seed);
+  int env_episode_steps = 0;
+  env.reset(env_rng);
+
+  // The bare loop starts its episodes from the states WalkerEnv::reset draws
+  // with the same seed, so both loops integrate identical trajectories.
+  WalkerEnv starts(model, options);
+  Rng raw_rng(seed);
   std::unique_ptr<mjData_, DataDeleter> data(mj_makeData(m));
   mjData* d = data.get();
-  mj_resetData(m, d);
-  start = clock::now();
-  for (int i = 0; i < steps; ++i) {
-    for (int u = 0; u < m->nu; ++u) d->ctrl[u] = 0.1;
-    for (int k = 0; k < options.frame_skip; ++k) mj_step(m, d);
-    if (!is_healthy(model.task(), {d->qpos, static_cast<std::size_t>(m->nq)},
-                    {d->qvel, static_cast<std::size_t>(m->nv)}))
-      mj_resetData(m, d);
+  int raw_episode_steps = 0;
+  const auto raw_reset = [&] {
+    starts.reset(raw_rng);
+    mj_resetData(m, d);
+    std::copy(starts.qpos().begin(), starts.qpos().end(), d->qpos);
+    std::copy(starts.qvel().begin(), starts.qvel().end(), d->qvel);
+    mj_forward(m, d);
+    raw_episode_steps = 0;
+  };
+  raw_reset();
+
+  constexpr int kBlock = 500;
+  clock::duration env_time{}, raw_time{};
+  for (int done = 0; done < steps; done += kBlock) {
+    for (int i = 0; i < kBlock; ++i) {
+      const auto start = clock::now();
+      const StepResult result = env.step(action, env_rng);
+      env_time += clock::now() - start;
+      if (result.terminated || ++env_episode_steps >= options.max_steps) {
+        env.reset(env_rng);
+        env_episode_steps = 0;
+      }
+    }
+    for (int i = 0; i < kBlock; ++i) {
+      const auto start = clock::now();
+      for (int u = 0; u < m->nu; ++u) d->ctrl[u] = action[u];
+      for (int k = 0; k < options.frame_skip; ++k) mj_step(m, d);
+      raw_time += clock::now() - start;
+      if (!is_healthy(model.task(), {d->qpos, static_cast<std::size_t>(m->nq)},
+                      {d->qvel, static_cast<std::size_t>(m->nv)}) ||
+          ++raw_episode_steps >= options.max_steps)
+        raw_reset();
+    }
   }
-  timing.raw_steps_per_second = steps / since(start);
+  const int timed = (steps + kBlock - 1) / kBlock * kBlock;
+  StepTiming timing;
+  timing.env_steps_per_second = timed / std::chrono::duration<double>(env_time).count();
+  timing.raw_steps_per_second = timed / std::chrono::duration<double>(raw_time).count();
   return timing;
 }
 

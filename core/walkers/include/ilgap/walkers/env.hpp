@@ -134,8 +134,11 @@ class MujocoWalker : public EnvironmentFactory {
   EnvOptions options_;
 };
 
-// Steps per second of WalkerEnv::step against raw mj_step x frame_skip on the
-// same model with the same constant action (resetting when the walker falls).
+// Steps per second of WalkerEnv::step against the bare mj_step x frame_skip it
+// wraps, on the same trajectories: the same constant action from the same
+// reset states (a new episode when the walker falls), resets outside the timed
+// region, the two loops alternating in blocks so that drift in the machine's
+// speed falls on both alike.
 struct StepTiming {
   double env_steps_per_second = 0, raw_steps_per_second = 0;
 };
