@@ -7,13 +7,16 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include "../support/cut_sweep.hpp"
 #include "../support/run.hpp"
 
 using Catch::Matchers::Contains;
+using ilgap::test::cut_positions;
 using ilgap::test::quoted;
 using ilgap::test::run_ilgap;
 using ilgap::test::slurp;
 using ilgap::test::TempDir;
+using ilgap::test::write_cut_sweep;
 
 namespace {
 
@@ -66,16 +69,10 @@ TEST_CASE("a linear sweep cut or killed and resumed ends with the same files", "
   const std::string full = slurp(dir / "full" / "trials.csv");
   const std::string summary = slurp(dir / "full" / "summary.json");
 
-  // Cut inside the header, at its end, inside a row, at a row boundary and near the end.
-  const std::size_t header_end = full.find('\n') + 1;
-  const std::size_t third_row = full.find('\n', full.find('\n', header_end) + 1) + 1;
-  for (const std::size_t cut : {std::size_t{7}, header_end, header_end + 11, third_row,
-                                full.size() / 2, full.size() - 2}) {
+  for (const std::size_t cut : cut_positions(full)) {
     INFO("cut at byte " << cut);
     const auto out = dir / ("cut" + std::to_string(cut));
-    std::filesystem::create_directories(out);
-    std::filesystem::copy_file(dir / "full" / "sweep.json", out / "sweep.json");
-    std::ofstream(out / "trials.csv", std::ios::binary) << full.substr(0, cut);
+    write_cut_sweep(dir / "full", full, cut, out);
     const auto run = run_ilgap(sweep(config, out, "--resume --threads 2"));
     REQUIRE(run.exit_code == 0);
     CHECK(slurp(out / "trials.csv") == full);

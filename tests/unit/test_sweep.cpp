@@ -12,13 +12,16 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include "../support/cut_sweep.hpp"
 #include "../support/run.hpp"
 
 using Catch::Matchers::Contains;
+using ilgap::test::cut_positions;
 using ilgap::test::quoted;
 using ilgap::test::run_ilgap;
 using ilgap::test::slurp;
 using ilgap::test::TempDir;
+using ilgap::test::write_cut_sweep;
 
 namespace {
 
@@ -48,16 +51,10 @@ TEST_CASE("resuming a truncated trials.csv reproduces the uninterrupted file", "
   TempDir dir("truncate");
   REQUIRE(run_ilgap("sweep quick -q --out " + quoted(dir / "full")).exit_code == 0);
   const std::string full = slurp(dir / "full" / "trials.csv");
-  // Cut inside the header, at a line boundary, inside a line and inside a trial's rows.
-  const std::size_t header_end = full.find('\n') + 1;
-  const std::size_t third_line = full.find('\n', full.find('\n', header_end) + 1) + 1;
-  for (const std::size_t cut : {std::size_t{5}, header_end, header_end + 17, third_line,
-                                full.size() / 2, full.size() - 3}) {
+  for (const std::size_t cut : cut_positions(full)) {
     INFO("cut at byte " << cut);
     const auto out = dir / ("cut" + std::to_string(cut));
-    std::filesystem::create_directories(out);
-    std::filesystem::copy_file(dir / "full" / "sweep.json", out / "sweep.json");
-    std::ofstream(out / "trials.csv", std::ios::binary) << full.substr(0, cut);
+    write_cut_sweep(dir / "full", full, cut, out);
     const auto run = run_ilgap("sweep quick -q --resume --out " + quoted(out));
     REQUIRE(run.exit_code == 0);
     CHECK(slurp(out / "trials.csv") == full);
