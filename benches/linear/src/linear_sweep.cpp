@@ -73,14 +73,7 @@ LinearSweepConfig parse_linear_sweep_config(const nlohmann::json& document,
                       root);
   LinearSweepConfig c;
   c.document = document;
-  c.name = json_string(json_required(document, "name", root), root.member("name"));
-  if (document.contains("description"))
-    c.description = json_string(document["description"], root.member("description"));
-  const int seed = json_int(json_required(document, "seed", root), root.member("seed"));
-  if (seed < 0) root.member("seed").fail(fmt::format("{} is negative", seed));
-  c.seed = static_cast<std::uint64_t>(seed);
-  c.trials = json_int(json_required(document, "trials", root), root.member("trials"));
-  if (c.trials < 1) root.member("trials").fail(fmt::format("{} is below 1", c.trials));
+  static_cast<SweepHeader&>(c) = read_sweep_header(document, root);
 
   const auto& instance = json_required(document, "instance", root);
   const JsonLocation at_instance = root.member("instance");

@@ -141,6 +141,19 @@ InstanceSpec grid_instance(const SweepGrid& grid, int n, int horizon) {
   return make_instance(grid.instance, {n, horizon, grid.states, grid.actions, grid.instance_seed});
 }
 
+SweepHeader read_sweep_header(const json& document, const JsonLocation& root) {
+  SweepHeader header;
+  header.name = json_string(json_required(document, "name", root), root.member("name"));
+  if (document.contains("description"))
+    header.description = json_string(document["description"], root.member("description"));
+  const int seed = json_int(json_required(document, "seed", root), root.member("seed"));
+  if (seed < 0) root.member("seed").fail(fmt::format("{} must be non-negative", seed));
+  header.seed = static_cast<std::uint64_t>(seed);
+  header.trials = json_int(json_required(document, "trials", root), root.member("trials"));
+  if (header.trials < 1) root.member("trials").fail(fmt::format("{} must be at least 1", header.trials));
+  return header;
+}
+
 SweepConfig parse_sweep_config(const json& document, const std::string& source) {
   const JsonLocation root{source, ""};
   if (!document.is_object()) json_expected(root, "an object", document);
@@ -148,14 +161,7 @@ SweepConfig parse_sweep_config(const json& document, const std::string& source) 
                       {"name", "description", "seed", "trials", "estimators", "options", "grids"},
                       root);
   SweepConfig config;
-  config.name = json_string(json_required(document, "name", root), root.member("name"));
-  if (document.contains("description"))
-    config.description = json_string(document["description"], root.member("description"));
-  const int seed = json_int(json_required(document, "seed", root), root.member("seed"));
-  if (seed < 0) root.member("seed").fail(fmt::format("{} must be non-negative", seed));
-  config.seed = static_cast<std::uint64_t>(seed);
-  config.trials = json_int(json_required(document, "trials", root), root.member("trials"));
-  if (config.trials < 1) root.member("trials").fail(fmt::format("{} must be at least 1", config.trials));
+  static_cast<SweepHeader&>(config) = read_sweep_header(document, root);
   const auto where_estimators = root.member("estimators");
   const auto& estimators = json_array(json_required(document, "estimators", root), where_estimators,
                                       "a list of estimator names");

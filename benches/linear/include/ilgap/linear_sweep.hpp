@@ -24,10 +24,7 @@ struct LinearSweepGrid {
   std::vector<int> dimensions, horizons, n;
 };
 
-struct LinearSweepConfig {
-  std::string name, description;
-  std::uint64_t seed = 0;
-  int trials = 0;
+struct LinearSweepConfig : SweepHeader {
   LinearInstanceParameters instance;  // dimension and horizon come from the grid
   LinearEstimatorOptions options;
   double margin_floor = 0.01;  // eta_min of the measured weak-margin μ

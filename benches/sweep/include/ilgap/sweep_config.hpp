@@ -11,6 +11,7 @@
 #include "ilgap/estimators.hpp"
 #include "ilgap/families.hpp"
 #include "ilgap/instances.hpp"
+#include "ilgap/json_fields.hpp"
 
 namespace ilgap {
 
@@ -27,10 +28,16 @@ struct SweepGrid {
 // build_family_instance for a family point.
 InstanceSpec grid_instance(const SweepGrid& grid, int n, int horizon);
 
-struct SweepConfig {
+// The fields every sweep configuration opens with, tabular or linear.
+struct SweepHeader {
   std::string name, description;
   std::uint64_t seed = 0;
   int trials = 0;
+};
+// Reads them from `document` (InputError naming the field); other fields are the caller's.
+SweepHeader read_sweep_header(const nlohmann::json& document, const JsonLocation& root);
+
+struct SweepConfig : SweepHeader {
   std::vector<Algorithm> estimators;
   EstimatorOptions options;
   std::vector<SweepGrid> grids;
