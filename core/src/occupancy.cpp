@@ -18,25 +18,56 @@ Policy expert_policy(const TabularMDP& mdp) {
   return policy;
 }
 
+namespace {
+
+// next += Σ_{s,a} mass(s, a) · P(·|s,a), skipping rows of zero mass. The rows
+// are walked in storage order, (s, a) = (0, 0), (0, 1), ..., each row's
+// successors in storage order: the order of the floating-point sums that every
+// recorded result was computed in. One contiguous pass over the CSR arrays,
+// each row's end read once and reused as the next row's start.
+template <class Mass>
+void push_forward(const TransitionKernel& kernel, int states, int actions, Mass&& mass,
+                  double* next) {
+  const Successor* entries = kernel.entries().data();
+  const std::size_t* row_end = kernel.row_offsets().data() + 1;
+  const Successor* succ = entries;
+  for (int s = 0; s < states; ++s)
+    for (int a = 0; a < actions; ++a, ++row_end) {
+      const double m = mass(s, a);
+      const Successor* end = entries + *row_end;
+      if (m != 0.0)
+#pragma GCC unroll 2
+        for (; succ != end; ++succ) next[succ->state] += m * succ->probability;
+      succ = end;
+    }
+}
+
+}  // namespace
+
 Eigen::VectorXd propagate(const TransitionKernel& kernel, const Eigen::MatrixXd& state_action) {
   Eigen::VectorXd next = Eigen::VectorXd::Zero(state_action.rows());
-  for (Eigen::Index s = 0; s < state_action.rows(); ++s)
-    for (Eigen::Index a = 0; a < state_action.cols(); ++a) {
-      const double mass = state_action(s, a);
-      if (mass == 0.0) continue;
-      for (const auto& succ : kernel.successors(static_cast<int>(s), static_cast<int>(a)))
-        next(succ.state) += mass * succ.probability;
-    }
+  push_forward(
+      kernel, static_cast<int>(state_action.rows()), static_cast<int>(state_action.cols()),
+      [&](int s, int a) { return state_action(s, a); }, next.data());
   return next;
 }
 
+// d_t(s,a) = π_t(a|s) d_t(s) is written and pushed through P_t in the same
+// pass, while it is in a register; the state vectors are reused across steps.
 Occupancy occupancy(const TabularMDP& mdp, const Policy& policy) {
-  Occupancy d(mdp.horizon(), mdp.states(), mdp.actions());
-  Eigen::VectorXd state = mdp.initial();
-  for (int t = 0; t < mdp.horizon(); ++t) {
-    d.at(t) = policy.at(t).array().colwise() * state.array();
-    if (t + 1 < mdp.horizon()) state = propagate(mdp.transitions(t), d.at(t));
+  const int H = mdp.horizon(), S = mdp.states(), A = mdp.actions();
+  Occupancy d(H, S, A);
+  Eigen::VectorXd state = mdp.initial(), next(S);
+  for (int t = 0; t + 1 < H; ++t) {
+    Eigen::MatrixXd& step = d.at(t);
+    const Eigen::MatrixXd& pi = policy.at(t);
+    next.setZero();
+    push_forward(
+        mdp.transitions(t), S, A,
+        [&](int s, int a) { return step(s, a) = pi(s, a) * state(s); }, next.data());
+    state.swap(next);
   }
+  d.at(H - 1) = policy.at(H - 1).array().colwise() * state.array();
   return d;
 }
 

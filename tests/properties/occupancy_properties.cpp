@@ -75,6 +75,33 @@ TEST_CASE("occupancy: a policy's occupancy is reproduced by the policy read off 
   });
 }
 
+// The forward pass sums in one fixed order, that of the recorded sweep
+// results: d_{t+1}(s') accumulates d_t(s,a) P_t(s'|s,a) over s, then a, then
+// the kernel's successor order, skipping zero mass. The fused pass must equal
+// that definition bit for bit, not just to a tolerance.
+TEST_CASE("occupancy: the fused pass equals the step-by-step definition bit for bit",
+          "[property][occupancy]") {
+  rc::prop("occupancy(mdp, pi) == the forward recursion in (s, a, successor) order", [] {
+    const TabularMDP mdp = build_mdp(*tabular_spec());
+    const int H = mdp.horizon(), S = mdp.states(), A = mdp.actions();
+    const Policy policy = *stochastic_policy(H, S, A);
+    Occupancy expected(H, S, A);
+    Eigen::VectorXd state = mdp.initial();
+    for (int t = 0; t < H; ++t) {
+      for (int s = 0; s < S; ++s)
+        for (int a = 0; a < A; ++a) expected(t, s, a) = policy(t, s, a) * state(s);
+      if (t + 1 == H) break;
+      state.setZero();
+      for (int s = 0; s < S; ++s)
+        for (int a = 0; a < A; ++a)
+          if (expected(t, s, a) != 0.0)
+            for (const auto& succ : mdp.transitions(t).successors(s, a))
+              state(succ.state) += expected(t, s, a) * succ.probability;
+    }
+    RC_ASSERT(occupancy(mdp, policy) == expected);
+  });
+}
+
 // J(π) = E_π[Σ_t r_t(s_t, a_t)] (Section 2): the forward pass agrees with the
 // expectation over enumerated trajectories.
 TEST_CASE("occupancy: the forward pass equals trajectory enumeration", "[property][occupancy]") {

@@ -50,6 +50,10 @@ class TransitionKernel {
     return {successors_.data() + offsets_[row], successors_.data() + offsets_[row + 1]};
   }
   std::size_t nonzeros() const { return successors_.size(); }
+  // The CSR arrays themselves, for passes that visit every row in order: row
+  // s·A + a holds entries()[row_offsets()[row] .. row_offsets()[row + 1]).
+  std::span<const std::size_t> row_offsets() const { return offsets_; }
+  std::span<const Successor> entries() const { return successors_; }
 
  private:
   int actions_;
