@@ -289,6 +289,8 @@ def cmd_lp(args):
     start = time.perf_counter()
     lp = TvLp(mdp)
     build = time.perf_counter() - start
+    # On stderr before the solve, so a run stopped by a time limit still shows it.
+    print(f"build_seconds {build:.1f}", file=sys.stderr, flush=True)
     bc = behavioural_cloning(mdp, states, actions)
     target = counts(mdp, states, actions) / states.shape[0]
     options = {"primal_feasibility_tolerance": 1e-10, "dual_feasibility_tolerance": 1e-10}

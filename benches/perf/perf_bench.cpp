@@ -4,6 +4,7 @@
 // instance and the growth grid, exact occupancy evaluation against a memory
 // copy, and trajectory sampling. Run through benches/perf/run.sh.
 #include <optional>
+#include <string>
 #include <cstdlib>
 #include <cstring>
 #include <vector>
@@ -70,19 +71,22 @@ void report_lp(benchmark::State& state, double lp_seconds, double iterations, do
   state.counters["lp_iterations"] = benchmark::Counter(iterations / solves);
 }
 
-// Solves the case's targets in turn; `keep_model` reuses one LP (warm starts)
-// instead of building a fresh one per solve (cold). Argument: the LP form.
+// Solves the case's targets in turn; `keep_model` reuses one LP (warm starts:
+// CLP's dual simplex from the previous target's basis) instead of building a
+// fresh one per solve (cold). Arguments: the LP form, and the algorithm of the
+// cold solves (for the kept model, of its first solve, which is untimed).
 void solve_targets(benchmark::State& state, bool keep_model) {
   const auto& c = warm_case();
   const auto form = static_cast<TvMatchingForm>(state.range(0));
-  TvMatchingLp kept(c.mdp, LpAlgorithm::automatic, form);
+  const auto algorithm = static_cast<LpAlgorithm>(state.range(1));
+  TvMatchingLp kept(c.mdp, algorithm, form);
   if (keep_model) (void)kept.solve(c.taus.back(), c.fallback);
   double lp_seconds = 0, iterations = 0, solves = 0;
   std::size_t k = 0;
   for (auto _ : state) {
     // Cold: a fresh model per solve, as a sweep trial builds one.
     std::optional<TvMatchingLp> fresh;
-    if (!keep_model) fresh.emplace(c.mdp, LpAlgorithm::automatic, form);
+    if (!keep_model) fresh.emplace(c.mdp, algorithm, form);
     auto& lp = keep_model ? kept : *fresh;
     const auto solution = lp.solve(c.taus[k++ % c.taus.size()], c.fallback);
     lp_seconds += solution.lp_seconds;
@@ -91,16 +95,29 @@ void solve_targets(benchmark::State& state, bool keep_model) {
     benchmark::DoNotOptimize(solution.objective);
   }
   report_lp(state, lp_seconds, iterations, solves);
-  state.SetLabel(to_string(form));
+  state.counters["H"] = c.mdp.horizon();
+  std::string label = to_string(form);
+  label.append(keep_model ? "/warm dual" : "/").append(keep_model ? "" : to_string(algorithm));
+  state.SetLabel(label);
 }
 
+// Both forms, cold by CLP's default and by barrier (the fastest cold solve).
+void cold_arguments(benchmark::internal::Benchmark* b) {
+  for (const auto form : {TvMatchingForm::cover_rows, TvMatchingForm::capped_split})
+    for (const auto algorithm : {LpAlgorithm::automatic, LpAlgorithm::barrier})
+      b->Args({static_cast<long>(form), static_cast<long>(algorithm)});
+}
 void BM_TvMatchingCold(benchmark::State& state) { solve_targets(state, false); }
-BENCHMARK(BM_TvMatchingCold)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_TvMatchingCold)->Apply(cold_arguments)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 // One model kept across solves: only bounds change (and, capped split, the u
-// columns of cells new to the support are added).
+// columns of cells new to the support are added). Its first solve is by
+// barrier, which only shortens the untimed setup at H = 200.
 void BM_TvMatchingWarm(benchmark::State& state) { solve_targets(state, true); }
-BENCHMARK(BM_TvMatchingWarm)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_TvMatchingWarm)
+    ->Args({static_cast<long>(TvMatchingForm::cover_rows), static_cast<long>(LpAlgorithm::barrier)})
+    ->Args({static_cast<long>(TvMatchingForm::capped_split), static_cast<long>(LpAlgorithm::barrier)})
+    ->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 // ---- target 3: CLP's algorithms on the TV-matching LP (cold solves).
 void solve_cold_with(benchmark::State& state, const TabularMDP& mdp, LpAlgorithm algorithm,

@@ -58,6 +58,11 @@ PYEOF
 echo "== 2-5. Google Benchmark (warm/cold, CLP algorithms, scale, growth, floor, sampling)"
 "$BENCH" --benchmark_out="$OUT/bench.json" --benchmark_out_format=json
 
+echo "== 5a. occupancy vs memory copy: repetitions interleaved at random, medians of the ratio's two sides"
+"$BENCH" --benchmark_filter='BM_Occupancy|BM_MemoryCopy' --benchmark_repetitions=9 \
+  --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true \
+  --benchmark_min_time=0.5 | grep -E "median"
+
 echo "== 3b. scale instance vs SciPy-HiGHS on the same LP (peak memory by /usr/bin/time -v)"
 "$ILGAP" instance random -H 1000 -S 100 -A 4 --successors 5 --seed 8 -o "$OUT/scale.json"
 "$ILGAP" sample -i "$OUT/scale.json" --n 100 -o "$OUT/scale.csv"
@@ -65,7 +70,9 @@ for a in barrier dual; do
   $TIME "$DRIVER" lp -i "$OUT/scale.json" -d "$OUT/scale.csv" --algorithm $a --form capped-split \
     >"$OUT/scale-ilgap-$a.json" 2>"$OUT/scale-ilgap-$a.time" || true
 done
-$TIME "$PY" "$ROOT/benches/perf/baseline.py" lp "$OUT/scale.json" "$OUT/scale.csv" \
+# HiGHS under a wall limit (18 min, stderr shows its build time); a timeout is
+# reported as "> limit".
+$TIME timeout 1080 "$PY" "$ROOT/benches/perf/baseline.py" lp "$OUT/scale.json" "$OUT/scale.csv" \
   >"$OUT/scale-highs.json" 2>"$OUT/scale-highs.time" || true
 
 echo "== 3c. growth of solve time in H and S (capped split, barrier; CPU seconds, fitted exponents)"
