@@ -31,6 +31,7 @@ std::uint64_t stream(const WalkerExperiment& e, Stream tag, int seed, int n = 0)
 }
 
 int d1_size(const WalkerExperiment& e, int n) {
+  if (const auto it = e.d1_sizes.find(n); it != e.d1_sizes.end()) return it->second;
   return std::clamp(static_cast<int>(std::floor(e.split * n)), 1, n - 1);
 }
 
@@ -43,6 +44,8 @@ void check(const WalkerExperiment& e) {
   if (e.ns.empty() || e.seeds < 1) throw InputError("walker experiment: needs N values and seeds >= 1");
   for (const int n : e.ns)
     if (n < 2) throw InputError(fmt::format("walker experiment: N = {} (need N >= 2 to split)", n));
+  for (const auto& [n, n1] : e.d1_sizes)
+    if (n1 < 1 || n1 >= n) throw InputError(fmt::format("walker experiment: |D1| = {} for N = {} (need 1 <= |D1| < N)", n1, n));
   if (e.ensemble < 2 || e.n_rep < 1 || e.eval_episodes < 1 || e.truth_episodes < 2)
     throw InputError("walker experiment: needs ensemble >= 2, n_rep, eval and truth episodes >= 1");
 }
@@ -79,65 +82,68 @@ Learners train_learners(const WalkerExperiment& e, const std::vector<w::Trajecto
 
 }  // namespace
 
-WalkerExperimentResult run_walker_experiment(const WalkerExperiment& e) {
+w::ReturnStats expert_return_stats(const WalkerExperiment& e) {
   check(e);
+  return w::return_stats(w::rollout_batch(*e.learner_env, e.expert, e.truth_episodes,
+                                          stream(e, Stream::truth, 0), e.threads, false));
+}
+
+WalkerTrial run_walker_trial(const WalkerExperiment& e, int seed, int n) {
+  const int horizon = e.learner_env->max_steps();
+  WalkerTrial trial;
+  trial.n = n;
+  trial.seed = seed;
+  trial.n1 = d1_size(e, n);
+  const auto d = w::rollout_batch(*e.expert_env, e.expert, n, stream(e, Stream::demos, seed), 1, true);
+  const std::vector<w::Trajectory> d1(d.begin(), d.begin() + trial.n1), d2(d.begin() + trial.n1, d.end());
+  const w::RidgeRegressor bc = fit_bc(e, d, seed, n);
+  const auto evaluate = [&](const w::RidgeRegressor& policy) {
+    return mean_return(w::rollout_batch(*e.learner_env, policy.as_policy(), e.eval_episodes,
+                                        stream(e, Stream::eval, seed, n), 1, false));
+  };
+  trial.bc_return = evaluate(bc);
+  const Learners l = train_learners(e, d1, seed, n);
+  const w::OracleModels models{&l.ensemble, &l.rnd, &e.expert};
+  const auto replay = w::rollout_batch(*e.learner_env, l.ensemble.bc().as_policy(), e.n_rep,
+                                       stream(e, Stream::replay, seed, n), 1, true);
+  trial.bc_d1_return = mean_return(replay);
+  trial.value_d = mean_return(d);
+  trial.value_d2 = mean_return(d2);
+  std::array<w::WeightedSample, kGameCount> targets;
+  targets[0] = w::empirical_sample(d, horizon);
+  for (const w::OracleKind kind : w::kAllOracles) {
+    const auto i = static_cast<std::size_t>(kind);
+    const w::WeightedSample& sample = targets[1 + i] =
+        w::replay_estimate(replay, d2, models, {kind, e.oracles[i], e.rule, horizon});
+    trial.value_re[i] = w::estimated_return(sample, horizon);
+    double total = 0;
+    Eigen::Index count = 0;
+    for (Eigen::Index j = 0; j < sample.weights.size(); ++j)
+      if (sample.source[j] == 0) total += sample.weights[j], ++count;
+    trial.prefix_mean[i] = count > 0 ? total * e.n_rep * horizon / static_cast<double>(count) : 0;
+  }
+  if (e.game)
+    for (std::size_t g = 0; g < kGameCount; ++g) {
+      const w::GameResult r = play_game(e, bc, targets[g], seed, n);
+      trial.game_return[g] = evaluate(r.policy);
+      trial.game_ipm[g] = r.curve[static_cast<std::size_t>(r.policy_round)].ipm;
+      trial.bc_ipm[g] = r.curve.front().ipm;
+      trial.curves[g] = r.curve;
+    }
+  return trial;
+}
+
+WalkerExperimentResult run_walker_experiment(const WalkerExperiment& e) {
   const auto start = std::chrono::steady_clock::now();
   WalkerExperimentResult result;
-  const auto truth = w::rollout_batch(*e.learner_env, e.expert, e.truth_episodes,
-                                      stream(e, Stream::truth, 0), e.threads, false);
-  const w::ReturnStats truth_stats = w::return_stats(truth);
-  result.expert_return = truth_stats.mean;
-  result.expert_return_std = truth_stats.stddev;
-  const int max_n = *std::max_element(e.ns.begin(), e.ns.end());
-  const int horizon = e.learner_env->max_steps();
+  const w::ReturnStats truth = expert_return_stats(e);
+  result.expert_return = truth.mean;
+  result.expert_return_std = truth.stddev;
   const std::size_t per_seed = e.ns.size();
   result.trials.resize(per_seed * static_cast<std::size_t>(e.seeds));
-  w::parallel_for(e.seeds, e.threads, [&](int seed, int) {
-    const auto demos = w::rollout_batch(*e.expert_env, e.expert, max_n,
-                                        stream(e, Stream::demos, seed), 1, true);
-    for (std::size_t k = 0; k < per_seed; ++k) {
-      const int n = e.ns[k];
-      WalkerTrial& trial = result.trials[static_cast<std::size_t>(seed) * per_seed + k];
-      trial.n = n;
-      trial.seed = seed;
-      trial.n1 = d1_size(e, n);
-      const std::vector<w::Trajectory> d(demos.begin(), demos.begin() + n);
-      const std::vector<w::Trajectory> d1(d.begin(), d.begin() + trial.n1), d2(d.begin() + trial.n1, d.end());
-      const w::RidgeRegressor bc = fit_bc(e, d, seed, n);
-      const auto evaluate = [&](const w::RidgeRegressor& policy) {
-        return mean_return(w::rollout_batch(*e.learner_env, policy.as_policy(), e.eval_episodes,
-                                            stream(e, Stream::eval, seed, n), 1, false));
-      };
-      trial.bc_return = evaluate(bc);
-      const Learners l = train_learners(e, d1, seed, n);
-      const w::OracleModels models{&l.ensemble, &l.rnd, &e.expert};
-      const auto replay = w::rollout_batch(*e.learner_env, l.ensemble.bc().as_policy(), e.n_rep,
-                                           stream(e, Stream::replay, seed, n), 1, true);
-      trial.bc_d1_return = mean_return(replay);
-      trial.value_d = mean_return(d);
-      trial.value_d2 = mean_return(d2);
-      std::array<w::WeightedSample, kGameCount> targets;
-      targets[0] = w::empirical_sample(d, horizon);
-      for (const w::OracleKind kind : w::kAllOracles) {
-        const auto i = static_cast<std::size_t>(kind);
-        const w::WeightedSample& sample = targets[1 + i] =
-            w::replay_estimate(replay, d2, models, {kind, e.oracles[i], e.rule, horizon});
-        trial.value_re[i] = w::estimated_return(sample, horizon);
-        double total = 0;
-        Eigen::Index count = 0;
-        for (Eigen::Index j = 0; j < sample.weights.size(); ++j)
-          if (sample.source[j] == 0) total += sample.weights[j], ++count;
-        trial.prefix_mean[i] = count > 0 ? total * e.n_rep * horizon / static_cast<double>(count) : 0;
-      }
-      if (e.game)
-        for (std::size_t g = 0; g < kGameCount; ++g) {
-          const w::GameResult r = play_game(e, bc, targets[g], seed, n);
-          trial.game_return[g] = evaluate(r.policy);
-          trial.game_ipm[g] = r.curve[static_cast<std::size_t>(r.policy_round)].ipm;
-          trial.bc_ipm[g] = r.curve.front().ipm;
-          trial.curves[g] = r.curve;
-        }
-    }
+  w::parallel_for(static_cast<int>(result.trials.size()), e.threads, [&](int i, int) {
+    const auto k = static_cast<std::size_t>(i);
+    result.trials[k] = run_walker_trial(e, static_cast<int>(k / per_seed), e.ns[k % per_seed]);
   });
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
@@ -212,37 +218,45 @@ std::vector<Metric> metrics(const WalkerExperiment& e, double expert_return) {
 
 }  // namespace
 
+std::string walker_trials_header(const WalkerExperiment& e) {
+  std::string h = "n,n1,seed,bc_return,bc_d1_return,value_d,value_d2";
+  for (const auto kind : w::kAllOracles) h += fmt::format(",value_re_{}", w::oracle_name(kind));
+  for (const auto kind : w::kAllOracles) h += fmt::format(",prefix_mean_{}", w::oracle_name(kind));
+  if (e.game)
+    for (int g = 0; g < kGameCount; ++g) h += fmt::format(",{0}_return,{0}_ipm,{0}_bc_ipm", game_name(g));
+  return h;
+}
+
+std::string walker_trial_fields(const WalkerExperiment& e, const WalkerTrial& t) {
+  std::string row = fmt::format("{},{},{},{:.17g},{:.17g},{:.17g},{:.17g}", t.n, t.n1, t.seed, t.bc_return,
+                                t.bc_d1_return, t.value_d, t.value_d2);
+  for (const double v : t.value_re) row += fmt::format(",{:.17g}", v);
+  for (const double v : t.prefix_mean) row += fmt::format(",{:.17g}", v);
+  if (e.game)
+    for (std::size_t g = 0; g < kGameCount; ++g)
+      row += fmt::format(",{:.17g},{:.17g},{:.17g}", t.game_return[g], t.game_ipm[g], t.bc_ipm[g]);
+  return row;
+}
+
+std::string walker_curve_rows(const WalkerTrial& t, const std::string& prefix) {
+  std::string rows;
+  for (int g = 0; g < kGameCount; ++g)
+    for (const w::GameRound& c : t.curves[static_cast<std::size_t>(g)])
+      rows += fmt::format("{}{},{},{},{},{},{:.17g},{:.17g}\n", prefix, t.n, t.seed, game_name(g), c.round,
+                          c.env_steps, c.ipm, c.true_return);
+  return rows;
+}
+
 json write_walker_results(const WalkerExperiment& e, const WalkerExperimentResult& r,
                           const json& config, const std::filesystem::path& out_dir) {
   std::filesystem::create_directories(out_dir);
-  std::ostringstream csv;
-  csv << "n,n1,seed,bc_return,bc_d1_return,value_d,value_d2";
-  for (const auto kind : w::kAllOracles) csv << ",value_re_" << w::oracle_name(kind);
-  for (const auto kind : w::kAllOracles) csv << ",prefix_mean_" << w::oracle_name(kind);
-  if (e.game)
-    for (int g = 0; g < kGameCount; ++g)
-      csv << fmt::format(",{0}_return,{0}_ipm,{0}_bc_ipm", game_name(g));
-  csv << '\n';
-  for (const auto& t : r.trials) {
-    csv << fmt::format("{},{},{},{:.17g},{:.17g},{:.17g},{:.17g}", t.n, t.n1, t.seed, t.bc_return,
-                       t.bc_d1_return, t.value_d, t.value_d2);
-    for (const double v : t.value_re) csv << fmt::format(",{:.17g}", v);
-    for (const double v : t.prefix_mean) csv << fmt::format(",{:.17g}", v);
-    if (e.game)
-      for (std::size_t g = 0; g < kGameCount; ++g)
-        csv << fmt::format(",{:.17g},{:.17g},{:.17g}", t.game_return[g], t.game_ipm[g], t.bc_ipm[g]);
-    csv << '\n';
-  }
-  write_file_atomically(out_dir / "trials.csv", csv.str());
+  std::string csv = walker_trials_header(e) + "\n";
+  for (const auto& t : r.trials) csv += walker_trial_fields(e, t) + "\n";
+  write_file_atomically(out_dir / "trials.csv", csv);
   if (e.game) {
-    std::ostringstream curves;
-    curves << "n,seed,estimator,round,env_steps,ipm,true_return\n";
-    for (const auto& t : r.trials)
-      for (int g = 0; g < kGameCount; ++g)
-        for (const w::GameRound& c : t.curves[static_cast<std::size_t>(g)])
-          curves << fmt::format("{},{},{},{},{},{:.17g},{:.17g}\n", t.n, t.seed, game_name(g), c.round,
-                                c.env_steps, c.ipm, c.true_return);
-    write_file_atomically(out_dir / "curves.csv", curves.str());
+    std::string curves = std::string(kWalkerCurvesHeader) + "\n";
+    for (const auto& t : r.trials) curves += walker_curve_rows(t, "");
+    write_file_atomically(out_dir / "curves.csv", curves);
   }
 
   const double sem = r.expert_return_std / std::sqrt(static_cast<double>(e.truth_episodes));

@@ -11,6 +11,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,7 +37,8 @@ struct WalkerExperiment {
   int n_rep = 50;             // BC rollouts in the replay estimate
   int eval_episodes = 20;     // episodes per BC policy evaluation
   int truth_episodes = 2000;  // expert episodes for J(pi^E)
-  double split = 0.5;         // |D1| = floor(split N) clamped to [1, N - 1]
+  double split = 0.5;         // |D1| = floor(split N) clamped to [1, N - 1] ...
+  std::map<int, int> d1_sizes;  // ... unless this gives |D1| for N (the paper's Table datasplit)
   std::vector<int> ns{4, 8, 16, 32};
   int seeds = 200;
   std::uint64_t base_seed = 0;
@@ -72,6 +74,21 @@ struct WalkerExperimentResult {
 };
 
 WalkerExperimentResult run_walker_experiment(const WalkerExperiment& experiment);
+
+// The pieces run_walker_experiment is made of, for drivers that schedule and
+// store trials themselves (walker_grid.hpp): J(pi^E) over truth_episodes in
+// learner_env, and one (seed, N) trial. A trial depends only on (base seed,
+// seed, N); its demonstrations are the first N of the seed's expert episodes.
+walkers::ReturnStats expert_return_stats(const WalkerExperiment& experiment);
+WalkerTrial run_walker_trial(const WalkerExperiment& experiment, int seed, int n);
+
+// trials.csv's columns (with or without the games) and one trial's values in
+// that order, without a newline; and curves.csv's header and one trial's rows
+// (each line starting with `prefix`: the columns a driver puts first).
+std::string walker_trials_header(const WalkerExperiment& experiment);
+std::string walker_trial_fields(const WalkerExperiment& experiment, const WalkerTrial& trial);
+inline constexpr const char* kWalkerCurvesHeader = "n,seed,estimator,round,env_steps,ipm,true_return";
+std::string walker_curve_rows(const WalkerTrial& trial, const std::string& prefix);
 
 // One seed's data for the phase portrait: the demonstrations, BC's rollouts
 // (BC on D1) with their prefix weights under `oracle`, the replay estimate's
