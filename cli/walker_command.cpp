@@ -48,6 +48,7 @@ void add_walker_command(CLI::App& app) {
   walker->require_subcommand(1);
   add_walker_replay_commands(*walker);
   add_walker_compass_commands(*walker);
+  add_walker_experiment_command(*walker);
 
   // --- train-expert -------------------------------------------------------
   {

@@ -24,6 +24,9 @@ void walker_write_json(const nlohmann::json& j, const std::string& path);
 // Registers the BC / oracle / replay / bench subcommands (walker_replay_command.cpp).
 void add_walker_replay_commands(CLI::App& walker);
 
+// Registers `walker experiment` (walker_experiment_command.cpp).
+void add_walker_experiment_command(CLI::App& walker);
+
 // Registers `walker compass` and its subcommands (walker_compass_command.cpp).
 void add_walker_compass_commands(CLI::App& walker);
 

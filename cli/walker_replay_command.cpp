@@ -20,6 +20,7 @@
 #include "ilgap/walkers/replay.hpp"
 #include "ilgap/walkers/rollout.hpp"
 #include "walker_commands.hpp"
+#include "walker_setup.hpp"
 #include "validators.hpp"
 
 namespace ilgap::cli {
@@ -29,48 +30,9 @@ namespace {
 using nlohmann::json;
 namespace w = ilgap::walkers;
 
-// The experimental variants: the standard task, the paper's i.i.d. action
-// noise, and the initial-velocity shift (learner only; demonstrations start
-// from the standard reset).
-struct Variant {
-  std::string name = "standard";
-  double shift_sigma = 0.1;
-  w::EnvOptions expert_env(w::Task task) const {
-    w::EnvOptions o;
-    if (name == "noisy") o.action_noise_sigma = w::paper_action_noise(task);
-    return o;
-  }
-  w::EnvOptions learner_env(w::Task task) const {
-    w::EnvOptions o = expert_env(task);
-    if (name == "shifted") o.init_velocity_sigma = shift_sigma;
-    return o;
-  }
-};
-
-void check_variant(const std::string& name) {
-  if (name != "standard" && name != "noisy" && name != "shifted")
-    throw InputError("unknown variant '" + name + "' (standard, noisy, shifted)");
-}
-
-// Table datasplit: |D1| = 4, 10, 16 for N = 6, 12, 18 (noisy Walker2d: 5, 10, 14).
-int default_d1(int n, w::Task task, const std::string& variant) {
-  if (task == w::Task::walker2d && variant == "noisy") return n <= 6 ? 5 : n <= 12 ? 10 : 14;
-  return std::max(1, n - 2);
-}
-
 std::uint64_t stream(std::uint64_t seed, std::uint64_t tag) {
   const std::array<std::uint64_t, 1> words{tag};
   return mix_seed(seed, words);
-}
-
-w::BcConfig bc_config(const std::string& features, int n_fourier, double ridge) {
-  w::BcConfig c;
-  if (features == "linear") c.features = w::FeatureKind::linear;
-  else if (features == "fourier") c.features = w::FeatureKind::fourier;
-  else throw InputError("unknown features '" + features + "' (linear, fourier)");
-  c.n_fourier = n_fourier;
-  c.ridge = ridge;
-  return c;
 }
 
 double pearson(const std::vector<double>& a, const std::vector<double>& b) {

@@ -1,0 +1,54 @@
+#pragma once
+// A resumable grid of walker experiments (the paper's Figures res and
+// moreres): cells of (environment, variant), each a WalkerExperiment with its
+// own N values and seeds, run as one list of (cell, seed, N) trials on the
+// sweep machinery (sweep_runner.hpp): one row per trial appended in task
+// order, so the files are identical for any thread count and for any
+// interruption followed by --resume.
+//
+// DIR/sweep.json    the configuration (a resumed run must hold the same)
+// DIR/trials.csv    env,variant, then walker_trials_header's columns
+// DIR/curves.csv    env,variant, then the games' learning curves per round
+// DIR/timings.csv   env,variant,n,seed,seconds,cpu_seconds per trial
+// DIR/summary.json  per cell: J(pi^E) and, per estimator and N, the final
+//                   returns' mean, std and 95% CI; summary.md the same as tables
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "ilgap/walker_experiment.hpp"
+
+namespace ilgap {
+
+struct WalkerGridCell {
+  std::string env, variant;
+  WalkerExperiment experiment;  // every cell has a game, or none has
+};
+
+struct WalkerGridOptions {
+  std::filesystem::path out;
+  bool resume = false;
+  int threads = 1;
+  bool progress = true;
+};
+
+struct WalkerGridReport {
+  std::size_t trials = 0, resumed = 0;  // all, and those found complete on disk
+  double seconds = 0;                   // this run's wall time
+  double cpu_seconds = 0;               // CPU time in this run's trials
+};
+
+// The estimators of summary.json, in order: "bc", then game_name(0..4).
+std::vector<std::string> walker_grid_estimators();
+
+// `config` is stamped into sweep.json and summary.json. InputError for an
+// existing directory without `resume`, another configuration, or a row that
+// does not belong at its position.
+WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const nlohmann::json& config,
+                                 const WalkerGridOptions& options);
+
+}  // namespace ilgap

@@ -1,0 +1,287 @@
+#include "ilgap/walker_grid.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "ilgap/errors.hpp"
+#include "ilgap/fit.hpp"
+#include "ilgap/io.hpp"
+#include "ilgap/progress.hpp"
+#include "ilgap/sweep_runner.hpp"
+
+namespace ilgap {
+
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+constexpr const char* kTimingsHeader = "env,variant,n,seed,seconds,cpu_seconds";
+
+struct Task {
+  std::size_t cell = 0;
+  int seed = 0, n = 0;
+};
+
+// Seed-major within a cell, as run_walker_experiment stores them.
+std::vector<Task> grid_tasks(const std::vector<WalkerGridCell>& cells) {
+  std::vector<Task> tasks;
+  for (std::size_t c = 0; c < cells.size(); ++c)
+    for (int seed = 0; seed < cells[c].experiment.seeds; ++seed)
+      for (const int n : cells[c].experiment.ns) tasks.push_back({c, seed, n});
+  return tasks;
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> fields;
+  std::istringstream in(line);
+  for (std::string field; std::getline(in, field, ',');) fields.push_back(field);
+  if (!line.empty() && line.back() == ',') fields.emplace_back();
+  return fields;
+}
+
+// The identity of a row: env, variant, n, seed.
+std::string row_key(const std::vector<std::string>& f, std::size_t n_column, std::size_t seed_column) {
+  return f[0] + ',' + f[1] + ',' + f[n_column] + ',' + f[seed_column];
+}
+
+std::string grid_header(const WalkerGridCell& cell) {
+  return "env,variant," + walker_trials_header(cell.experiment);
+}
+const std::string kCurvesHeader = std::string("env,variant,") + kWalkerCurvesHeader;
+
+// The complete leading rows of a file that belong to the first `done` tasks,
+// in task order, and the bytes they take. trials.csv has one row per task;
+// curves.csv several (its rows are written before the task's trials row, so
+// it may hold rows of the task after the last complete one: they are cut).
+// InputError for another header, a malformed row, or a row of another grid.
+struct Prefix {
+  std::size_t rows = 0, bytes = 0;
+  bool torn_header = false;
+};
+Prefix scan_prefix(const fs::path& path, const std::string& header, std::size_t n_column,
+                   std::size_t seed_column, const std::vector<std::string>& keys, std::size_t done,
+                   bool one_row_per_task) {
+  const std::string text = read_text_file(path);
+  const std::string head = header + "\n";
+  if (text.compare(0, head.size(), head) != 0) {
+    if (head.compare(0, text.size(), text) == 0) return {0, 0, true};
+    throw InputError(fmt::format("{}: line 1: not the header of this walker experiment", path.string()));
+  }
+  const std::size_t columns = split(header).size();
+  const std::set<std::string> grid(keys.begin(), keys.end());
+  const std::set<std::string> complete(keys.begin(), keys.begin() + static_cast<std::ptrdiff_t>(done));
+  Prefix prefix{0, head.size(), false};
+  for (std::size_t line = 2; !one_row_per_task || prefix.rows < done; ++line) {
+    const auto newline = text.find('\n', prefix.bytes);
+    if (newline == std::string::npos) break;  // a torn last row: its trial runs again
+    const auto fields = split(text.substr(prefix.bytes, newline - prefix.bytes));
+    const bool belongs = fields.size() == columns &&
+                         (one_row_per_task ? row_key(fields, n_column, seed_column) == keys[prefix.rows]
+                                           : grid.contains(row_key(fields, n_column, seed_column)));
+    if (!belongs)
+      throw InputError(fmt::format("{}: line {}: row does not belong to this walker experiment at "
+                                   "this position; use a new --out directory",
+                                   path.string(), line));
+    if (!one_row_per_task && !complete.contains(row_key(fields, n_column, seed_column))) break;
+    prefix.bytes = newline + 1;
+    ++prefix.rows;
+  }
+  return prefix;
+}
+
+double stddev(const std::vector<double>& v) {
+  if (v.size() < 2) return 0;
+  double mean = 0;
+  for (const double x : v) mean += x;
+  mean /= static_cast<double>(v.size());
+  double ss = 0;
+  for (const double x : v) ss += (x - mean) * (x - mean);
+  return std::sqrt(ss / static_cast<double>(v.size() - 1));
+}
+
+// summary.json from trials.csv (so that a resumed run summarises every trial,
+// not only its own) and the experts' returns.
+json summarise(const std::vector<WalkerGridCell>& cells, const std::vector<walkers::ReturnStats>& experts,
+               const fs::path& trials_path, const json& config) {
+  std::istringstream in(read_text_file(trials_path));
+  std::string line;
+  std::getline(in, line);
+  const auto header = split(line);
+  std::map<std::string, std::size_t> column;
+  for (std::size_t i = 0; i < header.size(); ++i) column[header[i]] = i;
+  // (env, variant) -> estimator -> n -> final returns over seeds
+  std::map<std::pair<std::string, std::string>, std::map<std::string, std::map<int, std::vector<double>>>> returns;
+  const bool games = cells.front().experiment.game.has_value();
+  const std::vector<std::string> estimators = games ? walker_grid_estimators() : std::vector<std::string>{"bc"};
+  while (std::getline(in, line)) {
+    const auto f = split(line);
+    for (const auto& est : estimators)
+      returns[{f[0], f[1]}][est][std::stoi(f[column.at("n")])].push_back(std::stod(f[column.at(est + "_return")]));
+  }
+  json summary = {{"kind", "walker-experiment"}, {"config", config}, {"estimators", estimators},
+                  {"cells", json::array()}};
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    const auto& cell = cells[c];
+    const auto& e = cell.experiment;
+    const double sem = experts[c].stddev / std::sqrt(static_cast<double>(e.truth_episodes));
+    json entry = {{"env", cell.env},
+                  {"variant", cell.variant},
+                  {"horizon", e.learner_env->max_steps()},
+                  {"expert_return",
+                   {{"mean", experts[c].mean}, {"std", experts[c].stddev},
+                    {"ci95", {experts[c].mean - 1.96 * sem, experts[c].mean + 1.96 * sem}},
+                    {"episodes", e.truth_episodes}}},
+                  {"returns", json::object()}};
+    for (const auto& est : estimators) {
+      json by_n = json::array();
+      for (const int n : e.ns) {
+        const auto& values = returns[{cell.env, cell.variant}][est][n];
+        if (values.empty()) continue;
+        const MeanEstimate m = mean_with_ci(values);
+        by_n.push_back({{"n", n}, {"mean", m.mean}, {"std", stddev(values)},
+                        {"ci95", {m.ci.lower, m.ci.upper}}, {"seeds", values.size()}});
+      }
+      entry["returns"][est] = by_n;
+    }
+    summary["cells"].push_back(entry);
+  }
+  return summary;
+}
+
+std::string estimator_text(const std::string& est) {
+  if (est == "bc") return "BC";
+  if (est == "mm") return "MM";
+  std::string oracle = est.substr(3);
+  for (char& ch : oracle) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  return "RE-" + oracle;
+}
+
+std::string summary_markdown(const json& summary, const WalkerGridReport& report) {
+  std::string md = "# Walker experiment\n\nFinal return of each estimator's policy, mean ± std over seeds "
+                   "(eval episodes per policy as configured); J(π^E) is the expert's return in the "
+                   "learner's environment.\n\n| env | variant | N | J(π^E) |";
+  const auto estimators = summary["estimators"].get<std::vector<std::string>>();
+  for (const auto& est : estimators) md += fmt::format(" {} |", estimator_text(est));
+  md += "\n|---|---|---|---|";
+  for (std::size_t i = 0; i < estimators.size(); ++i) md += "---|";
+  md += "\n";
+  for (const auto& cell : summary["cells"]) {
+    const auto& first = cell["returns"][estimators.front()];
+    for (std::size_t k = 0; k < first.size(); ++k) {
+      md += fmt::format("| {} | {} | {} | {:.0f} ± {:.0f} |", cell["env"].get<std::string>(),
+                        cell["variant"].get<std::string>(), first[k]["n"].get<int>(),
+                        cell["expert_return"]["mean"].get<double>(), cell["expert_return"]["std"].get<double>());
+      for (const auto& est : estimators) {
+        const auto& r = cell["returns"][est][k];
+        md += fmt::format(" {:.0f} ± {:.0f} |", r["mean"].get<double>(), r["std"].get<double>());
+      }
+      md += "\n";
+    }
+  }
+  md += fmt::format("\n{} trials ({} found complete on disk); this run: {:.1f} s wall, {:.1f} s CPU in trials.\n",
+                    report.trials, report.resumed, report.seconds, report.cpu_seconds);
+  return md;
+}
+
+}  // namespace
+
+std::vector<std::string> walker_grid_estimators() {
+  std::vector<std::string> names{"bc"};
+  for (int g = 0; g < kGameCount; ++g) names.push_back(game_name(g));
+  return names;
+}
+
+WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const json& config,
+                                 const WalkerGridOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  if (cells.empty()) throw InputError("walker experiment: no (environment, variant) cells");
+  for (const auto& cell : cells)
+    if (cell.experiment.game.has_value() != cells.front().experiment.game.has_value())
+      throw InputError("walker experiment: every cell needs a game, or none");
+  open_sweep_directory(options.out, options.resume);
+  stamp_or_check(options.out, config, std::nullopt);
+  const std::vector<Task> tasks = grid_tasks(cells);
+  std::vector<std::string> keys;
+  for (const Task& t : tasks)
+    keys.push_back(fmt::format("{},{},{},{}", cells[t.cell].env, cells[t.cell].variant, t.n, t.seed));
+  const bool games = cells.front().experiment.game.has_value();
+  const std::string header = grid_header(cells.front());
+
+  const auto trials_path = options.out / "trials.csv", curves_path = options.out / "curves.csv",
+             timings_path = options.out / "timings.csv";
+  std::size_t done = 0;
+  if (fs::exists(trials_path)) {
+    // Columns 2 and 4 are n and seed in trials.csv (env,variant,n,n1,seed,...)
+    // and 2 and 3 in curves.csv (env,variant,n,seed,...).
+    const Prefix trials = scan_prefix(trials_path, header, 2, 4, keys, tasks.size(), true);
+    keep_file_prefix(trials_path, trials.bytes, trials.torn_header, header);
+    done = trials.rows;
+    if (games) {
+      if (!fs::exists(curves_path)) write_file_atomically(curves_path, kCurvesHeader + "\n");
+      const Prefix curves = scan_prefix(curves_path, kCurvesHeader, 2, 3, keys, done, false);
+      keep_file_prefix(curves_path, curves.bytes, curves.torn_header, kCurvesHeader);
+    }
+    keep_rows(timings_path, done, kTimingsHeader);
+  } else {
+    write_file_atomically(trials_path, header + "\n");
+    if (games) write_file_atomically(curves_path, kCurvesHeader + "\n");
+    write_file_atomically(timings_path, std::string(kTimingsHeader) + "\n");
+  }
+  WalkerGridReport report{tasks.size(), done, 0, 0};
+
+  struct Timed {
+    WalkerTrial trial;
+    double seconds = 0, cpu_seconds = 0;
+  };
+  AppendFile trials_file(trials_path), timings_file(timings_path);
+  std::optional<AppendFile> curves_file;
+  if (games) curves_file.emplace(curves_path);
+  std::vector<AppendFile*> synced{&trials_file, &timings_file};
+  if (curves_file) synced.push_back(&*curves_file);
+  PeriodicSync sync(synced);
+  Progress progress("walker experiment", tasks.size(), done, options.progress);
+  const RunLoad load = run_in_order<Timed>(
+      done, tasks.size(), options.threads,
+      [&](std::size_t i) {
+        const auto trial_start = std::chrono::steady_clock::now();
+        const double cpu_start = thread_cpu_seconds();
+        WalkerTrial trial = run_walker_trial(cells[tasks[i].cell].experiment, tasks[i].seed, tasks[i].n);
+        return Timed{std::move(trial),
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - trial_start).count(),
+                     thread_cpu_seconds() - cpu_start};
+      },
+      [&](std::size_t i, Timed& result) {
+        const WalkerGridCell& cell = cells[tasks[i].cell];
+        const std::string prefix = cell.env + ',' + cell.variant + ',';
+        // Curves first: a trial counts as done once its trials row is written.
+        if (curves_file) curves_file->append(walker_curve_rows(result.trial, prefix));
+        trials_file.append(prefix + walker_trial_fields(cell.experiment, result.trial) + "\n");
+        timings_file.append(fmt::format("{}{},{},{:.3f},{:.3f}\n", prefix, tasks[i].n, tasks[i].seed,
+                                        result.seconds, result.cpu_seconds));
+        sync.sync_if_due();
+        progress.update(i + 1);
+      });
+  sync.sync();
+  progress.finish(tasks.size());
+  report.cpu_seconds = load.cpu_seconds;
+
+  std::vector<walkers::ReturnStats> experts;
+  for (const auto& cell : cells) {
+    WalkerExperiment e = cell.experiment;
+    e.threads = options.threads;
+    experts.push_back(expert_return_stats(e));
+  }
+  const json summary = summarise(cells, experts, trials_path, config);
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  write_file_atomically(options.out / "summary.json", summary.dump(1) + "\n");
+  write_file_atomically(options.out / "summary.md", summary_markdown(summary, report));
+  return report;
+}
+
+}  // namespace ilgap
