@@ -1,0 +1,161 @@
+// ilgap walker experiment (the MuJoCo grid of BC, MM and RE): the quick preset
+// end to end, the same files for any thread count and after an interruption
+// followed by --resume, the summary against trials.csv, and the refusals.
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include "../support/cut_sweep.hpp"
+#include "../support/run.hpp"
+
+using Catch::Matchers::Contains;
+using ilgap::test::cut_positions;
+using ilgap::test::quoted;
+using ilgap::test::run_ilgap;
+using ilgap::test::slurp;
+using ilgap::test::TempDir;
+using ilgap::test::write_cut_sweep;
+
+namespace {
+
+// The quick preset (Hopper, H = 40, one game round) with 3 seeds x 2 N: a
+// second or two on one thread.
+std::string quick(const std::filesystem::path& out, const std::string& flags) {
+  return "walker experiment quick --seeds 3 --ns 4,6 --no-plot --quiet " + flags + " --out " + quoted(out);
+}
+
+std::size_t lines(const std::string& text) { return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')); }
+
+// The column `name` of a CSV text.
+std::vector<std::string> column(const std::string& csv, const std::string& name) {
+  std::istringstream in(csv);
+  std::string line, cell;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  for (std::istringstream h(line); std::getline(h, cell, ',');) header.push_back(cell);
+  const auto index = static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  REQUIRE(index < header.size());
+  std::vector<std::string> values;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    for (std::istringstream r(line); std::getline(r, cell, ',');) cells.push_back(cell);
+    values.push_back(cells.at(index));
+  }
+  return values;
+}
+
+}  // namespace
+
+TEST_CASE("the walker experiment's quick preset: same files for 1 and 2 threads, a summary of its trials",
+          "[walkers][cli]") {
+  TempDir dir("walker-experiment");
+  REQUIRE(run_ilgap(quick(dir / "one", "--threads 1")).exit_code == 0);
+  REQUIRE(run_ilgap(quick(dir / "two", "--threads 2")).exit_code == 0);
+  const std::string trials = slurp(dir / "one" / "trials.csv"), curves = slurp(dir / "one" / "curves.csv");
+  CHECK(lines(trials) == 1 + 3 * 2);          // header + seeds x N
+  CHECK(lines(curves) == 1 + 3 * 2 * 5 * 2);  // ... x 5 games x (1 round + BC's)
+  CHECK(lines(slurp(dir / "one" / "timings.csv")) == 1 + 3 * 2);
+  CHECK(slurp(dir / "two" / "trials.csv") == trials);
+  CHECK(slurp(dir / "two" / "curves.csv") == curves);
+  CHECK(slurp(dir / "two" / "summary.json") == slurp(dir / "one" / "summary.json"));
+  // Table datasplit's rule |D1| = N - 2 (quick's Hopper, standard variant).
+  const auto n1 = column(trials, "n1");
+  CHECK(n1 == std::vector<std::string>{"2", "4", "2", "4", "2", "4"});
+
+  // summary.json's means and stds are those of trials.csv's returns per N.
+  const auto summary = nlohmann::json::parse(slurp(dir / "one" / "summary.json"));
+  CHECK(summary["kind"] == "walker-experiment");
+  REQUIRE(summary["cells"].size() == 1);
+  const auto& cell = summary["cells"][0];
+  CHECK(cell["env"] == "hopper");
+  CHECK(cell["expert_return"]["mean"].get<double>() > 40.0);  // alive for H = 40 steps
+  const auto ns = column(trials, "n");
+  for (const std::string est : {"bc", "mm", "re_exp", "re_rnd", "re_var", "re_max"}) {
+    INFO(est);
+    const auto values = column(trials, est + "_return");
+    REQUIRE(cell["returns"][est].size() == 2);
+    for (const auto& entry : cell["returns"][est]) {
+      std::vector<double> x;
+      for (std::size_t i = 0; i < values.size(); ++i)
+        if (std::stoi(ns[i]) == entry["n"].get<int>()) x.push_back(std::stod(values[i]));
+      REQUIRE(x.size() == 3);
+      const double mean = (x[0] + x[1] + x[2]) / 3;
+      double ss = 0;
+      for (const double v : x) ss += (v - mean) * (v - mean);
+      CHECK(entry["mean"].get<double>() == Approx(mean).epsilon(1e-12));
+      CHECK(entry["std"].get<double>() == Approx(std::sqrt(ss / 2)).epsilon(1e-9).margin(1e-12));
+      CHECK(entry["seeds"] == 3);
+    }
+  }
+  // Another base seed gives other demonstrations: the comparisons above can fail.
+  REQUIRE(run_ilgap(quick(dir / "other", "--seed 7")).exit_code == 0);
+  CHECK(slurp(dir / "other" / "trials.csv") != trials);
+}
+
+TEST_CASE("a walker experiment cut or killed and resumed ends with the same files", "[walkers][cli]") {
+  TempDir dir("walker-resume");
+  REQUIRE(run_ilgap(quick(dir / "full", "--threads 2")).exit_code == 0);
+  const std::string full = slurp(dir / "full" / "trials.csv"), curves = slurp(dir / "full" / "curves.csv");
+  const std::string summary = slurp(dir / "full" / "summary.json");
+  for (const std::size_t cut : cut_positions(full)) {
+    INFO("trials.csv cut at byte " << cut);
+    const auto out = dir / ("cut" + std::to_string(cut));
+    write_cut_sweep(dir / "full", full, cut, out);
+    // curves.csv is written before its trial's row: it may run ahead of trials.csv.
+    std::ofstream(out / "curves.csv", std::ios::binary) << curves;
+    REQUIRE(run_ilgap(quick(out, "--resume --threads 2")).exit_code == 0);
+    CHECK(slurp(out / "trials.csv") == full);
+    CHECK(slurp(out / "curves.csv") == curves);
+    CHECK(slurp(out / "summary.json") == summary);
+  }
+  for (const char* delay : {"0.2", "0.6"}) {
+    INFO("killed after " << delay << " s");
+    const auto out = dir / (std::string("killed") + delay);
+    const std::string command = "timeout -s KILL " + std::string(delay) + " " + ILGAP_BINARY + " " +
+                                quick(out, "--threads 2") + " >/dev/null 2>&1";
+    (void)std::system(command.c_str());
+    REQUIRE(run_ilgap(quick(out, "--resume --threads 1")).exit_code == 0);
+    CHECK(slurp(out / "trials.csv") == full);
+    CHECK(slurp(out / "curves.csv") == curves);
+    CHECK(slurp(out / "summary.json") == summary);
+  }
+}
+
+TEST_CASE("ilgap walker experiment refuses bad input, overwriting, and another configuration",
+          "[walkers][cli]") {
+  TempDir dir("walker-refuse");
+  const auto preset = run_ilgap("walker experiment huge --no-plot --out " + quoted(dir / "x"));
+  CHECK(preset.exit_code == 2);
+  CHECK_THAT(preset.err, Contains("huge"));
+  const auto variant = run_ilgap("walker experiment quick --variants sideways --no-plot --out " + quoted(dir / "x"));
+  CHECK(variant.exit_code == 2);
+  CHECK_THAT(variant.err, Contains("sideways"));
+  const auto n = run_ilgap("walker experiment quick --ns 1 --no-plot --out " + quoted(dir / "x"));
+  CHECK(n.exit_code == 2);
+  CHECK_THAT(n.err, Contains("--ns"));
+  CHECK_FALSE(std::filesystem::exists(dir / "x"));
+
+  REQUIRE(run_ilgap(quick(dir / "a", "")).exit_code == 0);
+  const std::string before = slurp(dir / "a" / "trials.csv");
+  const auto again = run_ilgap(quick(dir / "a", ""));
+  CHECK(again.exit_code == 2);
+  CHECK_THAT(again.err, Contains("--resume"));
+  const auto other = run_ilgap(quick(dir / "a", "--resume --seed 5"));
+  CHECK(other.exit_code == 2);
+  CHECK_THAT(other.err, Contains("different sweep configuration"));
+  // A row of another seed at a position is refused, not kept.
+  std::string swapped = before;
+  const auto first = swapped.find("\nhopper,standard,4,2,0,") + 1;
+  REQUIRE(first != 0);
+  swapped.replace(first, 22, "hopper,standard,4,2,9,");
+  std::ofstream(dir / "a" / "trials.csv", std::ios::binary) << swapped;
+  const auto foreign = run_ilgap(quick(dir / "a", "--resume"));
+  CHECK(foreign.exit_code == 2);
+  CHECK_THAT(foreign.err, Contains("line 2"));
+  CHECK(slurp(dir / "a" / "trials.csv") == swapped);
+}
