@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "ilgap/fit.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/plots.hpp"
+#include "figures.hpp"
 #include "style.hpp"
 
 namespace ilgap {
@@ -25,23 +27,28 @@ struct CurveData {
   Curves ipm, true_return;
 };
 
-CurveData read_curves_csv(const std::filesystem::path& path, int n) {
+// The rows at N (and, for a grid's file, of one (env, variant) cell).
+CurveData read_curves_csv(const std::filesystem::path& path, int n, const std::optional<plots::CurveCell>& cell) {
   std::istringstream in(read_text_file(path));
   std::string line;
-  if (!std::getline(in, line) || line.rfind("n,seed,estimator,round,env_steps,ipm,true_return", 0) != 0)
-    throw InputError(path.string() + ": expected the header n,seed,estimator,round,env_steps,ipm,true_return");
+  const std::string header = std::string(cell ? "env,variant," : "") + "n,seed,estimator,round,env_steps,ipm,true_return";
+  if (!std::getline(in, line) || line != header)
+    throw InputError(fmt::format("{}: expected the header {}", path.string(), header));
+  const std::size_t first = cell ? 2 : 0, fields_per_row = first + 7;
   CurveData data;
   for (int number = 2; std::getline(in, line); ++number) {
     std::istringstream fields(line);
-    std::string cell;
+    std::string field;
     std::vector<std::string> cells;
-    while (std::getline(fields, cell, ',')) cells.push_back(cell);
-    if (cells.size() != 7) throw InputError(fmt::format("{}: line {}: expected 7 fields", path.string(), number));
+    while (std::getline(fields, field, ',')) cells.push_back(field);
+    if (cells.size() != fields_per_row)
+      throw InputError(fmt::format("{}: line {}: expected {} fields", path.string(), number, fields_per_row));
+    if (cell && (cells[0] != cell->env || cells[1] != cell->variant)) continue;
     try {
-      if (std::stoi(cells[0]) != n) continue;
-      const int round = std::stoi(cells[3]);
-      data.ipm[cells[2]][round].push_back(std::stod(cells[5]));
-      data.true_return[cells[2]][round].push_back(std::stod(cells[6]));
+      if (std::stoi(cells[first]) != n) continue;
+      const int round = std::stoi(cells[first + 3]);
+      data.ipm[cells[first + 2]][round].push_back(std::stod(cells[first + 5]));
+      data.true_return[cells[first + 2]][round].push_back(std::stod(cells[first + 6]));
     } catch (const std::exception&) {
       throw InputError(fmt::format("{}: line {}: not a number", path.string(), number));
     }
@@ -85,23 +92,34 @@ Panel curve_panel(const Curves& curves, const std::string& title, const std::str
 
 }  // namespace
 
-void plot_learning_curves(const std::filesystem::path& curves_csv, int n,
-                          const std::filesystem::path& out, ImageFormat format,
-                          const std::string& title, const std::string& command) {
-  const CurveData data = read_curves_csv(curves_csv, n);
+namespace plots {
+
+Figure learning_curves_figure(const std::filesystem::path& curves_csv, int n,
+                              const std::optional<CurveCell>& cell, const std::string& name,
+                              const std::string& title) {
+  const CurveData data = read_curves_csv(curves_csv, n, cell);
   Figure f;
-  f.name = "learning-curves";
+  f.name = name;
   f.title = title;
   f.subtitle = fmt::format("N = {}; mean over seeds with 95% CI; round 0 is BC", n);
   f.columns = 2;
-  f.panels = {curve_panel(data.ipm, "IPM ‖μ_π − μ̂‖_2 to the game's target", "IPM (10 rollouts)"),
-              curve_panel(data.true_return, "true return of the current policy", "return J(π) (10 rollouts)")};
+  f.panels = {curve_panel(data.ipm, "IPM ‖μ_π − μ̂‖_2 to the game's target", "IPM (measurement rollouts)"),
+              curve_panel(data.true_return, "true return of the current policy", "return J(π) (measurement rollouts)")};
   f.caption =
-      "Learning curves of the moment-matching games: at each round the current policy's 10 "
+      "Learning curves of the moment-matching games: at each round the current policy's "
       "measurement rollouts give the IPM to the game's target (MM: the demonstrations; RE: the "
       "replay estimate with the named oracle) and the true task return. Round 0 is BC on D, "
       "the start of every game.";
   f.provenance = curves_csv.string();
+  return f;
+}
+
+}  // namespace plots
+
+void plot_learning_curves(const std::filesystem::path& curves_csv, int n,
+                          const std::filesystem::path& out, ImageFormat format,
+                          const std::string& title, const std::string& command) {
+  const Figure f = plots::learning_curves_figure(curves_csv, n, std::nullopt, "learning-curves", title);
   std::filesystem::create_directories(out);
   render_figure(f, out, format, find_gnuplot(), command);
 }

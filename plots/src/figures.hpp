@@ -2,6 +2,8 @@
 // The figure builders: each turns read results (or the bounds module) into
 // Figures, without drawing. docs/figures.md lists what each one makes.
 
+#include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,6 +31,24 @@ void add_theory_figures(FigureSet& set);
 // weak-margin and lemma-etheta: the linear-expert lemmas on sphere instances
 // (linear_figures.cpp, fixed seed).
 void add_linear_theory_figures(FigureSet& set);
+
+// A walker experiment's results directory (summary.json of kind
+// walker-experiment, written by `ilgap walker experiment`).
+bool is_walker_experiment(const std::filesystem::path& dir);
+// walker-returns-ENV: the final return against N per estimator, one panel per
+// variant, with the expert's return as a line (the paper's Figures res and
+// moreres); walker-curves-ENV-VARIANT: the games' learning curves at the
+// smallest N (walker_figures.cpp).
+void add_walker_figures(const std::filesystem::path& dir, FigureSet& set);
+
+// The games' learning curves at N from curves.csv: a compass experiment's
+// file, or with `cell` one (env, variant) of a walker experiment's.
+struct CurveCell {
+  std::string env, variant;
+};
+Figure learning_curves_figure(const std::filesystem::path& curves_csv, int n,
+                              const std::optional<CurveCell>& cell, const std::string& name,
+                              const std::string& title);
 
 // Helpers shared by the builders.
 std::string format_number(double value);  // 0.512, 1.2e-05

@@ -56,7 +56,10 @@ fs::path find_gnuplot() {
 PlotReport plot_figures(const PlotOptions& options) {
   const fs::path gnuplot = find_gnuplot();
   plots::FigureSet set;
-  if (options.results) {
+  const bool walkers = options.results && plots::is_walker_experiment(*options.results);
+  if (walkers) {
+    plots::add_walker_figures(*options.results, set);
+  } else if (options.results) {
     const plots::Results results = plots::load_results(*options.results);
     try {
       plots::add_rate_figures(results, set);
@@ -67,7 +70,7 @@ PlotReport plot_figures(const PlotOptions& options) {
                                    (*options.results / "summary.json").string(), e.what()));
     }
   }
-  plots::add_theory_figures(set);
+  if (!walkers) plots::add_theory_figures(set);  // a walker experiment's figures are its own
 
   std::error_code ec;
   fs::create_directories(options.out, ec);
