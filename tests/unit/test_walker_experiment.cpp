@@ -92,6 +92,18 @@ TEST_CASE("the walker experiment's quick preset: same files for 1 and 2 threads,
       CHECK(entry["seeds"] == 3);
     }
   }
+  // ilgap plot draws the walker figures (not the sweeps' theory figures).
+  const auto plot = run_ilgap("plot " + quoted(dir / "one") + " --out " + quoted(dir / "fig"));
+  REQUIRE(plot.exit_code == 0);
+  CHECK(std::filesystem::exists(dir / "fig" / "walker-returns-hopper.png"));
+  CHECK(std::filesystem::exists(dir / "fig" / "walker-curves-hopper-standard.png"));
+  CHECK_FALSE(std::filesystem::exists(dir / "fig" / "lemma7.png"));
+  std::string broken = slurp(dir / "one" / "summary.json");
+  broken.replace(broken.find("\"returns\""), 9, "\"rutrens\"");
+  std::ofstream(dir / "one" / "summary.json") << broken;
+  const auto bad_plot = run_ilgap("plot " + quoted(dir / "one") + " --out " + quoted(dir / "fig2"));
+  CHECK(bad_plot.exit_code == 2);
+  CHECK_THAT(bad_plot.err, Contains("summary.json"));
   // Another base seed gives other demonstrations: the comparisons above can fail.
   REQUIRE(run_ilgap(quick(dir / "other", "--seed 7")).exit_code == 0);
   CHECK(slurp(dir / "other" / "trials.csv") != trials);
