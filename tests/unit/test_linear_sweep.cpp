@@ -81,12 +81,10 @@ TEST_CASE("a linear sweep cut or killed and resumed ends with the same files", "
 
   // SIGKILL at a few moments (before, during or after the trials: each must
   // resume to the same files).
-  for (const char* delay : {"0.1", "0.4", "0.9"}) {
+  for (const double delay : {0.1, 0.4, 0.9}) {
     INFO("killed after " << delay << " s");
-    const auto out = dir / (std::string("killed") + delay);
-    const std::string command = "timeout -s KILL " + std::string(delay) + " " + ILGAP_BINARY + " " +
-                                sweep(config, out, "--threads 2") + " >/dev/null 2>&1";
-    (void)std::system(command.c_str());
+    const auto out = dir / ("killed" + std::to_string(delay));
+    ilgap::test::run_ilgap_killed_after(delay, sweep(config, out, "--threads 2"));
     const auto resumed = run_ilgap(sweep(config, out, "--resume --threads 1"));
     REQUIRE(resumed.exit_code == 0);
     CHECK(slurp(out / "trials.csv") == full);

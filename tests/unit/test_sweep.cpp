@@ -67,13 +67,10 @@ TEST_CASE("a sweep killed with SIGKILL and resumed ends with the same trials.csv
   write_config(config, 40);
   REQUIRE(run_ilgap("sweep " + quoted(config) + " -q --threads 2 --out " + quoted(dir / "full")).exit_code == 0);
   const std::string full = slurp(dir / "full" / "trials.csv");
-  for (const char* delay : {"0.05", "0.3", "0.8"}) {
+  for (const double delay : {0.05, 0.3, 0.8}) {
     INFO("killed after " << delay << " s");
-    const auto out = dir / (std::string("killed") + delay);
-    const std::string command = "timeout -s KILL " + std::string(delay) + " " + ILGAP_BINARY +
-                                " sweep " + quoted(config) + " -q --threads 2 --out " + quoted(out) +
-                                " >/dev/null 2>&1";
-    (void)std::system(command.c_str());
+    const auto out = dir / ("killed" + std::to_string(delay));
+    ilgap::test::run_ilgap_killed_after(delay, "sweep " + quoted(config) + " -q --threads 2 --out " + quoted(out));
     const auto resumed = run_ilgap("sweep " + quoted(config) + " -q --resume --threads 1 --out " + quoted(out));
     REQUIRE(resumed.exit_code == 0);
     CHECK(slurp(out / "trials.csv") == full);
@@ -191,10 +188,8 @@ TEST_CASE("a sweep killed at 24 random moments and resumed each time ends byte-i
     const double seconds = delay(rng);
     const int threads = 1 + kill % 2;
     INFO("kill " << kill << " after " << seconds << " s, " << threads << " threads");
-    const std::string command = fmt::format(
-        "timeout -s KILL {:.3f} {} sweep {} -q --resume --threads {} --out {} >/dev/null 2>&1",
-        seconds, ILGAP_BINARY, quoted(config), threads, quoted(out));
-    (void)std::system(command.c_str());
+    ilgap::test::run_ilgap_killed_after(
+        seconds, fmt::format("sweep {} -q --resume --threads {} --out {}", quoted(config), threads, quoted(out)));
     if (!std::filesystem::exists(out / "trials.csv")) continue;
     const std::string partial = slurp(out / "trials.csv");
     CHECK(is_prefix(partial, full));  // torn last line included

@@ -108,10 +108,8 @@ TEST_CASE("a shard killed with SIGKILL and resumed merges to the single-process 
   const auto killed = dir / "s1";
   bool mid_run = false;
   for (const double fraction : {0.15, 0.3, 0.5, 0.7, 0.85}) {
-    const std::string command = fmt::format(
-        "timeout -s KILL {:.3f} {} {} --resume >/dev/null 2>&1", fraction * shard_seconds,
-        ILGAP_BINARY, shard_arguments(quoted(config), 1, 2, killed));
-    (void)std::system(command.c_str());
+    ilgap::test::run_ilgap_killed_after(fraction * shard_seconds,
+                                        shard_arguments(quoted(config), 1, 2, killed) + " --resume");
     if (!fs::exists(killed / "trials.csv")) continue;
     const std::string partial = slurp(killed / "trials.csv");
     CHECK(is_prefix(partial, clean));

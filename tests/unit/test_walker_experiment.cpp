@@ -125,12 +125,10 @@ TEST_CASE("a walker experiment cut or killed and resumed ends with the same file
     CHECK(slurp(out / "curves.csv") == curves);
     CHECK(slurp(out / "summary.json") == summary);
   }
-  for (const char* delay : {"0.2", "0.6"}) {
+  for (const double delay : {0.2, 0.6}) {
     INFO("killed after " << delay << " s");
-    const auto out = dir / (std::string("killed") + delay);
-    const std::string command = "timeout -s KILL " + std::string(delay) + " " + ILGAP_BINARY + " " +
-                                quick(out, "--threads 2") + " >/dev/null 2>&1";
-    (void)std::system(command.c_str());
+    const auto out = dir / ("killed" + std::to_string(delay));
+    ilgap::test::run_ilgap_killed_after(delay, quick(out, "--threads 2"));
     REQUIRE(run_ilgap(quick(out, "--resume --threads 1")).exit_code == 0);
     CHECK(slurp(out / "trials.csv") == full);
     CHECK(slurp(out / "curves.csv") == curves);
