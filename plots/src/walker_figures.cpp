@@ -24,7 +24,7 @@ std::string estimator_label(const std::string& est) {
   if (est == "mm") return "MM";
   std::string oracle = est.substr(est.find('_') + 1);
   for (char& c : oracle) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return "RE, M_{" + oracle + "}";
+  return "RE-" + oracle;  // short: the key under the panels fits one line
 }
 
 // BC and MM in their colours; RE with each oracle in shades of RE's.
@@ -39,7 +39,7 @@ std::string env_text(const std::string& env) { return env == "walker2d" ? "Walke
 Panel returns_panel(const json& cell, const std::vector<std::string>& estimators) {
   Panel p;
   p.title = cell.at("variant").get<std::string>();
-  p.x_label = "expert trajectories N";
+  p.x_label = "N";  // short: the key sits beside the bottom panel's label
   p.y_label = "return J(π)";
   const int re_count = static_cast<int>(std::count_if(estimators.begin(), estimators.end(),
                                                        [](const std::string& e) { return e.rfind("re_", 0) == 0; }));
