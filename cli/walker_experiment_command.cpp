@@ -74,7 +74,7 @@ struct Options {
   std::string preset, out_dir, format = "png";
   std::vector<std::string> envs, variants;
   std::vector<int> ns;
-  int seeds = 0, rounds = -1, threads = 1;
+  int seeds = 0, rounds = -1, rollouts = 0, threads = 1;
   double shift_sigma = 0.1;
   std::uint64_t seed = 0;
   bool resume = false, no_plot = false, quiet = false;
@@ -182,6 +182,8 @@ void add_walker_experiment_command(CLI::App& walker) {
   c->add_option("--ns", o->ns, "Override the preset's N values")->delimiter(',');
   c->add_option("--seeds", o->seeds, "Override the preset's number of seeds")->check(CLI::PositiveNumber);
   c->add_option("--rounds", o->rounds, "Override the games' number of rounds")->check(CLI::NonNegativeNumber);
+  c->add_option("--rollouts", o->rollouts, "Override the games' measurement rollouts per round")
+      ->check(CLI::PositiveNumber);
   c->add_option("--shift-sigma", o->shift_sigma, "Initial-velocity shift of the shifted variant")->default_val(0.1);
   c->add_option("--seed", o->seed, "Base seed")->default_val(0);
   c->add_option("--format", o->format, "Figure format: png, svg or pdf")->default_val("png");
@@ -194,6 +196,7 @@ void add_walker_experiment_command(CLI::App& walker) {
     if (!o->ns.empty()) p.ns = o->ns;
     if (o->seeds > 0) p.seeds = o->seeds;
     if (o->rounds >= 0) p.game.rounds = o->rounds;
+    if (o->rollouts > 0) p.game.rollouts = o->rollouts;
     const ImageFormat format = parse_image_format(o->format);
     const auto setup = make_setup(p, *o);
     const json config = config_document(p, *o, *setup);

@@ -107,6 +107,11 @@ TEST_CASE("the walker experiment's quick preset: same files for 1 and 2 threads,
   // Another base seed gives other demonstrations: the comparisons above can fail.
   REQUIRE(run_ilgap(quick(dir / "other", "--seed 7")).exit_code == 0);
   CHECK(slurp(dir / "other" / "trials.csv") != trials);
+  // The games' measurement budget is part of the configuration and of the curves.
+  REQUIRE(run_ilgap(quick(dir / "rollouts", "--rollouts 3")).exit_code == 0);
+  const auto stamp = nlohmann::json::parse(slurp(dir / "rollouts" / "sweep.json"));
+  CHECK(stamp["config"]["game"]["rollouts"] == 3);
+  CHECK(slurp(dir / "rollouts" / "curves.csv") != curves);
 }
 
 TEST_CASE("a walker experiment cut or killed and resumed ends with the same files", "[walkers][cli]") {
