@@ -71,15 +71,16 @@ void report_lp(benchmark::State& state, double lp_seconds, double iterations, do
   state.counters["lp_iterations"] = benchmark::Counter(iterations / solves);
 }
 
-// Solves the case's targets in turn; `keep_model` reuses one LP (warm starts:
-// CLP's dual simplex from the previous target's basis) instead of building a
-// fresh one per solve (cold). Arguments: the LP form, and the algorithm of the
-// cold solves (for the kept model, of its first solve, which is untimed).
+// Solves the case's targets in turn; `keep_model` reuses one LP (warm starts
+// from the previous target's basis) instead of building a fresh one per solve
+// (cold). Arguments: the LP form, the algorithm of the cold solves (for the
+// kept model, of its first solve, which is untimed) and the warm simplex.
 void solve_targets(benchmark::State& state, bool keep_model) {
   const auto& c = warm_case();
   const auto form = static_cast<TvMatchingForm>(state.range(0));
   const auto algorithm = static_cast<LpAlgorithm>(state.range(1));
-  TvMatchingLp kept(c.mdp, algorithm, form);
+  const auto warm = static_cast<WarmAlgorithm>(state.range(2));
+  TvMatchingLp kept(c.mdp, algorithm, form, warm);
   if (keep_model) (void)kept.solve(c.taus.back(), c.fallback);
   double lp_seconds = 0, iterations = 0, solves = 0;
   std::size_t k = 0;
@@ -97,7 +98,8 @@ void solve_targets(benchmark::State& state, bool keep_model) {
   report_lp(state, lp_seconds, iterations, solves);
   state.counters["H"] = c.mdp.horizon();
   std::string label = to_string(form);
-  label.append(keep_model ? "/warm dual" : "/").append(keep_model ? "" : to_string(algorithm));
+  label.append(keep_model ? "/warm " : "/")
+      .append(keep_model ? to_string(warm) : to_string(algorithm));
   state.SetLabel(label);
 }
 
@@ -105,19 +107,23 @@ void solve_targets(benchmark::State& state, bool keep_model) {
 void cold_arguments(benchmark::internal::Benchmark* b) {
   for (const auto form : {TvMatchingForm::cover_rows, TvMatchingForm::capped_split})
     for (const auto algorithm : {LpAlgorithm::automatic, LpAlgorithm::barrier})
-      b->Args({static_cast<long>(form), static_cast<long>(algorithm)});
+      b->Args({static_cast<long>(form), static_cast<long>(algorithm), 0});
 }
 void BM_TvMatchingCold(benchmark::State& state) { solve_targets(state, false); }
 BENCHMARK(BM_TvMatchingCold)->Apply(cold_arguments)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 // One model kept across solves: only bounds change (and, capped split, the u
 // columns of cells new to the support are added). Its first solve is by
-// barrier, which only shortens the untimed setup at H = 200.
+// barrier, which only shortens the untimed setup at H = 200. Both forms, both
+// warm simplexes.
+void warm_arguments(benchmark::internal::Benchmark* b) {
+  for (const auto form : {TvMatchingForm::cover_rows, TvMatchingForm::capped_split})
+    for (const auto warm : {WarmAlgorithm::dual, WarmAlgorithm::primal})
+      b->Args({static_cast<long>(form), static_cast<long>(LpAlgorithm::barrier),
+               static_cast<long>(warm)});
+}
 void BM_TvMatchingWarm(benchmark::State& state) { solve_targets(state, true); }
-BENCHMARK(BM_TvMatchingWarm)
-    ->Args({static_cast<long>(TvMatchingForm::cover_rows), static_cast<long>(LpAlgorithm::barrier)})
-    ->Args({static_cast<long>(TvMatchingForm::capped_split), static_cast<long>(LpAlgorithm::barrier)})
-    ->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_TvMatchingWarm)->Apply(warm_arguments)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 // ---- target 3: CLP's algorithms on the TV-matching LP (cold solves).
 void solve_cold_with(benchmark::State& state, const TabularMDP& mdp, LpAlgorithm algorithm,

@@ -21,7 +21,7 @@ double to_clp(double bound) {
 
 // Rows and columns are collected until the first solve, which loads the model
 // into CLP; later solves change bounds in place (and add columns, nonbasic) and
-// warm-start the dual simplex from the previous basis.
+// warm-start the dual (or, if chosen, the primal) simplex from the previous basis.
 struct LinearProgram::Backend {
   std::vector<double> column_lower, column_upper, cost;
   std::vector<double> row_lower, row_upper;
@@ -29,6 +29,7 @@ struct LinearProgram::Backend {
   std::vector<double> entry_value;
   ClpSimplex model;
   LpAlgorithm algorithm = LpAlgorithm::automatic;
+  WarmAlgorithm warm_algorithm = WarmAlgorithm::dual;
   bool loaded = false;
 
   // A cold solve with the chosen algorithm; `automatic` is initialSolve's
@@ -123,6 +124,14 @@ void LinearProgram::set_column_bounds(int column, double lower, double upper) {
 
 void LinearProgram::set_algorithm(LpAlgorithm algorithm) { backend_->algorithm = algorithm; }
 
+void LinearProgram::set_warm_algorithm(WarmAlgorithm algorithm) {
+  backend_->warm_algorithm = algorithm;
+}
+
+std::string to_string(WarmAlgorithm algorithm) {
+  return algorithm == WarmAlgorithm::dual ? "dual" : "primal";
+}
+
 std::string to_string(LpAlgorithm algorithm) {
   switch (algorithm) {
     case LpAlgorithm::automatic: return "automatic";
@@ -147,6 +156,8 @@ LpSolution LinearProgram::run(bool cold) {
     b.model = ClpSimplex();
     b.load();
     b.solve_from_scratch();
+  } else if (b.warm_algorithm == WarmAlgorithm::primal) {
+    b.model.primal();
   } else {
     b.model.dual();
   }

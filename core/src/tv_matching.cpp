@@ -19,9 +19,11 @@ std::string to_string(TvMatchingForm form) {
   return form == TvMatchingForm::cover_rows ? "cover-rows" : "capped-split";
 }
 
-TvMatchingLp::TvMatchingLp(const TabularMDP& mdp, LpAlgorithm algorithm, TvMatchingForm form)
+TvMatchingLp::TvMatchingLp(const TabularMDP& mdp, LpAlgorithm algorithm, TvMatchingForm form,
+                           WarmAlgorithm warm)
     : mdp_(&mdp), form_(form) {
   lp_.set_algorithm(algorithm);
+  lp_.set_warm_algorithm(warm);
   const int H = mdp.horizon(), S = mdp.states(), A = mdp.actions();
   const int cells = H * S * A;
   for (int k = 0; k < cells; ++k) lp_.add_column(0.0, kInfinity, 0.0);  // d_t(s,a) (x)

@@ -32,11 +32,17 @@ Policy uniform_policy(const TabularMDP& mdp) {
 
 }  // namespace
 
-TEST_CASE("the capped split reaches the cover rows' optimum, cold and warm", "[tv-matching]") {
+TEST_CASE("the capped split reaches the cover rows' optimum, cold and warm (dual and primal)",
+          "[tv-matching]") {
   for (std::uint64_t seed = 0; seed < 6; ++seed) {
     const TabularMDP mdp = random_mdp(seed);
     const Policy fallback = uniform_policy(mdp);
     TvMatchingLp kept(mdp, LpAlgorithm::automatic, TvMatchingForm::capped_split);
+    // Warm re-solves by the primal simplex, on both forms.
+    TvMatchingLp kept_primal(mdp, LpAlgorithm::automatic, TvMatchingForm::capped_split,
+                             WarmAlgorithm::primal);
+    TvMatchingLp kept_cover_primal(mdp, LpAlgorithm::automatic, TvMatchingForm::cover_rows,
+                                   WarmAlgorithm::primal);
     for (std::uint64_t k = 0; k < 4; ++k) {
       // The last target is a mixture of two datasets: a support the earlier
       // solves have only partly seen.
@@ -48,14 +54,20 @@ TEST_CASE("the capped split reaches the cover rows' optimum, cold and warm", "[t
       const auto cold = TvMatchingLp(mdp, LpAlgorithm::dual, TvMatchingForm::capped_split)
                             .solve(target, fallback);
       const auto warm = kept.solve(target, fallback);
+      const auto primal = kept_primal.solve(target, fallback);
+      const auto cover_primal = kept_cover_primal.solve(target, fallback);
       INFO("seed " << seed << ", target " << k);
       // Both LPs are exact, so the optima agree to the solvers' tolerances;
       // the extracted policies need not agree (degenerate ties), but each is
       // certified by its own exact re-evaluation.
       CHECK(cold.lp_objective == Approx(reference.lp_objective).margin(1e-9));
       CHECK(warm.lp_objective == Approx(reference.lp_objective).margin(1e-9));
+      CHECK(primal.lp_objective == Approx(reference.lp_objective).margin(1e-9));
+      CHECK(cover_primal.lp_objective == Approx(reference.lp_objective).margin(1e-9));
       CHECK(certificate_holds(cold));
       CHECK(certificate_holds(warm));
+      CHECK(certificate_holds(primal));
+      CHECK(certificate_holds(cover_primal));
       CHECK(reference.lp_objective > 0.0);
     }
   }

@@ -18,9 +18,17 @@ enum class LpStatus { optimal, infeasible, unbounded, failed };
 
 // The algorithm of a cold solve. `automatic` is CLP's initialSolve (presolve,
 // then its choice of simplex): the default, and the path the sweeps' results
-// were recorded with. Warm re-solves always use the dual simplex.
+// were recorded with.
 enum class LpAlgorithm { automatic, dual, primal, barrier };
 std::string to_string(LpAlgorithm algorithm);
+
+// The simplex of a warm re-solve from the previous basis. `dual` is the
+// default and the path the sweeps' results were recorded with: changed bounds
+// keep the basis dual feasible. `primal` repairs primal feasibility instead;
+// on the capped split it needs less time (docs/performance.md), but it may end
+// at another optimal vertex.
+enum class WarmAlgorithm { dual, primal };
+std::string to_string(WarmAlgorithm algorithm);
 
 struct LpSolution {
   LpStatus status = LpStatus::failed;
@@ -49,6 +57,7 @@ class LinearProgram {
   void set_row_bounds(int row, double lower, double upper);
   void set_column_bounds(int column, double lower, double upper);
   void set_algorithm(LpAlgorithm algorithm);
+  void set_warm_algorithm(WarmAlgorithm algorithm);
   int columns() const;
   int rows() const;
 

@@ -41,9 +41,11 @@ inline constexpr double kCertificateTolerance = 1e-9;
 // warm-start from the previous basis.
 class TvMatchingLp {
  public:
-  // `algorithm` chooses the cold solves' algorithm (docs/performance.md).
+  // `algorithm` chooses the cold solves' algorithm, `warm` the simplex of the
+  // re-solves after the first (docs/performance.md).
   explicit TvMatchingLp(const TabularMDP& mdp, LpAlgorithm algorithm = LpAlgorithm::automatic,
-                        TvMatchingForm form = TvMatchingForm::cover_rows);
+                        TvMatchingForm form = TvMatchingForm::cover_rows,
+                        WarmAlgorithm warm = WarmAlgorithm::dual);
   // π_t(a|s) ∝ d_t(s,a) where d_t(s) > 0, else `fallback`'s row. Throws
   // SolverError on a non-optimal status or a failed certificate.
   TvMatchingSolution solve(const Occupancy& target, const Policy& fallback);
