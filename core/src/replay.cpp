@@ -39,12 +39,22 @@ Membership tabular_membership(const TabularMDP& mdp, const Dataset& d1) {
 // a subnormal P_t is rounded once instead of at every step (a plain running
 // product of 0.99s sticks at 50 · 2^-1074 forever). While P_t stays normal the
 // result is bit-identical to the plain product: scaling by 2^k is exact.
+// Tabular memberships are 0 or 1, so two shortcuts give the same bits without
+// frexp/ldexp: after t = 0 (the mantissa is then normalised or 0) a factor 1
+// leaves mantissa, exponent and weight as they were, and once the mantissa is
+// 0 every later weight stays 0, the vector's initial value.
 std::vector<double> prefix_weights(const Membership& m, const Dataset& data, int trajectory) {
   std::vector<double> weights(static_cast<std::size_t>(data.horizon()));
   double mantissa = 1.0;
   long exponent = 0;  // Σ of at most H frexp exponents of [0, 1] factors: fits easily
   for (int t = 0; t < data.horizon(); ++t) {
-    mantissa *= m(data.state(trajectory, t), t);  // inclusive: P_t includes M(s_t, t)
+    const double factor = m(data.state(trajectory, t), t);  // inclusive: P_t includes M(s_t, t)
+    if (t > 0 && factor == 1.0) {
+      weights[static_cast<std::size_t>(t)] = weights[static_cast<std::size_t>(t) - 1];
+      continue;
+    }
+    mantissa *= factor;
+    if (mantissa == 0.0) break;
     int scale = 0;
     mantissa = std::frexp(mantissa, &scale);
     exponent += scale;

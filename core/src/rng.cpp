@@ -34,6 +34,4 @@ std::uint64_t trial_seed(std::uint64_t base, std::string_view instance, int n, i
   return mix_seed(base, words);
 }
 
-double uniform01(Rng& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-
 }  // namespace ilgap

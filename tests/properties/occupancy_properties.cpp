@@ -209,3 +209,27 @@ TEST_CASE("eq. t: prefix weights are inclusive, P_t = prod_{t' <= t} M(s_t', t')
     }
   });
 }
+
+// The shortcuts of prefix_weights (a factor 1 keeps the weight, a zero product
+// stays zero) give exactly the bits of the plain product: with factors in
+// {0, 1/2, 3/4, 1} and H < 40 every running product stays normal (≥ 2^-78) or
+// is 0, where mantissa · 2^exponent rounds exactly like the plain product, so
+// the two must be equal, not just close.
+TEST_CASE("eq. t: prefix weights of 0/1 and dyadic factors equal the exact product bit for bit",
+          "[property][occupancy][re]") {
+  rc::prop("prefix_weights == exact running product", [] {
+    const int H = *rc::gen::inRange(1, 40);
+    const auto factors = *rc::gen::container<std::vector<double>>(
+        static_cast<std::size_t>(H), rc::gen::element(0.0, 0.5, 0.75, 1.0, 1.0, 1.0));
+    Membership m(H, 1);
+    for (int t = 0; t < H; ++t) m(0, t) = factors[static_cast<std::size_t>(t)];
+    const Dataset data(H, std::vector<int>(static_cast<std::size_t>(H), 0),
+                       std::vector<int>(static_cast<std::size_t>(H), 0));
+    const auto p = prefix_weights(m, data, 0);
+    double exact = 1.0;
+    for (int t = 0; t < H; ++t) {
+      exact *= factors[static_cast<std::size_t>(t)];
+      RC_ASSERT(p[static_cast<std::size_t>(t)] == exact);
+    }
+  });
+}

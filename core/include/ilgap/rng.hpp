@@ -22,7 +22,7 @@ std::uint64_t trial_seed(std::uint64_t base, std::string_view instance, int n, i
                          int trial);
 
 // Uniform double in [0, 1) from the top 53 bits of one draw (portable, unlike
-// std::uniform_real_distribution).
-double uniform01(Rng& rng);
+// std::uniform_real_distribution). Inline: samplers call it once per step.
+inline double uniform01(Rng& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 }  // namespace ilgap
