@@ -36,10 +36,10 @@ bool is_prefix(const std::string& prefix, const std::string& full) {
   return prefix.size() <= full.size() && full.compare(0, prefix.size(), prefix) == 0;
 }
 
-// About a second on one thread in Release: long enough to be killed mid-run.
+// A shard takes about a second on one thread in Release: long enough to be killed mid-run.
 void write_kill_config(const fs::path& path) {
   const nlohmann::json config = {
-      {"name", "shard-kill-test"}, {"seed", 13}, {"trials", 30},
+      {"name", "shard-kill-test"}, {"seed", 13}, {"trials", 200},
       {"estimators", {"bc", "mm", "re"}},
       {"grids", {{{"instance", "bc-lower-bound"}, {"horizons", {10, 30}}, {"n", {50, 400}}},
                  {{"instance", "mm-lower-bound"}, {"horizons", {8}}, {"n", {25, 400}}}}}};
