@@ -27,6 +27,7 @@
 #include "ilgap/instances.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/no_regret.hpp"
+#include "ilgap/staircase_ipm.hpp"
 #include "ilgap/tv_matching.hpp"
 
 namespace ilgap {
@@ -132,7 +133,8 @@ int main(int argc, char** argv) {
   auto* lp = app.add_subcommand("lp", "One cold MM solve of an instance and dataset");
   lp->add_option("--instance,-i", instance)->required();
   lp->add_option("--data,-d", data)->required();
-  lp->add_option("--algorithm", algorithm, "automatic, dual, primal or barrier");
+  lp->add_option("--algorithm", algorithm,
+                 "automatic, dual, primal, barrier or staircase-ipm (staircase_ipm.hpp)");
   lp->add_option("--form", form, "cover-rows or capped-split (tv_matching.hpp)");
 
   int horizon = 50, states = 20, actions = 4, successors = 5, iterations = 2000, every = 50,
@@ -185,8 +187,17 @@ int main(int argc, char** argv) {
       const Occupancy target = empirical_occupancy(mdp, d);
       const Policy fallback = behavioural_cloning(mdp, d, {});
       const auto solve_start = std::chrono::steady_clock::now();
-      TvMatchingLp model(mdp, parse_lp_algorithm(algorithm), parse_form(form));
-      const auto s = model.solve(target, fallback);
+      TvMatchingSolution s;
+      nlohmann::json extra = nlohmann::json::object();
+      if (algorithm == "staircase-ipm") {
+        const StaircaseIpmSolution ipm = solve_tv_matching_staircase(mdp, target, fallback);
+        s = ipm.solution;
+        extra = {{"lower_bound", ipm.lower_bound}, {"relative_gap", ipm.relative_gap},
+                 {"regularised_blocks", ipm.regularised_blocks}};
+      } else {
+        TvMatchingLp model(mdp, parse_lp_algorithm(algorithm), parse_form(form));
+        s = model.solve(target, fallback);
+      }
       out = {{"H", mdp.horizon()},           {"S", mdp.states()},
              {"A", mdp.actions()},           {"algorithm", algorithm},
              {"form", form},
@@ -194,6 +205,7 @@ int main(int argc, char** argv) {
              {"lp_seconds", s.lp_seconds},   {"lp_iterations", s.lp_iterations},
              {"objective", s.objective},     {"lp_objective", s.lp_objective},
              {"certificate_residual", s.certificate_residual}};
+      out.update(extra);
     } else {
       const auto start = std::chrono::steady_clock::now();
       InstanceParameters p;

@@ -1,0 +1,392 @@
+#include "ilgap/staircase_ipm.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <span>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "ilgap/certificate.hpp"
+#include "ilgap/errors.hpp"
+
+namespace ilgap {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using Index = Eigen::Index;
+
+// The flow constraints A d = b of the occupancy polytope, with rows
+// r = t·S + s and columns c = r·A + a (a row's cells are contiguous):
+//   (A d)_{t,s} = Σ_a d_t(s,a) − Σ_{s0,a0} P_{t−1}(s|s0,a0) d_{t−1}(s0,a0),
+// and the block-tridiagonal Cholesky factor of A diag(θ) Aᵀ.
+class Staircase {
+ public:
+  explicit Staircase(const TabularMDP& mdp)
+      : mdp_(mdp), H_(mdp.horizon()), S_(mdp.states()), A_(mdp.actions()),
+        diagonal_(static_cast<std::size_t>(H_), MatrixXd(S_, S_)),
+        below_(static_cast<std::size_t>(H_), MatrixXd(S_, S_)),
+        scratch_(S_, S_) {}
+
+  void multiply(const VectorXd& d, VectorXd& out) const {
+    out.setZero(static_cast<Index>(H_) * S_);
+    for (int t = 0; t < H_; ++t)
+      for_each_cell(t, [&](Index row, Index c, std::span<const Successor> next, Index next_row) {
+        out[row] += d[c];
+        for (const auto& e : next) out[next_row + e.state] -= e.probability * d[c];
+      });
+  }
+
+  void multiply_transposed(const VectorXd& y, VectorXd& out) const {
+    out.resize(static_cast<Index>(H_) * S_ * A_);
+    for (int t = 0; t < H_; ++t)
+      for_each_cell(t, [&](Index row, Index c, std::span<const Successor> next, Index next_row) {
+        double value = y[row];
+        for (const auto& e : next) value -= e.probability * y[next_row + e.state];
+        out[c] = value;
+      });
+  }
+
+  // Factors A diag(θ) Aᵀ = L Lᵀ step by step: block t of L is the lower
+  // triangle of diagonal_[t], and below_[t] couples steps t and t − 1. Step
+  // t's cells are added to the blocks of t + 1 right after block t is
+  // factored, while they are in cache. A block whose Cholesky fails is
+  // shifted; returns how many were.
+  int factor(const VectorXd& theta) {
+    int shifted = 0;
+    diagonal_[0].setZero();
+    for (int t = 0; t < H_; ++t) {
+      MatrixXd& block = diagonal_[static_cast<std::size_t>(t)];
+      for_each_cell(t, [&](Index row, Index c, std::span<const Successor>, Index) {
+        block(row % S_, row % S_) += theta[c];
+      });
+      if (t > 0) {
+        // C_t = B_t L_{t−1}^{−T}, then the Schur complement M_tt − C_t C_tᵀ.
+        MatrixXd& coupling = below_[static_cast<std::size_t>(t)];
+        diagonal_[static_cast<std::size_t>(t - 1)]
+            .triangularView<Eigen::Lower>()
+            .transpose()
+            .solveInPlace<Eigen::OnTheRight>(coupling);
+        block.selfadjointView<Eigen::Lower>().rankUpdate(coupling, -1.0);
+      }
+      shifted += factor_block(block) ? 0 : 1;
+      if (t + 1 == H_) break;
+      MatrixXd& next = diagonal_[static_cast<std::size_t>(t + 1)];
+      MatrixXd& coupling = below_[static_cast<std::size_t>(t + 1)];
+      next.setZero();
+      coupling.setZero();
+      for_each_cell(t, [&](Index row, Index c, std::span<const Successor> succ, Index) {
+        const Index s = row % S_;
+        const double w = theta[c];
+        for (const auto& i : succ) {
+          coupling(i.state, s) -= w * i.probability;
+          for (const auto& j : succ)
+            if (i.state >= j.state) next(i.state, j.state) += w * i.probability * j.probability;
+        }
+      });
+    }
+    return shifted;
+  }
+
+  // Overwrites rhs with (L Lᵀ)^{−1} rhs.
+  void solve(VectorXd& rhs) const {
+    const auto block = [&](int t) { return rhs.segment(static_cast<Index>(t) * S_, S_); };
+    for (int t = 0; t < H_; ++t) {
+      if (t > 0) block(t).noalias() -= below_[static_cast<std::size_t>(t)] * block(t - 1);
+      diagonal_[static_cast<std::size_t>(t)].triangularView<Eigen::Lower>().solveInPlace(block(t));
+    }
+    for (int t = H_ - 1; t >= 0; --t) {
+      if (t + 1 < H_)
+        block(t).noalias() -= below_[static_cast<std::size_t>(t + 1)].transpose() * block(t + 1);
+      diagonal_[static_cast<std::size_t>(t)]
+          .triangularView<Eigen::Lower>()
+          .transpose()
+          .solveInPlace(block(t));
+    }
+  }
+
+ private:
+  // Visits step t's cells with their row, their successors under P_t (none at
+  // t = H − 1) and the first row of step t + 1.
+  template <typename Visit>
+  void for_each_cell(int t, Visit visit) const {
+    const Index next_row = static_cast<Index>(t + 1) * S_;
+    for (int s = 0; s < S_; ++s) {
+      const Index row = static_cast<Index>(t) * S_ + s;
+      for (int a = 0; a < A_; ++a)
+        visit(row, row * A_ + a,
+              t + 1 < H_ ? mdp_.transitions(t).successors(s, a) : std::span<const Successor>{},
+              next_row);
+    }
+  }
+
+  // In-place Cholesky of a block's lower triangle; on failure it retries with
+  // growing diagonal shifts (a dual regularisation that the infeasible
+  // iteration absorbs). Returns whether the block factored unshifted.
+  bool factor_block(MatrixXd& block) {
+    scratch_ = block;
+    const double scale = std::max(1e-300, block.diagonal().maxCoeff());
+    for (double shift = 0.0;; shift = shift == 0.0 ? 1e-14 * scale : 100.0 * shift) {
+      if (shift > 0.0) {
+        block = scratch_;
+        block.diagonal().array() += shift;
+      }
+      Eigen::LLT<Eigen::Ref<MatrixXd>> llt(block);
+      if (llt.info() == Eigen::Success) return shift == 0.0;
+      if (shift > scale)
+        throw SolverError("staircase IPM: a normal-equation block is not positive definite");
+    }
+  }
+
+  const TabularMDP& mdp_;
+  int H_, S_, A_;
+  std::vector<MatrixXd> diagonal_, below_;
+  MatrixXd scratch_;
+};
+
+// A Newton direction of the primal–dual system.
+struct Direction {
+  VectorXd x, u, sx, su, wu, y;
+};
+
+// Scaled residuals and objectives of the current iterate.
+struct Measures {
+  double primal_residual, dual_residual, primal, dual, mu;
+};
+
+// The primal–dual iterate of
+//   min −Σ u  s.t.  A (x + u) = b,  x ≥ 0,  0 ≤ u ≤ τ,
+// per cell c: x with dual slack sx; on the support of τ also u, its upper
+// slack v = τ − u and their duals su, wu (all four are 0 off the support).
+class InteriorPoint {
+ public:
+  InteriorPoint(const TabularMDP& mdp, const VectorXd& cap)
+      : staircase_(mdp), cap_(cap), n_(cap.size()), b_(VectorXd::Zero(static_cast<Index>(mdp.horizon()) * mdp.states())) {
+    const int H = mdp.horizon(), S = mdp.states(), A = mdp.actions();
+    b_.head(S) = mdp.initial();
+    // Start: x from the uniform policy's occupancy (kept off the boundary),
+    // u and v at τ/2, unit dual slacks and wu = 2 (so u's dual row holds).
+    Policy uniform(H, S, A);
+    for (int t = 0; t < H; ++t) uniform.at(t).setConstant(1.0 / A);
+    const Occupancy start = occupancy(mdp, uniform);
+    const double margin = 0.1 / (static_cast<double>(S) * A);
+    x_.resize(n_);
+    for (int t = 0; t < H; ++t)
+      for (int s = 0; s < S; ++s)
+        for (int a = 0; a < A; ++a) {
+          const Index c = (static_cast<Index>(t) * S + s) * A + a;
+          x_[c] = std::max(start(t, s, a) - 0.5 * cap_[c], 0.0) + margin;
+        }
+    u_ = 0.5 * cap_;
+    v_ = 0.5 * cap_;
+    sx_ = VectorXd::Ones(n_);
+    for (auto* z : {&su_, &wu_}) z->resize(n_);
+    for (Index c = 0; c < n_; ++c) {
+      su_[c] = cap_[c] > 0.0 ? 1.0 : 0.0;
+      wu_[c] = 2.0 * su_[c];
+    }
+    y_ = VectorXd::Zero(b_.size());
+    pairs_ = static_cast<double>(n_) + 2.0 * static_cast<double>((cap_.array() > 0.0).count());
+    for (auto* w : {&rcx_, &rcu_, &theta_x_, &theta_u_, &rho_x_, &rho_u_, &rxs_, &rus_, &rvw_, &work_})
+      w->resize(n_);
+  }
+
+  // Residuals rb = b − A(x + u), rc = c − Aᵀy − s + w, objectives and μ.
+  Measures measure() {
+    staircase_.multiply_transposed(y_, aty_);
+    Measures m{0.0, 0.0, 0.0, 0.0, 0.0};
+    double complementarity = 0.0;
+    for (Index c = 0; c < n_; ++c) {
+      rcx_[c] = -aty_[c] - sx_[c];
+      rcu_[c] = cap_[c] > 0.0 ? -1.0 - aty_[c] - su_[c] + wu_[c] : 0.0;
+      m.dual_residual = std::max({m.dual_residual, std::abs(rcx_[c]), std::abs(rcu_[c])});
+      m.primal -= u_[c];
+      m.dual -= cap_[c] * wu_[c];
+      complementarity += x_[c] * sx_[c] + u_[c] * su_[c] + v_[c] * wu_[c];
+      work_[c] = x_[c] + u_[c];
+    }
+    staircase_.multiply(work_, rb_);
+    rb_ = b_ - rb_;
+    m.primal_residual = rb_.lpNorm<Eigen::Infinity>();
+    m.dual += b_.dot(y_);
+    m.mu = complementarity / pairs_;
+    return m;
+  }
+
+  int factor() {
+    for (Index c = 0; c < n_; ++c) {
+      theta_x_[c] = x_[c] / sx_[c];
+      theta_u_[c] = cap_[c] > 0.0 ? 1.0 / (su_[c] / u_[c] + wu_[c] / v_[c]) : 0.0;
+      work_[c] = theta_x_[c] + theta_u_[c];
+    }
+    return staircase_.factor(work_);
+  }
+
+  // The direction for complementarity target μ, less the affine direction's
+  // second-order terms when `affine` is given (Mehrotra's corrector).
+  void direction(double mu, const Direction* affine, Direction& d) {
+    for (Index c = 0; c < n_; ++c) {
+      rxs_[c] = mu - x_[c] * sx_[c] - (affine ? affine->x[c] * affine->sx[c] : 0.0);
+      rho_x_[c] = rcx_[c] - rxs_[c] / x_[c];
+      work_[c] = theta_x_[c] * rho_x_[c];
+      if (cap_[c] > 0.0) {
+        rus_[c] = mu - u_[c] * su_[c] - (affine ? affine->u[c] * affine->su[c] : 0.0);
+        rvw_[c] = mu - v_[c] * wu_[c] + (affine ? affine->u[c] * affine->wu[c] : 0.0);  // Δv = −Δu
+        rho_u_[c] = rcu_[c] - rus_[c] / u_[c] + rvw_[c] / v_[c];
+        work_[c] += theta_u_[c] * rho_u_[c];
+      }
+    }
+    staircase_.multiply(work_, d.y);
+    d.y += rb_;
+    staircase_.solve(d.y);
+    staircase_.multiply_transposed(d.y, work_);  // Aᵀ Δy
+    for (auto* z : {&d.x, &d.u, &d.sx, &d.su, &d.wu}) z->resize(n_);
+    for (Index c = 0; c < n_; ++c) {
+      d.x[c] = theta_x_[c] * (work_[c] - rho_x_[c]);
+      d.sx[c] = (rxs_[c] - sx_[c] * d.x[c]) / x_[c];
+      if (cap_[c] > 0.0) {
+        d.u[c] = theta_u_[c] * (work_[c] - rho_u_[c]);
+        d.su[c] = (rus_[c] - su_[c] * d.u[c]) / u_[c];
+        d.wu[c] = (rvw_[c] + wu_[c] * d.u[c]) / v_[c];
+      } else {
+        d.u[c] = d.su[c] = d.wu[c] = 0.0;
+      }
+    }
+  }
+
+  // The largest primal and dual steps in (0, 1] that keep the iterate ≥ 0.
+  std::pair<double, double> steps(const Direction& d) const {
+    double primal = 1.0, dual = 1.0;
+    const auto limit = [](double& alpha, double z, double dz) {
+      if (dz < 0.0) alpha = std::min(alpha, -z / dz);
+    };
+    for (Index c = 0; c < n_; ++c) {
+      limit(primal, x_[c], d.x[c]);
+      limit(dual, sx_[c], d.sx[c]);
+      if (cap_[c] > 0.0) {
+        limit(primal, u_[c], d.u[c]);
+        limit(primal, v_[c], -d.u[c]);
+        limit(dual, su_[c], d.su[c]);
+        limit(dual, wu_[c], d.wu[c]);
+      }
+    }
+    return {primal, dual};
+  }
+
+  // μ after steps (ap, ad) along d.
+  double mu_after(const Direction& d, double ap, double ad) const {
+    double total = 0.0;
+    for (Index c = 0; c < n_; ++c)
+      total += (x_[c] + ap * d.x[c]) * (sx_[c] + ad * d.sx[c]) +
+               (u_[c] + ap * d.u[c]) * (su_[c] + ad * d.su[c]) +
+               (v_[c] - ap * d.u[c]) * (wu_[c] + ad * d.wu[c]);
+    return total / pairs_;
+  }
+
+  void take(const Direction& d, double ap, double ad) {
+    x_ += ap * d.x;
+    u_ += ap * d.u;
+    v_ -= ap * d.u;
+    y_ += ad * d.y;
+    sx_ += ad * d.sx;
+    su_ += ad * d.su;
+    wu_ += ad * d.wu;
+  }
+
+  VectorXd occupancy_vector() const { return x_ + u_; }
+  // −Aᵀy of the last measure(): the duals' discriminator weights.
+  double reduced_cost(Index c) const { return -aty_[c]; }
+
+ private:
+  Staircase staircase_;
+  const VectorXd& cap_;
+  Index n_;
+  VectorXd b_, x_, u_, v_, sx_, su_, wu_, y_;
+  VectorXd aty_, rb_, rcx_, rcu_, theta_x_, theta_u_, rho_x_, rho_u_, rxs_, rus_, rvw_, work_;
+  double pairs_ = 0.0;
+};
+
+}  // namespace
+
+StaircaseIpmSolution solve_tv_matching_staircase(const TabularMDP& mdp, const Occupancy& target,
+                                                 const Policy& fallback,
+                                                 const StaircaseIpmOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const int H = mdp.horizon(), S = mdp.states(), A = mdp.actions();
+  if (target.horizon() != H || target.states() != S || target.actions() != A)
+    throw InputError(fmt::format("staircase IPM on {}: target is {} x {} x {}, the instance is "
+                                 "{} x {} x {}",
+                                 mdp.name(), target.horizon(), target.states(), target.actions(),
+                                 H, S, A));
+  const Index n = static_cast<Index>(H) * S * A;
+  VectorXd cap(n);
+  double constant = 0.0;  // Σ_t ½(1 + Σ τ_t): the objective is constant − Σ u
+  for (int t = 0; t < H; ++t) {
+    constant += 0.5;
+    for (int s = 0; s < S; ++s)
+      for (int a = 0; a < A; ++a) {
+        const double tau = target(t, s, a);
+        if (!std::isfinite(tau) || tau < 0.0)
+          throw InputError(fmt::format("staircase IPM on {}: target(t={}, s={}, a={}) = {} must "
+                                       "be finite and non-negative",
+                                       mdp.name(), t, s, a, tau));
+        cap[(static_cast<Index>(t) * S + s) * A + a] = tau;
+        constant += 0.5 * tau;
+      }
+  }
+
+  InteriorPoint ipm(mdp, cap);
+  StaircaseIpmSolution result;
+  Direction affine, step;
+  for (int k = 0;; ++k) {
+    const Measures m = ipm.measure();
+    const double primal = constant + m.primal;
+    const bool converged =
+        m.primal_residual <= options.tolerance && m.dual_residual <= options.tolerance &&
+        std::abs(m.primal - m.dual) <= options.tolerance * std::max(1.0, std::abs(primal));
+    if (converged || k == options.max_iterations) {
+      // The certificate: the exact objective of the extracted policy, and the
+      // weak-duality bound of the discriminator f = 1 − 2·clamp(−Aᵀy, 0, 1).
+      const VectorXd d = ipm.occupancy_vector();
+      result.solution = certify_tv_matching(
+          mdp, target, fallback, std::span<const double>(d.data(), static_cast<std::size_t>(n)),
+          primal);
+      std::vector<MatrixXd> reward(static_cast<std::size_t>(H), MatrixXd(S, A));
+      double pairing = 0.0;  // ⟨f, τ⟩
+      for (int t = 0; t < H; ++t)
+        for (int s = 0; s < S; ++s)
+          for (int a = 0; a < A; ++a) {
+            const Index c = (static_cast<Index>(t) * S + s) * A + a;
+            const double f = 1.0 - 2.0 * std::clamp(ipm.reduced_cost(c), 0.0, 1.0);
+            reward[static_cast<std::size_t>(t)](s, a) = -f;  // max_π ⟨−f, d^π⟩ = −min_π ⟨f, d^π⟩
+            pairing += f * cap[c];
+          }
+      result.lower_bound = 0.5 * (-backward_induction(mdp, reward).value - pairing);
+      result.relative_gap = (result.solution.objective - result.lower_bound) /
+                            std::max(1.0, result.solution.objective);
+      result.solution.lp_iterations = k;
+      if (result.relative_gap <= kCertificateTolerance) break;
+      if (k == options.max_iterations)
+        throw SolverError(fmt::format(
+            "staircase IPM on {}: after {} iterations the extracted policy's objective {:.17g} "
+            "and the lower bound {:.17g} differ by {:.3g} (relative), more than {:g}",
+            mdp.name(), k, result.solution.objective, result.lower_bound, result.relative_gap,
+            kCertificateTolerance));
+    }
+    result.regularised_blocks += ipm.factor();
+    // Predictor (affine scaling), then Mehrotra's centring corrector.
+    ipm.direction(0.0, nullptr, affine);
+    const auto [ap, ad] = ipm.steps(affine);
+    const double sigma = std::pow(ipm.mu_after(affine, ap, ad) / m.mu, 3.0);
+    ipm.direction(sigma * m.mu, &affine, step);
+    const auto [sp, sd] = ipm.steps(step);
+    ipm.take(step, std::min(1.0, 0.995 * sp), std::min(1.0, 0.995 * sd));
+  }
+  result.solution.lp_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace ilgap
