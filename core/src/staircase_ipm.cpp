@@ -62,6 +62,9 @@ class Staircase {
       for_each_cell(t, [&](Index row, Index c, std::span<const Successor>, Index) {
         block(row % S_, row % S_) += theta[c];
       });
+      // Shifts are relative to M_tt's own diagonal: the Schur complement's
+      // may have cancelled to nothing.
+      const double scale = block.diagonal().maxCoeff();
       if (t > 0) {
         // C_t = B_t L_{t−1}^{−T}, then the Schur complement M_tt − C_t C_tᵀ.
         MatrixXd& coupling = below_[static_cast<std::size_t>(t)];
@@ -71,7 +74,7 @@ class Staircase {
             .solveInPlace<Eigen::OnTheRight>(coupling);
         block.selfadjointView<Eigen::Lower>().rankUpdate(coupling, -1.0);
       }
-      shifted += factor_block(block) ? 0 : 1;
+      shifted += factor_block(block, scale) ? 0 : 1;
       if (t + 1 == H_) break;
       MatrixXd& next = diagonal_[static_cast<std::size_t>(t + 1)];
       MatrixXd& coupling = below_[static_cast<std::size_t>(t + 1)];
@@ -123,12 +126,11 @@ class Staircase {
   }
 
   // In-place Cholesky of a block's lower triangle; on failure it retries with
-  // growing diagonal shifts (a dual regularisation that the infeasible
+  // diagonal shifts growing from 1e-13·scale (a dual regularisation that the infeasible
   // iteration absorbs). Returns whether the block factored unshifted.
-  bool factor_block(MatrixXd& block) {
+  bool factor_block(MatrixXd& block, double scale) {
     scratch_ = block;
-    const double scale = std::max(1e-300, block.diagonal().maxCoeff());
-    for (double shift = 0.0;; shift = shift == 0.0 ? 1e-14 * scale : 100.0 * shift) {
+    for (double shift = 0.0;; shift = shift == 0.0 ? 1e-13 * scale : 100.0 * shift) {
       if (shift > 0.0) {
         block = scratch_;
         block.diagonal().array() += shift;
@@ -149,6 +151,11 @@ class Staircase {
 // A Newton direction of the primal–dual system.
 struct Direction {
   VectorXd x, u, sx, su, wu, y;
+};
+
+// Right-hand sides of the three complementarity rows.
+struct Complementarity {
+  VectorXd xs, us, vw;
 };
 
 // Scaled residuals and objectives of the current iterate.
@@ -189,7 +196,7 @@ class InteriorPoint {
     }
     y_ = VectorXd::Zero(b_.size());
     pairs_ = static_cast<double>(n_) + 2.0 * static_cast<double>((cap_.array() > 0.0).count());
-    for (auto* w : {&rcx_, &rcu_, &theta_x_, &theta_u_, &rho_x_, &rho_u_, &rxs_, &rus_, &rvw_, &work_})
+    for (auto* w : {&rcx_, &rcu_, &theta_x_, &theta_u_, &rho_x_, &rho_u_, &work_})
       w->resize(n_);
   }
 
@@ -224,17 +231,49 @@ class InteriorPoint {
     return staircase_.factor(work_);
   }
 
-  // The direction for complementarity target μ, less the affine direction's
-  // second-order terms when `affine` is given (Mehrotra's corrector).
-  void direction(double mu, const Direction* affine, Direction& d) {
+  // The complementarity right-hand sides μ − x·sx, μ − u·su, μ − v·wu, less
+  // the affine direction's second-order terms when `affine` is given
+  // (Mehrotra's corrector).
+  void centring(double mu, const Direction* affine, Complementarity& r) const {
+    for (auto* z : {&r.xs, &r.us, &r.vw}) z->resize(n_);
     for (Index c = 0; c < n_; ++c) {
-      rxs_[c] = mu - x_[c] * sx_[c] - (affine ? affine->x[c] * affine->sx[c] : 0.0);
-      rho_x_[c] = rcx_[c] - rxs_[c] / x_[c];
+      r.xs[c] = mu - x_[c] * sx_[c] - (affine ? affine->x[c] * affine->sx[c] : 0.0);
+      if (cap_[c] > 0.0) {
+        r.us[c] = mu - u_[c] * su_[c] - (affine ? affine->u[c] * affine->su[c] : 0.0);
+        r.vw[c] = mu - v_[c] * wu_[c] + (affine ? affine->u[c] * affine->wu[c] : 0.0);  // Δv = −Δu
+      } else {
+        r.us[c] = r.vw[c] = 0.0;
+      }
+    }
+  }
+
+  // Gondzio's centrality correction: the products of the point reached by
+  // steps (ap, ad) along d are pulled into [0.1 μ, 10 μ] by adding the
+  // differences to r.
+  void correct_centrality(const Direction& d, double ap, double ad, double mu,
+                          Complementarity& r) const {
+    const auto target = [mu](double product) {
+      if (product < 0.1 * mu) return 0.1 * mu - product;
+      if (product > 10.0 * mu) return std::max(10.0 * mu - product, -10.0 * mu);
+      return 0.0;
+    };
+    for (Index c = 0; c < n_; ++c) {
+      r.xs[c] += target((x_[c] + ap * d.x[c]) * (sx_[c] + ad * d.sx[c]));
+      if (cap_[c] > 0.0) {
+        r.us[c] += target((u_[c] + ap * d.u[c]) * (su_[c] + ad * d.su[c]));
+        r.vw[c] += target((v_[c] - ap * d.u[c]) * (wu_[c] + ad * d.wu[c]));
+      }
+    }
+  }
+
+  // The Newton direction with the residuals of the last measure() and the
+  // complementarity right-hand sides r.
+  void direction(const Complementarity& r, Direction& d) {
+    for (Index c = 0; c < n_; ++c) {
+      rho_x_[c] = rcx_[c] - r.xs[c] / x_[c];
       work_[c] = theta_x_[c] * rho_x_[c];
       if (cap_[c] > 0.0) {
-        rus_[c] = mu - u_[c] * su_[c] - (affine ? affine->u[c] * affine->su[c] : 0.0);
-        rvw_[c] = mu - v_[c] * wu_[c] + (affine ? affine->u[c] * affine->wu[c] : 0.0);  // Δv = −Δu
-        rho_u_[c] = rcu_[c] - rus_[c] / u_[c] + rvw_[c] / v_[c];
+        rho_u_[c] = rcu_[c] - r.us[c] / u_[c] + r.vw[c] / v_[c];
         work_[c] += theta_u_[c] * rho_u_[c];
       }
     }
@@ -245,11 +284,11 @@ class InteriorPoint {
     for (auto* z : {&d.x, &d.u, &d.sx, &d.su, &d.wu}) z->resize(n_);
     for (Index c = 0; c < n_; ++c) {
       d.x[c] = theta_x_[c] * (work_[c] - rho_x_[c]);
-      d.sx[c] = (rxs_[c] - sx_[c] * d.x[c]) / x_[c];
+      d.sx[c] = (r.xs[c] - sx_[c] * d.x[c]) / x_[c];
       if (cap_[c] > 0.0) {
         d.u[c] = theta_u_[c] * (work_[c] - rho_u_[c]);
-        d.su[c] = (rus_[c] - su_[c] * d.u[c]) / u_[c];
-        d.wu[c] = (rvw_[c] + wu_[c] * d.u[c]) / v_[c];
+        d.su[c] = (r.us[c] - su_[c] * d.u[c]) / u_[c];
+        d.wu[c] = (r.vw[c] + wu_[c] * d.u[c]) / v_[c];
       } else {
         d.u[c] = d.su[c] = d.wu[c] = 0.0;
       }
@@ -304,7 +343,7 @@ class InteriorPoint {
   const VectorXd& cap_;
   Index n_;
   VectorXd b_, x_, u_, v_, sx_, su_, wu_, y_;
-  VectorXd aty_, rb_, rcx_, rcu_, theta_x_, theta_u_, rho_x_, rho_u_, rxs_, rus_, rvw_, work_;
+  VectorXd aty_, rb_, rcx_, rcu_, theta_x_, theta_u_, rho_x_, rho_u_, work_;
   double pairs_ = 0.0;
 };
 
@@ -339,14 +378,16 @@ StaircaseIpmSolution solve_tv_matching_staircase(const TabularMDP& mdp, const Oc
 
   InteriorPoint ipm(mdp, cap);
   StaircaseIpmSolution result;
-  Direction affine, step;
+  Direction affine, step, trial;
+  Complementarity rhs, trial_rhs;
   for (int k = 0;; ++k) {
     const Measures m = ipm.measure();
     const double primal = constant + m.primal;
-    const bool converged =
+    // The certificate is tried once the iterate is nearly optimal and decides.
+    const bool nearly_optimal =
         m.primal_residual <= options.tolerance && m.dual_residual <= options.tolerance &&
-        std::abs(m.primal - m.dual) <= options.tolerance * std::max(1.0, std::abs(primal));
-    if (converged || k == options.max_iterations) {
+        std::abs(m.primal - m.dual) <= 0.5 * kCertificateTolerance * std::max(1.0, std::abs(primal));
+    if (nearly_optimal || k == options.max_iterations) {
       // The certificate: the exact objective of the extracted policy, and the
       // weak-duality bound of the discriminator f = 1 − 2·clamp(−Aᵀy, 0, 1).
       const VectorXd d = ipm.occupancy_vector();
@@ -376,12 +417,27 @@ StaircaseIpmSolution solve_tv_matching_staircase(const TabularMDP& mdp, const Oc
             kCertificateTolerance));
     }
     result.regularised_blocks += ipm.factor();
-    // Predictor (affine scaling), then Mehrotra's centring corrector.
-    ipm.direction(0.0, nullptr, affine);
+    // Predictor (affine scaling), Mehrotra's centring corrector, then up to
+    // kCorrectors centrality corrections while they lengthen the step.
+    ipm.centring(0.0, nullptr, rhs);
+    ipm.direction(rhs, affine);
     const auto [ap, ad] = ipm.steps(affine);
-    const double sigma = std::pow(ipm.mu_after(affine, ap, ad) / m.mu, 3.0);
-    ipm.direction(sigma * m.mu, &affine, step);
-    const auto [sp, sd] = ipm.steps(step);
+    const double mu_target = std::pow(ipm.mu_after(affine, ap, ad) / m.mu, 3.0) * m.mu;
+    ipm.centring(mu_target, &affine, rhs);
+    ipm.direction(rhs, step);
+    auto [sp, sd] = ipm.steps(step);
+    for (int j = 0; j < options.correctors && std::min(sp, sd) < 0.999; ++j) {
+      trial_rhs = rhs;
+      ipm.correct_centrality(step, std::min(1.0, 1.5 * sp), std::min(1.0, 1.5 * sd), mu_target,
+                             trial_rhs);
+      ipm.direction(trial_rhs, trial);
+      const auto [tp, td] = ipm.steps(trial);
+      if (std::min(tp, td) < 1.01 * std::min(sp, sd)) break;
+      std::swap(step, trial);
+      std::swap(rhs, trial_rhs);
+      sp = tp;
+      sd = td;
+    }
     ipm.take(step, std::min(1.0, 0.995 * sp), std::min(1.0, 0.995 * sd));
   }
   result.solution.lp_seconds =

@@ -22,9 +22,12 @@ namespace ilgap {
 
 struct StaircaseIpmOptions {
   int max_iterations = 200;
-  // Stop when the scaled primal and dual residuals and the relative duality
-  // gap of the iterate are all below this (then the certificate decides).
-  double tolerance = 1e-10;
+  // The certificate is tried once the primal and dual residuals are below
+  // this and the iterate's relative duality gap below ½ kCertificateTolerance.
+  double tolerance = 1e-9;
+  // Gondzio centrality correctors per iteration (each costs one solve with
+  // the iteration's factorisation; one is kept only if it lengthens the step).
+  int correctors = 1;
 };
 
 struct StaircaseIpmSolution {

@@ -1,0 +1,68 @@
+// The staircase interior-point solver (staircase_ipm.hpp) against the exact
+// LP: its certified bounds bracket CLP's optimum, and its lower bound is a
+// lower bound for every policy (weak duality, without any LP).
+#include <rapidcheck/catch.h>
+
+#include "checks.hpp"
+#include "generators.hpp"
+#include "ilgap/staircase_ipm.hpp"
+#include "ilgap/tv_matching.hpp"
+
+using namespace ilgap;
+using namespace ilgap::prop;
+
+namespace {
+
+// Both solvers certify to a relative kCertificateTolerance, so their
+// objectives agree to about twice that.
+constexpr double kBoth = 3 * kCertificateTolerance;
+
+Policy uniform_policy(const TabularMDP& mdp) {
+  Policy policy(mdp.horizon(), mdp.states(), mdp.actions());
+  for (int t = 0; t < mdp.horizon(); ++t) policy.at(t).setConstant(1.0 / mdp.actions());
+  return policy;
+}
+
+// An empirical occupancy, or a table of [0, 1] entries that need not sum to 1
+// at any step (an RE-style target).
+Occupancy pick_target(const TabularMDP& mdp) {
+  if (*rc::gen::arbitrary<bool>()) return empirical_occupancy(mdp, (*expert_data(mdp, 1, 40)).data);
+  const StepFunction f = *step_function(mdp.horizon(), mdp.states(), mdp.actions());
+  Occupancy target(mdp.horizon(), mdp.states(), mdp.actions());
+  for (int t = 0; t < mdp.horizon(); ++t) target.at(t) = f.at(t) / (mdp.states() * mdp.actions());
+  return target;
+}
+
+}  // namespace
+
+TEST_CASE("the staircase IPM's certified bounds bracket the exact LP optimum",
+          "[property][mm][lp][staircase]") {
+  rc::prop("lower bound <= LP optimum <= objective, objective - lower bound <= 1e-9", [] {
+    const TabularMDP mdp = build_mdp(*tabular_spec());
+    const Occupancy target = pick_target(mdp);
+    const Policy fallback = uniform_policy(mdp);
+    const auto exact = TvMatchingLp(mdp).solve(target, fallback);
+    const StaircaseIpmSolution ipm = solve_tv_matching_staircase(mdp, target, fallback);
+    const double scale = std::max(1.0, exact.objective);
+    ILGAP_RC_LE(ipm.lower_bound, exact.objective, kBoth * scale);
+    ILGAP_RC_LE(exact.objective, ipm.solution.objective, kBoth * scale);
+    ILGAP_RC_LE(ipm.relative_gap, kCertificateTolerance, 0.0);
+    // The reported objective is the extracted policy's, re-evaluated.
+    ILGAP_RC_NEAR(ipm.solution.objective,
+                  summed_total_variation(occupancy(mdp, ipm.solution.policy), target), 1e-12);
+  });
+}
+
+TEST_CASE("the staircase IPM's lower bound is below every policy's objective",
+          "[property][staircase]") {
+  rc::prop("lower bound <= sum_t TV(d^pi_t, target_t) for random policies", [] {
+    const TabularMDP mdp = build_mdp(*tabular_spec());
+    const Occupancy target = pick_target(mdp);
+    const StaircaseIpmSolution ipm =
+        solve_tv_matching_staircase(mdp, target, uniform_policy(mdp));
+    for (int k = 0; k < 3; ++k) {
+      const Policy pi = *stochastic_policy(mdp.horizon(), mdp.states(), mdp.actions());
+      ILGAP_RC_LE(ipm.lower_bound, summed_total_variation(occupancy(mdp, pi), target), 1e-12);
+    }
+  });
+}

@@ -1,0 +1,67 @@
+// The staircase interior-point solver on instances larger than the property
+// tests draw, and its refusals.
+#include <catch2/catch.hpp>
+
+#include "ilgap/dataset.hpp"
+#include "ilgap/errors.hpp"
+#include "ilgap/estimators.hpp"
+#include "ilgap/instances.hpp"
+#include "ilgap/staircase_ipm.hpp"
+#include "ilgap/tv_matching.hpp"
+
+using namespace ilgap;
+
+namespace {
+
+struct Problem {
+  TabularMDP mdp;
+  Occupancy target;
+  Policy fallback;
+};
+
+Problem random_problem(int horizon, int states, int n, std::uint64_t seed) {
+  TabularMDP mdp = build_mdp(random_instance(
+      {.horizon = horizon, .states = states, .actions = 4, .seed = seed}, 5));
+  Rng rng(seed + 1);
+  const Dataset data = sample_dataset(mdp, n, rng);
+  Occupancy target = empirical_occupancy(mdp, data);
+  Policy fallback = behavioural_cloning(mdp, data, {});
+  return {std::move(mdp), std::move(target), std::move(fallback)};
+}
+
+}  // namespace
+
+TEST_CASE("the staircase IPM reaches CLP's optimum on random instances", "[staircase][lp]") {
+  for (const auto& [horizon, states, seed] :
+       {std::tuple{40, 12, 1}, std::tuple{25, 30, 2}, std::tuple{80, 6, 3}}) {
+    const Problem p = random_problem(horizon, states, 30, static_cast<std::uint64_t>(seed));
+    const auto exact = TvMatchingLp(p.mdp, LpAlgorithm::barrier, TvMatchingForm::capped_split)
+                           .solve(p.target, p.fallback);
+    const StaircaseIpmSolution ipm = solve_tv_matching_staircase(p.mdp, p.target, p.fallback);
+    INFO("H " << horizon << ", S " << states);
+    const double tolerance = 3 * kCertificateTolerance * exact.objective;
+    CHECK(ipm.solution.objective == Approx(exact.objective).margin(tolerance));
+    CHECK(ipm.lower_bound <= exact.objective + tolerance);
+    CHECK(ipm.lower_bound >= exact.objective - tolerance);
+    CHECK(ipm.relative_gap <= kCertificateTolerance);
+    // An interior-point method needs tens of iterations, not thousands.
+    CHECK(ipm.solution.lp_iterations < 60);
+  }
+}
+
+TEST_CASE("the staircase IPM refuses malformed targets and reports a failed certificate",
+          "[staircase][errors]") {
+  const Problem p = random_problem(6, 5, 10, 4);
+  CHECK_THROWS_WITH(solve_tv_matching_staircase(p.mdp, Occupancy(5, 5, 4), p.fallback),
+                    Catch::Contains("target is 5 x 5 x 4, the instance is 6 x 5 x 4"));
+  Occupancy negative = p.target;
+  negative(2, 1, 3) = -0.25;
+  CHECK_THROWS_WITH(solve_tv_matching_staircase(p.mdp, negative, p.fallback),
+                    Catch::Contains("target(t=2, s=1, a=3) = -0.25"));
+  Occupancy nan = p.target;
+  nan(0, 0, 0) = std::nan("");
+  CHECK_THROWS_AS(solve_tv_matching_staircase(p.mdp, nan, p.fallback), InputError);
+  // Two iterations cannot close the gap from the uniform start.
+  CHECK_THROWS_AS(solve_tv_matching_staircase(p.mdp, p.target, p.fallback, {.max_iterations = 2}),
+                  SolverError);
+}
