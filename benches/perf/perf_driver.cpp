@@ -136,6 +136,10 @@ int main(int argc, char** argv) {
   lp->add_option("--algorithm", algorithm,
                  "automatic, dual, primal, barrier or staircase-ipm (staircase_ipm.hpp)");
   lp->add_option("--form", form, "cover-rows or capped-split (tv_matching.hpp)");
+  std::string kernels;
+  int correctors = 0;
+  lp->add_option("--kernels", kernels, "staircase-ipm: baseline, avx2 or avx512 (default: the widest)");
+  lp->add_option("--correctors", correctors, "staircase-ipm: Gondzio correctors per iteration");
 
   int horizon = 50, states = 20, actions = 4, successors = 5, iterations = 2000, every = 50,
       n = 100;
@@ -187,13 +191,15 @@ int main(int argc, char** argv) {
       const Occupancy target = empirical_occupancy(mdp, d);
       const Policy fallback = behavioural_cloning(mdp, d, {});
       const auto solve_start = std::chrono::steady_clock::now();
+      const double solve_cpu_start = cpu_seconds();
       TvMatchingSolution s;
       nlohmann::json extra = nlohmann::json::object();
       if (algorithm == "staircase-ipm") {
-        const StaircaseIpmSolution ipm = solve_tv_matching_staircase(mdp, target, fallback);
+        const StaircaseIpmSolution ipm = solve_tv_matching_staircase(
+            mdp, target, fallback, {.correctors = correctors, .kernels = kernels});
         s = ipm.solution;
         extra = {{"lower_bound", ipm.lower_bound}, {"relative_gap", ipm.relative_gap},
-                 {"regularised_blocks", ipm.regularised_blocks}};
+                 {"regularised_blocks", ipm.regularised_blocks}, {"kernels", ipm.kernels}};
       } else {
         TvMatchingLp model(mdp, parse_lp_algorithm(algorithm), parse_form(form));
         s = model.solve(target, fallback);
@@ -202,6 +208,7 @@ int main(int argc, char** argv) {
              {"A", mdp.actions()},           {"algorithm", algorithm},
              {"form", form},
              {"read_seconds", read_seconds}, {"solve_seconds", seconds_since(solve_start)},
+             {"solve_cpu_seconds", cpu_seconds() - solve_cpu_start},
              {"lp_seconds", s.lp_seconds},   {"lp_iterations", s.lp_iterations},
              {"objective", s.objective},     {"lp_objective", s.lp_objective},
              {"certificate_residual", s.certificate_residual}};

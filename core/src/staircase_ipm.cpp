@@ -10,6 +10,7 @@
 
 #include "ilgap/certificate.hpp"
 #include "ilgap/errors.hpp"
+#include "staircase_kernels.hpp"
 
 namespace ilgap {
 namespace {
@@ -24,8 +25,8 @@ using Index = Eigen::Index;
 // and the block-tridiagonal Cholesky factor of A diag(θ) Aᵀ.
 class Staircase {
  public:
-  explicit Staircase(const TabularMDP& mdp)
-      : mdp_(mdp), H_(mdp.horizon()), S_(mdp.states()), A_(mdp.actions()),
+  Staircase(const TabularMDP& mdp, const staircase::BlockKernels& kernels)
+      : mdp_(mdp), kernels_(kernels), H_(mdp.horizon()), S_(mdp.states()), A_(mdp.actions()),
         diagonal_(static_cast<std::size_t>(H_), MatrixXd(S_, S_)),
         below_(static_cast<std::size_t>(H_), MatrixXd(S_, S_)),
         scratch_(S_, S_) {}
@@ -67,12 +68,8 @@ class Staircase {
       const double scale = block.diagonal().maxCoeff();
       if (t > 0) {
         // C_t = B_t L_{t−1}^{−T}, then the Schur complement M_tt − C_t C_tᵀ.
-        MatrixXd& coupling = below_[static_cast<std::size_t>(t)];
-        diagonal_[static_cast<std::size_t>(t - 1)]
-            .triangularView<Eigen::Lower>()
-            .transpose()
-            .solveInPlace<Eigen::OnTheRight>(coupling);
-        block.selfadjointView<Eigen::Lower>().rankUpdate(coupling, -1.0);
+        kernels_.schur_update(S_, diagonal_[static_cast<std::size_t>(t - 1)].data(),
+                              below_[static_cast<std::size_t>(t)].data(), block.data());
       }
       shifted += factor_block(block, scale) ? 0 : 1;
       if (t + 1 == H_) break;
@@ -135,14 +132,14 @@ class Staircase {
         block = scratch_;
         block.diagonal().array() += shift;
       }
-      Eigen::LLT<Eigen::Ref<MatrixXd>> llt(block);
-      if (llt.info() == Eigen::Success) return shift == 0.0;
+      if (kernels_.cholesky(S_, block.data())) return shift == 0.0;
       if (shift > scale)
         throw SolverError("staircase IPM: a normal-equation block is not positive definite");
     }
   }
 
   const TabularMDP& mdp_;
+  const staircase::BlockKernels& kernels_;
   int H_, S_, A_;
   std::vector<MatrixXd> diagonal_, below_;
   MatrixXd scratch_;
@@ -169,8 +166,9 @@ struct Measures {
 // slack v = τ − u and their duals su, wu (all four are 0 off the support).
 class InteriorPoint {
  public:
-  InteriorPoint(const TabularMDP& mdp, const VectorXd& cap)
-      : staircase_(mdp), cap_(cap), n_(cap.size()), b_(VectorXd::Zero(static_cast<Index>(mdp.horizon()) * mdp.states())) {
+  InteriorPoint(const TabularMDP& mdp, const VectorXd& cap,
+                const staircase::BlockKernels& kernels)
+      : staircase_(mdp, kernels), cap_(cap), n_(cap.size()), b_(VectorXd::Zero(static_cast<Index>(mdp.horizon()) * mdp.states())) {
     const int H = mdp.horizon(), S = mdp.states(), A = mdp.actions();
     b_.head(S) = mdp.initial();
     // Start: x from the uniform policy's occupancy (kept off the boundary),
@@ -376,8 +374,10 @@ StaircaseIpmSolution solve_tv_matching_staircase(const TabularMDP& mdp, const Oc
       }
   }
 
-  InteriorPoint ipm(mdp, cap);
+  const staircase::BlockKernels& kernels = staircase::staircase_kernels(options.kernels);
+  InteriorPoint ipm(mdp, cap, kernels);
   StaircaseIpmSolution result;
+  result.kernels = kernels.isa;
   Direction affine, step, trial;
   Complementarity rhs, trial_rhs;
   for (int k = 0;; ++k) {

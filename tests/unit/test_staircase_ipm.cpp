@@ -46,7 +46,38 @@ TEST_CASE("the staircase IPM reaches CLP's optimum on random instances", "[stair
     CHECK(ipm.relative_gap <= kCertificateTolerance);
     // An interior-point method needs tens of iterations, not thousands.
     CHECK(ipm.solution.lp_iterations < 60);
+    // Gondzio's correctors change the path, not the certified answer.
+    const StaircaseIpmSolution corrected =
+        solve_tv_matching_staircase(p.mdp, p.target, p.fallback, {.correctors = 2});
+    CHECK(corrected.solution.objective == Approx(exact.objective).margin(tolerance));
+    CHECK(corrected.relative_gap <= kCertificateTolerance);
   }
+}
+
+TEST_CASE("every instruction set's kernels reach the same certified optimum", "[staircase]") {
+  const Problem p = random_problem(30, 16, 20, 5);
+  const auto exact = TvMatchingLp(p.mdp, LpAlgorithm::barrier, TvMatchingForm::capped_split)
+                         .solve(p.target, p.fallback);
+  const double tolerance = 3 * kCertificateTolerance * exact.objective;
+  int ran = 0;
+  for (const std::string isa : {"baseline", "avx2", "avx512"}) {
+    StaircaseIpmSolution ipm;
+    try {
+      ipm = solve_tv_matching_staircase(p.mdp, p.target, p.fallback, {.kernels = isa});
+    } catch (const InputError& e) {  // this CPU lacks the instruction set
+      CHECK_THAT(e.what(), Catch::Contains(isa));
+      CHECK(isa != "baseline");
+      continue;
+    }
+    INFO(isa);
+    CHECK(ipm.kernels == isa);
+    CHECK(ipm.solution.objective == Approx(exact.objective).margin(tolerance));
+    CHECK(ipm.relative_gap <= kCertificateTolerance);
+    ++ran;
+  }
+  CHECK(ran >= 1);
+  CHECK_THROWS_WITH(solve_tv_matching_staircase(p.mdp, p.target, p.fallback, {.kernels = "sse9"}),
+                    Catch::Contains("unknown kernels 'sse9'"));
 }
 
 TEST_CASE("the staircase IPM refuses malformed targets and reports a failed certificate",

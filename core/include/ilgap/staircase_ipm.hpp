@@ -14,6 +14,8 @@
 // ½(min_π ⟨f, d^π⟩ − ⟨f, τ⟩), computed exactly by backward induction. The
 // solve succeeds when the two bounds agree to kCertificateTolerance.
 
+#include <string>
+
 #include "ilgap/mdp.hpp"
 #include "ilgap/occupancy.hpp"
 #include "ilgap/tv_matching.hpp"
@@ -25,9 +27,15 @@ struct StaircaseIpmOptions {
   // The certificate is tried once the primal and dual residuals are below
   // this and the iterate's relative duality gap below ½ kCertificateTolerance.
   double tolerance = 1e-9;
-  // Gondzio centrality correctors per iteration (each costs one solve with
-  // the iteration's factorisation; one is kept only if it lengthens the step).
-  int correctors = 1;
+  // Gondzio centrality correctors per iteration. Each costs one more solve
+  // with the iteration's factorisation and is kept only if it lengthens the
+  // step; at S = 100 the iterations they save cost more than they gain
+  // (docs/performance.md), so none by default.
+  int correctors = 0;
+  // The dense kernels: "" for the widest instruction set this CPU runs, or
+  // "baseline", "avx2", "avx512" (the results agree to the certificate, not
+  // bit for bit).
+  std::string kernels = {};
 };
 
 struct StaircaseIpmSolution {
@@ -37,6 +45,7 @@ struct StaircaseIpmSolution {
   double lower_bound = 0.0;   // ½(min_π ⟨f, d^π⟩ − ⟨f, τ⟩), exact
   double relative_gap = 0.0;  // (objective − lower_bound) / max(1, objective)
   int regularised_blocks = 0;  // Cholesky blocks that needed a diagonal shift
+  std::string kernels;         // the dense kernels' ISA: baseline, avx2 or avx512
 };
 
 // Solves min_π Σ_t TV(d_t^π, τ_t) on `mdp`. `fallback` gives the policy's rows

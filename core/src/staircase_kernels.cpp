@@ -1,0 +1,79 @@
+// Compiled as is for the baseline ISA, and again per extended ISA with
+// ILGAP_KERNEL_NAMESPACE (avx2, avx512) and that ISA's flags
+// (core/CMakeLists.txt). The macro also renames Eigen's namespace in the
+// copy, so its instantiations of Eigen's templates are distinct symbols that
+// no baseline caller can be linked against.
+#ifdef ILGAP_KERNEL_NAMESPACE
+#define ILGAP_PASTE(a, b) a##b
+#define ILGAP_EIGEN_NAMESPACE(isa) ILGAP_PASTE(ilgap_eigen_, isa)
+#define Eigen ILGAP_EIGEN_NAMESPACE(ILGAP_KERNEL_NAMESPACE)
+#define ILGAP_STRING(a) #a
+#define ILGAP_ISA_NAME(isa) ILGAP_STRING(isa)
+#else
+#define ILGAP_KERNEL_NAMESPACE generic
+#define ILGAP_BASELINE_KERNELS
+#endif
+
+#include <Eigen/Dense>
+
+#include "staircase_kernels.hpp"
+
+namespace ilgap::staircase::ILGAP_KERNEL_NAMESPACE {
+namespace {
+
+using Block = Eigen::Map<Eigen::MatrixXd>;
+using ConstBlock = Eigen::Map<const Eigen::MatrixXd>;
+
+void schur_update(int size, const double* previous, double* coupling, double* block) {
+  Block c(coupling, size, size), m(block, size, size);
+  const ConstBlock l(previous, size, size);
+  l.triangularView<Eigen::Lower>().transpose().solveInPlace<Eigen::OnTheRight>(c);
+  m.selfadjointView<Eigen::Lower>().rankUpdate(c, -1.0);
+}
+
+bool cholesky(int size, double* block) {
+  Block m(block, size, size);
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(m);
+  return llt.info() == Eigen::Success;
+}
+
+}  // namespace
+
+#ifdef ILGAP_BASELINE_KERNELS
+const BlockKernels kernels{schur_update, cholesky, "baseline"};
+#else
+const BlockKernels kernels{schur_update, cholesky, ILGAP_ISA_NAME(ILGAP_KERNEL_NAMESPACE)};
+#endif
+
+}  // namespace ilgap::staircase::ILGAP_KERNEL_NAMESPACE
+
+#ifdef ILGAP_BASELINE_KERNELS
+#include <fmt/format.h>
+
+#include "ilgap/errors.hpp"
+
+namespace ilgap::staircase {
+
+const BlockKernels& staircase_kernels(std::string_view isa) {
+#ifdef ILGAP_HAVE_ISA_KERNELS
+  const bool has_avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+  const bool has_avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#else
+  const bool has_avx512 = false, has_avx2 = false;
+#endif
+  if (isa.empty()) isa = has_avx512 ? "avx512" : has_avx2 ? "avx2" : "baseline";
+  if (isa == "baseline") return generic::kernels;
+  if ((isa == "avx2" && !has_avx2) || (isa == "avx512" && !has_avx512))
+    throw InputError(fmt::format("staircase IPM: kernels '{}' need an instruction set this CPU "
+                                 "or build lacks (baseline always runs)",
+                                 isa));
+#ifdef ILGAP_HAVE_ISA_KERNELS
+  if (isa == "avx2") return avx2::kernels;
+  if (isa == "avx512") return avx512::kernels;
+#endif
+  throw InputError(
+      fmt::format("staircase IPM: unknown kernels '{}' (baseline, avx2, avx512 or empty)", isa));
+}
+
+}  // namespace ilgap::staircase
+#endif
