@@ -1,6 +1,7 @@
 // ilgap solve: runs BC, MM and RE on one instance and dataset and reports the
 // exact gaps, as a table or as one JSON object keyed by algorithm.
 #include <iostream>
+#include <optional>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -9,6 +10,7 @@
 #include "ilgap/errors.hpp"
 #include "ilgap/estimators.hpp"
 #include "ilgap/io.hpp"
+#include "ilgap/staircase_ipm.hpp"
 
 namespace ilgap::cli {
 namespace {
@@ -19,6 +21,7 @@ struct SolveOptions {
   std::string replay = "exact", second_term = "d2", fallback = "uniform";
   std::uint64_t replay_seed = 0;
   double split = 0.5;
+  std::string lp_solver = "clp";
   bool json = false;
 };
 
@@ -96,10 +99,15 @@ void run(const SolveOptions& o) {
   const Dataset data = read_dataset(o.data, mdp);
   const EstimatorOptions options = estimator_options(o, mdp);
   const ExpertReference expert = expert_reference(mdp);
-  TvMatchingLp lp(mdp);
+  std::optional<TvMatchingLp> lp;  // built only for CLP: at large H·S the model is large
+  if (o.lp_solver == "clp") lp.emplace(mdp);
+  const TvMatchingSolver solve = [&](const Occupancy& target, const Policy& fallback) {
+    if (lp) return lp->solve(target, fallback);
+    return solve_tv_matching_staircase(mdp, target, fallback).solution;
+  };
   std::vector<Estimate> estimates;
   for (const auto algorithm : algorithms)
-    estimates.push_back(estimate(algorithm, mdp, expert, data, options, lp));
+    estimates.push_back(estimate(algorithm, mdp, expert, data, options, solve));
   if (!o.json) return print_table(mdp, data, expert, estimates);
   nlohmann::json out = nlohmann::json::object();
   for (const auto& e : estimates) out[to_string(e.algorithm)] = to_json(e);
@@ -130,6 +138,11 @@ void add_solve_command(CLI::App& app) {
   command->add_option("--bc-fallback", o->fallback,
                       "BC at unseen (s, t): 'uniform' or a fixed action")
       ->default_val("uniform");
+  command->add_option("--lp-solver", o->lp_solver,
+                      "MM/RE: 'clp' (an exact vertex, CLP) or 'staircase-ipm' (interior point on "
+                      "the time staircase, certified by bounds; for large H and S)")
+      ->check(CLI::IsMember({"clp", "staircase-ipm"}))
+      ->default_val("clp");
   command->add_flag("--json", o->json, "Print one JSON object keyed by algorithm");
   command->callback([o] { run(*o); });
 }

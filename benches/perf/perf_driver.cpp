@@ -50,6 +50,28 @@ TvMatchingForm parse_form(const std::string& name) {
   throw InputError(fmt::format("unknown LP form '{}' (cover-rows, capped-split)", name));
 }
 
+// A cold solve by one of CLP's algorithms on one LP form, or by the staircase
+// IPM (which has its own form and ignores `form`).
+struct SolverChoice {
+  std::string algorithm = "automatic", form = "cover-rows", kernels;
+  int correctors = 0;
+};
+
+// Solves on a fresh model; `extra` receives the IPM's bounds and kernels.
+TvMatchingSolution solve_cold(const TabularMDP& mdp, const Occupancy& target,
+                              const Policy& fallback, const SolverChoice& choice,
+                              nlohmann::json& extra) {
+  if (choice.algorithm == "staircase-ipm") {
+    const StaircaseIpmSolution ipm = solve_tv_matching_staircase(
+        mdp, target, fallback, {.correctors = choice.correctors, .kernels = choice.kernels});
+    extra = {{"lower_bound", ipm.lower_bound}, {"relative_gap", ipm.relative_gap},
+             {"regularised_blocks", ipm.regularised_blocks}, {"kernels", ipm.kernels}};
+    return ipm.solution;
+  }
+  TvMatchingLp model(mdp, parse_lp_algorithm(choice.algorithm), parse_form(choice.form));
+  return model.solve(target, fallback);
+}
+
 nlohmann::json history_json(const NoRegretSolution& s) {
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& p : s.history)
@@ -82,7 +104,7 @@ double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC
 // Solves `repeats` targets (independent datasets of `n`) per grid point on
 // fresh models; one CellSamples per point with n = S and horizon = H.
 nlohmann::json growth(const std::vector<std::pair<int, int>>& points, int actions, int n,
-                      int repeats, LpAlgorithm algorithm, TvMatchingForm form) {
+                      int repeats, const SolverChoice& choice) {
   nlohmann::json rows = nlohmann::json::array();
   std::vector<CellSamples> cells;
   for (const auto& [horizon, states] : points) {
@@ -99,19 +121,20 @@ nlohmann::json growth(const std::vector<std::pair<int, int>>& points, int action
       const Occupancy target = empirical_occupancy(mdp, d);
       const Policy fallback = behavioural_cloning(mdp, d, {});
       const double start = cpu_seconds();
-      TvMatchingLp model(mdp, algorithm, form);
-      const auto s = model.solve(target, fallback);
+      nlohmann::json row;
+      const auto s = solve_cold(mdp, target, fallback, choice, row);
       const double cpu = cpu_seconds() - start;
       cell.values.push_back(cpu);
-      rows.push_back({{"H", horizon}, {"S", states}, {"A", actions}, {"repeat", k},
-                      {"cpu_seconds", cpu}, {"lp_seconds", s.lp_seconds},
-                      {"lp_iterations", s.lp_iterations},
-                      {"certificate_residual", s.certificate_residual}});
+      row.update({{"H", horizon}, {"S", states}, {"A", actions}, {"repeat", k},
+                  {"cpu_seconds", cpu}, {"lp_seconds", s.lp_seconds},
+                  {"lp_iterations", s.lp_iterations},
+                  {"certificate_residual", s.certificate_residual}});
+      rows.push_back(std::move(row));
     }
     cells.push_back(std::move(cell));
   }
   const ExponentFit fit = fit_exponents(cells, 1000, 8);
-  nlohmann::json out = {{"algorithm", to_string(algorithm)}, {"form", to_string(form)},
+  nlohmann::json out = {{"algorithm", choice.algorithm}, {"form", choice.form},
                         {"solves", rows}, {"exponent_S", fit.alpha},
                         {"exponent_S_ci", {fit.alpha_ci.lower, fit.alpha_ci.upper}}};
   if (fit.beta) {
@@ -129,17 +152,21 @@ int main(int argc, char** argv) {
   CLI::App app("ilgap performance drivers");
   app.require_subcommand(1);
 
-  std::string instance, data, algorithm = "automatic", form = "cover-rows";
+  std::string instance, data;
+  SolverChoice choice;
+  const auto add_solver_options = [&choice](CLI::App* c) {
+    c->add_option("--algorithm", choice.algorithm,
+                  "automatic, dual, primal, barrier or staircase-ipm (staircase_ipm.hpp)");
+    c->add_option("--form", choice.form, "cover-rows or capped-split (tv_matching.hpp)");
+    c->add_option("--kernels", choice.kernels,
+                  "staircase-ipm: baseline, avx2 or avx512 (default: the widest)");
+    c->add_option("--correctors", choice.correctors,
+                  "staircase-ipm: Gondzio correctors per iteration");
+  };
   auto* lp = app.add_subcommand("lp", "One cold MM solve of an instance and dataset");
   lp->add_option("--instance,-i", instance)->required();
   lp->add_option("--data,-d", data)->required();
-  lp->add_option("--algorithm", algorithm,
-                 "automatic, dual, primal, barrier or staircase-ipm (staircase_ipm.hpp)");
-  lp->add_option("--form", form, "cover-rows or capped-split (tv_matching.hpp)");
-  std::string kernels;
-  int correctors = 0;
-  lp->add_option("--kernels", kernels, "staircase-ipm: baseline, avx2 or avx512 (default: the widest)");
-  lp->add_option("--correctors", correctors, "staircase-ipm: Gondzio correctors per iteration");
+  add_solver_options(lp);
 
   int horizon = 50, states = 20, actions = 4, successors = 5, iterations = 2000, every = 50,
       n = 100;
@@ -169,8 +196,7 @@ int main(int argc, char** argv) {
   gr->add_option("-A", actions);
   gr->add_option("--n", n, "expert trajectories per target");
   gr->add_option("--repeats", repeats, "targets per grid point");
-  gr->add_option("--algorithm", algorithm, "automatic, dual, primal or barrier");
-  gr->add_option("--form", form, "cover-rows or capped-split");
+  add_solver_options(gr);
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -182,7 +208,7 @@ int main(int argc, char** argv) {
         if (s != fixed_states || std::find(horizons.begin(), horizons.end(), fixed_horizon) ==
                                      horizons.end())
           points.emplace_back(fixed_horizon, s);
-      out = growth(points, actions, n, repeats, parse_lp_algorithm(algorithm), parse_form(form));
+      out = growth(points, actions, n, repeats, choice);
     } else if (lp->parsed()) {
       const auto start = std::chrono::steady_clock::now();
       const TabularMDP mdp = read_instance(instance);
@@ -192,21 +218,11 @@ int main(int argc, char** argv) {
       const Policy fallback = behavioural_cloning(mdp, d, {});
       const auto solve_start = std::chrono::steady_clock::now();
       const double solve_cpu_start = cpu_seconds();
-      TvMatchingSolution s;
       nlohmann::json extra = nlohmann::json::object();
-      if (algorithm == "staircase-ipm") {
-        const StaircaseIpmSolution ipm = solve_tv_matching_staircase(
-            mdp, target, fallback, {.correctors = correctors, .kernels = kernels});
-        s = ipm.solution;
-        extra = {{"lower_bound", ipm.lower_bound}, {"relative_gap", ipm.relative_gap},
-                 {"regularised_blocks", ipm.regularised_blocks}, {"kernels", ipm.kernels}};
-      } else {
-        TvMatchingLp model(mdp, parse_lp_algorithm(algorithm), parse_form(form));
-        s = model.solve(target, fallback);
-      }
+      const TvMatchingSolution s = solve_cold(mdp, target, fallback, choice, extra);
       out = {{"H", mdp.horizon()},           {"S", mdp.states()},
-             {"A", mdp.actions()},           {"algorithm", algorithm},
-             {"form", form},
+             {"A", mdp.actions()},           {"algorithm", choice.algorithm},
+             {"form", choice.form},
              {"read_seconds", read_seconds}, {"solve_seconds", seconds_since(solve_start)},
              {"solve_cpu_seconds", cpu_seconds() - solve_cpu_start},
              {"lp_seconds", s.lp_seconds},   {"lp_iterations", s.lp_iterations},

@@ -64,6 +64,15 @@ ExpertReference expert_reference(const TabularMDP& mdp) {
 
 Estimate estimate(Algorithm algorithm, const TabularMDP& mdp, const ExpertReference& expert,
                   const Dataset& data, const EstimatorOptions& options, TvMatchingLp& lp) {
+  return estimate(algorithm, mdp, expert, data, options,
+                  [&lp](const Occupancy& target, const Policy& fallback) {
+                    return lp.solve(target, fallback);
+                  });
+}
+
+Estimate estimate(Algorithm algorithm, const TabularMDP& mdp, const ExpertReference& expert,
+                  const Dataset& data, const EstimatorOptions& options,
+                  const TvMatchingSolver& solve) {
   Estimate result;
   result.algorithm = algorithm;
   if (algorithm == Algorithm::bc) {
@@ -78,7 +87,7 @@ Estimate estimate(Algorithm algorithm, const TabularMDP& mdp, const ExpertRefere
     } else {
       target = replay_target(mdp, data, options, fallback);
     }
-    TvMatchingSolution solution = lp.solve(target, fallback);
+    TvMatchingSolution solution = solve(target, fallback);
     result.policy = std::move(solution.policy);
     result.occupancy = std::move(solution.occupancy);
     result.objective = solution.objective;

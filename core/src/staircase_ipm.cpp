@@ -407,6 +407,7 @@ StaircaseIpmSolution solve_tv_matching_staircase(const TabularMDP& mdp, const Oc
       result.lower_bound = 0.5 * (-backward_induction(mdp, reward).value - pairing);
       result.relative_gap = (result.solution.objective - result.lower_bound) /
                             std::max(1.0, result.solution.objective);
+      result.solution.certificate_residual = result.relative_gap;
       result.solution.lp_iterations = k;
       if (result.relative_gap <= kCertificateTolerance) break;
       if (k == options.max_iterations)

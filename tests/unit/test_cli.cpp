@@ -37,6 +37,32 @@ TEST_CASE("instance, sample and solve round trip through files", "[cli]") {
   CHECK(ilgap::test::slurp(again) == ilgap::test::slurp(data));
 }
 
+TEST_CASE("solve --lp-solver staircase-ipm reaches CLP's MM and RE objectives", "[cli][staircase]") {
+  TempDir dir("staircase");
+  const auto instance = dir / "random.json", data = dir / "random.csv";
+  REQUIRE(run_ilgap("instance random --horizon 12 -S 6 -A 3 --successors 3 --seed 5 --out " +
+                    quoted(instance)).exit_code == 0);
+  REQUIRE(run_ilgap("sample --instance " + quoted(instance) + " --n 40 --seed 2 --out " + quoted(data)).exit_code == 0);
+  const std::string common = "solve --instance " + quoted(instance) + " --data " + quoted(data) +
+                             " --algos mm,re --json";
+  const auto clp = run_ilgap(common);
+  const auto ipm = run_ilgap(common + " --lp-solver staircase-ipm");
+  REQUIRE(clp.exit_code == 0);
+  REQUIRE(ipm.exit_code == 0);
+  const auto a = nlohmann::json::parse(clp.out), b = nlohmann::json::parse(ipm.out);
+  for (const char* algo : {"mm", "re"}) {
+    INFO(algo);
+    // Both are certified to a relative 1e-9 of the same optimum.
+    const double objective = a[algo]["objective"].get<double>();
+    CHECK(b[algo]["objective"].get<double>() == Approx(objective).margin(3e-9 * std::max(1.0, objective)));
+    CHECK(b[algo]["certificate_residual"].get<double>() <= 1e-9);
+    CHECK(objective > 0.0);
+  }
+  const auto bad = run_ilgap(common + " --lp-solver simplex");
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.err, Contains("simplex"));
+}
+
 TEST_CASE("bad input exits with code 2, one line naming the problem, and no output", "[cli]") {
   TempDir dir("bad");
   const auto instance = dir / "mm.json", data = dir / "mm.csv", out = dir / "out.csv";

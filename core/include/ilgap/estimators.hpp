@@ -3,6 +3,7 @@
 // matching (MM) and replay estimation (RE, Algorithm 1 with the tabular
 // membership oracle of eq. tabular).
 
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -91,8 +92,17 @@ struct Estimate {
   std::optional<double> certificate_residual;
 };
 
-// Runs one estimator. `lp` is the instance's TV-matching model (reused across
-// calls; unused by BC).
+// A certified solve of min_π Σ_t TV(d^π_t, τ_t) on the estimator's instance:
+// (target, fallback) → solution (TvMatchingLp::solve, or the staircase IPM).
+using TvMatchingSolver =
+    std::function<TvMatchingSolution(const Occupancy& target, const Policy& fallback)>;
+
+// Runs one estimator; MM and RE solve their TV matching with `solve` (unused
+// by BC).
+Estimate estimate(Algorithm algorithm, const TabularMDP& mdp, const ExpertReference& expert,
+                  const Dataset& data, const EstimatorOptions& options,
+                  const TvMatchingSolver& solve);
+// The same with the instance's kept LP model `lp` (reused across calls).
 Estimate estimate(Algorithm algorithm, const TabularMDP& mdp, const ExpertReference& expert,
                   const Dataset& data, const EstimatorOptions& options, TvMatchingLp& lp);
 

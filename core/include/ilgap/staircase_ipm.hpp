@@ -40,7 +40,8 @@ struct StaircaseIpmOptions {
 
 struct StaircaseIpmSolution {
   // policy, its exact occupancy and objective (the upper bound), the IPM's
-  // primal objective as lp_objective, iterations and seconds.
+  // primal objective as lp_objective, iterations and seconds; its
+  // certificate_residual is relative_gap.
   TvMatchingSolution solution;
   double lower_bound = 0.0;   // ½(min_π ⟨f, d^π⟩ − ⟨f, τ⟩), exact
   double relative_gap = 0.0;  // (objective − lower_bound) / max(1, objective)
