@@ -1,14 +1,15 @@
 // Whole-command timing drivers (run under /usr/bin/time -v by
 // benches/perf/run.sh):
-//   lp          one cold TV-matching solve (MM target) of an instance and dataset
-//               written by `ilgap instance` / `ilgap sample`, the same files the
-//               SciPy baseline solves;
+//   lp          one cold TV-matching solve (MM target), by a CLP algorithm or the
+//               staircase IPM, of an instance and dataset written by `ilgap
+//               instance` / `ilgap sample`, the same files the SciPy baseline
+//               solves;
 //   no-regret   the approximate solver's bounds against iterations, beside the
 //               LP optimum when --lp is given;
 //   large       the approximate solver where no LP fits: a stationary random
 //               instance with H·S·A cells (H = 10^4, S = 1000 by default);
-//   growth      cold solves of random instances over H at fixed S and over S at
-//               fixed H, and the exponents of CPU time in H and S fitted by
+//   growth      cold solves (any of lp's solvers) of random instances over H at
+//               fixed S and over S at fixed H, and the exponents of CPU time in H and S fitted by
 //               log t = c + α log S + β log H (bounds/fit.hpp).
 // Each prints one JSON object on stdout.
 #include <algorithm>

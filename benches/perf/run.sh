@@ -66,19 +66,30 @@ echo "== 5a. occupancy vs memory copy: repetitions interleaved at random, median
 echo "== 3b. scale instance vs SciPy-HiGHS on the same LP (peak memory by /usr/bin/time -v)"
 "$ILGAP" instance random -H 1000 -S 100 -A 4 --successors 5 --seed 8 -o "$OUT/scale.json"
 "$ILGAP" sample -i "$OUT/scale.json" --n 100 -o "$OUT/scale.csv"
+# The staircase IPM with the widest kernels this CPU runs and with the baseline
+# ISA's, then CLP's barrier and dual simplex.
+for k in "" baseline; do
+  $TIME "$DRIVER" lp -i "$OUT/scale.json" -d "$OUT/scale.csv" --algorithm staircase-ipm \
+    --kernels "$k" >"$OUT/scale-ilgap-staircase$k.json" 2>"$OUT/scale-ilgap-staircase$k.time"
+done
 for a in barrier dual; do
   $TIME "$DRIVER" lp -i "$OUT/scale.json" -d "$OUT/scale.csv" --algorithm $a --form capped-split \
     >"$OUT/scale-ilgap-$a.json" 2>"$OUT/scale-ilgap-$a.time" || true
 done
-# HiGHS under a wall limit (18 min, stderr shows its build time); a timeout is
-# reported as "> limit".
+# HiGHS (its default choice, then its IPM) under a wall limit of 18 and 25
+# minutes; stderr shows the LP build time; a timeout is reported as "> limit".
 $TIME timeout 1080 "$PY" "$ROOT/benches/perf/baseline.py" lp "$OUT/scale.json" "$OUT/scale.csv" \
   >"$OUT/scale-highs.json" 2>"$OUT/scale-highs.time" || true
+$TIME timeout 1500 "$PY" "$ROOT/benches/perf/baseline.py" lp "$OUT/scale.json" "$OUT/scale.csv" \
+  --solver ipm >"$OUT/scale-highs-ipm.json" 2>"$OUT/scale-highs-ipm.time" || true
 
 echo "== 3c. growth of solve time in H and S (capped split, barrier; CPU seconds, fitted exponents)"
 "$DRIVER" growth --horizons 50 100 200 400 --states 25 50 100 --fixed-S 25 --fixed-H 50 \
   --repeats 2 --algorithm barrier --form capped-split >"$OUT/growth.json"
 grep -E '"exponent_' "$OUT/growth.json"
+"$DRIVER" growth --horizons 125 250 500 1000 --states 25 50 100 200 --fixed-S 50 --fixed-H 250 \
+  --repeats 2 --algorithm staircase-ipm >"$OUT/growth-staircase.json"
+grep -E '"exponent_' "$OUT/growth-staircase.json"
 
 echo "== 4. approximate solver: bounds vs iterations beside the LP, then where no LP fits"
 "$DRIVER" no-regret -H 10 -S 10 -A 3 --successors 3 --n 50 --iterations 2000 --every 250 --lp \

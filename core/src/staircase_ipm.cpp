@@ -92,19 +92,15 @@ class Staircase {
 
   // Overwrites rhs with (L Lᵀ)^{−1} rhs.
   void solve(VectorXd& rhs) const {
-    const auto block = [&](int t) { return rhs.segment(static_cast<Index>(t) * S_, S_); };
-    for (int t = 0; t < H_; ++t) {
-      if (t > 0) block(t).noalias() -= below_[static_cast<std::size_t>(t)] * block(t - 1);
-      diagonal_[static_cast<std::size_t>(t)].triangularView<Eigen::Lower>().solveInPlace(block(t));
-    }
-    for (int t = H_ - 1; t >= 0; --t) {
-      if (t + 1 < H_)
-        block(t).noalias() -= below_[static_cast<std::size_t>(t + 1)].transpose() * block(t + 1);
-      diagonal_[static_cast<std::size_t>(t)]
-          .triangularView<Eigen::Lower>()
-          .transpose()
-          .solveInPlace(block(t));
-    }
+    const auto block = [&](int t) { return rhs.data() + static_cast<Index>(t) * S_; };
+    for (int t = 0; t < H_; ++t)
+      kernels_.forward(S_, diagonal_[static_cast<std::size_t>(t)].data(),
+                       below_[static_cast<std::size_t>(t)].data(), t > 0 ? block(t - 1) : nullptr,
+                       block(t));
+    for (int t = H_ - 1; t >= 0; --t)
+      kernels_.backward(S_, diagonal_[static_cast<std::size_t>(t)].data(),
+                        t + 1 < H_ ? below_[static_cast<std::size_t>(t + 1)].data() : nullptr,
+                        t + 1 < H_ ? block(t + 1) : nullptr, block(t));
   }
 
  private:

@@ -37,12 +37,32 @@ bool cholesky(int size, double* block) {
   return llt.info() == Eigen::Success;
 }
 
+using Vector = Eigen::Map<Eigen::VectorXd>;
+using ConstVector = Eigen::Map<const Eigen::VectorXd>;
+
+void forward(int size, const double* lower, const double* coupling, const double* previous,
+             double* x) {
+  Vector v(x, size);
+  if (previous) v.noalias() -= ConstBlock(coupling, size, size) * ConstVector(previous, size);
+  ConstBlock(lower, size, size).triangularView<Eigen::Lower>().solveInPlace(v);
+}
+
+void backward(int size, const double* lower, const double* coupling, const double* next,
+              double* x) {
+  Vector v(x, size);
+  if (next)
+    v.noalias() -= ConstBlock(coupling, size, size).transpose() * ConstVector(next, size);
+  const ConstBlock l(lower, size, size);
+  l.triangularView<Eigen::Lower>().transpose().solveInPlace(v);
+}
+
 }  // namespace
 
 #ifdef ILGAP_BASELINE_KERNELS
-const BlockKernels kernels{schur_update, cholesky, "baseline"};
+const BlockKernels kernels{schur_update, cholesky, forward, backward, "baseline"};
 #else
-const BlockKernels kernels{schur_update, cholesky, ILGAP_ISA_NAME(ILGAP_KERNEL_NAMESPACE)};
+const BlockKernels kernels{schur_update, cholesky, forward, backward,
+                           ILGAP_ISA_NAME(ILGAP_KERNEL_NAMESPACE)};
 #endif
 
 }  // namespace ilgap::staircase::ILGAP_KERNEL_NAMESPACE

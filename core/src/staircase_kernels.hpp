@@ -19,6 +19,13 @@ struct BlockKernels {
   // In-place Cholesky of block's lower triangle; false if it is not
   // numerically positive definite.
   bool (*cholesky)(int size, double* block);
+  // One step of the block forward substitution, x ← L^{−1}(x − C·previous)
+  // (C = coupling; no product when previous is null), and of the backward
+  // one, x ← L^{−T}(x − Cᵀ·next) (C the next step's coupling, or none).
+  void (*forward)(int size, const double* lower, const double* coupling, const double* previous,
+                  double* x);
+  void (*backward)(int size, const double* lower, const double* coupling, const double* next,
+                   double* x);
   const char* isa;  // "baseline", "avx2" or "avx512"
 };
 
