@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "ilgap/errors.hpp"
+#include "ilgap/tv_matching.hpp"
 
 namespace ilgap {
 namespace {
@@ -31,12 +32,8 @@ double averaged_objective(const Occupancy& sums, double count, const Occupancy& 
 NoRegretSolution solve_tv_matching_no_regret(const TabularMDP& mdp, const Occupancy& target,
                                              const Policy& fallback,
                                              const NoRegretOptions& options) {
+  require_target_shape(mdp, target, "no-regret TV matching");
   const int H = mdp.horizon(), S = mdp.states(), A = mdp.actions();
-  if (target.horizon() != H || target.states() != S || target.actions() != A)
-    throw InputError(fmt::format("no-regret TV matching on {}: target is {} x {} x {}, the "
-                                 "instance is {} x {} x {}",
-                                 mdp.name(), target.horizon(), target.states(), target.actions(),
-                                 H, S, A));
   if (options.iterations < 1)
     throw InputError(fmt::format("no-regret TV matching: iterations = {} must be at least 1",
                                  options.iterations));

@@ -11,6 +11,12 @@ Policy Policy::deterministic(int horizon, int states, int actions,
   return policy;
 }
 
+Policy Policy::uniform(int horizon, int states, int actions) {
+  Policy policy(horizon, states, actions);
+  for (int t = 0; t < horizon; ++t) policy.at(t).setConstant(1.0 / actions);
+  return policy;
+}
+
 Policy expert_policy(const TabularMDP& mdp) {
   Policy policy(mdp.horizon(), mdp.states(), mdp.actions());
   for (int t = 0; t < mdp.horizon(); ++t)

@@ -169,9 +169,7 @@ class InteriorPoint {
     b_.head(S) = mdp.initial();
     // Start: x from the uniform policy's occupancy (kept off the boundary),
     // u and v at τ/2, unit dual slacks and wu = 2 (so u's dual row holds).
-    Policy uniform(H, S, A);
-    for (int t = 0; t < H; ++t) uniform.at(t).setConstant(1.0 / A);
-    const Occupancy start = occupancy(mdp, uniform);
+    const Occupancy start = occupancy(mdp, Policy::uniform(H, S, A));
     const double margin = 0.1 / (static_cast<double>(S) * A);
     x_.resize(n_);
     for (int t = 0; t < H; ++t)
@@ -347,12 +345,8 @@ StaircaseIpmSolution solve_tv_matching_staircase(const TabularMDP& mdp, const Oc
                                                  const Policy& fallback,
                                                  const StaircaseIpmOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  require_target_shape(mdp, target, "staircase IPM");
   const int H = mdp.horizon(), S = mdp.states(), A = mdp.actions();
-  if (target.horizon() != H || target.states() != S || target.actions() != A)
-    throw InputError(fmt::format("staircase IPM on {}: target is {} x {} x {}, the instance is "
-                                 "{} x {} x {}",
-                                 mdp.name(), target.horizon(), target.states(), target.actions(),
-                                 H, S, A));
   const Index n = static_cast<Index>(H) * S * A;
   VectorXd cap(n);
   double constant = 0.0;  // Σ_t ½(1 + Σ τ_t): the objective is constant − Σ u

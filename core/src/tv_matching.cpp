@@ -6,6 +6,14 @@
 #include "ilgap/errors.hpp"
 
 namespace ilgap {
+
+void require_target_shape(const TabularMDP& mdp, const Occupancy& target, std::string_view solver) {
+  if (target.horizon() != mdp.horizon() || target.states() != mdp.states() ||
+      target.actions() != mdp.actions())
+    throw InputError(fmt::format("{} on {}: target is {} x {} x {}, the instance is {} x {} x {}",
+                                 solver, mdp.name(), target.horizon(), target.states(),
+                                 target.actions(), mdp.horizon(), mdp.states(), mdp.actions()));
+}
 namespace {
 
 int occupancy_column(int t, int s, int a, int S, int A) { return (t * S + s) * A + a; }

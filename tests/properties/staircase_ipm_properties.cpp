@@ -17,11 +17,6 @@ namespace {
 // objectives agree to about twice that.
 constexpr double kBoth = 3 * kCertificateTolerance;
 
-Policy uniform_policy(const TabularMDP& mdp) {
-  Policy policy(mdp.horizon(), mdp.states(), mdp.actions());
-  for (int t = 0; t < mdp.horizon(); ++t) policy.at(t).setConstant(1.0 / mdp.actions());
-  return policy;
-}
 
 // An empirical occupancy, or a table of [0, 1] entries that need not sum to 1
 // at any step (an RE-style target).
@@ -40,7 +35,7 @@ TEST_CASE("the staircase IPM's certified bounds bracket the exact LP optimum",
   rc::prop("lower bound <= LP optimum <= objective, objective - lower bound <= 1e-9", [] {
     const TabularMDP mdp = build_mdp(*tabular_spec());
     const Occupancy target = pick_target(mdp);
-    const Policy fallback = uniform_policy(mdp);
+    const Policy fallback = Policy::uniform(mdp.horizon(), mdp.states(), mdp.actions());
     const auto exact = TvMatchingLp(mdp).solve(target, fallback);
     const StaircaseIpmSolution ipm = solve_tv_matching_staircase(mdp, target, fallback);
     const double scale = std::max(1.0, exact.objective);
@@ -59,7 +54,7 @@ TEST_CASE("the staircase IPM's lower bound is below every policy's objective",
     const TabularMDP mdp = build_mdp(*tabular_spec());
     const Occupancy target = pick_target(mdp);
     const StaircaseIpmSolution ipm =
-        solve_tv_matching_staircase(mdp, target, uniform_policy(mdp));
+        solve_tv_matching_staircase(mdp, target, Policy::uniform(mdp.horizon(), mdp.states(), mdp.actions()));
     for (int k = 0; k < 3; ++k) {
       const Policy pi = *stochastic_policy(mdp.horizon(), mdp.states(), mdp.actions());
       ILGAP_RC_LE(ipm.lower_bound, summed_total_variation(occupancy(mdp, pi), target), 1e-12);

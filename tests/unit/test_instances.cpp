@@ -45,12 +45,6 @@ double row_sum(const TabularMDP& mdp, int t, int s, int a) {
 
 double expert_value(const TabularMDP& mdp) { return ilgap::value(mdp, ilgap::expert_policy(mdp)); }
 
-ilgap::Policy uniform_policy(const TabularMDP& mdp) {
-  ilgap::Policy policy(mdp.horizon(), mdp.states(), mdp.actions());
-  for (int t = 0; t < mdp.horizon(); ++t) policy.at(t).setConstant(1.0 / mdp.actions());
-  return policy;
-}
-
 // The InputError message thrown by `build`, or "" if nothing was thrown.
 template <class Build>
 std::string input_error(Build build) {
@@ -248,7 +242,7 @@ TEST_CASE("bc-lower-bound: expert value H; uniform play survives each step w.p. 
       // Uniform play: reward 1/A at step t while still good, P(good at t) = A^{-t},
       // so J = Σ_{t<H} A^{-(t+1)} = (1 − A^{-H}) / (A − 1).
       const double closed = (1.0 - std::pow(actions, -horizon)) / (actions - 1.0);
-      CHECK(ilgap::value(mdp, uniform_policy(mdp)) == Approx(closed).margin(1e-12));
+      CHECK(ilgap::value(mdp, ilgap::Policy::uniform(mdp.horizon(), mdp.states(), mdp.actions())) == Approx(closed).margin(1e-12));
     }
 }
 

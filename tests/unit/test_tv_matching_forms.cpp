@@ -24,11 +24,6 @@ Occupancy target_of(const TabularMDP& mdp, std::uint64_t seed, int n = 4) {
   return empirical_occupancy(mdp, sample_dataset(mdp, n, rng));
 }
 
-Policy uniform_policy(const TabularMDP& mdp) {
-  Policy policy(mdp.horizon(), mdp.states(), mdp.actions());
-  for (int t = 0; t < mdp.horizon(); ++t) policy.at(t).setConstant(1.0 / mdp.actions());
-  return policy;
-}
 
 }  // namespace
 
@@ -36,7 +31,7 @@ TEST_CASE("the capped split reaches the cover rows' optimum, cold and warm (dual
           "[tv-matching]") {
   for (std::uint64_t seed = 0; seed < 6; ++seed) {
     const TabularMDP mdp = random_mdp(seed);
-    const Policy fallback = uniform_policy(mdp);
+    const Policy fallback = Policy::uniform(mdp.horizon(), mdp.states(), mdp.actions());
     TvMatchingLp kept(mdp, LpAlgorithm::automatic, TvMatchingForm::capped_split);
     // Warm re-solves by the primal simplex, on both forms.
     TvMatchingLp kept_primal(mdp, LpAlgorithm::automatic, TvMatchingForm::capped_split,
@@ -76,7 +71,7 @@ TEST_CASE("the capped split reaches the cover rows' optimum, cold and warm (dual
 TEST_CASE("barrier solves the capped split to the certified optimum", "[tv-matching]") {
   const TabularMDP mdp = random_mdp(11);
   const Occupancy target = target_of(mdp, 12, 6);
-  const Policy fallback = uniform_policy(mdp);
+  const Policy fallback = Policy::uniform(mdp.horizon(), mdp.states(), mdp.actions());
   const auto reference = TvMatchingLp(mdp).solve(target, fallback);
   const auto barrier = TvMatchingLp(mdp, LpAlgorithm::barrier, TvMatchingForm::capped_split)
                            .solve(target, fallback);

@@ -36,6 +36,8 @@ class Policy : public StepMatrices {
   // The deterministic policy playing actions[t][s].
   static Policy deterministic(int horizon, int states, int actions,
                               const std::vector<std::vector<int>>& choice);
+  // π_t(a|s) = 1/A everywhere.
+  static Policy uniform(int horizon, int states, int actions);
 };
 
 // A (possibly sub-normalised) state-action measure per step: at(t)(s, a).

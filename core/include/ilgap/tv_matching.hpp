@@ -12,6 +12,7 @@
 //   H·S rows instead of H·S·(1 + A), the target only in column bounds; the
 //   same optimum, but on degenerate ties possibly another optimal vertex.
 
+#include <string_view>
 #include <vector>
 
 #include "ilgap/lp.hpp"
@@ -32,6 +33,10 @@ struct TvMatchingSolution {
   double lp_seconds = 0;
   int lp_iterations = 0;
 };
+
+// Throws InputError, naming `solver` and both shapes, unless `target` is
+// H x S x A like `mdp`.
+void require_target_shape(const TabularMDP& mdp, const Occupancy& target, std::string_view solver);
 
 // Relative tolerance of the certificate.
 inline constexpr double kCertificateTolerance = 1e-9;
