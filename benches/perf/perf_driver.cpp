@@ -185,7 +185,10 @@ int main(int argc, char** argv) {
     c->add_option("--every", every, "record the bounds every so many iterations");
     c->add_option("--step", step, "Hedge step: eta_k = step / sqrt(k)");
   }
-  nr->add_flag("--lp", with_lp, "also solve the LP for the exact optimum");
+  for (auto* c : {nr, large}) {
+    c->add_flag("--lp", with_lp, "also solve exactly, by --algorithm, for the optimum");
+    add_solver_options(c);
+  }
 
   std::vector<int> horizons{100, 200, 400, 800}, state_counts{25, 50, 100, 200};
   int fixed_states = 50, fixed_horizon = 200, repeats = 3;
@@ -266,10 +269,15 @@ int main(int argc, char** argv) {
              {"lower_bound", s.lower_bound},
              {"history", history_json(s)}};
       if (with_lp) {
-        TvMatchingLp model(mdp);
-        const auto exact = model.solve(target, fallback);
+        const double exact_start = cpu_seconds();
+        nlohmann::json extra = nlohmann::json::object();
+        const auto exact = solve_cold(mdp, target, fallback, choice, extra);
+        out["lp_cpu_seconds"] = cpu_seconds() - exact_start;
         out["lp_objective"] = exact.objective;
         out["lp_seconds"] = exact.lp_seconds;
+        out["lp_iterations"] = exact.lp_iterations;
+        out["lp_algorithm"] = choice.algorithm;
+        out["lp"] = extra;
       }
     }
     std::cout << out.dump(1) << '\n';

@@ -96,4 +96,8 @@ echo "== 4. approximate solver: bounds vs iterations beside the LP, then where n
   >"$OUT/no-regret.json"
 $TIME "$DRIVER" large -H 10000 -S 1000 -A 4 --successors 5 --n 100 --iterations 3 --every 1 \
   >"$OUT/no-regret-large.json" 2>"$OUT/no-regret-large.time"
+# Beside the exact optimum where CLP cannot go but the staircase IPM can
+# (H = 10^4, S = 100: 4·10^6 cells).
+$TIME "$DRIVER" large -H 10000 -S 100 -A 4 --successors 5 --n 100 --iterations 200 --every 50 \
+  --lp --algorithm staircase-ipm >"$OUT/no-regret-large-exact.json" 2>"$OUT/no-regret-large-exact.time"
 echo "results in $OUT"
