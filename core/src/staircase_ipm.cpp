@@ -380,10 +380,24 @@ StaircaseIpmSolution solve_tv_matching_staircase(const TabularMDP& mdp, const Oc
     if (nearly_optimal || k == options.max_iterations) {
       // The certificate: the exact objective of the extracted policy, and the
       // weak-duality bound of the discriminator f = 1 − 2·clamp(−Aᵀy, 0, 1).
-      const VectorXd d = ipm.occupancy_vector();
-      result.solution = certify_tv_matching(
-          mdp, target, fallback, std::span<const double>(d.data(), static_cast<std::size_t>(n)),
-          primal);
+      // An interior point leaves a little mass on every action; over a long
+      // horizon that mass costs more than the tolerance, so the policy is
+      // also read off d with the actions below 1e-8 of their state's mass
+      // dropped, and the better of the two exact evaluations is kept.
+      VectorXd d = ipm.occupancy_vector();
+      const auto certify = [&](const VectorXd& occupancy_vector) {
+        return certify_tv_matching(
+            mdp, target, fallback,
+            std::span<const double>(occupancy_vector.data(), static_cast<std::size_t>(n)), primal);
+      };
+      result.solution = certify(d);
+      for (Index row = 0; row < static_cast<Index>(H) * S; ++row) {
+        const double mass = d.segment(row * A, A).sum();
+        for (Index c = row * A; c < (row + 1) * A; ++c)
+          if (d[c] < 1e-8 * mass) d[c] = 0.0;
+      }
+      if (TvMatchingSolution purified = certify(d); purified.objective < result.solution.objective)
+        result.solution = std::move(purified);
       std::vector<MatrixXd> reward(static_cast<std::size_t>(H), MatrixXd(S, A));
       double pairing = 0.0;  // ⟨f, τ⟩
       for (int t = 0; t < H; ++t)
