@@ -164,7 +164,8 @@ class InteriorPoint {
  public:
   InteriorPoint(const TabularMDP& mdp, const VectorXd& cap,
                 const staircase::BlockKernels& kernels)
-      : staircase_(mdp, kernels), cap_(cap), n_(cap.size()), b_(VectorXd::Zero(static_cast<Index>(mdp.horizon()) * mdp.states())) {
+      : staircase_(mdp, kernels), cap_(cap), n_(cap.size()),
+        b_(VectorXd::Zero(static_cast<Index>(mdp.horizon()) * mdp.states())) {
     const int H = mdp.horizon(), S = mdp.states(), A = mdp.actions();
     b_.head(S) = mdp.initial();
     // Start: x from the uniform policy's occupancy (kept off the boundary),
@@ -339,6 +340,47 @@ class InteriorPoint {
   double pairs_ = 0.0;
 };
 
+// The certificate of the current iterate, into `result`: the exact objective
+// of the extracted policy (the upper bound), and the weak-duality bound of the
+// discriminator f = 1 − 2·clamp(−Aᵀy, 0, 1). An interior point leaves a little
+// mass on every action; over a long horizon that mass costs more than the
+// tolerance, so the policy is also read off d with the actions below 1e-8 of
+// their state's mass dropped, and the better of the two exact evaluations is
+// kept.
+void certify_iterate(const TabularMDP& mdp, const Occupancy& target, const Policy& fallback,
+                     const InteriorPoint& ipm, const VectorXd& cap, double primal,
+                     StaircaseIpmSolution& result) {
+  const int H = mdp.horizon(), S = mdp.states(), A = mdp.actions();
+  const auto certify = [&](const VectorXd& d) {
+    return certify_tv_matching(mdp, target, fallback,
+                               std::span<const double>(d.data(), static_cast<std::size_t>(d.size())),
+                               primal);
+  };
+  VectorXd d = ipm.occupancy_vector();
+  result.solution = certify(d);
+  for (Index row = 0; row < static_cast<Index>(H) * S; ++row) {
+    const double mass = d.segment(row * A, A).sum();
+    for (Index c = row * A; c < (row + 1) * A; ++c)
+      if (d[c] < 1e-8 * mass) d[c] = 0.0;
+  }
+  if (TvMatchingSolution purified = certify(d); purified.objective < result.solution.objective)
+    result.solution = std::move(purified);
+  std::vector<MatrixXd> reward(static_cast<std::size_t>(H), MatrixXd(S, A));
+  double pairing = 0.0;  // ⟨f, τ⟩
+  for (int t = 0; t < H; ++t)
+    for (int s = 0; s < S; ++s)
+      for (int a = 0; a < A; ++a) {
+        const Index c = (static_cast<Index>(t) * S + s) * A + a;
+        const double f = 1.0 - 2.0 * std::clamp(ipm.reduced_cost(c), 0.0, 1.0);
+        reward[static_cast<std::size_t>(t)](s, a) = -f;  // max_π ⟨−f, d^π⟩ = −min_π ⟨f, d^π⟩
+        pairing += f * cap[c];
+      }
+  result.lower_bound = 0.5 * (-backward_induction(mdp, reward).value - pairing);
+  result.relative_gap = (result.solution.objective - result.lower_bound) /
+                        std::max(1.0, result.solution.objective);
+  result.solution.certificate_residual = result.relative_gap;
+}
+
 }  // namespace
 
 StaircaseIpmSolution solve_tv_matching_staircase(const TabularMDP& mdp, const Occupancy& target,
@@ -378,40 +420,7 @@ StaircaseIpmSolution solve_tv_matching_staircase(const TabularMDP& mdp, const Oc
         m.primal_residual <= options.tolerance && m.dual_residual <= options.tolerance &&
         std::abs(m.primal - m.dual) <= 0.5 * kCertificateTolerance * std::max(1.0, std::abs(primal));
     if (nearly_optimal || k == options.max_iterations) {
-      // The certificate: the exact objective of the extracted policy, and the
-      // weak-duality bound of the discriminator f = 1 − 2·clamp(−Aᵀy, 0, 1).
-      // An interior point leaves a little mass on every action; over a long
-      // horizon that mass costs more than the tolerance, so the policy is
-      // also read off d with the actions below 1e-8 of their state's mass
-      // dropped, and the better of the two exact evaluations is kept.
-      VectorXd d = ipm.occupancy_vector();
-      const auto certify = [&](const VectorXd& occupancy_vector) {
-        return certify_tv_matching(
-            mdp, target, fallback,
-            std::span<const double>(occupancy_vector.data(), static_cast<std::size_t>(n)), primal);
-      };
-      result.solution = certify(d);
-      for (Index row = 0; row < static_cast<Index>(H) * S; ++row) {
-        const double mass = d.segment(row * A, A).sum();
-        for (Index c = row * A; c < (row + 1) * A; ++c)
-          if (d[c] < 1e-8 * mass) d[c] = 0.0;
-      }
-      if (TvMatchingSolution purified = certify(d); purified.objective < result.solution.objective)
-        result.solution = std::move(purified);
-      std::vector<MatrixXd> reward(static_cast<std::size_t>(H), MatrixXd(S, A));
-      double pairing = 0.0;  // ⟨f, τ⟩
-      for (int t = 0; t < H; ++t)
-        for (int s = 0; s < S; ++s)
-          for (int a = 0; a < A; ++a) {
-            const Index c = (static_cast<Index>(t) * S + s) * A + a;
-            const double f = 1.0 - 2.0 * std::clamp(ipm.reduced_cost(c), 0.0, 1.0);
-            reward[static_cast<std::size_t>(t)](s, a) = -f;  // max_π ⟨−f, d^π⟩ = −min_π ⟨f, d^π⟩
-            pairing += f * cap[c];
-          }
-      result.lower_bound = 0.5 * (-backward_induction(mdp, reward).value - pairing);
-      result.relative_gap = (result.solution.objective - result.lower_bound) /
-                            std::max(1.0, result.solution.objective);
-      result.solution.certificate_residual = result.relative_gap;
+      certify_iterate(mdp, target, fallback, ipm, cap, primal, result);
       result.solution.lp_iterations = k;
       if (result.relative_gap <= kCertificateTolerance) break;
       if (k == options.max_iterations)
@@ -423,7 +432,7 @@ StaircaseIpmSolution solve_tv_matching_staircase(const TabularMDP& mdp, const Oc
     }
     result.regularised_blocks += ipm.factor();
     // Predictor (affine scaling), Mehrotra's centring corrector, then up to
-    // kCorrectors centrality corrections while they lengthen the step.
+    // options.correctors centrality corrections while they lengthen the step.
     ipm.centring(0.0, nullptr, rhs);
     ipm.direction(rhs, affine);
     const auto [ap, ad] = ipm.steps(affine);
