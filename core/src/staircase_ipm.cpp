@@ -348,8 +348,7 @@ class InteriorPoint {
 // their state's mass dropped, and the better of the two exact evaluations is
 // kept.
 void certify_iterate(const TabularMDP& mdp, const Occupancy& target, const Policy& fallback,
-                     const InteriorPoint& ipm, const VectorXd& cap, double primal,
-                     StaircaseIpmSolution& result) {
+                     const InteriorPoint& ipm, double primal, StaircaseIpmSolution& result) {
   const int H = mdp.horizon(), S = mdp.states(), A = mdp.actions();
   const auto certify = [&](const VectorXd& d) {
     return certify_tv_matching(mdp, target, fallback,
@@ -373,7 +372,7 @@ void certify_iterate(const TabularMDP& mdp, const Occupancy& target, const Polic
         const Index c = (static_cast<Index>(t) * S + s) * A + a;
         const double f = 1.0 - 2.0 * std::clamp(ipm.reduced_cost(c), 0.0, 1.0);
         reward[static_cast<std::size_t>(t)](s, a) = -f;  // max_π ⟨−f, d^π⟩ = −min_π ⟨f, d^π⟩
-        pairing += f * cap[c];
+        pairing += f * target(t, s, a);
       }
   result.lower_bound = 0.5 * (-backward_induction(mdp, reward).value - pairing);
   result.relative_gap = (result.solution.objective - result.lower_bound) /
@@ -405,6 +404,14 @@ StaircaseIpmSolution solve_tv_matching_staircase(const TabularMDP& mdp, const Oc
         constant += 0.5 * tau;
       }
   }
+  // Caps below 1e-13 of the largest are solved as 0: a cap near the
+  // underflow range (replay targets at long horizons reach 1e-200) makes its
+  // complementarity pair unscalable. This changes the optimum by at most
+  // their sum, and the certificate's bounds are computed for the given
+  // target, so they stay exact.
+  const double negligible = 1e-13 * cap.maxCoeff();
+  for (Index c = 0; c < n; ++c)
+    if (cap[c] < negligible) cap[c] = 0.0;
 
   const staircase::BlockKernels& kernels = staircase::staircase_kernels(options.kernels);
   InteriorPoint ipm(mdp, cap, kernels);
@@ -420,7 +427,7 @@ StaircaseIpmSolution solve_tv_matching_staircase(const TabularMDP& mdp, const Oc
         m.primal_residual <= options.tolerance && m.dual_residual <= options.tolerance &&
         std::abs(m.primal - m.dual) <= 0.5 * kCertificateTolerance * std::max(1.0, std::abs(primal));
     if (nearly_optimal || k == options.max_iterations) {
-      certify_iterate(mdp, target, fallback, ipm, cap, primal, result);
+      certify_iterate(mdp, target, fallback, ipm, primal, result);
       result.solution.lp_iterations = k;
       if (result.relative_gap <= kCertificateTolerance) break;
       if (k == options.max_iterations)

@@ -54,6 +54,23 @@ TEST_CASE("the staircase IPM reaches CLP's optimum on random instances", "[stair
   }
 }
 
+TEST_CASE("the staircase IPM certifies targets with entries near underflow", "[staircase]") {
+  // Replay targets at long horizons have such entries; the certified bounds
+  // are for the target as given.
+  Problem p = random_problem(40, 12, 30, 6);
+  for (int t = 0; t < 40; ++t)
+    for (int s = 0; s < 12; ++s)
+      for (int a = 0; a < 4; ++a)
+        if (p.target(t, s, a) == 0.0) p.target(t, s, a) = (t + s + a) % 2 ? 1e-200 : 3e-17;
+  const auto exact = TvMatchingLp(p.mdp, LpAlgorithm::barrier, TvMatchingForm::capped_split)
+                         .solve(p.target, p.fallback);
+  const StaircaseIpmSolution ipm = solve_tv_matching_staircase(p.mdp, p.target, p.fallback);
+  const double tolerance = 3 * kCertificateTolerance * exact.objective;
+  CHECK(ipm.solution.objective == Approx(exact.objective).margin(tolerance));
+  CHECK(ipm.lower_bound <= exact.objective + tolerance);
+  CHECK(ipm.relative_gap <= kCertificateTolerance);
+}
+
 TEST_CASE("every instruction set's kernels reach the same certified optimum", "[staircase]") {
   const Problem p = random_problem(30, 16, 20, 5);
   const auto exact = TvMatchingLp(p.mdp, LpAlgorithm::barrier, TvMatchingForm::capped_split)
