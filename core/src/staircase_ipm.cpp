@@ -20,7 +20,8 @@ using Eigen::VectorXd;
 using Index = Eigen::Index;
 
 // The flow constraints A d = b of the occupancy polytope, with rows
-// r = t·S + s and columns c = r·A + a (a row's cells are contiguous):
+// r = t·S + s and columns c = r·A + a (a row's cells are contiguous; the
+// order of tv_matching_occupancy_column, which certify_tv_matching reads):
 //   (A d)_{t,s} = Σ_a d_t(s,a) − Σ_{s0,a0} P_{t−1}(s|s0,a0) d_{t−1}(s0,a0),
 // and the block-tridiagonal Cholesky factor of A diag(θ) Aᵀ.
 class Staircase {
@@ -176,7 +177,7 @@ class InteriorPoint {
     for (int t = 0; t < H; ++t)
       for (int s = 0; s < S; ++s)
         for (int a = 0; a < A; ++a) {
-          const Index c = (static_cast<Index>(t) * S + s) * A + a;
+          const Index c = tv_matching_occupancy_column(mdp, t, s, a);
           x_[c] = std::max(start(t, s, a) - 0.5 * cap_[c], 0.0) + margin;
         }
     u_ = 0.5 * cap_;
@@ -369,8 +370,9 @@ void certify_iterate(const TabularMDP& mdp, const Occupancy& target, const Polic
   for (int t = 0; t < H; ++t)
     for (int s = 0; s < S; ++s)
       for (int a = 0; a < A; ++a) {
-        const Index c = (static_cast<Index>(t) * S + s) * A + a;
-        const double f = 1.0 - 2.0 * std::clamp(ipm.reduced_cost(c), 0.0, 1.0);
+        const double f =
+            1.0 - 2.0 * std::clamp(ipm.reduced_cost(tv_matching_occupancy_column(mdp, t, s, a)),
+                                   0.0, 1.0);
         reward[static_cast<std::size_t>(t)](s, a) = -f;  // max_π ⟨−f, d^π⟩ = −min_π ⟨f, d^π⟩
         pairing += f * target(t, s, a);
       }
@@ -400,7 +402,7 @@ StaircaseIpmSolution solve_tv_matching_staircase(const TabularMDP& mdp, const Oc
           throw InputError(fmt::format("staircase IPM on {}: target(t={}, s={}, a={}) = {} must "
                                        "be finite and non-negative",
                                        mdp.name(), t, s, a, tau));
-        cap[(static_cast<Index>(t) * S + s) * A + a] = tau;
+        cap[tv_matching_occupancy_column(mdp, t, s, a)] = tau;
         constant += 0.5 * tau;
       }
   }
