@@ -119,6 +119,7 @@ TvMatchingSolution TvMatchingLp::certify(const LpSolution& lp, const Occupancy& 
 }
 
 double TvMatchingLp::set_target(const Occupancy& target) {
+  require_target_shape(*mdp_, target, "TV-matching LP");
   const int H = mdp_->horizon(), S = mdp_->states(), A = mdp_->actions();
   double constant = 0.0;
   for (int t = 0; t < H; ++t) {

@@ -79,6 +79,14 @@ TEST_CASE("barrier solves the capped split to the certified optimum", "[tv-match
   CHECK(certificate_holds(barrier));
 }
 
+TEST_CASE("the LP refuses a target of another shape, naming both", "[tv-matching][errors]") {
+  const TabularMDP mdp = random_mdp(3);
+  const Policy fallback = Policy::uniform(mdp.horizon(), mdp.states(), mdp.actions());
+  CHECK_THROWS_WITH(TvMatchingLp(mdp).solve(Occupancy(7, 4, 3), fallback),
+                    Catch::Contains("TV-matching LP on") &&
+                        Catch::Contains("target is 7 x 4 x 3, the instance is 7 x 5 x 3"));
+}
+
 TEST_CASE("dataset slices share storage and read their own trajectories", "[dataset]") {
   // Three trajectories of horizon 2: (0,1), (2,3), (4,5); actions 10 + state.
   const Dataset data(2, {0, 1, 2, 3, 4, 5}, {10, 11, 12, 13, 14, 15});
