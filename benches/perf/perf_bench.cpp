@@ -45,9 +45,7 @@ std::vector<Occupancy> targets(const TabularMDP& mdp, int count) {
 }
 
 Policy uniform_policy(const TabularMDP& mdp) {
-  Policy policy(mdp.horizon(), mdp.states(), mdp.actions());
-  for (int t = 0; t < mdp.horizon(); ++t) policy.at(t).setConstant(1.0 / mdp.actions());
-  return policy;
+  return Policy::uniform(mdp.horizon(), mdp.states(), mdp.actions());
 }
 
 // ---- target 2: warm re-solve vs cold solve, H = 200, S = 50, A = 4
@@ -189,11 +187,15 @@ BENCHMARK(BM_TvMatchingGrowth)
 
 // ---- target 5: the floor. Exact occupancy evaluation streams every P_t once;
 // the bytes it must touch are the kernels (CSR), the policy and the output.
+// Argument 0: H = 100, S = 200 (27 MB, inside one 32 MB L3 slice of this
+// machine's CPU); 1: H = 100, S = 4000 (0.55 GB, far beyond any cache), where
+// both passes are bounded by memory bandwidth, the floor the target names.
 struct FloorCase {
-  TabularMDP mdp = random_mdp(100, 200, 4, 20);
-  Policy policy = uniform_policy(mdp);
+  TabularMDP mdp;
+  Policy policy;
   double bytes = 0.0;
-  FloorCase() {
+  explicit FloorCase(int states)
+      : mdp(random_mdp(100, states, 4, 20)), policy(uniform_policy(mdp)) {
     double kernel_bytes = 0.0;
     for (int t = 0; t + 1 < mdp.horizon(); ++t)
       kernel_bytes += static_cast<double>(mdp.transitions(t).nonzeros() * sizeof(Successor) +
@@ -202,13 +204,17 @@ struct FloorCase {
     bytes = kernel_bytes + 2.0 * step_matrices_bytes(mdp.horizon(), mdp.states(), mdp.actions());
   }
 };
-const FloorCase& floor_case() {
-  static const FloorCase c;
-  return c;
+const FloorCase& floor_case(std::int64_t which) {
+  if (which == 0) {
+    static const FloorCase in_cache(200);
+    return in_cache;
+  }
+  static const FloorCase out_of_cache(4000);
+  return out_of_cache;
 }
 
 void BM_Occupancy(benchmark::State& state) {
-  const auto& c = floor_case();
+  const auto& c = floor_case(state.range(0));
   for (auto _ : state) {
     Occupancy d = occupancy(c.mdp, c.policy);
     benchmark::DoNotOptimize(d.at(0).data());
@@ -217,11 +223,11 @@ void BM_Occupancy(benchmark::State& state) {
       c.bytes * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["bytes"] = c.bytes;
 }
-BENCHMARK(BM_Occupancy)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_Occupancy)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
-// A plain copy of as many bytes (half read, half written), out of cache.
+// A plain copy of as many bytes (half read, half written).
 void BM_MemoryCopy(benchmark::State& state) {
-  const auto& c = floor_case();
+  const auto& c = floor_case(state.range(0));
   const auto doubles = static_cast<std::size_t>(c.bytes / 2.0 / sizeof(double));
   std::vector<double> source(doubles, 1.0), destination(doubles, 0.0);
   for (auto _ : state) {
@@ -233,7 +239,7 @@ void BM_MemoryCopy(benchmark::State& state) {
       2.0 * static_cast<double>(doubles * sizeof(double)) * static_cast<double>(state.iterations()),
       benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_MemoryCopy)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_MemoryCopy)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 // Trajectory sampling: expert steps per second. Arguments: instance (0
 // mm-lower-bound H = 32, 1 random H = 100, S = 200, A = 4), N.
@@ -242,7 +248,7 @@ void BM_SampleDataset(benchmark::State& state) {
   p.horizon = 32;
   p.n = 6400;
   const TabularMDP mdp =
-      state.range(0) == 0 ? build_mdp(mm_lower_bound(p)) : floor_case().mdp;
+      state.range(0) == 0 ? build_mdp(mm_lower_bound(p)) : floor_case(0).mdp;
   const int n = static_cast<int>(state.range(1));
   Rng rng(8);
   for (auto _ : state) {
