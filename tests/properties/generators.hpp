@@ -63,6 +63,15 @@ inline rc::Gen<double> signed_unit_interval() {
   return rc::gen::map(rc::gen::inRange(-512, 513), [](int j) { return j / 512.0; });
 }
 
+// A vector in the closed unit ball of R^d (entries on the grid j/512, then
+// scaled into the ball when its norm exceeds 1). Call inside a property.
+inline Eigen::VectorXd pick_ball_vector(int d) {
+  Eigen::VectorXd v(d);
+  for (int i = 0; i < d; ++i) v(i) = *signed_unit_interval();
+  if (const double norm = v.norm(); norm > 1.0) v /= norm;
+  return v;
+}
+
 // Integer weights in [0, 8] (or [1, 8]) normalised to a distribution; an
 // all-zero draw puts all mass on the first entry.
 inline std::vector<double> pick_distribution(int size, bool allow_zero) {

@@ -19,14 +19,6 @@ using namespace ilgap::prop;
 
 namespace {
 
-// Entries on the grid j/512, scaled into the unit ball.
-Eigen::VectorXd pick_ball_vector(int d) {
-  Eigen::VectorXd v(d);
-  for (int i = 0; i < d; ++i) v(i) = *signed_unit_interval();
-  if (const double norm = v.norm(); norm > 1.0) v /= norm;
-  return v;
-}
-
 Eigen::VectorXd pick_unit_vector(int d) {
   Eigen::VectorXd v = pick_ball_vector(d);
   while (!(v.norm() > 1e-3)) v = pick_ball_vector(d);

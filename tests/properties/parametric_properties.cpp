@@ -11,15 +11,6 @@ using namespace ilgap::prop;
 
 namespace {
 
-// A vector in the closed unit ball of R^d (entries on the grid j/512, then
-// scaled into the ball when its norm exceeds 1).
-Eigen::VectorXd pick_ball_vector(int d) {
-  Eigen::VectorXd v(d);
-  for (int i = 0; i < d; ++i) v(i) = *signed_unit_interval();
-  if (const double norm = v.norm(); norm > 1.0) v /= norm;
-  return v;
-}
-
 // Linear scorers f_θ(s, a) = <θ, φ(s, a)> with ||φ(s, a)||_2 ≤ 1 on `states`
 // states and `actions` actions: |f_θ − f_θ'| ≤ ||θ − θ'||_2, so L = 1.
 struct LinearClassification {
