@@ -187,9 +187,11 @@ BENCHMARK(BM_TvMatchingGrowth)
 
 // ---- target 5: the floor. Exact occupancy evaluation streams every P_t once;
 // the bytes it must touch are the kernels (CSR), the policy and the output.
-// Argument 0: H = 100, S = 200 (27 MB, inside one 32 MB L3 slice of this
-// machine's CPU); 1: H = 100, S = 4000 (0.55 GB, far beyond any cache), where
-// both passes are bounded by memory bandwidth, the floor the target names.
+// Argument 0: H = 100, S = 200 (27 MB: the copy runs at cache speed);
+// 1: S = 4000 (0.55 GB) and 2: S = 8000 (1.1 GB), far beyond the caches,
+// where the copy is bounded by memory bandwidth, the floor the target names.
+// At S = 4000 the scattered d_{t+1} (32 KB) stays in the 48 KB L1 data
+// cache; at S = 8000 (64 KB) it does not.
 struct FloorCase {
   TabularMDP mdp;
   Policy policy;
@@ -209,8 +211,12 @@ const FloorCase& floor_case(std::int64_t which) {
     static const FloorCase in_cache(200);
     return in_cache;
   }
-  static const FloorCase out_of_cache(4000);
-  return out_of_cache;
+  if (which == 1) {
+    static const FloorCase state_in_l1(4000);
+    return state_in_l1;
+  }
+  static const FloorCase state_beyond_l1(8000);
+  return state_beyond_l1;
 }
 
 void BM_Occupancy(benchmark::State& state) {
@@ -223,7 +229,7 @@ void BM_Occupancy(benchmark::State& state) {
       c.bytes * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["bytes"] = c.bytes;
 }
-BENCHMARK(BM_Occupancy)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_Occupancy)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 // A plain copy of as many bytes (half read, half written).
 void BM_MemoryCopy(benchmark::State& state) {
@@ -239,7 +245,7 @@ void BM_MemoryCopy(benchmark::State& state) {
       2.0 * static_cast<double>(doubles * sizeof(double)) * static_cast<double>(state.iterations()),
       benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_MemoryCopy)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_MemoryCopy)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 // Trajectory sampling: expert steps per second. Arguments: instance (0
 // mm-lower-bound H = 32, 1 random H = 100, S = 200, A = 4), N.

@@ -1,5 +1,7 @@
 #include "ilgap/occupancy.hpp"
 
+#include <cstdint>
+
 namespace ilgap {
 
 Policy Policy::deterministic(int horizon, int states, int actions,
@@ -31,16 +33,28 @@ namespace {
 // successors in storage order: the order of the floating-point sums that every
 // recorded result was computed in. One contiguous pass over the CSR arrays,
 // each row's end read once and reused as the next row's start.
+//
+// A kernel larger than the caches is read from memory faster than the
+// hardware prefetcher alone brings it: as a row starts, the lines up to
+// kPrefetchBytes beyond its end are requested, non-temporally, so that they
+// displace little of d_{t+1}. Prefetches change no result.
+constexpr std::uintptr_t kPrefetchBytes = 4096, kCacheLine = 64;
+
 template <class Mass>
 void push_forward(const TransitionKernel& kernel, int states, int actions, Mass&& mass,
                   double* next) {
   const Successor* entries = kernel.entries().data();
   const std::size_t* row_end = kernel.row_offsets().data() + 1;
   const Successor* succ = entries;
+  // The next line to request; each line of the entries is requested once.
+  std::uintptr_t ahead = reinterpret_cast<std::uintptr_t>(entries) + kPrefetchBytes;
   for (int s = 0; s < states; ++s)
     for (int a = 0; a < actions; ++a, ++row_end) {
       const double m = mass(s, a);
       const Successor* end = entries + *row_end;
+      for (const auto stop = reinterpret_cast<std::uintptr_t>(end) + kPrefetchBytes;
+           ahead < stop; ahead += kCacheLine)
+        __builtin_prefetch(reinterpret_cast<const void*>(ahead), 0, 0);
       if (m != 0.0)
 #pragma GCC unroll 2
         for (; succ != end; ++succ) next[succ->state] += m * succ->probability;
