@@ -173,7 +173,7 @@ MeanEstimate mean_with_ci(const std::vector<double>& values, double level) {
   const double sd = values.size() > 1 ? std::sqrt(squares / (n - 1.0)) : 0.0;
   const double z = boost::math::quantile(boost::math::normal(), (1.0 + level) / 2.0);
   const double half_width = z * sd / std::sqrt(n);
-  return {mean, {mean - half_width, mean + half_width}};
+  return {mean, sd, {mean - half_width, mean + half_width}};
 }
 
 }  // namespace ilgap

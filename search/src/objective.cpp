@@ -6,6 +6,7 @@
 #include <exception>
 #include <thread>
 
+#include "ilgap/fit.hpp"
 #include "ilgap/rates.hpp"
 #include "ilgap/rng.hpp"
 #include "ilgap/search.hpp"
@@ -45,20 +46,14 @@ PointValue evaluate_point(const SearchProblem& problem, std::span<const double> 
   for (const auto& error : errors)
     if (error) std::rethrow_exception(error);
 
-  const double trials = static_cast<double>(problem.trials);
-  double sum = 0.0;
-  for (const double g : gaps) sum += g;
-  const double mean = sum / trials;
-  double squares = 0.0;
-  for (const double g : gaps) squares += (g - mean) * (g - mean);
+  const MeanEstimate gap = mean_with_ci(gaps);
   const double rate =
       rate_value(estimator_rate(problem.estimator), mdp.states(), problem.horizon, problem.n);
   PointValue value;
   value.theta.assign(theta.begin(), theta.end());
-  value.mean_gap = mean;
-  value.normalised_gap = mean / rate;
-  value.standard_error =
-      problem.trials > 1 ? std::sqrt(squares / (trials - 1.0) / trials) / rate : 0.0;
+  value.mean_gap = gap.mean;
+  value.normalised_gap = gap.mean / rate;
+  value.standard_error = gap.sd / std::sqrt(static_cast<double>(problem.trials)) / rate;
   return value;
 }
 

@@ -228,6 +228,8 @@ TEST_CASE("mean_with_ci is mean ± z sd/√n", "[bounds]") {
   const MeanEstimate m = mean_with_ci({1, 2, 3, 4, 5});
   const double half = 1.959963984540054 * std::sqrt(2.5) / std::sqrt(5.0);
   CHECK(m.mean == Approx(3.0));
+  CHECK(m.sd == Approx(std::sqrt(2.5)).epsilon(1e-15));
+  CHECK(mean_with_ci({7.0}).sd == 0.0);
   CHECK(m.ci.lower == Approx(3.0 - half).epsilon(1e-12));
   CHECK(m.ci.upper == Approx(3.0 + half).epsilon(1e-12));
   // 90%: z = 1.6448536269514722.

@@ -95,16 +95,6 @@ Prefix scan_prefix(const fs::path& path, const std::string& header, std::size_t 
   return prefix;
 }
 
-double stddev(const std::vector<double>& v) {
-  if (v.size() < 2) return 0;
-  double mean = 0;
-  for (const double x : v) mean += x;
-  mean /= static_cast<double>(v.size());
-  double ss = 0;
-  for (const double x : v) ss += (x - mean) * (x - mean);
-  return std::sqrt(ss / static_cast<double>(v.size() - 1));
-}
-
 // summary.json from trials.csv (so that a resumed run summarises every trial,
 // not only its own) and the experts' returns.
 json summarise(const std::vector<WalkerGridCell>& cells, const std::vector<walkers::ReturnStats>& experts,
@@ -144,7 +134,7 @@ json summarise(const std::vector<WalkerGridCell>& cells, const std::vector<walke
         const auto& values = returns[{cell.env, cell.variant}][est][n];
         if (values.empty()) continue;
         const MeanEstimate m = mean_with_ci(values);
-        by_n.push_back({{"n", n}, {"mean", m.mean}, {"std", stddev(values)},
+        by_n.push_back({{"n", n}, {"mean", m.mean}, {"std", m.sd},
                         {"ci95", {m.ci.lower, m.ci.upper}}, {"seeds", values.size()}});
       }
       entry["returns"][est] = by_n;

@@ -38,9 +38,11 @@ struct ExponentFit {
 ExponentFit fit_exponents(const std::vector<CellSamples>& cells, int bootstrap_replicates,
                           std::uint64_t seed, double level = 0.95);
 
-// Mean and a normal-approximation confidence interval of one cell's samples.
+// Mean, sample standard deviation (n − 1; 0 for one value) and a
+// normal-approximation confidence interval of one cell's samples.
 struct MeanEstimate {
   double mean = 0;
+  double sd = 0;
   Interval ci;
 };
 MeanEstimate mean_with_ci(const std::vector<double>& values, double level = 0.95);
