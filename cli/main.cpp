@@ -1,5 +1,5 @@
 // ilgap: git-style command line. Exit codes: 0 success, 2 bad input or usage,
-// 3 solver failure.
+// 3 solver failure, 4 I/O failure.
 #include <iostream>
 #include <string>
 
@@ -69,6 +69,9 @@ int main(int argc, char** argv) {
   } catch (const ilgap::SolverError& e) {
     std::cerr << "ilgap: solver error: " << e.what() << '\n';
     return 3;
+  } catch (const ilgap::IoError& e) {
+    std::cerr << "ilgap: I/O error: " << e.what() << '\n';
+    return 4;
   }
   return 0;
 }

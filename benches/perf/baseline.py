@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """NumPy + SciPy (HiGHS) baseline for ilgap's tabular estimators.
 
-The same mathematics as ilgap (DESIGN.md): BC, empirical TV moment matching
+The same mathematics as ilgap (docs/conventions.md): BC, empirical TV moment matching
 (MM) and replay estimation (RE, Algorithm 1 with the tabular oracle, N_rep = oo,
 second term over D2), the TV-matching LP written exactly as
 core/include/ilgap/tv_matching.hpp writes it (occupancy d >= 0, slacks w >= 0,

@@ -14,7 +14,7 @@ Occupancy sum(Occupancy a, const Occupancy& b) {
   return a;
 }
 
-// Algorithm 1 with the tabular oracle (eq. tabular); DESIGN.md fixes the split.
+// Algorithm 1 with the tabular oracle (eq. tabular); docs/conventions.md fixes the split.
 Occupancy replay_target(const TabularMDP& mdp, const Dataset& data,
                         const EstimatorOptions& options, Policy& bc_on_d1) {
   const int n1 = split_size(data.size(), options.split);

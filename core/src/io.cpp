@@ -26,7 +26,7 @@ namespace {
 
 using nlohmann::json;
 
-// Top-level fields of the instance format, in the order DESIGN.md lists them
+// Top-level fields of the instance format, in the order docs/formats.md lists them
 // (and write_instance writes them). All but `parameters` are required.
 const std::initializer_list<std::string_view> kInstanceFields = {
     "name",        "horizon", "states", "actions",   "initial",
@@ -138,7 +138,7 @@ void write_pretty(const json& value, int indent, std::string& out) {
   }
 }
 
-// The top level in DESIGN.md's field order (json objects sort their keys).
+// The top level in the field order of docs/formats.md (json objects sort their keys).
 std::string instance_text(const json& document) {
   std::string out = "{\n";
   bool first = true;

@@ -10,7 +10,7 @@
 namespace ilgap {
 namespace {
 
-// Probabilities in a row may differ from 1 by this much (DESIGN.md).
+// Probabilities in a row may differ from 1 by this much (docs/formats.md).
 constexpr double kRowTolerance = 1e-9;
 // Refuse instances whose policy/occupancy tables alone exceed this.
 constexpr double kMaxTableBytes = 8.0 * 1024 * 1024 * 1024;

@@ -131,7 +131,7 @@ TEST_CASE("BC upper bound: mean gap over seeded datasets <= min(H, S H^2 / (e N)
   });
 }
 
-// Tabular BC (eq. bc with the 0-1 loss; DESIGN.md "BC"): at every (t, s) seen in
+// Tabular BC (eq. bc with the 0-1 loss; docs/conventions.md, "BC"): at every (t, s) seen in
 // D, π^BC_t(·|s) is one-hot on a minimiser of the empirical 0-1 loss (the most
 // frequent action, ties to the smallest; for expert data, the expert's action);
 // at unseen (t, s) it is the fallback: uniform over the A actions by default

@@ -39,7 +39,7 @@ TEST_CASE("occupancy: each d_t of a policy is a distribution", "[property][occup
   });
 }
 
-// eq. altobj solved over the occupancy polytope (Remark 1, DESIGN.md "MM"):
+// eq. altobj solved over the occupancy polytope (Remark 1, docs/conventions.md, "MM"):
 // every point of the polytope is the occupancy of the policy read off it,
 // π_t(a|s) = d_t(s,a)/d_t(s). Points are generated as convex combinations of
 // two policies' occupancies (the polytope is convex, and a mixture is in
@@ -187,7 +187,7 @@ TEST_CASE("eq. t: prefix-weighted and residual empirical terms sum to the empiri
   });
 }
 
-// eq. t's prefix weights are inclusive (DESIGN.md): P_t = Π_{t' ≤ t} M(s_{t'}, t'),
+// eq. t's prefix weights are inclusive (docs/conventions.md): P_t = Π_{t' ≤ t} M(s_{t'}, t'),
 // so P_0 = M(s_0, 0), not 1. prefix_weights equals the literal product
 // (relative 1e-14; the library keeps the product as mantissa · 2^exponent).
 TEST_CASE("eq. t: prefix weights are inclusive, P_t = prod_{t' <= t} M(s_t', t')",

@@ -1,7 +1,7 @@
 // Replay estimation: eq. MD, Lemma B1, the tabular oracle (eq. tabular), the
 // finite-N_rep replay term, eq. simpl and exact recovery under full coverage.
 //
-// Conventions (DESIGN.md): J_f(π) = Σ_t E_π[f_t(s_t, a_t)] without the paper's
+// Conventions (docs/conventions.md): J_f(π) = Σ_t E_π[f_t(s_t, a_t)] without the paper's
 // 1/H, Ê(f) = Σ_t Σ_{s,a} f_t(s,a) τ_t(s,a) for the replay target τ, prefix
 // weights inclusive, P_t = Π_{t' ≤ t} M(s_{t'}, t').
 #include <rapidcheck/catch.h>

@@ -1,4 +1,4 @@
-// Reproducibility (DESIGN.md "Randomness"): the same seed gives the same
+// Reproducibility (docs/conventions.md, "Randomness"): the same seed gives the same
 // dataset, and a sweep writes the same trials.csv for 1 and 2 threads.
 #include <atomic>
 #include <cmath>
@@ -174,7 +174,7 @@ TEST_CASE("reproducibility: the same seed gives the same dataset, and different 
   });
 }
 
-// Reproducibility, sweeps (DESIGN.md "Randomness": bit-identical for any thread
+// Reproducibility, sweeps (docs/conventions.md, "Randomness": bit-identical for any thread
 // count): ilgap::run_sweep on a small random configuration (parse_sweep_config
 // of a generated JSON document) writes byte-identical trials.csv and
 // failures.csv with 1 and with 2 threads, into two fresh temporary directories.

@@ -81,7 +81,7 @@ TEST_CASE("TV: sup over ||f||_inf <= 1 of E_P f - E_Q f equals ||P - Q||_1 (LP a
     });
 }
 
-// The DESIGN.md convention behind "worst-case gap = Σ_t TV": for rewards in
+// The convention (docs/conventions.md) behind "worst-case gap = Σ_t TV": for rewards in
 // [0, 1] (not [−1, 1]) and P, Q of equal mass, sup_f E_P f − E_Q f = TV(P, Q).
 TEST_CASE("TV: sup over f in [0,1] of E_P f - E_Q f equals TV(P, Q) for distributions",
           "[property][tv][lp]") {

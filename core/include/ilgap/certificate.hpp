@@ -1,5 +1,5 @@
 #pragma once
-// The certificate of a TV-matching LP solution (DESIGN.md: "every LP solution
+// The certificate of a TV-matching LP solution (docs/conventions.md: "every LP solution
 // is certified"), as a free function on a given primal vector, so that a
 // solution can be checked - or a corrupted one shown to fail - apart from the
 // solver. TvMatchingLp::solve applies the same check to every solve.

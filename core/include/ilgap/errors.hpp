@@ -1,5 +1,6 @@
 #pragma once
-// Error types. The CLI maps InputError to exit code 2 and SolverError to 3.
+// Error types. The CLI maps InputError to exit code 2, SolverError to 3 and
+// IoError to 4 (docs/errors.md).
 
 #include <stdexcept>
 #include <string>
@@ -14,6 +15,12 @@ struct InputError : std::runtime_error {
 
 // A solver returned a non-optimal status or its solution failed certification.
 struct SolverError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The input was fine but the system failed us: a full disk, a file that cannot
+// be written or renamed, a plotting program that fails. The message names the path.
+struct IoError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 

@@ -1,5 +1,5 @@
 #pragma once
-// Instance JSON and dataset CSV in the DESIGN.md formats, and atomic file writes.
+// Instance JSON and dataset CSV in the formats of docs/formats.md, and atomic file writes.
 
 #include <filesystem>
 #include <string>

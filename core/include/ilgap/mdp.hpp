@@ -23,7 +23,7 @@ struct RewardEntry {
   double reward = 0.0;
 };
 
-// The instance exactly as the JSON format spells it (DESIGN.md): each of
+// The instance exactly as the JSON format spells it (docs/formats.md): each of
 // `transitions`, `rewards` and `expert` holds either one list used at every
 // step or one list per step. Nothing here is validated; build_mdp does that.
 struct InstanceSpec {

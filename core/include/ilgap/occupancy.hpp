@@ -65,7 +65,7 @@ double value(const TabularMDP& mdp, const Policy& policy);
 
 // TV(p, q) = ½ ‖p − q‖₁ over one step's state-action table.
 double total_variation(const Eigen::MatrixXd& p, const Eigen::MatrixXd& q);
-// Σ_t TV(p_t, q_t), the DESIGN.md convention for moment-matching objectives.
+// Σ_t TV(p_t, q_t), the convention (docs/conventions.md) for moment-matching objectives.
 double summed_total_variation(const Occupancy& p, const Occupancy& q);
 
 // Optimal policy and value for an arbitrary reward r_t(s,a) (H matrices S x A),
