@@ -217,17 +217,16 @@ struct TheoremMainOptions {
 void run_theorem_main(const TheoremMainOptions& o) {
   const TabularMDP mdp = read_instance(o.instance);
   const Dataset data = read_dataset(o.data, mdp);
-  // As core/src/estimate.cpp: the tabular oracle (eq. tabular) and BC on D1.
-  const int n1 = split_size(data.size(), o.split);
-  const Dataset d1 = data.slice(0, n1);
-  const Membership membership = tabular_membership(mdp, d1);
-  const Policy bc = behavioural_cloning(mdp, d1, BcFallback{});
+  EstimatorOptions options;
+  options.split = o.split;
+  const ReplayEstimate re = replay_estimate(mdp, data, options);
+  const int n1 = re.d1_size;
   TheoremMainParameters parameters;
   parameters.n = data.size();
   parameters.replay_rollouts = o.replay_rollouts;
   parameters.log_fmax = o.log_fmax.value_or(static_cast<double>(mdp.states()));
   parameters.delta = o.delta;
-  const TheoremMainTerms terms = theorem_main_terms(mdp, membership, bc, parameters);
+  const TheoremMainTerms terms = theorem_main_terms(mdp, re.membership, re.bc, parameters);
   const double re_bound = re_tabular_bound(mdp.states(), mdp.horizon(), data.size(), o.delta);
   const double missing = expected_missing_mass(mdp, n1);
   nlohmann::json out = {{"instance", mdp.name()},

@@ -26,7 +26,7 @@ void require_shapes(const TabularMDP& mdp, const Policy& policy) {
         policy.states(), policy.actions(), mdp.horizon(), mdp.states(), mdp.actions()));
 }
 
-// Σ_t Σ_s d^E_t(s) · weight(s, t) under the expert's exact state marginals.
+// Σ_t Σ_s d^E_t(s) · weight(t, s) under the expert's exact state marginals.
 template <class Weight>
 double expert_expectation(const TabularMDP& mdp, Weight weight) {
   const Occupancy expert = occupancy(mdp, expert_policy(mdp));
@@ -34,7 +34,7 @@ double expert_expectation(const TabularMDP& mdp, Weight weight) {
   for (int t = 0; t < mdp.horizon(); ++t) {
     const Eigen::VectorXd marginal = expert.state_marginal(t);
     for (int s = 0; s < mdp.states(); ++s)
-      if (marginal(s) > 0.0) total += marginal(s) * weight(s, t);
+      if (marginal(s) > 0.0) total += marginal(s) * weight(t, s);
   }
   return total;
 }
@@ -54,12 +54,12 @@ double union_log_factor(double log_fmax, int horizon, double delta) {
 double lemma_b1_bound(const TabularMDP& mdp, const Membership& membership, const Policy& bc) {
   require_shapes(mdp, membership);
   require_shapes(mdp, bc);
-  const double sum = expert_expectation(mdp, [&](int s, int t) {
+  const double sum = expert_expectation(mdp, [&](int t, int s) {
     const int expert_action = mdp.expert_action(t, s);
     double l1 = 0.0;
     for (int a = 0; a < mdp.actions(); ++a)
       l1 += std::abs((a == expert_action ? 1.0 : 0.0) - bc(t, s, a));
-    return membership(s, t) * 0.5 * l1;
+    return membership.at(t, s) * 0.5 * l1;
   });
   return mdp.horizon() * sum;
 }
@@ -67,7 +67,7 @@ double lemma_b1_bound(const TabularMDP& mdp, const Membership& membership, const
 // The coverage sum of L2: Σ_t E_E[1 − M(s_t, t)].
 double expected_non_membership(const TabularMDP& mdp, const Membership& membership) {
   require_shapes(mdp, membership);
-  return expert_expectation(mdp, [&](int s, int t) { return 1.0 - membership(s, t); });
+  return expert_expectation(mdp, [&](int t, int s) { return 1.0 - membership.at(t, s); });
 }
 
 // Theorem main (N_rep = ∞) and Theorem main-general (its L3 for finite N_rep).

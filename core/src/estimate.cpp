@@ -14,23 +14,6 @@ Occupancy sum(Occupancy a, const Occupancy& b) {
   return a;
 }
 
-// Algorithm 1 with the tabular oracle (eq. tabular); docs/conventions.md fixes the split.
-Occupancy replay_target(const TabularMDP& mdp, const Dataset& data,
-                        const EstimatorOptions& options, Policy& bc_on_d1) {
-  const int n1 = split_size(data.size(), options.split);
-  const Dataset d1 = data.slice(0, n1);
-  const Membership m = tabular_membership(mdp, d1);
-  bc_on_d1 = behavioural_cloning(mdp, d1, options.fallback);
-  Occupancy replayed = [&] {
-    if (options.replay_rollouts == 0) return replay_term_exact(mdp, bc_on_d1, m);
-    Rng rng(options.replay_seed);
-    return replay_term_sampled(mdp, bc_on_d1, m, options.replay_rollouts, rng);
-  }();
-  const Dataset second =
-      options.second_term == SecondTerm::all ? data : data.slice(n1, data.size());
-  return sum(std::move(replayed), empirical_residual_term(mdp, m, second));
-}
-
 }  // namespace
 
 std::string to_string(Algorithm algorithm) {
@@ -54,6 +37,23 @@ int split_size(int n, double split) {
   if (!(split > 0.0 && split < 1.0))
     throw InputError(fmt::format("split: {} is not in (0, 1)", split));
   return std::clamp(static_cast<int>(std::floor(split * n)), 1, n - 1);
+}
+
+ReplayEstimate replay_estimate(const TabularMDP& mdp, const Dataset& data,
+                               const EstimatorOptions& options) {
+  const int n1 = split_size(data.size(), options.split);
+  const Dataset d1 = data.slice(0, n1);
+  ReplayEstimate re{n1, tabular_membership(mdp, d1), behavioural_cloning(mdp, d1, options.fallback),
+                    Occupancy{}};
+  Occupancy replayed = [&] {
+    if (options.replay_rollouts == 0) return replay_term_exact(mdp, re.bc, re.membership);
+    Rng rng(options.replay_seed);
+    return replay_term_sampled(mdp, re.bc, re.membership, options.replay_rollouts, rng);
+  }();
+  const Dataset second =
+      options.second_term == SecondTerm::all ? data : data.slice(n1, data.size());
+  re.target = sum(std::move(replayed), empirical_residual_term(mdp, re.membership, second));
+  return re;
 }
 
 ExpertReference expert_reference(const TabularMDP& mdp) {
@@ -85,7 +85,9 @@ Estimate estimate(Algorithm algorithm, const TabularMDP& mdp, const ExpertRefere
       fallback = behavioural_cloning(mdp, data, options.fallback);
       target = empirical_occupancy(mdp, data);
     } else {
-      target = replay_target(mdp, data, options, fallback);
+      ReplayEstimate re = replay_estimate(mdp, data, options);
+      fallback = std::move(re.bc);
+      target = std::move(re.target);
     }
     TvMatchingSolution solution = solve(target, fallback);
     result.policy = std::move(solution.policy);

@@ -109,7 +109,7 @@ Membership margin_membership(const LinearMDP& mdp, const std::vector<Eigen::Vect
         thresholds.size() == 1 ? thresholds[0] : thresholds[static_cast<std::size_t>(t)];
     for (int s = 0; s < mdp.good_states(); ++s) {
       const double margin = linear_margin(mdp, t, s, theta);
-      m(s, t) = margin > 0.0 && margin >= threshold ? 1.0 : 0.0;
+      m.at(t, s) = margin > 0.0 && margin >= threshold ? 1.0 : 0.0;
     }
   }
   return m;

@@ -67,8 +67,8 @@ LinearOutcome run_linear_estimators(const LinearMDP& mdp, const Occupancy& exper
   for (int t = 0; t < H; ++t)
     for (int s = 0; s < mdp.good_states(); ++s) {
       const double expert_mass = expert_occupancy.at(t).row(s).sum();
-      out.re_unmasked += expert_mass * (1.0 - m(s, t)) / H;
-      if (m(s, t) > 0.0 && out.bc_d1.policy(t, s, mdp.expert_action(t, s)) < 1.0)
+      out.re_unmasked += expert_mass * (1.0 - m.at(t, s)) / H;
+      if (m.at(t, s) > 0.0 && out.bc_d1.policy(t, s, mdp.expert_action(t, s)) < 1.0)
         out.re_agreement_violations += expert_mass;
     }
   const Dataset second = options.second_term == SecondTerm::all ? data : data.slice(n1, data.size());

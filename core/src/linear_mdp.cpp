@@ -163,7 +163,7 @@ Policy linear_expert_policy(const LinearMDP& mdp) {
 
 namespace {
 
-// The forward pass of linear_mdp.hpp; `weight(s, t)` multiplies the mass at s.
+// The forward pass of linear_mdp.hpp; `weight(t, s)` multiplies the mass at s.
 template <class Weight>
 Occupancy weighted_forward(const LinearMDP& mdp, const Policy& policy, Weight weight) {
   const int H = mdp.horizon(), S = mdp.good_states(), A = mdp.actions();
@@ -171,7 +171,7 @@ Occupancy weighted_forward(const LinearMDP& mdp, const Policy& policy, Weight we
   Eigen::VectorXd carried = mdp.initial();
   for (int t = 0; t < H; ++t) {
     for (int s = 0; s < mdp.states(); ++s)
-      term.at(t).row(s) = policy.at(t).row(s) * (carried(s) * weight(s, t));
+      term.at(t).row(s) = policy.at(t).row(s) * (carried(s) * weight(t, s));
     if (t + 1 == H) break;
     if (mdp.dynamics() == LinearDynamics::redraw) {
       carried = mdp.initial() * term.at(t).sum();
@@ -197,7 +197,7 @@ Occupancy linear_occupancy(const LinearMDP& mdp, const Policy& policy) {
 }
 
 Occupancy linear_replay_term(const LinearMDP& mdp, const Policy& policy, const Membership& m) {
-  return weighted_forward(mdp, policy, [&](int s, int t) { return m(s, t); });
+  return weighted_forward(mdp, policy, [&](int t, int s) { return m.at(t, s); });
 }
 
 double linear_expected_reward(const LinearMDP& mdp, const Occupancy& d) {

@@ -27,7 +27,7 @@ Occupancy prefix_weighted_visits(int states, int actions, const Membership& m, c
 Membership tabular_membership(const TabularMDP& mdp, const Dataset& d1) {
   Membership m(mdp.horizon(), mdp.states());
   for (int i = 0; i < d1.size(); ++i)
-    for (int t = 0; t < d1.horizon(); ++t) m(d1.state(i, t), t) = 1.0;
+    for (int t = 0; t < d1.horizon(); ++t) m.at(t, d1.state(i, t)) = 1.0;
   return m;
 }
 
@@ -48,7 +48,7 @@ std::vector<double> prefix_weights(const Membership& m, const Dataset& data, int
   double mantissa = 1.0;
   long exponent = 0;  // Σ of at most H frexp exponents of [0, 1] factors: fits easily
   for (int t = 0; t < data.horizon(); ++t) {
-    const double factor = m(data.state(trajectory, t), t);  // inclusive: P_t includes M(s_t, t)
+    const double factor = m.at(t, data.state(trajectory, t));  // inclusive: P_t includes M(t, s_t)
     if (t > 0 && factor == 1.0) {
       weights[static_cast<std::size_t>(t)] = weights[static_cast<std::size_t>(t) - 1];
       continue;
@@ -66,13 +66,13 @@ std::vector<double> prefix_weights(const Membership& m, const Dataset& data, int
 }
 
 // Algorithm 1, lines 4-6 with N_rep = ∞: q_t is the BC mass still carrying
-// prefix weight; at each step it is weighted by M(s, t) and pushed through P_t.
+// prefix weight; at each step it is weighted by M(t, s) and pushed through P_t.
 Occupancy replay_term_exact(const TabularMDP& mdp, const Policy& bc, const Membership& m) {
   Occupancy term(mdp.horizon(), mdp.states(), mdp.actions());
   Eigen::VectorXd carried = mdp.initial();
   for (int t = 0; t < mdp.horizon(); ++t) {
     Eigen::VectorXd weighted = carried;
-    for (int s = 0; s < mdp.states(); ++s) weighted(s) *= m(s, t);
+    for (int s = 0; s < mdp.states(); ++s) weighted(s) *= m.at(t, s);
     term.at(t) = bc.at(t).array().colwise() * weighted.array();
     if (t + 1 < mdp.horizon()) carried = propagate(mdp.transitions(t), term.at(t));
   }

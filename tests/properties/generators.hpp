@@ -162,7 +162,7 @@ inline rc::Gen<Membership> soft_membership(int horizon, int states) {
   return rc::gen::exec([=] {
     Membership m(horizon, states);
     for (int t = 0; t < horizon; ++t)
-      for (int s = 0; s < states; ++s) m(s, t) = *unit_interval();
+      for (int s = 0; s < states; ++s) m.at(t, s) = *unit_interval();
     return m;
   });
 }
@@ -355,10 +355,10 @@ inline void showValue(const Policy& policy, std::ostream& os) {
 }
 
 inline void showValue(const Membership& m, std::ostream& os) {
-  os << "{M(s,t), one [..] per t:";
+  os << "{M(t,s), one [..] per t:";
   for (int t = 0; t < m.horizon(); ++t) {
     os << " [";
-    for (int s = 0; s < m.states(); ++s) os << (s ? "," : "") << fmt::format("{:.6g}", m(s, t));
+    for (int s = 0; s < m.states(); ++s) os << (s ? "," : "") << fmt::format("{:.6g}", m.at(t, s));
     os << ']';
   }
   os << '}';

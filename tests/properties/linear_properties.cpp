@@ -75,7 +75,7 @@ TEST_CASE("memdef lemma on linear MDPs: M(s,t) = 1 implies pi^BC_t(s) = pi^E_t(s
     const Policy bc = classifier_policy(mdp, estimates);
     for (int t = 0; t < mdp.horizon(); ++t)
       for (int s = 0; s < mdp.states(); ++s) {
-        if (m(s, t) == 0.0) continue;
+        if (m.at(t, s) == 0.0) continue;
         RC_LOG() << "t " << t << ", s " << s << ", margin "
                  << linear_margin(mdp, t, s, estimates[static_cast<std::size_t>(t)]) << "\n";
         RC_ASSERT(bc(t, s, mdp.expert_action(t, s)) == 1.0);
@@ -156,7 +156,7 @@ TEST_CASE("linear forward passes equal occupancy() and replay_term_exact() on th
                 1e-14);
     Membership m(mdp.horizon(), mdp.states());
     for (int t = 0; t < mdp.horizon(); ++t)
-      for (int s = 0; s < mdp.states(); ++s) m(s, t) = *unit_interval();
+      for (int s = 0; s < mdp.states(); ++s) m.at(t, s) = *unit_interval();
     ILGAP_RC_LE(max_difference(linear_replay_term(mdp, policy, m),
                                replay_term_exact(tabular, policy, m)),
                 0.0, 1e-14);

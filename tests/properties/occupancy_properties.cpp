@@ -143,7 +143,7 @@ TEST_CASE("eq. t: the prefix-weighted part by forward pass equals trajectory enu
       double prefix = 1.0;
       for (int t = 0; t < H; ++t) {
         const auto k = static_cast<std::size_t>(t);
-        prefix *= m(tau.states[k], t);
+        prefix *= m.at(t, tau.states[k]);
         const double value_g = g.at(t)(tau.states[k], tau.actions[k]);
         part_i[k] += tau.probability * value_g * prefix;
         part_ii[k] += tau.probability * value_g * (1.0 - prefix);
@@ -202,7 +202,7 @@ TEST_CASE("eq. t: prefix weights are inclusive, P_t = prod_{t' <= t} M(s_t', t')
       RC_ASSERT(p.size() == static_cast<std::size_t>(H));
       double literal = 1.0;
       for (int t = 0; t < H; ++t) {
-        literal *= m(d.data.state(i, t), t);
+        literal *= m.at(t, d.data.state(i, t));
         RC_LOG() << "trajectory " << i << ", t = " << t << "\n";
         ILGAP_RC_NEAR(p[static_cast<std::size_t>(t)], literal, 1e-14 * literal);
       }
@@ -222,7 +222,7 @@ TEST_CASE("eq. t: prefix weights of 0/1 and dyadic factors equal the exact produ
     const auto factors = *rc::gen::container<std::vector<double>>(
         static_cast<std::size_t>(H), rc::gen::element(0.0, 0.5, 0.75, 1.0, 1.0, 1.0));
     Membership m(H, 1);
-    for (int t = 0; t < H; ++t) m(0, t) = factors[static_cast<std::size_t>(t)];
+    for (int t = 0; t < H; ++t) m.at(t, 0) = factors[static_cast<std::size_t>(t)];
     const Dataset data(H, std::vector<int>(static_cast<std::size_t>(H), 0),
                        std::vector<int>(static_cast<std::size_t>(H), 0));
     const auto p = prefix_weights(m, data, 0);

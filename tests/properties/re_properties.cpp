@@ -138,8 +138,8 @@ TEST_CASE("Lemma B1: |J_f^(1)(pi^E) - E[E^(1)(f)|D1]| <= H sum_h E_E[M(s_h,h) TV
     for (int h = 0; h < H; ++h) {
       for (int s = 0; s < S; ++s) {
         const double tv = expert_tv(mdp, bc, h, s);
-        paper += H * d_expert.state_marginal(h)(s) * m(s, h) * tv;
-        cascading += (H - h) * carried(s) * m(s, h) * tv;
+        paper += H * d_expert.state_marginal(h)(s) * m.at(h, s) * tv;
+        cascading += (H - h) * carried(s) * m.at(h, s) * tv;
       }
       if (h + 1 < H) carried = propagate(mdp.transitions(h), with_expert.at(h));
     }
@@ -167,8 +167,8 @@ TEST_CASE("eq. tabular: M(s,t) = 1 implies pi^BC_t(s) = pi^E_t(s), so the N_rep 
     const Policy expert = expert_policy(mdp);
     for (int t = 0; t < mdp.horizon(); ++t)
       for (int s = 0; s < mdp.states(); ++s) {
-        RC_ASSERT(m(s, t) == 0.0 || m(s, t) == 1.0);
-        if (m(s, t) == 1.0) RC_ASSERT(bc.at(t).row(s) == expert.at(t).row(s));
+        RC_ASSERT(m.at(t, s) == 0.0 || m.at(t, s) == 1.0);
+        if (m.at(t, s) == 1.0) RC_ASSERT(bc.at(t).row(s) == expert.at(t).row(s));
       }
     // Bitwise: the forward passes do the same arithmetic.
     RC_ASSERT(replay_term_exact(mdp, bc, m) == replay_term_exact(mdp, expert, m));
@@ -224,7 +224,7 @@ TEST_CASE("eq. simpl: 1 - prod x_i <= sum (1 - x_i) on [0,1]", "[property][re][s
     const Occupancy d = occupancy(mdp, expert_policy(mdp));
     double missing = 0.0;  // Σ_{t' ≤ t} E_E[1 − M(s_{t'}, t')]
     for (int t = 0; t < mdp.horizon(); ++t) {
-      for (int s = 0; s < mdp.states(); ++s) missing += d.state_marginal(t)(s) * (1.0 - m(s, t));
+      for (int s = 0; s < mdp.states(); ++s) missing += d.state_marginal(t)(s) * (1.0 - m.at(t, s));
       ILGAP_RC_LE(1.0 - weighted.at(t).sum(), missing, 1e-12);
     }
   });

@@ -104,7 +104,7 @@ TEST_CASE("Theorem main, tabular instantiation: L1 = 0 and gap <= 2 sum_t TV(C_t
     double non_membership = 0.0;
     for (int t = 0; t < H; ++t)
       for (int s = 0; s < S; ++s)
-        non_membership += expert.occupancy.state_marginal(t)(s) * (1.0 - m(s, t));
+        non_membership += expert.occupancy.state_marginal(t)(s) * (1.0 - m.at(t, s));
     ILGAP_RC_NEAR(terms.non_membership, non_membership, 1e-12);
     ILGAP_RC_NEAR(expected_non_membership(mdp, m), non_membership, 1e-12);
   });

@@ -392,7 +392,7 @@ TEST_CASE("Theorem main's terms at hand-computable oracles", "[bounds]") {
   for (int t = 0; t < H; ++t) uniform.at(t).setConstant(1.0 / 3.0);
   Membership everywhere(H, 4);
   for (int t = 0; t < H; ++t)
-    for (int s = 0; s < 4; ++s) everywhere(s, t) = 1.0;
+    for (int s = 0; s < 4; ++s) everywhere.at(t, s) = 1.0;
   const Membership nowhere(H, 4);
 
   // M ≡ 1, BC uniform: TV(δ_{a*}, Unif) = 1 − 1/3 at every state, so

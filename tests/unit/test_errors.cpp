@@ -508,7 +508,7 @@ TEST_CASE("prefix weights of soft oracles at H = 10^5 neither underflow nor stic
   for (const double weight : {0.9999, 0.99}) {
     INFO("M = " << weight);
     Membership m(H, 1);
-    for (int t = 0; t < H; ++t) m(0, t) = weight;
+    for (int t = 0; t < H; ++t) m.at(t, 0) = weight;
     const auto p = prefix_weights(m, data, 0);
     // Reference in long double (x87: 64-bit mantissa, exponent down to -16445).
     const long double log_weight = std::log(static_cast<long double>(weight));
@@ -528,7 +528,7 @@ TEST_CASE("prefix weights of soft oracles at H = 10^5 neither underflow nor stic
   }
   SECTION("products that are exact in binary stay exact") {
     Membership m(H, 1);
-    for (int t = 0; t < H; ++t) m(0, t) = t < 1074 ? 0.5 : 1.0;
+    for (int t = 0; t < H; ++t) m.at(t, 0) = t < 1074 ? 0.5 : 1.0;
     const auto p = prefix_weights(m, data, 0);
     CHECK(p[0] == 0.5);
     CHECK(p[1021] == std::ldexp(1.0, -1022));  // smallest normal

@@ -131,9 +131,9 @@ TEST_CASE("BC plays the observed action where seen and uniform elsewhere", "[bc]
 
 TEST_CASE("inclusive prefix weights and the RE split", "[re]") {
   Membership m(3, 2);
-  m(0, 0) = 1.0;
-  m(1, 1) = 0.5;
-  m(0, 2) = 1.0;
+  m.at(0, 0) = 1.0;
+  m.at(1, 1) = 0.5;
+  m.at(2, 0) = 1.0;
   const Dataset data(3, {0, 1, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0});
   const auto w = prefix_weights(m, data, 0);
   CHECK(w == std::vector<double>{1.0, 0.5, 0.5});

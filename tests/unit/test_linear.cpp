@@ -73,7 +73,7 @@ TEST_CASE("linear forward passes equal the tabular core's on the exported MDP", 
                        value(tabular, policy)) < 1e-12);
         Membership m(mdp.horizon(), mdp.states());
         for (int t = 0; t < mdp.horizon(); ++t)
-          for (int s = 0; s < mdp.states(); ++s) m(s, t) = uniform01(rng) < 0.6 ? 1.0 : 0.0;
+          for (int s = 0; s < mdp.states(); ++s) m.at(t, s) = uniform01(rng) < 0.6 ? 1.0 : 0.0;
         CHECK(max_difference(linear_replay_term(mdp, policy, m),
                              replay_term_exact(tabular, policy, m)) < 1e-14);
         for (int t = 0; t < mdp.horizon(); ++t)
@@ -149,8 +149,8 @@ TEST_CASE("the margin oracle with θ̂ = θ* makes RE's target the expert's occu
   std::vector<Eigen::VectorXd> thetas;
   for (int t = 0; t < mdp.horizon(); ++t) thetas.push_back(mdp.expert_parameter(t));
   const Membership m = margin_membership(mdp, thetas, {0.0});
-  for (int s = 0; s < mdp.good_states(); ++s) CHECK(m(s, 0) == 1.0);
-  CHECK(m(mdp.bad_state(), 0) == 0.0);  // no margin at b
+  for (int s = 0; s < mdp.good_states(); ++s) CHECK(m.at(0, s) == 1.0);
+  CHECK(m.at(0, mdp.bad_state()) == 0.0);  // no margin at b
   // With M = 1 on every expert state the replay term is d^E and the residual is 0.
   const double replay_difference = max_difference(linear_replay_term(mdp, expert, m), d_expert);
   INFO(fmt::format("difference {:.17g}", replay_difference));

@@ -23,23 +23,24 @@ struct BcFallback {
   int fixed_action = -1;  // -1: uniform over actions
 };
 
-// Soft membership oracle M(s, t) ∈ [0, 1], an H x S table.
+// Soft membership oracle M(t, s) ∈ [0, 1] (the paper's M(s, t)), an H x S
+// table indexed time first like every other per-step table.
 class Membership {
  public:
-  Membership(int horizon, int states) : weights_(states, horizon) { weights_.setZero(); }
-  double operator()(int s, int t) const { return weights_(s, t); }
-  double& operator()(int s, int t) { return weights_(s, t); }
-  int horizon() const { return static_cast<int>(weights_.cols()); }
-  int states() const { return static_cast<int>(weights_.rows()); }
+  Membership(int horizon, int states) : weights_(horizon, states) { weights_.setZero(); }
+  double at(int t, int s) const { return weights_(t, s); }
+  double& at(int t, int s) { return weights_(t, s); }
+  int horizon() const { return static_cast<int>(weights_.rows()); }
+  int states() const { return static_cast<int>(weights_.cols()); }
 
  private:
-  Eigen::MatrixXd weights_;  // S x H
+  Eigen::MatrixXd weights_;  // H x S
 };
 
-// eq. tabular: M(s, t) = 1 iff s is visited at time t in `d1`.
+// eq. tabular: M(t, s) = 1 iff s is visited at time t in `d1`.
 Membership tabular_membership(const TabularMDP& mdp, const Dataset& d1);
 
-// Inclusive prefix weight P_t = Π_{t' ≤ t} M(s_{t'}, t') of one trajectory.
+// Inclusive prefix weight P_t = Π_{t' ≤ t} M(t', s_{t'}) of one trajectory.
 std::vector<double> prefix_weights(const Membership& m, const Dataset& data, int trajectory);
 
 // BC: the observed action at (s, t) seen in `data`, the fallback elsewhere.
@@ -71,6 +72,20 @@ struct EstimatorOptions {
 
 // |D1| for a dataset of n trajectories.
 int split_size(int n, double split);
+
+// Algorithm 1 with the tabular oracle, lines 1-6: D split into D1 and D2
+// (docs/conventions.md), M = tabular_membership(D1), π^BC trained on D1, and the
+// replay estimate Ê of the expert's (t, s, a) moments: the replay term
+// (exact for N_rep = ∞, else `replay_rollouts` seeded BC rollouts) plus the
+// residual term on D2 (or all of D).
+struct ReplayEstimate {
+  int d1_size = 0;
+  Membership membership;
+  Policy bc;         // π^BC on D1
+  Occupancy target;  // Ê, the target RE matches
+};
+ReplayEstimate replay_estimate(const TabularMDP& mdp, const Dataset& data,
+                               const EstimatorOptions& options);
 
 // The expert's exact occupancy and value, computed once per instance.
 struct ExpertReference {
