@@ -16,7 +16,7 @@ void add_sample_command(CLI::App& app) {
   auto options = std::make_shared<Options>();
   auto* command = app.add_subcommand(
       "sample",
-      "Sample N expert trajectories; the stream is trial_seed(seed, name, N, H, trial), the "
+      "Sample N expert trajectories; the stream is trial_seed(seed, stream_key, N, H, trial), the "
       "same one a sweep uses for that trial");
   command->add_option("--instance,-i", options->instance, "Instance JSON file")->required();
   command->add_option("--n", options->n, "Number of trajectories N")
@@ -29,7 +29,7 @@ void add_sample_command(CLI::App& app) {
   command->add_option("--out,-o", options->out, "Output CSV file")->required();
   command->callback([options] {
     const TabularMDP mdp = read_instance(options->instance);
-    Rng rng(trial_seed(options->seed, mdp.name(), options->n, mdp.horizon(), options->trial));
+    Rng rng(trial_seed(options->seed, stream_key(mdp), options->n, mdp.horizon(), options->trial));
     write_dataset(sample_dataset(mdp, options->n, rng), options->out);
   });
 }

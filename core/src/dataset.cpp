@@ -5,6 +5,10 @@
 #include "ilgap/errors.hpp"
 
 namespace ilgap {
+
+std::string stream_key(const TabularMDP& mdp) {
+  return mdp.name() + "/S=" + std::to_string(mdp.states()) + "/A=" + std::to_string(mdp.actions());
+}
 namespace {
 
 // Inverse-CDF draw from a sparse row; the last positive entry absorbs rounding.

@@ -18,7 +18,7 @@ PointValue evaluate_point(const SearchProblem& problem, std::span<const double> 
   const TabularMDP mdp =
       build_mdp(build_family_instance(problem.family, theta, problem.n, problem.horizon));
   const ExpertReference expert = expert_reference(mdp);
-  const std::string key = sweep_instance_key(mdp);
+  const std::string key = stream_key(mdp);
   const EstimatorOptions options;
 
   // Trial k's gap lands in gaps[k] whichever worker ran it; sums run in trial order.

@@ -16,10 +16,6 @@
 
 namespace ilgap {
 
-std::string sweep_instance_key(const TabularMDP& mdp) {
-  return mdp.name() + "/S=" + std::to_string(mdp.states()) + "/A=" + std::to_string(mdp.actions());
-}
-
 namespace detail {
 namespace {
 
@@ -45,7 +41,7 @@ CellContext make_cell_context(const SweepConfig& config, const SweepCell& cell) 
   TabularMDP mdp = build_mdp(grid_instance(config.grids[static_cast<std::size_t>(cell.grid)],
                                            cell.parameters.n, cell.parameters.horizon));
   ExpertReference expert = expert_reference(mdp);
-  std::string key = sweep_instance_key(mdp);
+  std::string key = stream_key(mdp);
   return {cell, std::move(mdp), std::move(expert), std::move(key)};
 }
 

@@ -16,7 +16,7 @@ struct CellContext {
   SweepCell cell;
   TabularMDP mdp;
   ExpertReference expert;
-  std::string key;  // sweep_instance_key(mdp)
+  std::string key;  // stream_key(mdp)
 };
 
 CellContext make_cell_context(const SweepConfig& config, const SweepCell& cell);

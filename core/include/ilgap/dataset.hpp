@@ -2,6 +2,7 @@
 // Expert datasets: N trajectories of length H, states and actions per step.
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "ilgap/mdp.hpp"
@@ -37,6 +38,11 @@ class Dataset {
   int horizon_ = 0, first_ = 0, size_ = 0;
   std::shared_ptr<const Steps> steps_;
 };
+
+// The name of an instance's random streams, "<name>/S=<S>/A=<A>": a sweep's
+// trial k draws its dataset from trial_seed(seed, stream_key(mdp), N, H, k)
+// (docs/conventions.md, "Randomness"), and so does `ilgap sample --trial k`.
+std::string stream_key(const TabularMDP& mdp);
 
 // N expert rollouts: s_0 ~ ρ, a_t = π^E_t(s_t), s_{t+1} ~ P_t(·|s_t,a_t).
 Dataset sample_dataset(const TabularMDP& mdp, int n, Rng& rng);

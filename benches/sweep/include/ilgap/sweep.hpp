@@ -36,8 +36,4 @@ struct SweepReport {
 // `resume` is false.
 SweepReport run_sweep(const SweepConfig& config, const SweepRunOptions& options);
 
-// The stream of one trial (docs/conventions.md, "Randomness"): trial_seed(base seed,
-// "<instance>/S=<S>/A=<A>", N, H, trial).
-std::string sweep_instance_key(const TabularMDP& mdp);
-
 }  // namespace ilgap
