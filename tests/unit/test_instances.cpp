@@ -3,10 +3,12 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
 
+#include "ilgap/claims.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/instances.hpp"
 #include "ilgap/mdp.hpp"
@@ -461,4 +463,21 @@ TEST_CASE("make_instance dispatches to the builders", "[instances]") {
   CHECK(ilgap::instance_names() ==
         std::vector<std::string>{"mm-lower-bound", "bc-lower-bound", "re-lower-bound", "mixture",
                                  "fig2", "fig3", "random"});
+}
+
+TEST_CASE("every claim names a known instance, and the most specific claim wins") {
+  using namespace ilgap;
+  for (const InstanceClaim& claim : instance_claims())
+    if (!claim.instance.empty())
+      CHECK(std::find(instance_names().begin(), instance_names().end(), claim.instance) !=
+            instance_names().end());
+  const auto bc = claim_for("bc-lower-bound", Algorithm::bc, ClaimMetric::gap);
+  REQUIRE(bc);
+  CHECK(bc->kind == ClaimKind::exponents);
+  CHECK(bc->statement == "Theorem bclb");
+  // re-lower-bound's own claim precedes the RE upper bound that holds everywhere.
+  CHECK(claim_for("re-lower-bound", Algorithm::re, ClaimMetric::gap)->kind == ClaimKind::exponents);
+  CHECK(claim_for("mm-lower-bound", Algorithm::re, ClaimMetric::gap)->kind == ClaimKind::upper_bound);
+  CHECK_FALSE(claim_for("mm-lower-bound", Algorithm::bc, ClaimMetric::gap));
+  CHECK_FALSE(claim_for("mixture", Algorithm::mm, ClaimMetric::estimation_error));
 }

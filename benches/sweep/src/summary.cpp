@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "ilgap/claims.hpp"
 #include "ilgap/fit.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/rates.hpp"
@@ -41,26 +42,22 @@ std::optional<double> metric_value(const TrialRow& r, Metric m) {
   return std::nullopt;
 }
 
-// What theory says about one (instance, estimator, metric).
+// What theory says about one (instance, estimator, metric): the instance's
+// claim (instances/claims.hpp) and the rate it is judged against.
 struct Claim {
   Rate rate;
   enum Kind { none, exponents, upper_bound } kind = none;
 };
 
 Claim claim_for(const std::string& instance, Algorithm estimator, Metric metric) {
-  if (instance == "bc-lower-bound" && estimator == Algorithm::bc && metric == Metric::gap)
-    return {Rate::bc, Claim::exponents};  // Theorem bclb
-  if (instance == "mm-lower-bound" && estimator == Algorithm::mm && metric == Metric::gap)
-    return {Rate::mm, Claim::exponents};  // Theorem tvlb
-  if (instance == "bc-lower-bound" && estimator == Algorithm::re &&
-      metric == Metric::estimation_error)
-    return {Rate::re_estimation, Claim::exponents};  // the H^{3/2}/N term of Theorem main
-  if (instance == "re-lower-bound" && estimator == Algorithm::re && metric == Metric::gap)
-    return {Rate::re, Claim::exponents};  // docs/re-lower-bound.md
-  if (estimator == Algorithm::re && metric == Metric::gap)
-    return {Rate::re, Claim::upper_bound};  // Theorem RE-tabular
-  const Rate rate = estimator == Algorithm::bc ? Rate::bc : estimator == Algorithm::mm ? Rate::mm : Rate::re;
-  return {rate, Claim::none};
+  const Claim unclaimed{estimator_rate(estimator), Claim::none};
+  if (metric == Metric::worst_case_gap) return unclaimed;
+  const auto claim = ilgap::claim_for(
+      instance, estimator, metric == Metric::gap ? ClaimMetric::gap : ClaimMetric::estimation_error);
+  if (!claim) return unclaimed;
+  const Rate rate = claim->metric == ClaimMetric::estimation_error ? Rate::re_estimation
+                                                                   : estimator_rate(estimator);
+  return {rate, claim->kind == ClaimKind::exponents ? Claim::exponents : Claim::upper_bound};
 }
 
 struct Family {
