@@ -26,6 +26,7 @@ if(ILGAP_WITH_MPI)
 endif()
 
 add_subdirectory(core)
+add_subdirectory(stats)
 add_subdirectory(instances)
 add_subdirectory(bounds)
 add_subdirectory(benches)

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "ilgap/errors.hpp"
+#include "ilgap/mean.hpp"
 #include "ilgap/walkers/bc.hpp"
 #include "ilgap/walkers/env.hpp"
 #include "ilgap/walkers/linear_policy.hpp"
@@ -33,20 +34,6 @@ namespace w = ilgap::walkers;
 std::uint64_t stream(std::uint64_t seed, std::uint64_t tag) {
   const std::array<std::uint64_t, 1> words{tag};
   return mix_seed(seed, words);
-}
-
-double pearson(const std::vector<double>& a, const std::vector<double>& b) {
-  const auto n = static_cast<double>(a.size());
-  double ma = 0, mb = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) ma += a[i], mb += b[i];
-  ma /= n, mb /= n;
-  double sab = 0, saa = 0, sbb = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    sab += (a[i] - ma) * (b[i] - mb);
-    saa += (a[i] - ma) * (a[i] - ma);
-    sbb += (b[i] - mb) * (b[i] - mb);
-  }
-  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : 0.0;
 }
 
 struct Common {
@@ -244,7 +231,7 @@ void add_walker_replay_commands(CLI::App& walker) {
           out["oracles"][oname]["mu"] = params[ki].mu;
           out["oracles"][oname]["beta"] = params[ki].beta;
           out["prefix_weights"][rname][oname]["histogram_20_bins"] = histogram;
-          out["prefix_weights"][rname][oname]["correlation_with_exp"] = pearson(weights[ki], weights[0]);
+          out["prefix_weights"][rname][oname]["correlation_with_exp"] = pearson_correlation(weights[ki], weights[0]);
           double mean = 0;
           for (const double p : weights[ki]) mean += p;
           out["prefix_weights"][rname][oname]["mean"] = mean / static_cast<double>(weights[ki].size());

@@ -6,5 +6,5 @@ file(GLOB ILGAP_PLOTS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/
 add_library(ilgap_plots STATIC ${ILGAP_PLOTS_SOURCES})
 target_include_directories(ilgap_plots PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ilgap_plots
-  PUBLIC ilgap_sweep ilgap_bounds ilgap_instances ilgap_core
+  PUBLIC ilgap_stats ilgap_walker_experiments ilgap_sweep ilgap_bounds ilgap_instances ilgap_core
   PRIVATE Boost::iostreams Boost::filesystem Boost::system fmt::fmt nlohmann_json::nlohmann_json)

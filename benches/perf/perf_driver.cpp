@@ -10,7 +10,7 @@
 //               instance with H·S·A cells (H = 10^4, S = 1000 by default);
 //   growth      cold solves (any of lp's solvers) of random instances over H at
 //               fixed S and over S at fixed H, and the exponents of CPU time in H and S fitted by
-//               log t = c + α log S + β log H (bounds/fit.hpp).
+//               log t = c + α log S + β log H (stats/fit.hpp).
 // Each prints one JSON object on stdout.
 #include <algorithm>
 #include <chrono>
@@ -134,10 +134,16 @@ nlohmann::json growth(const std::vector<std::pair<int, int>>& points, int action
     }
     cells.push_back(std::move(cell));
   }
-  const ExponentFit fit = fit_exponents(cells, 1000, 8);
-  nlohmann::json out = {{"algorithm", choice.algorithm}, {"form", choice.form},
-                        {"solves", rows}, {"exponent_S", fit.alpha},
-                        {"exponent_S_ci", {fit.alpha_ci.lower, fit.alpha_ci.upper}}};
+  const FitOutcome outcome = fit_exponents(cells, 1000, 8);
+  nlohmann::json out = {{"algorithm", choice.algorithm}, {"form", choice.form}, {"solves", rows}};
+  if (!outcome.fit) {
+    out["exponent_S"] = nullptr;
+    out["no_fit"] = outcome.no_fit_reason;
+    return out;
+  }
+  const ExponentFit& fit = *outcome.fit;
+  out["exponent_S"] = fit.alpha;
+  out["exponent_S_ci"] = {fit.alpha_ci.lower, fit.alpha_ci.upper};
   if (fit.beta) {
     out["exponent_H"] = *fit.beta;
     out["exponent_H_ci"] = {fit.beta_ci->lower, fit.beta_ci->upper};

@@ -18,6 +18,7 @@
 #include <string_view>
 #include <utility>
 
+#include "ilgap/csv.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/json_fields.hpp"
 
@@ -158,11 +159,11 @@ struct DatasetRow {
   int state, action;
 };
 
-// Cells of one CSV line, together with where the line is.
+// One record of the dataset, together with where it is.
 struct CsvLine {
   const std::string& source;
   std::size_t number;
-  std::string_view text;
+  const std::vector<std::string>& fields;
 
   [[noreturn]] void fail(std::string_view problem) const {
     throw InputError(fmt::format("{}: line {}: {}", source, number, problem));
@@ -179,48 +180,22 @@ int to_count(std::string_view cell, std::string_view column, const CsvLine& line
   return value;
 }
 
-std::vector<std::string_view> split_cells(std::string_view text) {
-  std::vector<std::string_view> cells;
-  for (auto comma = text.find(','); comma != std::string_view::npos; comma = text.find(',')) {
-    cells.push_back(text.substr(0, comma));
-    text.remove_prefix(comma + 1);
-  }
-  cells.push_back(text);
-  return cells;
-}
-
+// The record's four counts (parse_csv has checked that there are four).
 std::array<int, 4> to_cells(const CsvLine& line) {
   static constexpr std::array<std::string_view, 4> columns = {"trajectory", "t", "state", "action"};
-  const auto cells = split_cells(line.text);
-  if (cells.size() != columns.size())
-    line.fail(fmt::format("expected 4 fields ({}), got {}: \"{}\"", kDatasetHeader, cells.size(),
-                          line.text));
   std::array<int, 4> values{};
-  for (std::size_t i = 0; i < columns.size(); ++i) values[i] = to_count(cells[i], columns[i], line);
+  for (std::size_t i = 0; i < columns.size(); ++i)
+    values[i] = to_count(line.fields[i], columns[i], line);
   return values;
-}
-
-// Lines without their terminators; a final newline ends the last line rather
-// than starting an empty one, and a '\r' before '\n' is dropped.
-std::vector<std::string_view> split_lines(std::string_view text) {
-  std::vector<std::string_view> lines;
-  while (!text.empty()) {
-    const auto newline = text.find('\n');
-    auto line = text.substr(0, newline);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    lines.push_back(line);
-    text = newline == std::string_view::npos ? std::string_view() : text.substr(newline + 1);
-  }
-  return lines;
 }
 
 using RowTable = std::map<std::pair<int, int>, DatasetRow>;  // (trajectory, t) -> row
 
-RowTable read_rows(const std::vector<std::string_view>& lines, int horizon,
+RowTable read_rows(const std::vector<CsvRecord>& records, int horizon,
                    const std::string& source) {
   RowTable rows;
-  for (std::size_t i = 1; i < lines.size(); ++i) {
-    const CsvLine line{source, i + 1, lines[i]};
+  for (const CsvRecord& record : records) {
+    const CsvLine line{source, record.line, record.fields};
     const auto [trajectory, t, state, action] = to_cells(line);
     if (t >= horizon) line.fail(fmt::format("t {} out of range [0, {})", t, horizon));
     const auto [existing, inserted] =
@@ -368,17 +343,11 @@ void write_instance(const TabularMDP& mdp, const std::filesystem::path& path) {
 }
 
 Dataset parse_dataset(const std::string& text, const TabularMDP& mdp, const std::string& source) {
-  const auto lines = split_lines(text);
-  if (lines.empty())
-    throw InputError(
-        fmt::format("{}: empty file, expected the header \"{}\"", source, kDatasetHeader));
-  if (lines[0] != kDatasetHeader)
-    throw InputError(fmt::format("{}: line 1: expected the header \"{}\", got \"{}\"", source,
-                                 kDatasetHeader, lines[0]));
-  if (lines.size() == 1)
+  const CsvTable csv = parse_csv(text, source, kDatasetHeader);
+  if (csv.records.empty())
     throw InputError(
         fmt::format("{}: no data rows (a dataset needs at least one trajectory)", source));
-  auto data = assemble(read_rows(lines, mdp.horizon(), source), mdp.horizon(), source);
+  auto data = assemble(read_rows(csv.records, mdp.horizon(), source), mdp.horizon(), source);
   prefixed(source, [&] { check_dataset_fits(mdp, data); });
   return data;
 }

@@ -8,7 +8,7 @@ list(REMOVE_ITEM ILGAP_WALKERS_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/mujoco_en
 add_library(ilgap_walkers STATIC ${ILGAP_WALKERS_SOURCES})
 target_include_directories(ilgap_walkers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ilgap_walkers
-  PUBLIC ilgap_core Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Boost::headers
+  PUBLIC ilgap_stats ilgap_core Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Boost::headers
   PRIVATE Threads::Threads)
 target_compile_definitions(ilgap_walkers PRIVATE
   ILGAP_WALKERS_DIR="${PROJECT_SOURCE_DIR}/instances/walkers")

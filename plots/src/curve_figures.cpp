@@ -4,15 +4,17 @@
 
 #include <map>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "ilgap/csv.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/figure.hpp"
-#include "ilgap/fit.hpp"
 #include "ilgap/io.hpp"
+#include "ilgap/mean.hpp"
 #include "ilgap/plots.hpp"
+#include "ilgap/walker_experiment.hpp"
+#include "ilgap/walker_grid.hpp"
 #include "figures.hpp"
 #include "style.hpp"
 
@@ -29,20 +31,13 @@ struct CurveData {
 
 // The rows at N (and, for a grid's file, of one (env, variant) cell).
 CurveData read_curves_csv(const std::filesystem::path& path, int n, const std::optional<plots::CurveCell>& cell) {
-  std::istringstream in(read_text_file(path));
-  std::string line;
-  const std::string header = std::string(cell ? "env,variant," : "") + "n,seed,estimator,round,env_steps,ipm,true_return";
-  if (!std::getline(in, line) || line != header)
-    throw InputError(fmt::format("{}: expected the header {}", path.string(), header));
-  const std::size_t first = cell ? 2 : 0, fields_per_row = first + 7;
+  const std::string header = cell ? walker_grid_curves_header() : kWalkerCurvesHeader;
+  const CsvTable csv = parse_csv(read_text_file(path), path.string(), header);
+  const std::size_t first = cell ? 2 : 0;
   CurveData data;
-  for (int number = 2; std::getline(in, line); ++number) {
-    std::istringstream fields(line);
-    std::string field;
-    std::vector<std::string> cells;
-    while (std::getline(fields, field, ',')) cells.push_back(field);
-    if (cells.size() != fields_per_row)
-      throw InputError(fmt::format("{}: line {}: expected {} fields", path.string(), number, fields_per_row));
+  for (const CsvRecord& record : csv.records) {
+    const auto& cells = record.fields;
+    const std::size_t number = record.line;
     if (cell && (cells[0] != cell->env || cells[1] != cell->variant)) continue;
     try {
       if (std::stoi(cells[first]) != n) continue;

@@ -4,14 +4,15 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "ilgap/csv.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/figure.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/plots.hpp"
+#include "ilgap/walker_experiment.hpp"
 
 namespace ilgap {
 
@@ -24,17 +25,17 @@ struct PhaseRow {
 };
 
 std::vector<PhaseRow> read_phase_csv(const std::filesystem::path& path) {
-  std::istringstream in(read_text_file(path));
-  std::string line;
-  if (!std::getline(in, line) || line.rfind("panel,episode,t,weight,obs_0,obs_1,obs_2,obs_3", 0) != 0)
-    throw InputError(path.string() + ": expected the header panel,episode,t,weight,obs_0..obs_3");
+  // The compass walker's four observations first; a walker with more has more columns.
+  const std::string columns = std::string(kPhaseColumns) + ",obs_0,obs_1,obs_2,obs_3";
+  const CsvTable csv = parse_csv(read_text_file(path), path.string());
+  const auto& header = csv.header;
+  if (header.size() < 8 || !std::equal(header.begin(), header.begin() + 8,
+                                       split_csv_record(columns, path.string(), 1).begin()))
+    throw InputError(fmt::format("{}: line 1: expected the header {}[,obs_4,...]", path.string(), columns));
   std::vector<PhaseRow> rows;
-  for (int number = 2; std::getline(in, line); ++number) {
-    std::istringstream fields(line);
-    std::string cell;
-    std::vector<std::string> cells;
-    while (std::getline(fields, cell, ',')) cells.push_back(cell);
-    if (cells.size() < 8) throw InputError(fmt::format("{}: line {}: expected 8 fields", path.string(), number));
+  for (const CsvRecord& record : csv.records) {
+    const auto& cells = record.fields;
+    const std::size_t number = record.line;
     PhaseRow row;
     row.panel = cells[0];
     try {

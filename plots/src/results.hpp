@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ilgap/estimators.hpp"
-#include "ilgap/fit.hpp"
+#include "ilgap/mean.hpp"
 #include "ilgap/rates.hpp"
 #include "ilgap/trials_file.hpp"
 
@@ -41,7 +41,7 @@ struct Results {
   // "results DIR (sweep `paper`, seed 20221128, 200 trials per cell, ilgap 0.1.0): trials.csv, summary.json"
   std::string provenance() const;
   std::vector<Algorithm> estimators(const Family& family) const;
-  // Mean and 95% CI (fit.hpp's mean_with_ci) of a metric per cell; cells where
+  // Mean and 95% CI (mean.hpp's mean_with_ci) of a metric per cell; cells where
   // the metric is empty (BC's estimation error) are absent.
   std::map<CellKey, MeanEstimate> cell_means(const Family& family, Algorithm estimator,
                                              const std::string& metric) const;

@@ -273,7 +273,7 @@ TEST_CASE("exponent fits recover an exact power law in N, H and d", "[linear][bo
     for (const double h : {4.0, 16.0})
       for (const double d : {2.0, 8.0})
         cells.push_back({n, h, {3.0 * std::pow(h, 1.5) * std::pow(d, 1.25) / n}, d});
-  const ExponentFit fit = fit_exponents(cells, 20, 1);
+  const ExponentFit fit = fit_exponents(cells, 20, 1).fit.value();
   CHECK(fit.alpha == Approx(-1.0));
   REQUIRE(fit.beta);
   CHECK(*fit.beta == Approx(1.5));
@@ -282,7 +282,7 @@ TEST_CASE("exponent fits recover an exact power law in N, H and d", "[linear][bo
   CHECK(fit.constant == Approx(3.0));
   // Without dimensions the fit is the tabular one.
   for (auto& c : cells) c.dimension = 0.0;
-  CHECK_FALSE(fit_exponents(cells, 5, 1).gamma);
+  CHECK_FALSE(fit_exponents(cells, 5, 1).fit.value().gamma);
 }
 
 TEST_CASE("ilgap linear run, instance and sweep", "[linear][cli]") {

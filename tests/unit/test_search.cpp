@@ -6,7 +6,6 @@
 
 #include <cmath>
 #include <map>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -18,6 +17,7 @@
 #include "ilgap/rates.hpp"
 #include "ilgap/search.hpp"
 #include "ilgap/sweep_config.hpp"
+#include "ilgap/trials_file.hpp"
 #include "../support/run.hpp"
 
 namespace {
@@ -208,19 +208,11 @@ TEST_CASE("ilgap search writes a loadable instance and a sweep that repeats its 
   const std::string trials = ilgap::test::slurp(dir / "sweep" / "trials.csv");
   double sum = 0.0;
   int count = 0;
-  std::istringstream lines(trials);
-  std::string line;
-  std::getline(lines, line);  // header
-  while (std::getline(lines, line)) {
-    std::vector<std::string> cells;
-    std::istringstream fields(line);
-    for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
-    // instance,states,actions,horizon,n,trial,estimator,gap,...
-    if (cells[3] == "6" && cells[4] == "40" && cells[6] == "mm") {
-      sum += std::stod(cells[7]);
+  for (const ilgap::TrialRow& row : ilgap::read_trials(dir / "sweep" / "trials.csv"))
+    if (row.horizon == 6 && row.n == 40 && row.estimator == ilgap::Algorithm::mm) {
+      sum += row.gap;
       ++count;
     }
-  }
   CHECK(count == 6);
   CHECK(sum / count == Approx(best_gap).margin(1e-12));
   // Shards of a family sweep merge into the same trials.csv.

@@ -220,9 +220,10 @@ TEST_CASE("a sweep on a full disk stops with a clear error and resumes to the sa
                               (dir / "err").string();
   const int status = std::system(command.c_str());
   CHECK(WIFEXITED(status));
-  CHECK(WEXITSTATUS(status) == 2);
+  // A failing write is the system's failure, not the input's: exit 4.
+  CHECK(WEXITSTATUS(status) == 4);
   const std::string err = slurp(dir / "err");
-  CHECK_THAT(err, Contains("ilgap: error: " + (out / "trials.csv").string() +
+  CHECK_THAT(err, Contains("ilgap: I/O error: " + (out / "trials.csv").string() +
                            ": write failed: File too large"));
   CHECK(count_lines(err) == 1);
   const std::string partial = slurp(out / "trials.csv");

@@ -5,12 +5,12 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
-#include <sstream>
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
 #include "../support/cut_sweep.hpp"
+#include "ilgap/csv.hpp"
 #include "../support/run.hpp"
 
 using Catch::Matchers::Contains;
@@ -33,19 +33,10 @@ std::size_t lines(const std::string& text) { return static_cast<std::size_t>(std
 
 // The column `name` of a CSV text.
 std::vector<std::string> column(const std::string& csv, const std::string& name) {
-  std::istringstream in(csv);
-  std::string line, cell;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  for (std::istringstream h(line); std::getline(h, cell, ',');) header.push_back(cell);
-  const auto index = static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
-  REQUIRE(index < header.size());
+  const ilgap::CsvTable table = ilgap::parse_csv(csv, "trials.csv");
+  const std::size_t index = table.column(name, "trials.csv");
   std::vector<std::string> values;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    for (std::istringstream r(line); std::getline(r, cell, ',');) cells.push_back(cell);
-    values.push_back(cells.at(index));
-  }
+  for (const auto& record : table.records) values.push_back(record.fields[index]);
   return values;
 }
 

@@ -132,9 +132,10 @@ json summarise_linear_sweep(const LinearSweepConfig& config,
       summary["fits"].push_back(entry);
       continue;
     }
-    try {
-      const std::uint64_t words[] = {fnv1a(metric.name), salt++};
-      const ExponentFit fit = fit_exponents(samples, kReplicates, mix_seed(config.seed, words));
+    const std::uint64_t words[] = {fnv1a(metric.name), salt++};
+    if (const FitOutcome outcome = fit_exponents(samples, kReplicates, mix_seed(config.seed, words));
+        outcome.fit) {
+      const ExponentFit& fit = *outcome.fit;
       json f = {{"alpha", fit.alpha},         {"alpha_ci", interval(fit.alpha_ci)},
                 {"constant", fit.constant},   {"cells_used", fit.cells_used},
                 {"bootstrap_replicates", fit.bootstrap_replicates}};
@@ -152,9 +153,9 @@ json summarise_linear_sweep(const LinearSweepConfig& config,
           verdicts["gamma"] = judge(metric.kind, *fit.gamma, *fit.gamma_ci, *metric.gamma);
       }
       entry["verdicts"] = verdicts;
-    } catch (const std::invalid_argument& e) {
+    } else {
       entry["fit"] = nullptr;
-      entry["note"] = e.what();
+      entry["note"] = outcome.no_fit_reason;
     }
     summary["fits"].push_back(entry);
   }
@@ -177,12 +178,11 @@ json summarise_linear_sweep(const LinearSweepConfig& config,
     mu_cells.push_back({static_cast<double>(d), 1.0, values});
   }
   summary["weak_margin_floor"] = config.margin_floor;
-  if (mu_cells.size() >= 2) {
-    const ExponentFit fit = fit_exponents(mu_cells, kReplicates, config.seed ^ 0x6d75);
-    summary["weak_margin_exponent"] = {{"estimate", fit.alpha},
-                                       {"ci", interval(fit.alpha_ci)},
+  if (const FitOutcome outcome = fit_exponents(mu_cells, kReplicates, config.seed ^ 0x6d75);
+      outcome.fit)
+    summary["weak_margin_exponent"] = {{"estimate", outcome.fit->alpha},
+                                       {"ci", interval(outcome.fit->alpha_ci)},
                                        {"lemma", 0.5}};
-  }
   return summary;
 }
 

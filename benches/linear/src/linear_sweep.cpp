@@ -6,13 +6,15 @@
 
 #include <fmt/format.h>
 
+#include "ilgap/append_file.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/json_fields.hpp"
 #include "ilgap/linear_theory.hpp"
+#include "ilgap/ordered_pool.hpp"
 #include "ilgap/progress.hpp"
+#include "ilgap/results_directory.hpp"
 #include "ilgap/rng.hpp"
-#include "ilgap/sweep_runner.hpp"
 
 namespace ilgap {
 namespace {
@@ -200,39 +202,25 @@ LinearTrialRow run_linear_trial(const LinearSweepConfig& config, const LinearCel
 }
 
 // The number of leading tasks whose rows trials.csv holds complete and in
-// order, and the bytes they take (header included); InputError at a row of
+// order, one row per task keyed by (d, H, N, trial); InputError at a row of
 // another sweep or position.
-struct LinearPrefix {
-  std::size_t trials = 0, bytes = 0;
-  bool torn_header = false;
-};
-LinearPrefix scan_linear_prefix(const std::filesystem::path& path,
+ResumePrefix scan_linear_prefix(const std::filesystem::path& path,
                                 const std::vector<LinearCell>& cells,
                                 const std::vector<LinearTask>& tasks) {
-  const std::string text = read_text_file(path);
-  const std::string header = linear_trials_header() + "\n";
-  if (text.compare(0, header.size(), header) != 0) {
-    if (header.compare(0, text.size(), text) == 0) return {0, 0, true};
-    throw InputError(fmt::format("{}: line 1: not a linear trials.csv header", path.string()));
-  }
-  LinearPrefix prefix{0, header.size(), false};
-  while (prefix.trials < tasks.size()) {
-    const auto newline = text.find('\n', prefix.bytes);
-    if (newline == std::string::npos) break;  // a torn last row: that trial runs again
-    const std::size_t line_number = prefix.trials + 2;
-    const LinearTrialRow row = parse_linear_trial_row(
-        text.substr(prefix.bytes, newline - prefix.bytes), path.string(), line_number);
-    const auto& task = tasks[prefix.trials];
+  const auto key = [](int dimension, int horizon, int n, int trial) {
+    return fmt::format("{},{},{},{}", dimension, horizon, n, trial);
+  };
+  std::vector<TaskRows> rows;
+  for (const LinearTask& task : tasks) {
     const auto& mdp = cells[task.cell].mdp;
-    if (row.dimension != mdp.dimension() || row.horizon != mdp.horizon() || row.n != task.n ||
-        row.trial != task.trial)
-      throw InputError(fmt::format("{}: line {}: row does not belong to this sweep at this "
-                                   "position; use a new --out directory",
-                                   path.string(), line_number));
-    prefix.bytes = newline + 1;
-    ++prefix.trials;
+    rows.push_back({{key(mdp.dimension(), mdp.horizon(), task.n, task.trial)}});
   }
-  return prefix;
+  return scan_resume_prefix(read_text_file(path), path, linear_trials_header(), rows,
+                            [&](std::string_view line, std::size_t number) {
+                              const LinearTrialRow row =
+                                  parse_linear_trial_row(line, path.string(), number);
+                              return key(row.dimension, row.horizon, row.n, row.trial);
+                            });
 }
 
 }  // namespace
@@ -248,9 +236,9 @@ SweepReport run_linear_sweep(const LinearSweepConfig& config, const SweepRunOpti
   const auto trials_path = options.out / "trials.csv", timings_path = options.out / "timings.csv";
   std::size_t done = 0;
   if (std::filesystem::exists(trials_path)) {
-    const LinearPrefix prefix = scan_linear_prefix(trials_path, cells, tasks);
+    const ResumePrefix prefix = scan_linear_prefix(trials_path, cells, tasks);
     keep_file_prefix(trials_path, prefix.bytes, prefix.torn_header, linear_trials_header());
-    done = prefix.trials;
+    done = prefix.tasks;
     keep_rows(timings_path, done, kTimingsHeader);
   } else {
     write_file_atomically(trials_path, linear_trials_header() + "\n");
@@ -265,7 +253,7 @@ SweepReport run_linear_sweep(const LinearSweepConfig& config, const SweepRunOpti
   AppendFile trials_file(trials_path), timings_file(timings_path);
   PeriodicSync sync({&trials_file, &timings_file});
   Progress progress("linear " + config.name, tasks.size(), done, options.progress);
-  report.busy_seconds = run_in_order<Timed>(
+  report.busy_seconds = run_in_order(
       done, tasks.size(), options.threads,
       [&](std::size_t i) {
         const auto trial_start = std::chrono::steady_clock::now();

@@ -2,11 +2,11 @@
 // header, the writer and the parser, so that they cannot drift apart.
 #include <charconv>
 #include <cstdint>
-#include <sstream>
 #include <variant>
 
 #include <fmt/format.h>
 
+#include "ilgap/csv.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/linear_sweep.hpp"
@@ -102,12 +102,11 @@ std::string format_linear_trial_row(const LinearTrialRow& row) {
   return line + "\n";
 }
 
-LinearTrialRow parse_linear_trial_row(const std::string& line, const std::string& source,
-                                      std::size_t line_number) {
-  std::vector<std::string> cells;
-  std::stringstream stream(line);
-  for (std::string cell; std::getline(stream, cell, ',');) cells.push_back(cell);
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
+namespace {
+
+// One row's fields, one per column; InputError naming the file, line and column.
+LinearTrialRow linear_trial_row(const std::vector<std::string>& cells, const std::string& source,
+                                std::size_t line_number) {
   const auto& list = columns();
   if (cells.size() != list.size())
     throw InputError(fmt::format("{}: line {}: expected {} fields, got {}", source, line_number,
@@ -137,15 +136,18 @@ LinearTrialRow parse_linear_trial_row(const std::string& line, const std::string
   return row;
 }
 
+}  // namespace
+
+LinearTrialRow parse_linear_trial_row(std::string_view line, const std::string& source,
+                                      std::size_t line_number) {
+  return linear_trial_row(split_csv_record(line, source, line_number), source, line_number);
+}
+
 std::vector<LinearTrialRow> read_linear_trials(const std::filesystem::path& path) {
-  std::stringstream text(read_text_file(path));
-  std::string line;
-  if (!std::getline(text, line) || line != linear_trials_header())
-    throw InputError(fmt::format("{}: line 1: expected the header '{}'", path.string(),
-                                 linear_trials_header()));
+  const CsvTable csv = parse_csv(read_text_file(path), path.string(), linear_trials_header());
   std::vector<LinearTrialRow> rows;
-  for (std::size_t number = 2; std::getline(text, line); ++number)
-    rows.push_back(parse_linear_trial_row(line, path.string(), number));
+  for (const CsvRecord& record : csv.records)
+    rows.push_back(linear_trial_row(record.fields, path.string(), record.line));
   return rows;
 }
 

@@ -12,8 +12,8 @@
 
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
+#include "ilgap/results_directory.hpp"
 #include "ilgap/summary.hpp"
-#include "ilgap/sweep_runner.hpp"
 #include "ilgap/trials_file.hpp"
 #include "sweep_files.hpp"
 
@@ -126,8 +126,8 @@ ShardContent read_shard(const ShardDirectory& s, const SweepConfig& config,
     content.failures.emplace(key, std::move(line));
   }
   const auto prefix = detail::scan_trials_prefix(text, trials_path, cells, tasks, config, failed);
-  content.complete = prefix.trials;
-  if (prefix.trials == tasks.size() && prefix.bytes < text.size())
+  content.complete = prefix.tasks;
+  if (prefix.tasks == tasks.size() && prefix.bytes < text.size())
     throw InputError(fmt::format("{}: line {}: rows after the shard's last trial",
                                  trials_path.string(), count_lines(text.substr(0, prefix.bytes)) + 1));
   // timings.csv holds the LP times of the last rows of trials.csv (a resume
@@ -144,7 +144,7 @@ ShardContent read_shard(const ShardDirectory& s, const SweepConfig& config,
     }
   }
   const std::size_t header = std::string(kTrialsHeader).size() + 1;
-  const std::size_t rows = prefix.trials == 0 ? 0 : count_lines(text.substr(header, prefix.bytes - header));
+  const std::size_t rows = prefix.tasks == 0 ? 0 : count_lines(text.substr(header, prefix.bytes - header));
   timing_lines.resize(std::min(timing_lines.size(), rows));
   const std::size_t untimed = rows - timing_lines.size();
   std::size_t row = 0, begin = header;

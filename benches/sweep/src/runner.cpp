@@ -1,4 +1,4 @@
-// The tabular sweep driver: through run_in_order (sweep_runner.hpp) a pool of
+// The tabular sweep driver: through run_in_order (ordered_pool.hpp) a pool of
 // workers computes trials in any order and one writer appends them to
 // trials.csv strictly in canonical order, one trial's rows per write, so the
 // file is always a prefix of the uninterrupted run's file. A shard runs the
@@ -13,13 +13,15 @@
 
 #include <fmt/format.h>
 
+#include "ilgap/append_file.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
+#include "ilgap/ordered_pool.hpp"
 #include "ilgap/progress.hpp"
+#include "ilgap/results_directory.hpp"
 #include "ilgap/summary.hpp"
 #include "ilgap/sweep.hpp"
 #include "ilgap/sweep_partition.hpp"
-#include "ilgap/sweep_runner.hpp"
 #include "ilgap/trials_file.hpp"
 #include "sweep_files.hpp"
 #include "trial.hpp"
@@ -42,7 +44,7 @@ std::size_t recover_prefix(const fs::path& path, const std::vector<detail::CellC
   const auto prefix =
       detail::scan_trials_prefix(read_text_file(path), path, cells, tasks, config, failed);
   keep_file_prefix(path, prefix.bytes, prefix.torn_header, kTrialsHeader);
-  return prefix.trials;
+  return prefix.tasks;
 }
 
 std::string format_block(const detail::TrialOutput& output, std::string& timings) {
@@ -136,7 +138,7 @@ SweepReport run_sweep(const SweepConfig& config, const SweepRunOptions& options)
   PeriodicSync sync({&trials_file, &failures_file, &timings_file});
   Progress progress(options.shard ? config.name + " shard " + to_string(*options.shard) : config.name,
                     tasks.size(), done, options.progress);
-  const RunLoad load = run_in_order<detail::TrialOutput>(
+  const PoolLoad load = run_in_order(
       done, tasks.size(), options.threads,
       [&](std::size_t i) { return detail::run_trial(config, cells[tasks[i].cell], tasks[i].trial); },
       [&](std::size_t i, detail::TrialOutput& output) {

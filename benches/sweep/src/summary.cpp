@@ -150,8 +150,13 @@ json fit_entry(const SweepConfig& config, const Family& family, Algorithm estima
     worst = std::max(worst, mean);
     zero_cells += mean == 0.0;
   }
-  try {
-    const ExponentFit fit = fit_exponents(samples, kBootstrapReplicates, seed);
+  const FitOutcome outcome = fit_exponents(samples, kBootstrapReplicates, seed);
+  const FitOutcome ratio_outcome = claim.kind == Claim::upper_bound && outcome.fit
+                                       ? fit_exponents(ratios, kBootstrapReplicates, seed + 1)
+                                       : FitOutcome{};
+  const std::string& no_fit = outcome.fit ? ratio_outcome.no_fit_reason : outcome.no_fit_reason;
+  if (no_fit.empty()) {
+    const ExponentFit& fit = *outcome.fit;
     entry["fit"] = fit_json(fit);
     if (claim.kind == Claim::exponents) {
       entry["theory_alpha"] = rate_alpha(claim.rate);
@@ -159,7 +164,7 @@ json fit_entry(const SweepConfig& config, const Family& family, Algorithm estima
       entry["verdict"] = exponent_verdict(fit, rate_alpha(claim.rate), rate_beta(claim.rate));
     } else if (claim.kind == Claim::upper_bound) {
       // Bounded by c · rate means metric / rate does not grow with N or H.
-      const ExponentFit ratio = fit_exponents(ratios, kBootstrapReplicates, seed + 1);
+      const ExponentFit& ratio = *ratio_outcome.fit;
       entry["ratio_fit"] = fit_json(ratio);
       entry["measured_constant"] = worst;
       const bool grows = ratio.alpha_ci.lower > kExponentTolerance ||
@@ -169,9 +174,9 @@ json fit_entry(const SweepConfig& config, const Family& family, Algorithm estima
                                              ratio.beta ? fmt::format(", β {:+.3f}", *ratio.beta) : "")
                                : fmt::format("consistent: gap ≤ {:.3g} · rate", worst);
     }
-  } catch (const std::invalid_argument& e) {
+  } else {
     entry["fit"] = nullptr;
-    entry["fit_error"] = e.what();
+    entry["fit_error"] = no_fit;
     const bool all_zero = std::all_of(samples.begin(), samples.end(), [](const CellSamples& c) {
       return std::all_of(c.values.begin(), c.values.end(), [](double v) { return v == 0.0; });
     });

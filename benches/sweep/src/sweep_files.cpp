@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "ilgap/csv.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/trials_file.hpp"
@@ -38,16 +39,6 @@ std::string describe_trial(const TrialKey& key) {
                      n, trial);
 }
 
-namespace {
-
-std::string csv_quoted(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
-  return out + "\"";
-}
-
-}  // namespace
-
 std::string format_failure(const TrialKey& key, const TrialFailure& failure) {
   const auto& [instance, states, actions, horizon, n, trial] = key;
   return fmt::format("{},{},{},{},{},{},{},{}\n", instance, states, actions, horizon, n, trial,
@@ -58,21 +49,14 @@ std::vector<std::pair<TrialKey, std::string>> read_failures(const fs::path& path
   std::vector<std::pair<TrialKey, std::string>> failures;
   if (!fs::exists(path)) return failures;
   const std::string text = read_text_file(path);
-  std::size_t offset = text.find('\n');
-  for (std::size_t line = 2; offset != std::string::npos; ++line) {
-    const auto end = text.find('\n', offset + 1);
-    if (end == std::string::npos) break;  // a torn last line: that trial runs again
-    const std::string row = text.substr(offset + 1, end - offset - 1);
-    offset = end;
-    std::vector<std::string> cells;
-    std::size_t start = 0;
-    for (int k = 0; k < 6; ++k) {
-      const auto comma = row.find(',', start);
-      if (comma == std::string::npos)
-        throw InputError(fmt::format("{}: line {}: expected {}", path.string(), line, kFailuresHeader));
-      cells.push_back(row.substr(start, comma - start));
-      start = comma + 1;
-    }
+  auto lines = csv_lines(text);
+  if (!text.empty() && text.back() != '\n') lines.pop_back();  // a torn last line: that trial runs again
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const std::size_t line = i + 1;
+    const auto cells = split_csv_record(lines[i], path.string(), line);
+    if (cells.size() != 8)
+      throw InputError(fmt::format("{}: line {}: expected 8 fields ({}), got {}", path.string(),
+                                   line, kFailuresHeader, cells.size()));
     const auto integer = [&](std::size_t k) {
       try {
         return std::stoi(cells[k]);
@@ -82,57 +66,32 @@ std::vector<std::pair<TrialKey, std::string>> read_failures(const fs::path& path
       }
     };
     failures.push_back({{cells[0], integer(1), integer(2), integer(3), integer(4), integer(5)},
-                        row + "\n"});
+                        std::string(lines[i]) + "\n"});
   }
   return failures;
 }
 
-TrialsPrefix scan_trials_prefix(const std::string& text, const fs::path& path,
+ResumePrefix scan_trials_prefix(const std::string& text, const fs::path& path,
                                 const std::vector<CellContext>& cells,
                                 const std::vector<Task>& tasks, const SweepConfig& config,
                                 const std::set<TrialKey>& failed) {
-  const std::string header = std::string(kTrialsHeader) + "\n";
-  if (text.compare(0, header.size(), header) != 0) {
-    if (header.compare(0, text.size(), text) == 0) return {0, 0, true, {}};
-    throw InputError(fmt::format("{}: line 1: not a trials.csv header", path.string()));
+  const auto key = [](std::string_view instance, int horizon, int n, int trial, Algorithm estimator) {
+    return fmt::format("{},{},{},{},{}", instance, horizon, n, trial, to_string(estimator));
+  };
+  std::vector<TaskRows> rows;
+  for (const Task& task : tasks) {
+    auto& trial = rows.emplace_back();
+    if (failed.contains(task_key(cells, task))) continue;
+    const auto& cell = cells[task.cell];
+    for (const Algorithm estimator : config.estimators)
+      trial.keys.push_back(key(cell.mdp.name(), cell.mdp.horizon(), cell.cell.parameters.n,
+                               task.trial, estimator));
   }
-  TrialsPrefix prefix;
-  std::size_t offset = header.size(), kept = 0, line_number = 2;
-  const std::size_t per_trial = config.estimators.size();
-  while (kept < tasks.size()) {
-    if (failed.contains(task_key(cells, tasks[kept]))) {
-      ++kept;
-      prefix.ends.push_back(offset);
-      continue;
-    }
-    std::size_t end = offset;
-    bool complete = true;
-    for (std::size_t r = 0; r < per_trial && complete; ++r) {
-      const auto newline = text.find('\n', end);
-      if (newline == std::string::npos) {
-        complete = false;
-        break;
-      }
-      const TrialRow row =
-          parse_trial_row(text.substr(end, newline - end), path.string(), line_number + r);
-      const auto& cell = cells[tasks[kept].cell];
-      if (row.instance != cell.mdp.name() || row.horizon != cell.mdp.horizon() ||
-          row.n != cell.cell.parameters.n || row.trial != tasks[kept].trial ||
-          row.estimator != config.estimators[r])
-        throw InputError(fmt::format("{}: line {}: row does not belong to this sweep at this "
-                                     "position; use a new --out directory",
-                                     path.string(), line_number + r));
-      end = newline + 1;
-    }
-    if (!complete) break;
-    offset = end;
-    line_number += per_trial;
-    ++kept;
-    prefix.ends.push_back(offset);
-  }
-  prefix.trials = kept;
-  prefix.bytes = offset;
-  return prefix;
+  return scan_resume_prefix(text, path, kTrialsHeader, rows,
+                            [&](std::string_view line, std::size_t number) {
+                              const TrialRow row = parse_trial_row(line, path.string(), number);
+                              return key(row.instance, row.horizon, row.n, row.trial, row.estimator);
+                            });
 }
 
 std::string failed_trials_message(std::size_t failed, std::size_t trials,

@@ -1,7 +1,7 @@
 #pragma once
 // The files of a tabular sweep directory as the runner writes them and the
 // merger reads them: the canonical order of trials, the rows of trials.csv
-// grouped by trial, and failures.csv (the sweep.json stamp is sweep_runner.hpp's).
+// grouped by trial, and failures.csv (the sweep.json stamp is results_directory.hpp's).
 
 #include <cstddef>
 #include <filesystem>
@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ilgap/append_file.hpp"
 #include "ilgap/sweep_config.hpp"
 #include "ilgap/sweep_partition.hpp"
 #include "trial.hpp"
@@ -45,16 +46,11 @@ std::string format_failure(const TrialKey& key, const TrialFailure& failure);
 std::vector<std::pair<TrialKey, std::string>> read_failures(const std::filesystem::path& path);
 
 // The longest prefix of `tasks` whose trials are complete in trials.csv
-// `text` (a trial's rows, one per estimator, or its key in `failed`), read
-// from `path`. Throws InputError at a row that is not the next trial's.
-struct TrialsPrefix {
-  std::size_t trials = 0;     // tasks covered
-  std::size_t bytes = 0;      // length of the text that holds them (header included)
-  bool torn_header = false;   // the text is a strict prefix of the header
-  // Where each covered task's rows end in the text (a failed task's are empty).
-  std::vector<std::size_t> ends;
-};
-TrialsPrefix scan_trials_prefix(const std::string& text, const std::filesystem::path& path,
+// `text` (a trial's rows, one per estimator, or none for a key in `failed`),
+// read from `path`: append_file.hpp's scan, with a row's key its instance,
+// H, N, trial and estimator. Throws InputError at a row that is not the next
+// trial's (a failed trial's `ends` entry is where the previous one's end).
+ResumePrefix scan_trials_prefix(const std::string& text, const std::filesystem::path& path,
                                 const std::vector<CellContext>& cells,
                                 const std::vector<Task>& tasks, const SweepConfig& config,
                                 const std::set<TrialKey>& failed);

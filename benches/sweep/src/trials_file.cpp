@@ -1,10 +1,10 @@
 #include "ilgap/trials_file.hpp"
 
 #include <charconv>
-#include <sstream>
 
 #include <fmt/format.h>
 
+#include "ilgap/csv.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
 
@@ -15,27 +15,9 @@ std::string optional_cell(const std::optional<double>& value) {
   return value ? fmt::format("{:.17g}", *value) : std::string();
 }
 
-std::vector<std::string> split_commas(const std::string& line) {
-  std::vector<std::string> cells;
-  std::stringstream stream(line);
-  std::string cell;
-  while (std::getline(stream, cell, ',')) cells.push_back(cell);
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
-
-}  // namespace
-
-std::string format_trial_row(const TrialRow& r) {
-  return fmt::format("{},{},{},{},{},{},{},{:.17g},{:.17g},{},{},{},{:.17g},{:.17g}\n", r.instance,
-                     r.states, r.actions, r.horizon, r.n, r.trial, to_string(r.estimator), r.gap,
-                     r.worst_case_gap, optional_cell(r.estimation_error), optional_cell(r.objective),
-                     optional_cell(r.certificate_residual), r.theory_rate, r.bound);
-}
-
-TrialRow parse_trial_row(const std::string& line, const std::string& source,
-                         std::size_t line_number) {
-  const auto cells = split_commas(line);
+// One row's 14 fields; InputError naming the file, line and field.
+TrialRow trial_row(const std::vector<std::string>& cells, const std::string& source,
+                   std::size_t line_number) {
   auto fail = [&](const std::string& problem) -> void {
     throw InputError(fmt::format("{}: line {}: {}", source, line_number, problem));
   };
@@ -84,14 +66,25 @@ TrialRow parse_trial_row(const std::string& line, const std::string& source,
   return row;
 }
 
+}  // namespace
+
+std::string format_trial_row(const TrialRow& r) {
+  return fmt::format("{},{},{},{},{},{},{},{:.17g},{:.17g},{},{},{},{:.17g},{:.17g}\n", r.instance,
+                     r.states, r.actions, r.horizon, r.n, r.trial, to_string(r.estimator), r.gap,
+                     r.worst_case_gap, optional_cell(r.estimation_error), optional_cell(r.objective),
+                     optional_cell(r.certificate_residual), r.theory_rate, r.bound);
+}
+
+TrialRow parse_trial_row(std::string_view line, const std::string& source,
+                         std::size_t line_number) {
+  return trial_row(split_csv_record(line, source, line_number), source, line_number);
+}
+
 std::vector<TrialRow> read_trials(const std::filesystem::path& path) {
-  std::stringstream text(read_text_file(path));
-  std::string line;
-  if (!std::getline(text, line) || line != kTrialsHeader)
-    throw InputError(fmt::format("{}: line 1: expected the header '{}'", path.string(), kTrialsHeader));
+  const CsvTable csv = parse_csv(read_text_file(path), path.string(), kTrialsHeader);
   std::vector<TrialRow> rows;
-  for (std::size_t number = 2; std::getline(text, line); ++number)
-    rows.push_back(parse_trial_row(line, path.string(), number));
+  for (const CsvRecord& record : csv.records)
+    rows.push_back(trial_row(record.fields, path.string(), record.line));
   return rows;
 }
 

@@ -139,6 +139,7 @@ WalkerExperimentResult run_walker_experiment(const WalkerExperiment& e) {
   const w::ReturnStats truth = expert_return_stats(e);
   result.expert_return = truth.mean;
   result.expert_return_std = truth.stddev;
+  result.expert_return_ci95 = truth.ci95;
   const std::size_t per_seed = e.ns.size();
   result.trials.resize(per_seed * static_cast<std::size_t>(e.seeds));
   w::parallel_for(static_cast<int>(result.trials.size()), e.threads, [&](int i, int) {
@@ -259,11 +260,10 @@ json write_walker_results(const WalkerExperiment& e, const WalkerExperimentResul
     write_file_atomically(out_dir / "curves.csv", curves);
   }
 
-  const double sem = r.expert_return_std / std::sqrt(static_cast<double>(e.truth_episodes));
   json summary = {{"config", config},
                   {"expert_return",
                    {{"mean", r.expert_return}, {"std", r.expert_return_std},
-                    {"ci95", {r.expert_return - 1.96 * sem, r.expert_return + 1.96 * sem}},
+                    {"ci95", {r.expert_return_ci95.lower, r.expert_return_ci95.upper}},
                     {"episodes", e.truth_episodes}}},
                   {"horizon", e.learner_env->max_steps()},
                   {"seconds", r.seconds},
@@ -290,17 +290,17 @@ json write_walker_results(const WalkerExperiment& e, const WalkerExperimentResul
                         est.ci.upper);
       cells.push_back(std::move(cell));
     }
-    try {
-      const ExponentFit fit = fit_exponents(cells, e.bootstrap, e.base_seed ^ 0xf17ULL);
+    if (const FitOutcome outcome = fit_exponents(cells, e.bootstrap, e.base_seed ^ 0xf17ULL); outcome.fit) {
+      const ExponentFit& fit = *outcome.fit;
       entry["fit"] = {{"alpha", fit.alpha},
                       {"alpha_ci95", {fit.alpha_ci.lower, fit.alpha_ci.upper}},
                       {"constant", fit.constant},
                       {"cells_used", fit.cells_used}};
       fits << fmt::format("| {} | {:.3f} | [{:.3f}, {:.3f}] | {} |\n", m.name, fit.alpha,
                           fit.alpha_ci.lower, fit.alpha_ci.upper, fit.cells_used);
-    } catch (const std::invalid_argument& error) {
-      entry["fit"] = {{"error", error.what()}};
-      fits << fmt::format("| {} | — | — | {} |\n", m.name, error.what());
+    } else {
+      entry["fit"] = {{"error", outcome.no_fit_reason}};
+      fits << fmt::format("| {} | — | — | {} |\n", m.name, outcome.no_fit_reason);
     }
     summary["metrics"][m.name] = entry;
   }
@@ -314,7 +314,7 @@ json write_walker_results(const WalkerExperiment& e, const WalkerExperimentResul
 void write_phase_csv(const PhaseData& data, const std::filesystem::path& path) {
   std::ostringstream csv;
   const auto dim = data.demos.empty() ? 0 : data.demos.front().observations.rows();
-  csv << "panel,episode,t,weight";
+  csv << kPhaseColumns;
   for (Eigen::Index i = 0; i < dim; ++i) csv << ",obs_" << i;
   csv << '\n';
   const auto emit = [&](const char* panel, const std::vector<w::Trajectory>& eps,

@@ -3,16 +3,17 @@
 #include <fmt/format.h>
 
 #include <chrono>
-#include <cmath>
+#include <cctype>
 #include <map>
-#include <set>
-#include <sstream>
 
+#include "ilgap/append_file.hpp"
+#include "ilgap/csv.hpp"
 #include "ilgap/errors.hpp"
-#include "ilgap/fit.hpp"
 #include "ilgap/io.hpp"
+#include "ilgap/mean.hpp"
+#include "ilgap/ordered_pool.hpp"
 #include "ilgap/progress.hpp"
-#include "ilgap/sweep_runner.hpp"
+#include "ilgap/results_directory.hpp"
 
 namespace ilgap {
 
@@ -37,95 +38,56 @@ std::vector<Task> grid_tasks(const std::vector<WalkerGridCell>& cells) {
   return tasks;
 }
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> fields;
-  std::istringstream in(line);
-  for (std::string field; std::getline(in, field, ',');) fields.push_back(field);
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
-}
-
-// The identity of a row: env, variant, n, seed.
-std::string row_key(const std::vector<std::string>& f, std::size_t n_column, std::size_t seed_column) {
-  return f[0] + ',' + f[1] + ',' + f[n_column] + ',' + f[seed_column];
+// The identity of a task and of each of its rows: env, variant, n, seed.
+std::string task_key(const std::string& env, const std::string& variant, int n, int seed) {
+  return fmt::format("{},{},{},{}", env, variant, n, seed);
 }
 
 std::string grid_header(const WalkerGridCell& cell) {
-  return "env,variant," + walker_trials_header(cell.experiment);
+  return std::string(kWalkerGridColumns) + ',' + walker_trials_header(cell.experiment);
 }
-const std::string kCurvesHeader = std::string("env,variant,") + kWalkerCurvesHeader;
 
-// The complete leading rows of a file that belong to the first `done` tasks,
-// in task order, and the bytes they take. trials.csv has one row per task;
-// curves.csv several (its rows are written before the task's trials row, so
-// it may hold rows of the task after the last complete one: they are cut).
-// InputError for another header, a malformed row, or a row of another grid.
-struct Prefix {
-  std::size_t rows = 0, bytes = 0;
-  bool torn_header = false;
-};
-Prefix scan_prefix(const fs::path& path, const std::string& header, std::size_t n_column,
-                   std::size_t seed_column, const std::vector<std::string>& keys, std::size_t done,
-                   bool one_row_per_task) {
-  const std::string text = read_text_file(path);
-  const std::string head = header + "\n";
-  if (text.compare(0, head.size(), head) != 0) {
-    if (head.compare(0, text.size(), text) == 0) return {0, 0, true};
-    throw InputError(fmt::format("{}: line 1: not the header of this walker experiment", path.string()));
-  }
-  const std::size_t columns = split(header).size();
-  const std::set<std::string> grid(keys.begin(), keys.end());
-  const std::set<std::string> complete(keys.begin(), keys.begin() + static_cast<std::ptrdiff_t>(done));
-  Prefix prefix{0, head.size(), false};
-  for (std::size_t line = 2; !one_row_per_task || prefix.rows < done; ++line) {
-    const auto newline = text.find('\n', prefix.bytes);
-    if (newline == std::string::npos) break;  // a torn last row: its trial runs again
-    const auto fields = split(text.substr(prefix.bytes, newline - prefix.bytes));
-    const bool belongs = fields.size() == columns &&
-                         (one_row_per_task ? row_key(fields, n_column, seed_column) == keys[prefix.rows]
-                                           : grid.contains(row_key(fields, n_column, seed_column)));
-    if (!belongs)
-      throw InputError(fmt::format("{}: line {}: row does not belong to this walker experiment at "
-                                   "this position; use a new --out directory",
-                                   path.string(), line));
-    if (!one_row_per_task && !complete.contains(row_key(fields, n_column, seed_column))) break;
-    prefix.bytes = newline + 1;
-    ++prefix.rows;
-  }
-  return prefix;
+// A row's key from its fields env, variant and those at `n_column` and
+// `seed_column`, for a file of `header`'s columns.
+RowKey row_key(const fs::path& path, const std::string& header, std::size_t n_column,
+               std::size_t seed_column) {
+  const std::size_t columns = split_csv_record(header, path.string(), 1).size();
+  return [=](std::string_view line, std::size_t number) {
+    const auto f = split_csv_record(line, path.string(), number);
+    if (f.size() != columns)
+      throw InputError(fmt::format("{}: line {}: expected {} fields ({}), got {}", path.string(),
+                                   number, columns, header, f.size()));
+    return f[0] + ',' + f[1] + ',' + f[n_column] + ',' + f[seed_column];
+  };
 }
 
 // summary.json from trials.csv (so that a resumed run summarises every trial,
 // not only its own) and the experts' returns.
 json summarise(const std::vector<WalkerGridCell>& cells, const std::vector<walkers::ReturnStats>& experts,
                const fs::path& trials_path, const json& config) {
-  std::istringstream in(read_text_file(trials_path));
-  std::string line;
-  std::getline(in, line);
-  const auto header = split(line);
-  std::map<std::string, std::size_t> column;
-  for (std::size_t i = 0; i < header.size(); ++i) column[header[i]] = i;
+  const CsvTable trials = parse_csv(read_text_file(trials_path), trials_path.string());
+  const std::string source = trials_path.string();
   // (env, variant) -> estimator -> n -> final returns over seeds
   std::map<std::pair<std::string, std::string>, std::map<std::string, std::map<int, std::vector<double>>>> returns;
   const bool games = cells.front().experiment.game.has_value();
   const std::vector<std::string> estimators = games ? walker_grid_estimators() : std::vector<std::string>{"bc"};
-  while (std::getline(in, line)) {
-    const auto f = split(line);
+  for (const CsvRecord& record : trials.records) {
+    const auto& f = record.fields;
     for (const auto& est : estimators)
-      returns[{f[0], f[1]}][est][std::stoi(f[column.at("n")])].push_back(std::stod(f[column.at(est + "_return")]));
+      returns[{f[0], f[1]}][est][std::stoi(f[trials.column("n", source)])].push_back(
+          std::stod(f[trials.column(est + "_return", source)]));
   }
   json summary = {{"kind", "walker-experiment"}, {"config", config}, {"estimators", estimators},
                   {"cells", json::array()}};
   for (std::size_t c = 0; c < cells.size(); ++c) {
     const auto& cell = cells[c];
     const auto& e = cell.experiment;
-    const double sem = experts[c].stddev / std::sqrt(static_cast<double>(e.truth_episodes));
     json entry = {{"env", cell.env},
                   {"variant", cell.variant},
                   {"horizon", e.learner_env->max_steps()},
                   {"expert_return",
                    {{"mean", experts[c].mean}, {"std", experts[c].stddev},
-                    {"ci95", {experts[c].mean - 1.96 * sem, experts[c].mean + 1.96 * sem}},
+                    {"ci95", {experts[c].ci95.lower, experts[c].ci95.upper}},
                     {"episodes", e.truth_episodes}}},
                   {"returns", json::object()}};
     for (const auto& est : estimators) {
@@ -181,6 +143,10 @@ std::string summary_markdown(const json& summary, const WalkerGridReport& report
 
 }  // namespace
 
+std::string walker_grid_curves_header() {
+  return std::string(kWalkerGridColumns) + ',' + kWalkerCurvesHeader;
+}
+
 std::vector<std::string> walker_grid_estimators() {
   std::vector<std::string> names{"bc"};
   for (int g = 0; g < kGameCount; ++g) names.push_back(game_name(g));
@@ -197,11 +163,11 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
   open_sweep_directory(options.out, options.resume);
   stamp_or_check(options.out, config, std::nullopt);
   const std::vector<Task> tasks = grid_tasks(cells);
-  std::vector<std::string> keys;
+  std::vector<TaskRows> rows;
   for (const Task& t : tasks)
-    keys.push_back(fmt::format("{},{},{},{}", cells[t.cell].env, cells[t.cell].variant, t.n, t.seed));
+    rows.push_back({{task_key(cells[t.cell].env, cells[t.cell].variant, t.n, t.seed)}});
   const bool games = cells.front().experiment.game.has_value();
-  const std::string header = grid_header(cells.front());
+  const std::string header = grid_header(cells.front()), curves_header = walker_grid_curves_header();
 
   const auto trials_path = options.out / "trials.csv", curves_path = options.out / "curves.csv",
              timings_path = options.out / "timings.csv";
@@ -209,18 +175,28 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
   if (fs::exists(trials_path)) {
     // Columns 2 and 4 are n and seed in trials.csv (env,variant,n,n1,seed,...)
     // and 2 and 3 in curves.csv (env,variant,n,seed,...).
-    const Prefix trials = scan_prefix(trials_path, header, 2, 4, keys, tasks.size(), true);
+    const ResumePrefix trials = scan_resume_prefix(read_text_file(trials_path), trials_path, header,
+                                                   rows, row_key(trials_path, header, 2, 4));
     keep_file_prefix(trials_path, trials.bytes, trials.torn_header, header);
-    done = trials.rows;
+    done = trials.tasks;
     if (games) {
-      if (!fs::exists(curves_path)) write_file_atomically(curves_path, kCurvesHeader + "\n");
-      const Prefix curves = scan_prefix(curves_path, kCurvesHeader, 2, 3, keys, done, false);
-      keep_file_prefix(curves_path, curves.bytes, curves.torn_header, kCurvesHeader);
+      if (!fs::exists(curves_path)) write_file_atomically(curves_path, curves_header + "\n");
+      // Several rows per task, written before the task's trials row: the file
+      // may hold rows of task `done`, which runs again (they are cut).
+      std::vector<TaskRows> curve_rows(rows.begin(),
+                                       rows.begin() + static_cast<std::ptrdiff_t>(std::min(done + 1, rows.size())));
+      for (auto& task : curve_rows) task.repeated = true;
+      const ResumePrefix curves =
+          scan_resume_prefix(read_text_file(curves_path), curves_path, curves_header, curve_rows,
+                             row_key(curves_path, curves_header, 2, 3));
+      const std::size_t kept = std::min(curves.tasks, done);
+      keep_file_prefix(curves_path, kept > 0 ? curves.ends[kept - 1] : curves_header.size() + 1,
+                       curves.torn_header, curves_header);
     }
     keep_rows(timings_path, done, kTimingsHeader);
   } else {
     write_file_atomically(trials_path, header + "\n");
-    if (games) write_file_atomically(curves_path, kCurvesHeader + "\n");
+    if (games) write_file_atomically(curves_path, curves_header + "\n");
     write_file_atomically(timings_path, std::string(kTimingsHeader) + "\n");
   }
   WalkerGridReport report{tasks.size(), done, 0, 0};
@@ -236,7 +212,7 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
   if (curves_file) synced.push_back(&*curves_file);
   PeriodicSync sync(synced);
   Progress progress("walker experiment", tasks.size(), done, options.progress);
-  const RunLoad load = run_in_order<Timed>(
+  const PoolLoad load = run_in_order(
       done, tasks.size(), options.threads,
       [&](std::size_t i) {
         const auto trial_start = std::chrono::steady_clock::now();

@@ -2,12 +2,11 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <memory>
-#include <mutex>
-#include <thread>
+
+#include "ilgap/mean.hpp"
+#include "ilgap/ordered_pool.hpp"
 
 namespace ilgap::walkers {
 
@@ -52,44 +51,31 @@ Trajectory rollout(Environment& env, const Policy& policy, std::uint64_t seed, b
 }
 
 void parallel_for(int n, int threads, const std::function<void(int, int)>& body) {
-  threads = std::max(1, std::min(threads, n));
-  if (threads == 1) {
-    for (int i = 0; i < n; ++i) body(i, 0);
-    return;
-  }
-  std::atomic<int> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  std::vector<std::thread> pool;
-  pool.reserve(static_cast<std::size_t>(threads));
-  for (int worker = 0; worker < threads; ++worker) {
-    pool.emplace_back([&, worker] {
-      try {
-        for (int i = next++; i < n; i = next++) body(i, worker);
-      } catch (...) {
-        const std::lock_guard lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        next = n;
-      }
-    });
-  }
-  for (auto& thread : pool) thread.join();
-  if (failure) std::rethrow_exception(failure);
+  // Nothing to deliver: each body writes its own slot.
+  run_in_order(
+      0, static_cast<std::size_t>(std::max(n, 0)), threads,
+      [&](std::size_t i, int worker) {
+        body(static_cast<int>(i), worker);
+        return true;
+      },
+      [](std::size_t, bool) {});
 }
 
 std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const Policy& policy,
                                       std::span<const std::uint64_t> seeds, int threads,
                                       bool record) {
-  const int n = static_cast<int>(seeds.size());
   std::vector<Trajectory> out(seeds.size());
-  threads = std::max(1, std::min(threads, n));
+  // One environment per worker of the pool (it uses at most this many).
+  const auto workers = std::clamp<std::size_t>(static_cast<std::size_t>(std::max(threads, 1)), 1,
+                                               std::max<std::size_t>(seeds.size(), 1));
   std::vector<std::unique_ptr<Environment>> envs;
-  for (int w = 0; w < threads; ++w) envs.push_back(factory.make());
-  parallel_for(n, threads, [&](int i, int worker) {
-    out[static_cast<std::size_t>(i)] =
-        rollout(*envs[static_cast<std::size_t>(worker)], policy, seeds[static_cast<std::size_t>(i)],
-                record);
-  });
+  for (std::size_t w = 0; w < workers; ++w) envs.push_back(factory.make());
+  run_in_order(
+      0, seeds.size(), threads,
+      [&](std::size_t i, int worker) {
+        return rollout(*envs[static_cast<std::size_t>(worker)], policy, seeds[i], record);
+      },
+      [&](std::size_t i, Trajectory& episode) { out[i] = std::move(episode); });
   return out;
 }
 
@@ -104,20 +90,20 @@ std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const P
 ReturnStats return_stats(std::span<const Trajectory> episodes) {
   ReturnStats s;
   if (episodes.empty()) return s;
+  std::vector<double> returns;
   s.min = HUGE_VAL;
   s.max = -HUGE_VAL;
   for (const auto& e : episodes) {
-    s.mean += e.total_return;
+    returns.push_back(e.total_return);
     s.mean_length += e.length();
     s.min = std::min(s.min, e.total_return);
     s.max = std::max(s.max, e.total_return);
   }
-  const auto n = static_cast<double>(episodes.size());
-  s.mean /= n;
-  s.mean_length /= n;
-  double squares = 0;
-  for (const auto& e : episodes) squares += (e.total_return - s.mean) * (e.total_return - s.mean);
-  s.stddev = episodes.size() > 1 ? std::sqrt(squares / (n - 1)) : 0.0;
+  s.mean_length /= static_cast<double>(episodes.size());
+  const MeanEstimate estimate = mean_with_ci(returns);
+  s.mean = estimate.mean;
+  s.stddev = estimate.sd;
+  s.ci95 = estimate.ci;
   return s;
 }
 

@@ -4,12 +4,14 @@
 // and summary.json / summary.md with exponents fitted in N, H and d beside the
 // theory's (BC d·H²/N; RE's moment-estimation error and gap at most
 // H^{3/2}·d^{5/4}/N) and the measured weak-margin μ beside 2·c_max·√d.
-// They run on the tabular sweeps' machinery (sweep_runner.hpp): threads,
+// They run on the tabular sweeps' machinery (results_directory.hpp,
+// append_file.hpp, ordered_pool.hpp): threads,
 // trials appended in canonical order and fsynced every second, --resume.
 
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -49,7 +51,7 @@ struct LinearTrialRow {
 // trailing newline) and parsed back exactly (InputError naming file and line).
 const std::string& linear_trials_header();
 std::string format_linear_trial_row(const LinearTrialRow& row);
-LinearTrialRow parse_linear_trial_row(const std::string& line, const std::string& source,
+LinearTrialRow parse_linear_trial_row(std::string_view line, const std::string& source,
                                       std::size_t line_number);
 std::vector<LinearTrialRow> read_linear_trials(const std::filesystem::path& path);
 

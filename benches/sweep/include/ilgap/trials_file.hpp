@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "ilgap/estimators.hpp"
@@ -25,8 +26,8 @@ struct TrialRow {
 };
 
 std::string format_trial_row(const TrialRow& row);  // with trailing newline
-// Throws InputError naming the file and line.
-TrialRow parse_trial_row(const std::string& line, const std::string& source, std::size_t line_number);
+// One line (csv.hpp's rule); throws InputError naming the file and line.
+TrialRow parse_trial_row(std::string_view line, const std::string& source, std::size_t line_number);
 // All rows of a complete trials.csv.
 std::vector<TrialRow> read_trials(const std::filesystem::path& path);
 

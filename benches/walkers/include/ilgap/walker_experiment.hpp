@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ilgap/mean.hpp"
 #include "ilgap/walkers/bc.hpp"
 #include "ilgap/walkers/environment.hpp"
 #include "ilgap/walkers/game.hpp"
@@ -69,6 +70,7 @@ struct WalkerTrial {
 
 struct WalkerExperimentResult {
   double expert_return = 0, expert_return_std = 0;  // over truth_episodes in learner_env
+  Interval expert_return_ci95;                        // mean.hpp's mean_with_ci
   std::vector<WalkerTrial> trials;                  // seed-major, then N in order
   double seconds = 0;
 };
@@ -109,8 +111,9 @@ nlohmann::json write_walker_results(const WalkerExperiment& experiment,
                                     const nlohmann::json& config,
                                     const std::filesystem::path& out_dir);
 
-// phase.csv: panel,episode,t,weight,obs_0,...,obs_{d-1} (panel demos, bc, d2
+// phase.csv: kPhaseColumns, then obs_0,...,obs_{d-1} (panel demos, bc, d2
 // or re; weight: the prefix weight P_t for bc, 1 - P_t for d2, 1 otherwise).
+inline constexpr const char* kPhaseColumns = "panel,episode,t,weight";
 void write_phase_csv(const PhaseData& data, const std::filesystem::path& path);
 
 }  // namespace ilgap

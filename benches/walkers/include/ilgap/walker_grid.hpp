@@ -2,7 +2,8 @@
 // A resumable grid of walker experiments (the paper's Figures res and
 // moreres): cells of (environment, variant), each a WalkerExperiment with its
 // own N values and seeds, run as one list of (cell, seed, N) trials on the
-// sweep machinery (sweep_runner.hpp): one row per trial appended in task
+// sweep machinery (results_directory.hpp, append_file.hpp, ordered_pool.hpp):
+// one row per trial appended in task
 // order, so the files are identical for any thread count and for any
 // interruption followed by --resume.
 //
@@ -41,6 +42,11 @@ struct WalkerGridReport {
   double seconds = 0;                   // this run's wall time
   double cpu_seconds = 0;               // CPU time in this run's trials
 };
+
+// The columns naming a cell, first in each of the grid's files.
+inline constexpr const char* kWalkerGridColumns = "env,variant";
+// The header of a grid's curves.csv: kWalkerGridColumns, then kWalkerCurvesHeader.
+std::string walker_grid_curves_header();
 
 // The estimators of summary.json, in order: "bc", then game_name(0..4).
 std::vector<std::string> walker_grid_estimators();

@@ -9,6 +9,7 @@
 #include <span>
 #include <vector>
 
+#include "ilgap/mean.hpp"
 #include "ilgap/walkers/environment.hpp"
 
 namespace ilgap::walkers {
@@ -34,8 +35,8 @@ std::uint64_t episode_seed(std::uint64_t base, std::uint64_t index);
 // Runs one episode in env; record = false keeps only the return and length.
 Trajectory rollout(Environment& env, const Policy& policy, std::uint64_t seed, bool record = true);
 
-// Episodes seeds[i] -> result[i], in parallel on `threads` threads, each with
-// its own Environment from the factory.
+// Episodes seeds[i] -> result[i], in parallel on `threads` threads
+// (ordered_pool.hpp), each with its own Environment from the factory.
 std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const Policy& policy,
                                       std::span<const std::uint64_t> seeds, int threads,
                                       bool record = true);
@@ -43,12 +44,17 @@ std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const P
 std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const Policy& policy,
                                       int n, std::uint64_t base, int threads, bool record = true);
 
-// Runs body(i, worker) for i in [0, n) on `threads` threads; worker in
-// [0, threads) identifies the calling thread (for per-thread workspaces).
+// Runs body(i, worker) for i in [0, n) on `threads` threads of the ordered
+// pool (ordered_pool.hpp); worker in [0, threads) identifies the calling
+// thread (for per-thread workspaces). The first failing body in order rethrows.
 void parallel_for(int n, int threads, const std::function<void(int, int)>& body);
 
+// The episodes' returns: mean, sample standard deviation and 95% interval
+// (mean.hpp's mean_with_ci), range, and the mean episode length; all 0 for no
+// episodes.
 struct ReturnStats {
   double mean = 0, stddev = 0, min = 0, max = 0, mean_length = 0;
+  Interval ci95;
 };
 ReturnStats return_stats(std::span<const Trajectory> episodes);
 

@@ -6,12 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <set>
 #include <stdexcept>
 
 #include <Eigen/Dense>
-#include <boost/math/distributions/normal.hpp>
 #include <fmt/format.h>
 
 #include "ilgap/rng.hpp"
@@ -26,10 +24,6 @@ struct LogPoint {
 struct Coefficients {
   double log_constant = 0, alpha = 0, beta = 0, gamma = 0;
 };
-
-double mean_of(const std::vector<double>& values) {
-  return std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
-}
 
 // Least squares by column-pivoting QR; empty if the design is rank deficient
 // (fewer than two distinct N, or the regressors collinear over the points).
@@ -72,8 +66,8 @@ Interval percentile_interval(std::vector<double> values, double level) {
 
 }  // namespace
 
-ExponentFit fit_exponents(const std::vector<CellSamples>& cells, int bootstrap_replicates,
-                          std::uint64_t seed, double level) {
+FitOutcome fit_exponents(const std::vector<CellSamples>& cells, int bootstrap_replicates,
+                         std::uint64_t seed, double level) {
   if (!(level > 0.0 && level < 1.0))
     throw std::invalid_argument(fmt::format("fit_exponents: level {} is not in (0, 1)", level));
   if (bootstrap_replicates < 0)
@@ -85,7 +79,7 @@ ExponentFit fit_exponents(const std::vector<CellSamples>& cells, int bootstrap_r
   std::vector<LogPoint> points;
   for (const auto& cell : cells) {
     if (cell.values.empty() || !(cell.n > 0.0) || !(cell.horizon > 0.0)) continue;
-    const double mean = mean_of(cell.values);
+    const double mean = sample_mean(cell.values);
     if (!(mean > 0.0) || !std::isfinite(mean)) continue;
     used.push_back(&cell);
     points.push_back({std::log(cell.n), std::log(cell.horizon),
@@ -98,17 +92,17 @@ ExponentFit fit_exponents(const std::vector<CellSamples>& cells, int bootstrap_r
     if (cell->dimension > 0.0) distinct_d.insert(cell->dimension);
   }
   if (distinct_n.size() < 2)
-    throw std::invalid_argument(fmt::format(
+    return {std::nullopt, fmt::format(
         "fit_exponents: {} of {} cells have a positive mean, with {} distinct N; at least two "
         "distinct N are needed",
-        used.size(), cells.size(), distinct_n.size()));
+        used.size(), cells.size(), distinct_n.size())};
   const bool with_beta = distinct_h.size() >= 2;
   const bool with_gamma = distinct_d.size() >= 2;
   const auto point = least_squares(points, with_beta, with_gamma);
   if (!point)
-    throw std::invalid_argument(fmt::format(
+    return {std::nullopt, fmt::format(
         "fit_exponents: log N, log H{} are collinear over the {} usable cells",
-        with_gamma ? " and log d" : "", used.size()));
+        with_gamma ? " and log d" : "", used.size())};
 
   ExponentFit fit;
   fit.alpha = point->alpha;
@@ -156,24 +150,7 @@ ExponentFit fit_exponents(const std::vector<CellSamples>& cells, int bootstrap_r
     if (with_beta) fit.beta_ci = percentile_interval(std::move(betas), level);
     if (with_gamma) fit.gamma_ci = percentile_interval(std::move(gammas), level);
   }
-  return fit;
-}
-
-// Normal approximation: mean ± z·sd/√n with z the (1+level)/2 normal quantile
-// and sd the sample standard deviation (n − 1); one value gives a zero-width
-// interval.
-MeanEstimate mean_with_ci(const std::vector<double>& values, double level) {
-  if (values.empty()) throw std::invalid_argument("mean_with_ci: no values");
-  if (!(level > 0.0 && level < 1.0))
-    throw std::invalid_argument(fmt::format("mean_with_ci: level {} is not in (0, 1)", level));
-  const double mean = mean_of(values);
-  const auto n = static_cast<double>(values.size());
-  double squares = 0.0;
-  for (const double v : values) squares += (v - mean) * (v - mean);
-  const double sd = values.size() > 1 ? std::sqrt(squares / (n - 1.0)) : 0.0;
-  const double z = boost::math::quantile(boost::math::normal(), (1.0 + level) / 2.0);
-  const double half_width = z * sd / std::sqrt(n);
-  return {mean, sd, {mean - half_width, mean + half_width}};
+  return {fit, {}};
 }
 
 }  // namespace ilgap

@@ -5,7 +5,10 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
+
+#include "ilgap/mean.hpp"
 
 namespace ilgap {
 
@@ -13,10 +16,6 @@ struct CellSamples {
   double n = 0, horizon = 0;
   std::vector<double> values;  // one per trial
   double dimension = 0;        // feature dimension d; 0: the cell has none
-};
-
-struct Interval {
-  double lower = 0, upper = 0;
 };
 
 struct ExponentFit {
@@ -31,20 +30,19 @@ struct ExponentFit {
   int bootstrap_replicates = 0;
 };
 
-// Needs at least two distinct N (and two distinct H to fit β, two distinct
-// positive d to fit γ). Cells whose mean
-// is not positive cannot be logged and are left out (cells_used says how many
-// remain). Throws std::invalid_argument if too few cells remain.
-ExponentFit fit_exponents(const std::vector<CellSamples>& cells, int bootstrap_replicates,
-                          std::uint64_t seed, double level = 0.95);
-
-// Mean, sample standard deviation (n − 1; 0 for one value) and a
-// normal-approximation confidence interval of one cell's samples.
-struct MeanEstimate {
-  double mean = 0;
-  double sd = 0;
-  Interval ci;
+// A fit, or why the cells allow none. Too few usable cells is an ordinary
+// outcome (a metric that is 0 in most cells), not an error.
+struct FitOutcome {
+  std::optional<ExponentFit> fit;
+  std::string no_fit_reason;  // empty when `fit` holds a value
 };
-MeanEstimate mean_with_ci(const std::vector<double>& values, double level = 0.95);
+
+// Needs at least two distinct N (and two distinct H to fit β, two distinct
+// positive d to fit γ). Cells whose mean is not positive cannot be logged and
+// are left out (cells_used says how many remain); with too few left, or with
+// collinear regressors, the outcome holds no fit and the reason. Throws
+// std::invalid_argument for a level outside (0, 1) or a negative replicate count.
+FitOutcome fit_exponents(const std::vector<CellSamples>& cells, int bootstrap_replicates,
+                         std::uint64_t seed, double level = 0.95);
 
 }  // namespace ilgap

@@ -1,13 +1,5 @@
-// The shared machinery of the sweeps (sweep_runner.hpp): directory, stamp,
-// append-only files and cutting them back to complete trials.
-#include "ilgap/sweep_runner.hpp"
-
-#include <fcntl.h>
-#include <time.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstring>
+// A run's output directory and its stamp (results_directory.hpp).
+#include "ilgap/results_directory.hpp"
 
 #include <fmt/format.h>
 
@@ -76,69 +68,6 @@ void stamp_or_check(const fs::path& dir, const nlohmann::json& config_document,
                                  "use a new --out directory",
                                  path.string(), name(previous_shard), name(shard)));
   }
-}
-
-void keep_file_prefix(const fs::path& path, std::size_t bytes, bool torn_header,
-                      const std::string& header) {
-  if (torn_header) return write_file_atomically(path, header + "\n");
-  fs::resize_file(path, bytes);
-}
-
-void keep_rows(const fs::path& path, std::size_t rows, const std::string& header) {
-  if (!fs::exists(path)) return write_file_atomically(path, header + "\n");
-  const std::string text = read_text_file(path);
-  std::size_t offset = 0;
-  for (std::size_t line = 0; line <= rows; ++line) {
-    const auto newline = text.find('\n', offset);
-    if (newline == std::string::npos) return write_file_atomically(path, header + "\n");
-    offset = newline + 1;
-  }
-  fs::resize_file(path, offset);
-}
-
-AppendFile::AppendFile(fs::path path) : path_(std::move(path)) {
-  fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
-  if (fd_ < 0)
-    throw InputError(fmt::format("{}: cannot open for appending: {}", path_.string(),
-                                 std::strerror(errno)));
-}
-
-AppendFile::~AppendFile() { ::close(fd_); }
-
-void AppendFile::append(std::string_view text) {
-  while (!text.empty()) {
-    const auto written = ::write(fd_, text.data(), text.size());
-    if (written < 0 && errno == EINTR) continue;
-    if (written <= 0)
-      throw InputError(fmt::format("{}: write failed: {} (the file keeps the trials written "
-                                   "before; --resume continues it)",
-                                   path_.string(), std::strerror(errno)));
-    text.remove_prefix(static_cast<std::size_t>(written));
-  }
-}
-
-void AppendFile::sync() {
-  if (::fsync(fd_) != 0)
-    throw InputError(fmt::format("{}: fsync failed: {}", path_.string(), std::strerror(errno)));
-}
-
-double thread_cpu_seconds() {
-  timespec now{};
-  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
-  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
-}
-
-PeriodicSync::PeriodicSync(std::vector<AppendFile*> files,
-                           std::chrono::steady_clock::duration interval)
-    : files_(std::move(files)), interval_(interval), last_(std::chrono::steady_clock::now()) {}
-
-void PeriodicSync::sync_if_due() {
-  if (std::chrono::steady_clock::now() - last_ >= interval_) sync();
-}
-
-void PeriodicSync::sync() {
-  for (auto* file : files_) file->sync();
-  last_ = std::chrono::steady_clock::now();
 }
 
 }  // namespace ilgap

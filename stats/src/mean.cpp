@@ -1,0 +1,47 @@
+// Sample statistics (mean.hpp).
+#include "ilgap/mean.hpp"
+
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include <boost/math/distributions/normal.hpp>
+#include <fmt/format.h>
+
+namespace ilgap {
+double sample_mean(const std::vector<double>& values) {
+  return std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
+}
+
+// Normal approximation: mean ± z·sd/√n with z the (1+level)/2 normal quantile
+// and sd the sample standard deviation (n − 1); one value gives a zero-width
+// interval.
+MeanEstimate mean_with_ci(const std::vector<double>& values, double level) {
+  if (values.empty()) throw std::invalid_argument("mean_with_ci: no values");
+  if (!(level > 0.0 && level < 1.0))
+    throw std::invalid_argument(fmt::format("mean_with_ci: level {} is not in (0, 1)", level));
+  const double mean = sample_mean(values);
+  const auto n = static_cast<double>(values.size());
+  double squares = 0.0;
+  for (const double v : values) squares += (v - mean) * (v - mean);
+  const double sd = values.size() > 1 ? std::sqrt(squares / (n - 1.0)) : 0.0;
+  const double z = boost::math::quantile(boost::math::normal(), (1.0 + level) / 2.0);
+  const double half_width = z * sd / std::sqrt(n);
+  return {mean, sd, {mean - half_width, mean + half_width}};
+}
+
+double pearson_correlation(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size())
+    throw std::invalid_argument(
+        fmt::format("pearson_correlation: lists of {} and {} values", a.size(), b.size()));
+  const double ma = sample_mean(a), mb = sample_mean(b);
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    sab += (a[i] - ma) * (b[i] - mb);
+    saa += (a[i] - ma) * (a[i] - ma);
+    sbb += (b[i] - mb) * (b[i] - mb);
+  }
+  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : 0.0;
+}
+
+}  // namespace ilgap
