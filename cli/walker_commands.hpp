@@ -1,10 +1,13 @@
 #pragma once
 // Helpers shared by the `ilgap walker` subcommand files.
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <nlohmann/json.hpp>
 #include <string>
+
+#include "ilgap/errors.hpp"
+#include "ilgap/io.hpp"
 
 namespace ilgap::cli {
 
@@ -18,10 +21,22 @@ inline std::string walker_invocation() {
   return raw;
 }
 
-// Writes JSON atomically (temp file + rename), creating the parent directory.
-void walker_write_json(const nlohmann::json& j, const std::string& path);
+// write_file_atomically after creating the parent directory.
+inline void write_walker_output(const std::filesystem::path& path, const std::string& content) {
+  if (path.has_parent_path()) {
+    std::error_code error;
+    std::filesystem::create_directories(path.parent_path(), error);
+    if (error) throw IoError(path.parent_path().string() + ": cannot create: " + error.message());
+  }
+  write_file_atomically(path, content);
+}
 
-// Registers the BC / oracle / replay / bench subcommands (walker_replay_command.cpp).
+// The directory of the walker presets (benches/sweeps/walkers, .../compass).
+inline std::filesystem::path walker_preset_dir(const std::string& family) {
+  return std::filesystem::path(ILGAP_PRESET_DIR) / family;
+}
+
+// Registers the eval / demos / replay / bc-returns / bench subcommands (walker_replay_command.cpp).
 void add_walker_replay_commands(CLI::App& walker);
 
 // Registers `walker experiment` (walker_experiment_command.cpp).

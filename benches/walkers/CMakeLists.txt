@@ -3,4 +3,4 @@
 file(GLOB ILGAP_WALKER_EXPERIMENT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(ilgap_walker_experiments STATIC ${ILGAP_WALKER_EXPERIMENT_SOURCES})
 target_include_directories(ilgap_walker_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ilgap_walker_experiments PUBLIC ilgap_walkers ilgap_sweep ilgap_bounds ilgap_core fmt::fmt)
+target_link_libraries(ilgap_walker_experiments PUBLIC ilgap_mujoco_walkers ilgap_walkers ilgap_sweep ilgap_bounds ilgap_core fmt::fmt)

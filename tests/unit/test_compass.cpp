@@ -169,7 +169,7 @@ TEST_CASE("compass walker: passive walking, the expert, failure rules", "[compas
   const CompassParams& p = model.params();
   CompassOptions options;
   const CompassWalker walker(model, options);
-  const Policy zero = [](const Eigen::VectorXd&) { return Eigen::VectorXd::Zero(1); };
+  const ContinuousPolicy zero = [](const Eigen::VectorXd&) { return Eigen::VectorXd::Zero(1); };
   const auto passive = rollout_batch(walker, zero, 4, 3, 1);
   const LimitCycle& cycle = model.limit_cycle();
   const double speed = cycle.step_length / cycle.period;
@@ -212,7 +212,7 @@ TEST_CASE("compass rollouts are bit-identical per seed for any thread count", "[
   options.init_velocity_sigma = 0.1;
   options.max_steps = 60;
   const CompassWalker walker(model, options);
-  const Policy policy = make_tracking_expert(model, TrackingGains{}, options.torque_limit).as_policy();
+  const ContinuousPolicy policy = make_tracking_expert(model, TrackingGains{}, options.torque_limit).as_policy();
   const auto one = rollout_batch(walker, policy, 6, 21, 1);
   const auto two = rollout_batch(walker, policy, 6, 21, 2);
   const auto again = rollout_batch(walker, policy, 6, 21, 2);
@@ -227,7 +227,7 @@ TEST_CASE("BC, the oracles and the replay estimate run on the compass walker", "
   options.action_noise_sigma = 0.5;
   options.max_steps = 80;
   const CompassWalker walker(model, options);
-  const Policy expert = make_tracking_expert(model, TrackingGains{}, options.torque_limit).as_policy();
+  const ContinuousPolicy expert = make_tracking_expert(model, TrackingGains{}, options.torque_limit).as_policy();
   const auto demos = rollout_batch(walker, expert, 6, 5, 2);
   const std::vector<Trajectory> d1(demos.begin(), demos.begin() + 4), d2(demos.begin() + 4, demos.end());
   BcConfig config;
@@ -302,4 +302,34 @@ TEST_CASE("ilgap walker compass: cycle, the quick experiment, bad instance files
   const auto typo = run_ilgap("walker compass cycle --instance " + quoted(dir / "typo.json"));
   CHECK(typo.exit_code == 2);
   CHECK(typo.err.find("hip_mas") != std::string::npos);
+}
+
+TEST_CASE("compass presets are validated JSON files", "[compass][cli]") {
+  using ilgap::test::quoted;
+  using ilgap::test::run_ilgap;
+  ilgap::test::TempDir dir("compass-presets");
+  const auto source = std::filesystem::path(ILGAP_SOURCE_DIR) / "benches/sweeps/compass/quick.json";
+  const auto refused = [&](const std::string& name, const nlohmann::json& document) {
+    std::ofstream(dir / (name + ".json")) << document.dump(1);
+    return run_ilgap("walker compass experiment --preset " + quoted(dir / (name + ".json")) +
+                     " --no-plot --out-dir " + quoted(dir / name));
+  };
+  nlohmann::json preset = nlohmann::json::parse(ilgap::test::slurp(source));
+  preset["seed"] = 3;  // not a preset field (the base seed is --seed)
+  const auto unknown = refused("unknown", preset);
+  CHECK(unknown.exit_code == 2);
+  CHECK(unknown.err.find("seed: unknown field") != std::string::npos);
+  preset = nlohmann::json::parse(ilgap::test::slurp(source));
+  preset["variant"] = "sideways";
+  const auto variant = refused("variant", preset);
+  CHECK(variant.exit_code == 2);
+  CHECK(variant.err.find("variant: unknown variant 'sideways'") != std::string::npos);
+  preset = nlohmann::json::parse(ilgap::test::slurp(source));
+  preset["split"] = 1.5;
+  const auto split = refused("split", preset);
+  CHECK(split.exit_code == 2);
+  CHECK(split.err.find("split") != std::string::npos);
+  const auto missing = run_ilgap("walker compass experiment --preset huge --no-plot --out-dir " + quoted(dir / "x"));
+  CHECK(missing.exit_code == 2);
+  CHECK(missing.err.find("unknown preset 'huge' (known: compass, quick") != std::string::npos);
 }

@@ -35,7 +35,7 @@ struct SmallGame {
   explicit SmallGame(FeatureKind kind = FeatureKind::fourier, int h = 80, int n = 3) {
     options.max_steps = h;
     walker = std::make_unique<CompassWalker>(default_model(), options);
-    const Policy expert =
+    const ContinuousPolicy expert =
         make_tracking_expert(default_model(), TrackingGains{}, options.torque_limit).as_policy();
     demos = rollout_batch(*walker, expert, n, 41, 1);
     BcConfig config;
@@ -127,9 +127,9 @@ TEST_CASE("ObservationMap and RewardMap keep the dynamics and change only what t
   const CompassWalker walker(default_model(), options);
   const ObservationMap doubled(walker, [](const Eigen::VectorXd& s) { return Eigen::VectorXd(2 * s); }, 4);
   const RewardMap unit(doubled, [](const Eigen::VectorXd&, const Eigen::VectorXd&) { return 1.0; });
-  const Policy expert =
+  const ContinuousPolicy expert =
       make_tracking_expert(default_model(), TrackingGains{}, options.torque_limit).as_policy();
-  const Policy halved = [&](const Eigen::VectorXd& s) { return expert(Eigen::VectorXd(s / 2)); };
+  const ContinuousPolicy halved = [&](const Eigen::VectorXd& s) { return expert(Eigen::VectorXd(s / 2)); };
   const auto plain = rollout_batch(walker, expert, 3, 8, 1);
   const auto mapped = rollout_batch(unit, halved, 3, 8, 1);
   for (std::size_t i = 0; i < plain.size(); ++i) {
@@ -146,7 +146,7 @@ TEST_CASE("a small MM game on the compass walker is bit-identical for 1 and 2 th
   REQUIRE(one.curve.size() == 5);
   REQUIRE(two.curve.size() == one.curve.size());
   for (std::size_t i = 0; i < one.curve.size(); ++i) {
-    CHECK(one.curve[i].ipm == two.curve[i].ipm);
+    CHECK(one.curve[i].moment_distance == two.curve[i].moment_distance);
     CHECK(one.curve[i].true_return == two.curve[i].true_return);
     CHECK(one.curve[i].env_steps == two.curve[i].env_steps);
   }
@@ -173,13 +173,13 @@ TEST_CASE("MM from BC does not make the policy's IPM to the demonstrations worse
   const WeightedSample target = empirical_sample(game.demos, game.options.max_steps);
   const GameResult r = play_moment_game(*game.walker, game.bc, target, config);
   REQUIRE(r.curve.size() == 9);
-  CHECK(r.curve.back().ipm < 0.9 * r.curve.front().ipm);
-  CHECK(r.curve[static_cast<std::size_t>(r.policy_round)].ipm <= r.curve.back().ipm);
+  CHECK(r.curve.back().moment_distance < 0.9 * r.curve.front().moment_distance);
+  CHECK(r.curve[static_cast<std::size_t>(r.policy_round)].moment_distance <= r.curve.back().moment_distance);
   const MomentFeatures features = MomentFeatures::fit(target, config.n_features, 0, 99);
   const Eigen::VectorXd mu_hat = feature_moments(features, target);
-  const auto ipm = [&](const RidgeRegressor& policy) {
+  const auto moment_distance = [&](const RidgeRegressor& policy) {
     const auto episodes = rollout_batch(*game.walker, policy.as_policy(), 20, 1234, 2);
     return (feature_moments(features, empirical_sample(episodes, game.options.max_steps)) - mu_hat).norm();
   };
-  CHECK(ipm(r.policy) <= ipm(game.bc));
+  CHECK(moment_distance(r.policy) <= moment_distance(game.bc));
 }

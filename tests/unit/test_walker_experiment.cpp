@@ -174,3 +174,44 @@ TEST_CASE("ilgap walker experiment refuses bad input, overwriting, and another c
   CHECK_THAT(foreign.err, Contains("line 2"));
   CHECK(slurp(dir / "a" / "trials.csv") == swapped);
 }
+
+TEST_CASE("walker experiment presets are JSON files: a copy given by path runs the same, bad fields are named",
+          "[walkers][cli]") {
+  TempDir dir("walker-presets");
+  const std::filesystem::path source = std::filesystem::path(ILGAP_SOURCE_DIR) / "benches/sweeps/walkers/quick.json";
+  nlohmann::json preset = nlohmann::json::parse(slurp(source));
+  std::ofstream(dir / "copy.json") << preset.dump(1);
+  REQUIRE(run_ilgap(quick(dir / "named", "")).exit_code == 0);
+  const std::string by_path = "walker experiment " + quoted(dir / "copy.json") +
+                              " --seeds 3 --ns 4,6 --no-plot --quiet --out " + quoted(dir / "path");
+  REQUIRE(run_ilgap(by_path).exit_code == 0);
+  CHECK(slurp(dir / "path" / "trials.csv") == slurp(dir / "named" / "trials.csv"));
+  // The file's values are used: another horizon gives other trials.
+  preset["horizon"] = 30;
+  std::ofstream(dir / "short.json") << preset.dump(1);
+  REQUIRE(run_ilgap("walker experiment " + quoted(dir / "short.json") + " --seeds 3 --ns 4,6 --no-plot --quiet --out " +
+                    quoted(dir / "short")).exit_code == 0);
+  CHECK(slurp(dir / "short" / "trials.csv") != slurp(dir / "named" / "trials.csv"));
+
+  const auto refused = [&](const std::string& name, const nlohmann::json& document) {
+    std::ofstream(dir / (name + ".json")) << document.dump(1);
+    return run_ilgap("walker experiment " + quoted(dir / (name + ".json")) + " --no-plot --quiet --out " +
+                     quoted(dir / name));
+  };
+  nlohmann::json typo = nlohmann::json::parse(slurp(source));
+  typo["horizion"] = 40;
+  const auto unknown = refused("typo", typo);
+  CHECK(unknown.exit_code == 2);
+  CHECK_THAT(unknown.err, Contains("horizion"));
+  nlohmann::json bad = nlohmann::json::parse(slurp(source));
+  bad["game"]["top"] = 3;  // more than its 1 direction
+  const auto top = refused("top", bad);
+  CHECK(top.exit_code == 2);
+  CHECK_THAT(top.err, Contains("game.top"));
+  bad = nlohmann::json::parse(slurp(source));
+  bad["bc"]["features"] = "cubic";
+  const auto features = refused("features", bad);
+  CHECK(features.exit_code == 2);
+  CHECK_THAT(features.err, Contains("bc.features"));
+  CHECK_FALSE(std::filesystem::exists(dir / "typo"));
+}

@@ -3,12 +3,16 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <vector>
+
+#include "../support/run.hpp"
 
 #include "ilgap/errors.hpp"
 #include "ilgap/walkers/ars.hpp"
 #include "ilgap/walkers/bc.hpp"
-#include "ilgap/walkers/env.hpp"
+#include "ilgap/walkers/mujoco_env.hpp"
 #include "ilgap/walkers/linear_policy.hpp"
 #include "ilgap/walkers/oracles.hpp"
 #include "ilgap/walkers/replay.hpp"
@@ -166,7 +170,7 @@ TEST_CASE("rollouts are bit-identical across runs and thread counts", "[walkers]
   options.max_steps = 60;
   options.action_noise_sigma = paper_action_noise(Task::hopper);
   options.init_velocity_sigma = 1e-3;
-  const Policy policy = expert.as_policy();
+  const ContinuousPolicy policy = expert.as_policy();
   const auto one = rollout_batch(MujocoWalker(model, options), policy, 4, 17, 1);
   const auto two = rollout_batch(MujocoWalker(model, options), policy, 4, 17, 2);
   const auto again = rollout_batch(MujocoWalker(model, options), policy, 4, 17, 2);
@@ -260,7 +264,7 @@ TEST_CASE("membership oracles on constructed cases", "[walkers]") {
   // Identical members: M_MAX = M_VAR = sigmoid(mu / beta); BC equal to the expert: same for M_EXP.
   BcEnsemble same;
   for (int i = 0; i < 5; ++i) same.members.push_back(constant_regressor(11, out));
-  const Policy expert = same.bc().as_policy();
+  const ContinuousPolicy expert = same.bc().as_policy();
   const RidgeRegressor rnd = constant_regressor(11, out);
   const OracleModels models{&same, &rnd, &expert};
   const double top = sigmoid(params.mu / params.beta);
@@ -288,11 +292,11 @@ TEST_CASE("prefix weights: product and running average on a hand sequence", "[wa
   Eigen::VectorXd d(3);
   d << 0.0, 1.0, 2.0;  // memberships sigmoid(1), 1/2, sigmoid(-1)
   const double s1 = 1.0 / (1.0 + std::exp(-1.0));
-  const Eigen::VectorXd product = prefix_weights(d, params, PrefixRule::product);
+  const Eigen::VectorXd product = soft_prefix_weights(d, params, PrefixRule::product);
   CHECK(product[0] == Approx(s1));
   CHECK(product[1] == Approx(s1 * 0.5));
   CHECK(product[2] == Approx(s1 * 0.5 * (1.0 - s1)));
-  const Eigen::VectorXd average = prefix_weights(d, params, PrefixRule::running_average);
+  const Eigen::VectorXd average = soft_prefix_weights(d, params, PrefixRule::running_average);
   CHECK(average[0] == Approx(s1));                                // mean 0
   CHECK(average[1] == Approx(1.0 / (1.0 + std::exp(-0.5))));      // mean 1/2
   CHECK(average[2] == Approx(0.5));                               // mean 1
@@ -342,4 +346,36 @@ TEST_CASE("replay estimate weights D_rep by P and D2 by 1 - P", "[walkers]") {
   const double replay_mass = w.weights.head(6).sum(), d2_mass = w.weights.tail(4).sum();
   CHECK(m[0] == Approx(replay_mass * 1.0 + d2_mass * 3.0));
   CHECK(empirical_sample(d2, 4).total_weight() == Approx(1.0));
+}
+
+TEST_CASE("ilgap walker replay: the written sample is the study's, the histograms count every BC step",
+          "[walkers][cli]") {
+  using ilgap::test::quoted;
+  ilgap::test::TempDir dir("walker-replay");
+  const auto run = ilgap::test::run_ilgap(
+      "walker replay --n 4 --n-rep 3 --k 2 --truth-episodes 2 --n-fourier 16 --rule product --oracle var "
+      "--out-dir " + quoted(dir / "out"));
+  REQUIRE(run.exit_code == 0);
+  const auto study = nlohmann::json::parse(ilgap::test::slurp(dir / "out" / "replay.json"));
+  CHECK(study["n1"] == 2);  // Table datasplit: N - 2
+  std::istringstream csv(ilgap::test::slurp(dir / "out" / "weighted_sample.csv"));
+  std::string line;
+  std::getline(csv, line);
+  CHECK(line.rfind("source,t,weight,obs_0,", 0) == 0);
+  double total = 0;
+  int replay_rows = 0;
+  while (std::getline(csv, line)) {
+    const auto first = line.find(','), second = line.find(',', first + 1), third = line.find(',', second + 1);
+    total += std::stod(line.substr(second + 1, third - second - 1));
+    replay_rows += line.compare(0, first, "replay") == 0;
+  }
+  CHECK(total == Approx(study["replay_total_weight"]["product"]["var"].get<double>()).epsilon(1e-12));
+  for (const auto* rule : {"product", "average"})
+    for (const auto* oracle : {"exp", "rnd", "var", "max"}) {
+      int counted = 0;
+      for (const int c : study["prefix_weights"][rule][oracle]["histogram_20_bins"]) counted += c;
+      CHECK(counted == replay_rows);
+    }
+  // M_EXP's prefix weights correlate perfectly with themselves.
+  CHECK(study["prefix_weights"]["average"]["exp"]["correlation_with_exp"].get<double>() == Approx(1.0));
 }

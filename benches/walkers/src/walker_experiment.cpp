@@ -12,6 +12,7 @@
 #include "ilgap/fit.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/walkers/replay.hpp"
+#include "ilgap/walkers/streams.hpp"
 
 namespace ilgap {
 
@@ -20,14 +21,10 @@ namespace {
 namespace w = walkers;
 using nlohmann::json;
 
-enum class Stream : std::uint64_t { demos = 0xde305, bc = 0xbc, eval = 0xe7a1, ensemble = 0xe25,
-                                    rnd = 0x2d, replay = 0x4e9, truth = 0x7a7, game = 0x9a3e };
+using w::Stream;
 
 std::uint64_t stream(const WalkerExperiment& e, Stream tag, int seed, int n = 0) {
-  const std::array<std::uint64_t, 3> words{static_cast<std::uint64_t>(tag),
-                                           static_cast<std::uint64_t>(seed),
-                                           static_cast<std::uint64_t>(n)};
-  return mix_seed(e.base_seed, words);
+  return w::stream_seed(e.base_seed, tag, seed, n);
 }
 
 int d1_size(const WalkerExperiment& e, int n) {
@@ -126,8 +123,8 @@ WalkerTrial run_walker_trial(const WalkerExperiment& e, int seed, int n) {
     for (std::size_t g = 0; g < kGameCount; ++g) {
       const w::GameResult r = play_game(e, bc, targets[g], seed, n);
       trial.game_return[g] = evaluate(r.policy);
-      trial.game_ipm[g] = r.curve[static_cast<std::size_t>(r.policy_round)].ipm;
-      trial.bc_ipm[g] = r.curve.front().ipm;
+      trial.game_moment_distance[g] = r.curve[static_cast<std::size_t>(r.policy_round)].moment_distance;
+      trial.bc_moment_distance[g] = r.curve.front().moment_distance;
       trial.curves[g] = r.curve;
     }
   return trial;
@@ -163,10 +160,10 @@ PhaseData phase_data(const WalkerExperiment& e, int n, int seed, w::OracleKind o
                                    stream(e, Stream::replay, seed, n), 1, true);
   const auto i = static_cast<std::size_t>(oracle);
   for (const auto& tr : p.bc_rollouts)
-    p.bc_prefix.push_back(w::prefix_weights(w::oracle_distances(oracle, models, tr.observations),
+    p.bc_prefix.push_back(w::soft_prefix_weights(w::oracle_distances(oracle, models, tr.observations),
                                             e.oracles[i], e.rule));
   for (const auto& tr : p.d2)
-    p.d2_prefix.push_back(w::prefix_weights(w::oracle_distances(oracle, models, tr.observations),
+    p.d2_prefix.push_back(w::soft_prefix_weights(w::oracle_distances(oracle, models, tr.observations),
                                             e.oracles[i], e.rule));
   if (e.game) {
     const int horizon = e.learner_env->max_steps();
@@ -234,7 +231,7 @@ std::string walker_trial_fields(const WalkerExperiment& e, const WalkerTrial& t)
   for (const double v : t.prefix_mean) row += fmt::format(",{:.17g}", v);
   if (e.game)
     for (std::size_t g = 0; g < kGameCount; ++g)
-      row += fmt::format(",{:.17g},{:.17g},{:.17g}", t.game_return[g], t.game_ipm[g], t.bc_ipm[g]);
+      row += fmt::format(",{:.17g},{:.17g},{:.17g}", t.game_return[g], t.game_moment_distance[g], t.bc_moment_distance[g]);
   return row;
 }
 
@@ -243,7 +240,7 @@ std::string walker_curve_rows(const WalkerTrial& t, const std::string& prefix) {
   for (int g = 0; g < kGameCount; ++g)
     for (const w::GameRound& c : t.curves[static_cast<std::size_t>(g)])
       rows += fmt::format("{}{},{},{},{},{},{:.17g},{:.17g}\n", prefix, t.n, t.seed, game_name(g), c.round,
-                          c.env_steps, c.ipm, c.true_return);
+                          c.env_steps, c.moment_distance, c.true_return);
   return rows;
 }
 
@@ -291,7 +288,7 @@ json write_walker_results(const WalkerExperiment& e, const WalkerExperimentResul
       cells.push_back(std::move(cell));
     }
     try {
-      const ExponentFit fit = fit_exponents(cells, e.bootstrap, e.base_seed ^ 0xf17ULL);
+      const ExponentFit fit = fit_exponents(cells, e.bootstrap, w::xor_stream(e.base_seed, Stream::exponent_fit));
       entry["fit"] = {{"alpha", fit.alpha},
                       {"alpha_ci95", {fit.alpha_ci.lower, fit.alpha_ci.upper}},
                       {"constant", fit.constant},

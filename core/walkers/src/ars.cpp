@@ -9,6 +9,7 @@
 #include <random>
 
 #include "ilgap/errors.hpp"
+#include "ilgap/walkers/streams.hpp"
 
 namespace ilgap::walkers {
 
@@ -66,9 +67,7 @@ ArsResult train_ars(const EnvironmentFactory& training, const EnvironmentFactory
   std::vector<Eigen::MatrixXd> deltas(static_cast<std::size_t>(n_dir));
   std::vector<Trajectory> episodes(static_cast<std::size_t>(2 * n_dir));
   for (int iteration = 1; iteration <= config.iterations; ++iteration) {
-    const std::array<std::uint64_t, 2> words{0x617273ULL /* "ars" */,
-                                             static_cast<std::uint64_t>(iteration)};
-    const std::uint64_t iteration_seed = mix_seed(config.seed, words);
+    const std::uint64_t iteration_seed = stream_seed(config.seed, Stream::ars, iteration);
     Rng rng(iteration_seed);
     std::normal_distribution<double> gauss(0.0, 1.0);
     for (auto& delta : deltas) {
@@ -81,7 +80,7 @@ ArsResult train_ars(const EnvironmentFactory& training, const EnvironmentFactory
       LinearPolicy perturbed = current;
       const double sign = e % 2 == 0 ? 1.0 : -1.0;
       perturbed.weights += sign * config.noise * deltas[static_cast<std::size_t>(e / 2)];
-      const Policy policy = [&perturbed](const Eigen::VectorXd& obs) { return perturbed.act(obs); };
+      const ContinuousPolicy policy = [&perturbed](const Eigen::VectorXd& obs) { return perturbed.act(obs); };
       episodes[static_cast<std::size_t>(e)] =
           rollout(*envs[static_cast<std::size_t>(worker)], policy,
                   episode_seed(iteration_seed, static_cast<std::uint64_t>(e / 2)), true);
@@ -129,10 +128,8 @@ ArsResult train_ars(const EnvironmentFactory& training, const EnvironmentFactory
 
     const bool last = iteration == config.iterations || elapsed() > config.max_seconds;
     if (config.eval_episodes > 0 && (iteration % config.eval_every == 0 || last)) {
-      const std::array<std::uint64_t, 2> eval_words{0x6576616cULL /* "eval" */,
-                                                    static_cast<std::uint64_t>(iteration)};
-      const auto evals = rollout_batch(evaluation, current.as_policy(),
-                                       config.eval_episodes, mix_seed(config.seed, eval_words),
+      const auto evals = rollout_batch(evaluation, current.as_policy(), config.eval_episodes,
+                                       stream_seed(config.seed, Stream::ars_eval, iteration),
                                        threads, false);
       const ReturnStats s = return_stats(evals);
       ArsLogEntry entry{iteration, result.env_steps, elapsed(), s.mean, s.stddev};

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "ilgap/errors.hpp"
+#include "ilgap/walkers/streams.hpp"
 
 namespace ilgap::walkers {
 
@@ -78,7 +79,7 @@ Eigen::VectorXd RidgeRegressor::predict(const Eigen::VectorXd& obs) const {
   return (coef * features(obs)).cwiseMax(-1.0).cwiseMin(1.0);
 }
 
-Policy RidgeRegressor::as_policy() const {
+ContinuousPolicy RidgeRegressor::as_policy() const {
   auto shared = std::make_shared<const RidgeRegressor>(*this);
   return [shared](const Eigen::VectorXd& obs) { return shared->predict(obs); };
 }
@@ -108,18 +109,21 @@ Eigen::MatrixXd stack_actions(std::span<const Trajectory> trajectories) {
   return stack(trajectories, &Trajectory::actions);
 }
 
+std::uint64_t ensemble_member_seed(std::uint64_t seed, int i) {
+  return stream_seed(seed, Stream::bc_member, i);
+}
+
 BcEnsemble train_ensemble(std::span<const Trajectory> d1, const BcConfig& config, int k,
                           std::uint64_t seed) {
   if (d1.empty() || k < 1) throw InputError("an ensemble needs D1 and k >= 1");
   BcEnsemble ensemble;
   for (int i = 0; i < k; ++i) {
-    const std::array<std::uint64_t, 2> words{0x6263ULL /* "bc" */, static_cast<std::uint64_t>(i)};
-    const std::uint64_t member_seed = mix_seed(seed, words);
+    const std::uint64_t member_seed = ensemble_member_seed(seed, i);
     std::vector<Trajectory> sample;
     if (i == 0) {
       sample.assign(d1.begin(), d1.end());
     } else {
-      Rng rng(member_seed ^ 0xb007ULL);
+      Rng rng(xor_stream(member_seed, Stream::bootstrap));
       for (std::size_t j = 0; j < d1.size(); ++j)
         sample.push_back(d1[static_cast<std::size_t>(uniform01(rng) * static_cast<double>(d1.size()))]);
     }

@@ -29,7 +29,7 @@ Eigen::VectorXd LimitCycleTracker::act(const Eigen::VectorXd& obs) const {
   return Eigen::VectorXd::Constant(1, std::clamp(u / torque_limit, -1.0, 1.0));
 }
 
-Policy LimitCycleTracker::as_policy() const {
+ContinuousPolicy LimitCycleTracker::as_policy() const {
   auto shared = std::make_shared<const LimitCycleTracker>(*this);
   return [shared](const Eigen::VectorXd& obs) { return shared->act(obs); };
 }

@@ -6,18 +6,11 @@
 
 #include "ilgap/errors.hpp"
 #include "ilgap/walkers/environment_maps.hpp"
+#include "ilgap/walkers/streams.hpp"
 
 namespace ilgap::walkers {
 
 namespace {
-
-enum class GameStream : std::uint64_t { features = 0x9f, ars = 0xa25, rollouts = 0x2011 };
-
-std::uint64_t game_stream(std::uint64_t seed, GameStream tag, int round = 0) {
-  const std::array<std::uint64_t, 2> words{static_cast<std::uint64_t>(tag),
-                                           static_cast<std::uint64_t>(round)};
-  return mix_seed(seed, words);
-}
 
 struct Measurement {
   Eigen::VectorXd gap;  // mu_pi - mu^
@@ -33,14 +26,14 @@ GameResult play_moment_game(const EnvironmentFactory& env, const RidgeRegressor&
   if (target.weights.size() == 0) throw InputError("moment game: empty target");
   const int horizon = env.max_steps();
   const MomentFeatures features = MomentFeatures::fit(
-      target, config.n_features, config.lengthscale, game_stream(config.seed, GameStream::features));
+      target, config.n_features, config.lengthscale, stream_seed(config.seed, Stream::game_features, 0));
   const Eigen::VectorXd target_moments = feature_moments(features, target);
 
   // The current policy's rollouts (the same seeds every round: common random
   // numbers make the rounds' IPM values comparable).
   const auto measure = [&](const RidgeRegressor& policy) {
     const auto episodes = rollout_batch(env, policy.as_policy(), config.rollouts,
-                                        game_stream(config.seed, GameStream::rollouts),
+                                        stream_seed(config.seed, Stream::game_rollouts, 0),
                                         config.threads, true);
     return Measurement{feature_moments(features, empirical_sample(episodes, horizon)) - target_moments,
                        return_stats(episodes).mean};
@@ -56,7 +49,7 @@ GameResult play_moment_game(const EnvironmentFactory& env, const RidgeRegressor&
   };
   LinearPolicy player{Eigen::VectorXd::Zero(p), Eigen::VectorXd::Ones(p), start.coef};
   long long env_steps = 0;
-  double best_ipm = HUGE_VAL;
+  double best_distance = HUGE_VAL;
   for (int round = 0; round <= config.rounds; ++round) {
     const Eigen::VectorXd w = discriminator.play();
     if (round > 0) {
@@ -74,7 +67,7 @@ GameResult play_moment_game(const EnvironmentFactory& env, const RidgeRegressor&
       ars.shift = 0;
       ars.eval_episodes = 0;
       ars.threads = config.threads;
-      ars.seed = game_stream(config.seed, GameStream::ars, round);
+      ars.seed = stream_seed(config.seed, Stream::game_ars, round);
       ars.initial = player;
       ars.normalise = false;
       const ArsResult trained = train_ars(player_env, player_env, ars);
@@ -83,12 +76,12 @@ GameResult play_moment_game(const EnvironmentFactory& env, const RidgeRegressor&
       result.last.coef = player.weights;
     }
     const Measurement m = measure(result.last);
-    const double ipm = m.gap.norm();
-    if (round == 0) discriminator.set_step(config.discriminator_step / std::max(ipm, 1e-12));
+    const double distance = m.gap.norm();  // the IPM over the discriminator ball
+    if (round == 0) discriminator.set_step(config.discriminator_step / std::max(distance, 1e-12));
     discriminator.update(m.gap);
-    result.curve.push_back({round, env_steps, ipm, m.true_return, w.norm()});
-    if (ipm < best_ipm) {
-      best_ipm = ipm;
+    result.curve.push_back({round, env_steps, distance, m.true_return, w.norm()});
+    if (distance < best_distance) {
+      best_distance = distance;
       result.policy = result.last;
       result.policy_round = round;
     }

@@ -16,7 +16,7 @@ Eigen::VectorXd LinearPolicy::act(const Eigen::VectorXd& obs) const {
   return (weights * (obs - mean).cwiseQuotient(stddev)).cwiseMax(-1.0).cwiseMin(1.0);
 }
 
-Policy LinearPolicy::as_policy() const {
+ContinuousPolicy LinearPolicy::as_policy() const {
   auto shared = std::make_shared<const LinearPolicy>(*this);
   return [shared](const Eigen::VectorXd& obs) { return shared->act(obs); };
 }

@@ -8,7 +8,7 @@
 #include <random>
 
 #include "ilgap/errors.hpp"
-#include "ilgap/walkers/env.hpp"
+#include "ilgap/walkers/mujoco_env.hpp"
 
 namespace ilgap::walkers {
 

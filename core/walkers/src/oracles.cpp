@@ -111,7 +111,7 @@ PrefixRule parse_prefix_rule(std::string_view name) {
   throw InputError("unknown prefix rule '" + std::string(name) + "' (product, average)");
 }
 
-Eigen::VectorXd prefix_weights(const Eigen::VectorXd& distances, OracleParams params,
+Eigen::VectorXd soft_prefix_weights(const Eigen::VectorXd& distances, OracleParams params,
                                PrefixRule rule) {
   Eigen::VectorXd p(distances.size());
   double product = 1.0, sum = 0.0;

@@ -16,7 +16,7 @@ std::uint64_t episode_seed(std::uint64_t base, std::uint64_t index) {
   return mix_seed(base, words);
 }
 
-Trajectory rollout(Environment& env, const Policy& policy, std::uint64_t seed, bool record) {
+Trajectory rollout(Environment& env, const ContinuousPolicy& policy, std::uint64_t seed, bool record) {
   Rng rng(seed);
   std::vector<double> observations, actions, rewards;
   Trajectory out;
@@ -77,7 +77,7 @@ void parallel_for(int n, int threads, const std::function<void(int, int)>& body)
   if (failure) std::rethrow_exception(failure);
 }
 
-std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const Policy& policy,
+std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const ContinuousPolicy& policy,
                                       std::span<const std::uint64_t> seeds, int threads,
                                       bool record) {
   const int n = static_cast<int>(seeds.size());
@@ -93,7 +93,7 @@ std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const P
   return out;
 }
 
-std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const Policy& policy,
+std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const ContinuousPolicy& policy,
                                       int n, std::uint64_t base, int threads, bool record) {
   std::vector<std::uint64_t> seeds(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i)

@@ -1,5 +1,5 @@
 // The Gym v4 task rules as pure functions (no MuJoCo calls).
-#include "ilgap/walkers/env.hpp"
+#include "ilgap/walkers/mujoco_env.hpp"
 
 #include <algorithm>
 #include <array>

@@ -29,7 +29,7 @@ namespace ilgap {
 struct WalkerExperiment {
   const walkers::EnvironmentFactory* expert_env = nullptr;   // demonstrations
   const walkers::EnvironmentFactory* learner_env = nullptr;  // BC evaluation, replay rollouts
-  walkers::Policy expert;
+  walkers::ContinuousPolicy expert;
   std::array<walkers::OracleParams, 4> oracles{};  // indexed by OracleKind
   walkers::PrefixRule rule = walkers::PrefixRule::running_average;
   walkers::BcConfig bc;
@@ -62,8 +62,9 @@ struct WalkerTrial {
   std::array<double, 4> value_re{};     // H sum_i w_i r_i of the replay estimate, per oracle
   std::array<double, 4> prefix_mean{};  // mean prefix weight on the BC rollouts, per oracle
   // With a game: the returned policy's mean return over eval_episodes (the
-  // same episode seeds as BC's), its measured IPM, and the learning curve.
-  std::array<double, kGameCount> game_return{}, game_ipm{}, bc_ipm{};
+  // same episode seeds as BC's), its measured moment distance to the target
+  // (the IPM of game.hpp; trials.csv calls it <game>_ipm), and the learning curve.
+  std::array<double, kGameCount> game_return{}, game_moment_distance{}, bc_moment_distance{};
   std::array<std::vector<walkers::GameRound>, kGameCount> curves;
 };
 

@@ -46,7 +46,7 @@ struct RidgeRegressor {
   static RidgeRegressor fit(const Eigen::MatrixXd& states, const Eigen::MatrixXd& targets,
                             const BcConfig& config, std::uint64_t seed);
   Eigen::VectorXd predict(const Eigen::VectorXd& obs) const;
-  Policy as_policy() const;
+  ContinuousPolicy as_policy() const;
 };
 
 // Columns of all trajectories' observations / actions, in order.
@@ -55,11 +55,12 @@ Eigen::MatrixXd stack_actions(std::span<const Trajectory> trajectories);
 
 // k members; member 0 is trained on all of D1 (it is pi^BC, the policy that
 // rolls out in the replay estimate); members 1..k-1 on bootstrap resamples of
-// D1's trajectories. Member i uses feature seed mix(seed, i).
+// D1's trajectories. Member i uses feature seed ensemble_member_seed(seed, i).
 struct BcEnsemble {
   std::vector<RidgeRegressor> members;
   const RidgeRegressor& bc() const { return members.front(); }
 };
+std::uint64_t ensemble_member_seed(std::uint64_t seed, int i);
 BcEnsemble train_ensemble(std::span<const Trajectory> d1, const BcConfig& config, int k,
                           std::uint64_t seed);
 

@@ -37,7 +37,7 @@ struct LimitCycleTracker {
   double constraint(double stance) const;        // f
   double constraint_slope(double stance) const;  // f'
   Eigen::VectorXd act(const Eigen::VectorXd& obs) const;
-  Policy as_policy() const;
+  ContinuousPolicy as_policy() const;
 };
 
 // Fits f to the model's limit cycle sampled every `sample_period` seconds of one step.

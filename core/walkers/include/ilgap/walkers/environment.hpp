@@ -1,6 +1,6 @@
 #pragma once
 // The environment interface shared by every walker (MuJoCo Hopper/Walker2d in
-// env.hpp, the compass gait in compass_env.hpp). Rollouts, ARS, BC, the
+// mujoco_env.hpp, the compass gait in compass_env.hpp). Rollouts, ARS, BC, the
 // membership oracles, prefix weights and the replay estimate see walkers only
 // through it. An EnvironmentFactory is immutable and shared by threads (the
 // model plus the options of one task variant); each thread simulates in its own

@@ -2,6 +2,9 @@
 // Moment matching (MM) and replay estimation (RE) as policy optimisation
 // (Section 5, "Practical algorithm"): the game
 //   min_pi max_{|w|<=1} w . (mu_pi - mu^),   mu = E[(1/H) sum_t phi(s_t, a_t)],
+// whose inner max is the integral probability metric (IPM) of the paper's
+// moment matching over the class {w . phi : |w| <= 1}: the moment distance
+// |mu_pi - mu^|_2 (not the staircase interior-point method of core/).
 // between the discriminator of discriminator.hpp (optimistic projected
 // gradient ascent on the ball) and a policy player that improves a policy of
 // BC's class, a = clip(C phi_BC(s)), by ARS (ars.hpp) on the reward
@@ -32,7 +35,7 @@ struct GameConfig {
   bool optimistic = true;
   int n_features = 64;         // D of the discriminator's Fourier features
   double lengthscale = 0;      // 0: sqrt(obs_dim + act_dim) in normalised units
-  int rollouts = 10;           // episodes of the current policy per round: mu_pi, IPM, J
+  int rollouts = 10;           // episodes of the current policy per round: mu_pi, moment distance, J
   int threads = 1;
   std::uint64_t seed = 0;
 };
@@ -40,13 +43,13 @@ struct GameConfig {
 struct GameRound {
   int round = 0;              // 0: BC
   long long env_steps = 0;    // the player's ARS steps so far
-  double ipm = 0;             // |mu_pi - mu^|_2 from this round's rollouts
+  double moment_distance = 0; // the IPM |mu_pi - mu^|_2 from this round's rollouts
   double true_return = 0;     // mean task return of the same rollouts
   double discriminator_norm = 0;  // |w| played against this round's policy player
 };
 
 struct GameResult {
-  RidgeRegressor policy;      // the iterate with the smallest measured IPM
+  RidgeRegressor policy;      // the iterate with the smallest measured moment distance
   int policy_round = 0;
   RidgeRegressor last;        // the last iterate
   std::vector<GameRound> curve;

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "ilgap/walkers/env.hpp"
+#include "ilgap/walkers/mujoco_env.hpp"
 #include "ilgap/walkers/rollout.hpp"
 
 namespace ilgap::walkers {
@@ -18,7 +18,7 @@ struct LinearPolicy {
   static LinearPolicy zeros(int obs_dim, int act_dim);
   Eigen::VectorXd act(const Eigen::VectorXd& obs) const;
   // A copyable callable sharing this policy's parameters (read-only).
-  Policy as_policy() const;
+  ContinuousPolicy as_policy() const;
 };
 
 // Weight file: {"format": "ilgap-linear-policy-1", "task", "mean", "std",

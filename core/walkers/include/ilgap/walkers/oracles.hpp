@@ -8,7 +8,7 @@
 #include <string_view>
 
 #include "ilgap/walkers/bc.hpp"
-#include "ilgap/walkers/env.hpp"
+#include "ilgap/walkers/mujoco_env.hpp"
 #include "ilgap/walkers/rollout.hpp"
 
 namespace ilgap::walkers {
@@ -35,7 +35,7 @@ double membership(double distance, OracleParams params);
 struct OracleModels {
   const BcEnsemble* ensemble = nullptr;
   const RidgeRegressor* rnd = nullptr;
-  const Policy* expert = nullptr;
+  const ContinuousPolicy* expert = nullptr;
 };
 
 // RND regressor: BC's outputs on D1's states as targets, features seeded with `seed`.
@@ -57,8 +57,10 @@ enum class PrefixRule {
 };
 std::string_view prefix_rule_name(PrefixRule rule);
 PrefixRule parse_prefix_rule(std::string_view name);  // "product", "average"
-// Prefix weights of one trajectory from its per-step distances d_1..d_T.
-Eigen::VectorXd prefix_weights(const Eigen::VectorXd& distances, OracleParams params,
+// Prefix weights of one trajectory from its per-step distances d_1..d_T: the
+// product or the running average of the soft oracle values (the tabular
+// ilgap::prefix_weights multiplies hard memberships).
+Eigen::VectorXd soft_prefix_weights(const Eigen::VectorXd& distances, OracleParams params,
                                PrefixRule rule);
 
 // Calibration against M_EXP (uses expert queries, so a tuning aid rather than

@@ -13,9 +13,10 @@
 
 namespace ilgap::walkers {
 
-// A deterministic policy: observation -> action. Must be safe to call from
-// several threads at once (read-only state).
-using Policy = std::function<Eigen::VectorXd(const Eigen::VectorXd&)>;
+// A deterministic policy on continuous observations and actions (the walkers'
+// pi: s -> a; the tabular ilgap::Policy is another type). Must be safe to call
+// from several threads at once (read-only state).
+using ContinuousPolicy = std::function<Eigen::VectorXd(const Eigen::VectorXd&)>;
 
 // One episode. Column t of observations/actions is (s_t, a_t), t = 0..T-1;
 // actions are the policy's outputs (before the environment's action noise).
@@ -32,15 +33,15 @@ struct Trajectory {
 std::uint64_t episode_seed(std::uint64_t base, std::uint64_t index);
 
 // Runs one episode in env; record = false keeps only the return and length.
-Trajectory rollout(Environment& env, const Policy& policy, std::uint64_t seed, bool record = true);
+Trajectory rollout(Environment& env, const ContinuousPolicy& policy, std::uint64_t seed, bool record = true);
 
 // Episodes seeds[i] -> result[i], in parallel on `threads` threads, each with
 // its own Environment from the factory.
-std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const Policy& policy,
+std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const ContinuousPolicy& policy,
                                       std::span<const std::uint64_t> seeds, int threads,
                                       bool record = true);
 // n episodes with seeds episode_seed(base, 0..n-1).
-std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const Policy& policy,
+std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const ContinuousPolicy& policy,
                                       int n, std::uint64_t base, int threads, bool record = true);
 
 // Runs body(i, worker) for i in [0, n) on `threads` threads; worker in

@@ -1,0 +1,402 @@
+#include "ilgap/walker_commands.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "ilgap/errors.hpp"
+#include "ilgap/walkers/linear_policy.hpp"
+#include "ilgap/walkers/oracles.hpp"
+#include "ilgap/walkers/rollout.hpp"
+#include "ilgap/walkers/streams.hpp"
+
+namespace ilgap {
+
+namespace {
+
+using nlohmann::json;
+namespace w = walkers;
+using w::Stream;
+
+double pearson(const std::vector<double>& a, const std::vector<double>& b) {
+  const auto n = static_cast<double>(a.size());
+  double ma = 0, mb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) ma += a[i], mb += b[i];
+  ma /= n, mb /= n;
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    sab += (a[i] - ma) * (b[i] - mb);
+    saa += (a[i] - ma) * (a[i] - ma);
+    sbb += (b[i] - mb) * (b[i] - mb);
+  }
+  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : 0.0;
+}
+
+Eigen::VectorXd concatenate(const std::vector<Eigen::VectorXd>& parts) {
+  Eigen::Index n = 0;
+  for (const auto& x : parts) n += x.size();
+  Eigen::VectorXd out(n);
+  Eigen::Index i = 0;
+  for (const auto& x : parts) out.segment(i, x.size()) = x, i += x.size();
+  return out;
+}
+
+// Columns obs_0..obs_{d-1}, act_0..act_{k-1} of a header.
+std::string state_action_columns(Eigen::Index obs_dim, Eigen::Index act_dim) {
+  std::string h;
+  for (Eigen::Index i = 0; i < obs_dim; ++i) h += fmt::format(",obs_{}", i);
+  for (Eigen::Index i = 0; i < act_dim; ++i) h += fmt::format(",act_{}", i);
+  return h;
+}
+
+void append_state_action(std::string& row, const Eigen::MatrixXd& observations, const Eigen::MatrixXd& actions,
+                         Eigen::Index column) {
+  for (Eigen::Index i = 0; i < observations.rows(); ++i) row += fmt::format(",{:.17g}", observations(i, column));
+  for (Eigen::Index i = 0; i < actions.rows(); ++i) row += fmt::format(",{:.17g}", actions(i, column));
+}
+
+}  // namespace
+
+json return_stats_json(const w::ReturnStats& s) {
+  return {{"mean", s.mean}, {"std", s.stddev}, {"min", s.min}, {"max", s.max}, {"mean_length", s.mean_length}};
+}
+
+ExpertTraining train_expert(w::Task task, const w::ArsConfig& config, int final_episodes,
+                            const std::function<void(const w::ArsLogEntry&)>& on_log) {
+  const w::WalkerModel model(task);
+  const w::MujocoWalker env(model, w::EnvOptions{});
+  ExpertTraining t;
+  t.ars = w::train_ars(env, env, config, on_log);
+  // The tag itself is the final episodes' base seed (the weight files record it).
+  t.final_eval_seed = static_cast<std::uint64_t>(Stream::eval);
+  t.final_eval = w::return_stats(
+      w::rollout_batch(env, t.ars.best.as_policy(), final_episodes, t.final_eval_seed, config.threads, false));
+  t.model = model.path().filename().string();
+  return t;
+}
+
+json expert_metadata(const ExpertTraining& t, const w::ArsConfig& c, int final_episodes, const std::string& command) {
+  json final_eval = return_stats_json(t.final_eval);
+  final_eval["episodes"] = final_episodes;
+  final_eval["base_seed"] = t.final_eval_seed;
+  return {{"trainer", "ARS V2-t"},
+          {"command", command},
+          {"seed", c.seed},
+          {"config",
+           {{"iterations", c.iterations}, {"directions", c.directions}, {"top", c.top}, {"step_size", c.step_size},
+            {"noise", c.noise}, {"shift", c.shift}, {"eval_every", c.eval_every},
+            {"eval_episodes", c.eval_episodes}, {"threads", c.threads}}},
+          {"model", t.model},
+          {"iterations_run", t.ars.iterations},
+          {"env_steps", t.ars.env_steps},
+          {"seconds", t.ars.seconds},
+          {"best_iteration", t.ars.best_iteration},
+          {"best_env_steps", t.ars.best_env_steps},
+          {"training_eval_return", t.ars.best_return},
+          {"final_eval", final_eval}};
+}
+
+PolicyEvaluation evaluate_policy(const w::EnvironmentFactory& env, const w::ContinuousPolicy& policy, int episodes,
+                                 std::uint64_t seed, int threads) {
+  const auto eps = w::rollout_batch(env, policy, episodes, seed, threads, false);
+  PolicyEvaluation e;
+  e.stats = w::return_stats(eps);
+  for (const auto& episode : eps) e.falls += episode.terminated;
+  return e;
+}
+
+std::vector<w::Trajectory> expert_demonstrations(const MujocoVariant& setup, int n, std::uint64_t seed, int threads) {
+  return w::rollout_batch(*setup.expert_env, setup.expert, n, w::stream_seed(seed, Stream::demos), threads, true);
+}
+
+std::string trajectories_csv(const std::vector<w::Trajectory>& eps) {
+  const Eigen::Index obs_dim = eps.empty() ? 0 : eps.front().observations.rows();
+  const Eigen::Index act_dim = eps.empty() ? 0 : eps.front().actions.rows();
+  std::string csv = "episode,t" + state_action_columns(obs_dim, act_dim) + ",reward\n";
+  for (std::size_t e = 0; e < eps.size(); ++e)
+    for (int t = 0; t < eps[e].length(); ++t) {
+      csv += fmt::format("{},{}", e, t);
+      append_state_action(csv, eps[e].observations, eps[e].actions, t);
+      csv += fmt::format(",{:.17g}\n", eps[e].rewards[t]);
+    }
+  return csv;
+}
+
+std::string weighted_sample_csv(const w::WeightedSample& sample) {
+  std::string csv =
+      "source,t,weight" + state_action_columns(sample.observations.rows(), sample.actions.rows()) + "\n";
+  for (Eigen::Index j = 0; j < sample.weights.size(); ++j) {
+    csv += fmt::format("{},{},{:.17g}", sample.source[j] == 0 ? "replay" : "d2", sample.steps[j], sample.weights[j]);
+    append_state_action(csv, sample.observations, sample.actions, j);
+    csv += '\n';
+  }
+  return csv;
+}
+
+ReplayStudy run_replay_study(const MujocoVariant& setup, const ReplayStudyOptions& o) {
+  const w::Task task = setup.model->task();
+  ReplayStudy study;
+  study.n1 = o.n1 > 0 ? o.n1 : default_d1(o.n, task, setup.variant.name);
+  if (study.n1 >= o.n) throw InputError("need |D1| < N");
+  const auto demos = expert_demonstrations(setup, o.n, o.seed, o.threads);
+  const std::vector<w::Trajectory> d1(demos.begin(), demos.begin() + study.n1);
+  const std::vector<w::Trajectory> d2(demos.begin() + study.n1, demos.end());
+  const w::BcEnsemble ensemble = w::train_ensemble(d1, o.bc, o.k, w::stream_seed(o.seed, Stream::bc));
+  const w::RidgeRegressor rnd = w::train_rnd(ensemble, d1, o.bc, w::stream_seed(o.seed, Stream::rnd));
+  const w::OracleModels models{&ensemble, &rnd, &setup.expert};
+  const auto replay = w::rollout_batch(*setup.learner_env, ensemble.bc().as_policy(), o.n_rep,
+                                       w::stream_seed(o.seed, Stream::replay), o.threads, true);
+  const auto truth = w::rollout_batch(*setup.learner_env, setup.expert, o.truth_episodes,
+                                      w::stream_seed(o.seed, Stream::truth), o.threads, true);
+  // Distances of every oracle on the BC rollouts.
+  std::array<std::vector<Eigen::VectorXd>, 4> dist;
+  for (const auto kind : w::kAllOracles)
+    for (const auto& tr : replay)
+      dist[static_cast<std::size_t>(kind)].push_back(w::oracle_distances(kind, models, tr.observations));
+  for (const auto kind : w::kAllOracles)
+    study.params[static_cast<std::size_t>(kind)] = w::paper_oracle_params(task, kind);
+  if (o.calibrate) {
+    const Eigen::VectorXd exp = concatenate(dist[0]);
+    for (const auto kind : {w::OracleKind::rnd, w::OracleKind::var, w::OracleKind::max})
+      study.params[static_cast<std::size_t>(kind)] =
+          w::calibrate_to_exp(concatenate(dist[static_cast<std::size_t>(kind)]), exp, study.params[0]);
+  }
+  const w::ReturnStats bc = w::return_stats(replay);
+  study.bc_return = bc.mean;
+  study.bc_return_std = bc.stddev;
+  study.expert_return = w::return_stats(truth).mean;
+  const int horizon = 1000;  // the 1/H of the samples (their moments' scale)
+  const Eigen::VectorXd true_m = w::state_action_moments(w::empirical_sample(truth, horizon));
+  const auto moment_error = [&](const w::WeightedSample& sample) {
+    return (w::state_action_moments(sample) - true_m).norm();
+  };
+  study.moment_error_d = moment_error(w::empirical_sample(demos, horizon));
+  study.moment_error_d2 = moment_error(w::empirical_sample(d2, horizon));
+  study.moment_error_bc = moment_error(w::empirical_sample(replay, horizon));
+  for (const auto rule : {w::PrefixRule::product, w::PrefixRule::running_average}) {
+    std::array<std::vector<double>, 4> weights;
+    auto& summaries = study.by_rule[rule];
+    for (const auto kind : w::kAllOracles) {
+      const auto ki = static_cast<std::size_t>(kind);
+      for (const auto& d : dist[ki]) {
+        const Eigen::VectorXd p = w::soft_prefix_weights(d, study.params[ki], rule);
+        weights[ki].insert(weights[ki].end(), p.data(), p.data() + p.size());
+      }
+      PrefixWeightSummary& s = summaries[ki];
+      s.histogram.assign(20, 0);
+      for (const double p : weights[ki]) ++s.histogram[static_cast<std::size_t>(std::min(19, static_cast<int>(p * 20)))];
+      s.correlation_with_exp = pearson(weights[ki], weights[0]);
+      double mean = 0;
+      for (const double p : weights[ki]) mean += p;
+      s.mean = mean / static_cast<double>(weights[ki].size());
+      const w::WeightedSample sample = w::replay_estimate(replay, d2, models, {kind, study.params[ki], rule, horizon});
+      s.moment_error = moment_error(sample);
+      s.total_weight = sample.total_weight();
+    }
+  }
+  const auto si = static_cast<std::size_t>(o.sample_oracle);
+  study.sample = w::replay_estimate(replay, d2, models, {o.sample_oracle, study.params[si], o.sample_rule, horizon});
+  return study;
+}
+
+json replay_study_json(const ReplayStudy& study, const ReplayStudyOptions& o) {
+  json out;
+  out["n"] = o.n;
+  out["n1"] = study.n1;
+  out["n2"] = o.n - study.n1;
+  out["n_rep"] = o.n_rep;
+  out["k"] = o.k;
+  out["rollout_policy"] = "ensemble member 0 (ridge BC on all of D1)";
+  out["bc_return"] = study.bc_return;
+  out["bc_return_std"] = study.bc_return_std;
+  out["expert_return"] = study.expert_return;
+  out["moment_error"]["empirical_D"] = study.moment_error_d;
+  out["moment_error"]["empirical_D2"] = study.moment_error_d2;
+  out["moment_error"]["bc_rollouts"] = study.moment_error_bc;
+  for (const auto kind : w::kAllOracles) {
+    const std::string oname(w::oracle_name(kind));
+    out["oracles"][oname]["mu"] = study.params[static_cast<std::size_t>(kind)].mu;
+    out["oracles"][oname]["beta"] = study.params[static_cast<std::size_t>(kind)].beta;
+  }
+  for (const auto& [rule, summaries] : study.by_rule) {
+    const std::string rname(w::prefix_rule_name(rule));
+    for (const auto kind : w::kAllOracles) {
+      const std::string oname(w::oracle_name(kind));
+      const PrefixWeightSummary& s = summaries[static_cast<std::size_t>(kind)];
+      out["prefix_weights"][rname][oname] = {
+          {"histogram_20_bins", s.histogram}, {"correlation_with_exp", s.correlation_with_exp}, {"mean", s.mean}};
+      out["moment_error"]["replay"][rname][oname] = s.moment_error;
+      out["replay_total_weight"][rname][oname] = s.total_weight;
+    }
+  }
+  return out;
+}
+
+std::vector<BcReturnRow> run_bc_returns(const BcReturnsOptions& o, const std::function<void(const BcReturnRow&)>& on_row) {
+  if (o.ns.empty()) throw InputError("bc-returns: no N values");
+  const int max_n = *std::max_element(o.ns.begin(), o.ns.end());
+  std::vector<BcReturnRow> rows;
+  for (const auto& name : o.variants) {
+    const MujocoVariant setup = make_mujoco_variant(o.task, {name, o.shift_sigma}, 1000, o.expert_file);
+    for (int s = 0; s < o.seeds; ++s) {
+      const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(s);
+      const auto demos = expert_demonstrations(setup, max_n, seed, o.threads);
+      for (const int n : o.ns) {
+        const int n1 = default_d1(n, o.task, name);
+        const std::vector<w::Trajectory> d1(demos.begin(), demos.begin() + n1);
+        // The seed of member 0 of `walker replay`'s ensemble: the same BC.
+        const auto bc = w::RidgeRegressor::fit(w::stack_observations(d1), w::stack_actions(d1), o.bc,
+                                               w::ensemble_member_seed(w::stream_seed(seed, Stream::bc), 0));
+        const auto eps = w::rollout_batch(*setup.learner_env, bc.as_policy(), o.episodes,
+                                          w::stream_seed(seed, Stream::replay), o.threads, false);
+        rows.push_back({name, n, n1, seed, w::return_stats(eps)});
+        if (on_row) on_row(rows.back());
+      }
+    }
+  }
+  return rows;
+}
+
+WalkerBench bench_walker(const MujocoVariant& setup, int episodes, std::uint64_t seed, int threads) {
+  using clock = std::chrono::steady_clock;
+  WalkerBench b;
+  // (a) env.step against the bare mj_step x frame skip on the same trajectories.
+  b.step = w::time_env_step(*setup.model, 20000, seed);
+  // (b) rollout throughput.
+  for (const int t : {1, threads}) {
+    const auto t0 = clock::now();
+    const auto eps = w::rollout_batch(*setup.learner_env, setup.expert, episodes, seed, t, false);
+    const double s = std::chrono::duration<double>(clock::now() - t0).count();
+    long long total = 0;
+    for (const auto& e : eps) total += e.length();
+    b.rollout_steps_per_second[t] = static_cast<double>(total) / s;
+  }
+  return b;
+}
+
+WalkerGridSetup make_walker_grid(const WalkerPreset& p, const std::string& preset_name, double shift_sigma,
+                                 std::uint64_t seed) {
+  WalkerGridSetup g;
+  for (const auto& env : p.envs) {
+    const w::Task task = w::parse_task(env);
+    for (const auto& name : p.variants) {
+      g.variants.push_back(make_mujoco_variant(task, {name, shift_sigma}, p.horizon));
+      const MujocoVariant& v = g.variants.back();
+      WalkerGridCell cell{env, name, {}};
+      WalkerExperiment& e = cell.experiment;
+      e.expert_env = v.expert_env.get();
+      e.learner_env = v.learner_env.get();
+      e.expert = v.expert;
+      for (const auto kind : w::kAllOracles) e.oracles[static_cast<std::size_t>(kind)] = w::paper_oracle_params(task, kind);
+      e.bc = p.bc;
+      e.ensemble = p.ensemble;
+      e.n_rep = p.n_rep;
+      e.eval_episodes = p.eval_episodes;
+      e.truth_episodes = p.truth_episodes;
+      e.ns = p.ns;
+      for (const int n : p.ns) {
+        if (n < 2) throw InputError(fmt::format("--ns: N = {} (need N >= 2 to split D into D1 and D2)", n));
+        e.d1_sizes[n] = std::min(default_d1(n, task, name), n - 1);
+      }
+      e.seeds = p.seeds;
+      e.base_seed = seed;
+      e.game = p.game;
+      g.cells.push_back(std::move(cell));
+    }
+  }
+  json d1 = json::object();
+  for (const auto& cell : g.cells)
+    for (const auto& [n, n1] : cell.experiment.d1_sizes) d1[cell.env + "/" + cell.variant][std::to_string(n)] = n1;
+  json oracles = json::object();
+  for (const auto& cell : g.cells)
+    for (const auto kind : w::kAllOracles) {
+      const auto& params = cell.experiment.oracles[static_cast<std::size_t>(kind)];
+      oracles[cell.env][std::string(w::oracle_name(kind))] = {{"mu", params.mu}, {"beta", params.beta}};
+    }
+  g.config = {{"kind", "walker-experiment"},
+              {"preset", preset_name},
+              {"envs", p.envs},
+              {"variants", p.variants},
+              {"shift_sigma", shift_sigma},
+              {"ns", p.ns},
+              {"d1", d1},
+              {"seeds", p.seeds},
+              {"seed", seed},
+              {"horizon", p.horizon},
+              {"ensemble", p.ensemble},
+              {"n_rep", p.n_rep},
+              {"eval_episodes", p.eval_episodes},
+              {"truth_episodes", p.truth_episodes},
+              {"rule", "average"},
+              {"bc", {{"features", bc_features_name(p.bc.features)}, {"n_fourier", p.bc.n_fourier}, {"ridge", p.bc.ridge}}},
+              {"oracles", oracles},
+              {"game", game_config_json(p.game)}};
+  return g;
+}
+
+json limit_cycle_json(const w::LimitCycle& c) {
+  json eig = json::array();
+  for (const auto& l : c.eigenvalues) eig.push_back({{"re", l.real()}, {"im", l.imag()}, {"abs", std::abs(l)}});
+  return {{"fixed_point", {{"theta_st", c.fixed_point[0]}, {"theta_sw", c.fixed_point[1]},
+                           {"omega_st", c.fixed_point[2]}, {"omega_sw", c.fixed_point[3]}}},
+          {"period", c.period},
+          {"step_length", c.step_length},
+          {"speed", c.step_length / c.period},
+          {"newton_iterations", c.newton_iterations},
+          {"residual", c.residual},
+          {"eigenvalues", eig}};
+}
+
+CompassExperimentReport run_compass_experiment(const CompassExperimentOptions& o) {
+  const CompassPreset& p = o.preset;
+  const CompassVariant s = make_compass_variant(o.instance, p.variant);
+  WalkerExperiment e;
+  e.ns = p.ns;
+  e.seeds = p.seeds;
+  e.ensemble = p.ensemble;
+  e.n_rep = p.n_rep;
+  e.eval_episodes = p.eval_episodes;
+  e.truth_episodes = p.truth_episodes;
+  e.bootstrap = p.bootstrap;
+  e.split = p.split;
+  if (o.games) e.game = p.game;
+  e.expert_env = s.expert_env.get();
+  e.learner_env = s.learner_env.get();
+  e.expert = s.expert.as_policy();
+  e.oracles = s.instance.oracles;
+  e.rule = o.rule;
+  e.bc = p.bc;
+  e.base_seed = o.seed;
+  e.threads = o.threads;
+  CompassExperimentReport report;
+  report.phase_n = o.phase_n > 0 ? o.phase_n : e.ns[std::min<std::size_t>(1, e.ns.size() - 1)];
+  const auto result = run_walker_experiment(e);
+  json config = {{"command", o.command},
+                 {"preset", o.preset_name},
+                 {"instance", o.instance.empty() ? w::default_compass_path().string() : o.instance.string()},
+                 {"variant", p.variant},
+                 {"seed", o.seed},
+                 {"threads", o.threads},
+                 {"ns", e.ns},
+                 {"seeds", e.seeds},
+                 {"split", e.split},
+                 {"ensemble", e.ensemble},
+                 {"n_rep", e.n_rep},
+                 {"eval_episodes", e.eval_episodes},
+                 {"truth_episodes", e.truth_episodes},
+                 {"rule", w::prefix_rule_name(e.rule)},
+                 {"bc", {{"features", bc_features_name(e.bc.features)}, {"n_fourier", e.bc.n_fourier}, {"ridge", e.bc.ridge}}},
+                 {"limit_cycle", limit_cycle_json(s.model->limit_cycle())}};
+  if (e.game) config["game"] = game_config_json(*e.game);
+  for (const auto kind : w::kAllOracles)
+    config["oracles"][std::string(w::oracle_name(kind))] = {{"mu", e.oracles[static_cast<std::size_t>(kind)].mu},
+                                                            {"beta", e.oracles[static_cast<std::size_t>(kind)].beta}};
+  write_walker_results(e, result, config, o.out_dir);
+  write_phase_csv(phase_data(e, report.phase_n, 0, o.phase_oracle), o.out_dir / "phase.csv");
+  report.seconds = result.seconds;
+  return report;
+}
+
+}  // namespace ilgap

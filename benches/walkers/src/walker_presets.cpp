@@ -1,0 +1,221 @@
+#include "ilgap/walker_presets.hpp"
+
+#include <fmt/format.h>
+
+#include "ilgap/errors.hpp"
+#include "ilgap/io.hpp"
+#include "ilgap/json_fields.hpp"
+#include "ilgap/sweep_config.hpp"
+#include "ilgap/walker_setup.hpp"
+
+namespace ilgap {
+
+namespace {
+
+using nlohmann::json;
+namespace w = walkers;
+
+int at_least(const json& object, std::string_view key, const JsonLocation& where, int minimum) {
+  const int v = json_int(json_required(object, key, where), where.member(key));
+  if (v < minimum) where.member(key).fail(fmt::format("{} must be at least {}", v, minimum));
+  return v;
+}
+
+double positive(const json& object, std::string_view key, const JsonLocation& where) {
+  const double v = json_number(json_required(object, key, where), where.member(key));
+  if (!(v > 0)) where.member(key).fail(fmt::format("{} must be positive", v));
+  return v;
+}
+
+// Optional members keep `value` when absent.
+void optional_int(const json& object, std::string_view key, const JsonLocation& where, int minimum, int& value) {
+  if (object.contains(key)) value = at_least(object, key, where, minimum);
+}
+void optional_positive(const json& object, std::string_view key, const JsonLocation& where, double& value) {
+  if (object.contains(key)) value = positive(object, key, where);
+}
+
+std::vector<int> ns_of(const json& object, const JsonLocation& where) {
+  const auto here = where.member("ns");
+  const auto& values = json_array(json_required(object, "ns", where), here, "a list of N values");
+  if (values.empty()) here.fail("expected at least one N");
+  std::vector<int> ns;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const int n = json_int(values[i], here[i]);
+    if (n < 2) here[i].fail(fmt::format("N = {} (need N >= 2 to split D into D1 and D2)", n));
+    ns.push_back(n);
+  }
+  return ns;
+}
+
+// A list of names, each checked by `check` (which throws InputError).
+template <typename Check>
+std::vector<std::string> names_of(const json& object, std::string_view key, const JsonLocation& where,
+                                  Check check) {
+  const auto here = where.member(key);
+  const auto& values = json_array(json_required(object, key, where), here, "a list of names");
+  if (values.empty()) here.fail("expected at least one name");
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    names.push_back(json_string(values[i], here[i]));
+    try {
+      check(names.back());
+    } catch (const InputError& e) {
+      here[i].fail(e.what());
+    }
+  }
+  return names;
+}
+
+w::BcConfig parse_bc(const json& value, const JsonLocation& where) {
+  json_object(value, where);
+  json_reject_unknown(value, {"features", "n_fourier", "ridge"}, where);
+  w::BcConfig bc;
+  try {
+    bc.features = parse_bc_features(json_string(json_required(value, "features", where), where.member("features")));
+  } catch (const InputError& e) {
+    where.member("features").fail(e.what());
+  }
+  bc.n_fourier = at_least(value, "n_fourier", where, 1);
+  bc.ridge = positive(value, "ridge", where);
+  return bc;
+}
+
+// Every member optional: absent ones keep GameConfig's defaults.
+w::GameConfig parse_game(const json& value, const JsonLocation& where) {
+  json_object(value, where);
+  json_reject_unknown(value, {"rounds", "ars_iterations", "directions", "top", "step_size", "noise",
+                              "discriminator_step", "optimistic", "n_features", "lengthscale", "rollouts"},
+                      where);
+  w::GameConfig g;
+  optional_int(value, "rounds", where, 0, g.rounds);
+  optional_int(value, "ars_iterations", where, 1, g.ars_iterations);
+  optional_int(value, "directions", where, 1, g.directions);
+  optional_int(value, "top", where, 1, g.top);
+  if (g.top > g.directions) where.member("top").fail(fmt::format("{} exceeds directions = {}", g.top, g.directions));
+  optional_positive(value, "step_size", where, g.step_size);
+  optional_positive(value, "noise", where, g.noise);
+  optional_positive(value, "discriminator_step", where, g.discriminator_step);
+  if (value.contains("optimistic")) {
+    if (!value["optimistic"].is_boolean()) json_expected(where.member("optimistic"), "true or false", value["optimistic"]);
+    g.optimistic = value["optimistic"].get<bool>();
+  }
+  optional_int(value, "n_features", where, 1, g.n_features);
+  if (value.contains("lengthscale")) {
+    g.lengthscale = json_number(value["lengthscale"], where.member("lengthscale"));
+    if (g.lengthscale < 0) where.member("lengthscale").fail("must be non-negative (0: the default)");
+  }
+  optional_int(value, "rollouts", where, 1, g.rollouts);
+  return g;
+}
+
+json read_preset(const std::string& preset_or_path, const std::filesystem::path& preset_dir, std::string& source) {
+  const bool is_file = preset_or_path.ends_with(".json") || preset_or_path.find('/') != std::string::npos;
+  const std::filesystem::path path =
+      is_file ? std::filesystem::path(preset_or_path) : preset_dir / (preset_or_path + ".json");
+  if (!is_file && !std::filesystem::exists(path)) {
+    std::string known;
+    for (const auto& name : preset_names(preset_dir)) known += (known.empty() ? "" : ", ") + name;
+    throw InputError(fmt::format("unknown preset '{}' (known: {}; or give a path to a .json file)",
+                                 preset_or_path, known));
+  }
+  source = path.string();
+  try {
+    return json::parse(read_text_file(path));
+  } catch (const json::exception& e) {
+    throw InputError(fmt::format("{}: malformed JSON: {}", source, e.what()));
+  }
+}
+
+}  // namespace
+
+WalkerPreset parse_walker_preset(const json& document, const std::string& source) {
+  const JsonLocation root{source, ""};
+  json_object(document, root);
+  json_reject_unknown(document, {"name", "description", "envs", "variants", "ns", "seeds", "horizon", "ensemble",
+                                 "n_rep", "eval_episodes", "truth_episodes", "bc", "game"},
+                      root);
+  WalkerPreset p;
+  p.envs = names_of(document, "envs", root, [](const std::string& name) { w::parse_task(name); });
+  p.variants = names_of(document, "variants", root, [](const std::string& name) { check_variant(name); });
+  p.ns = ns_of(document, root);
+  p.seeds = at_least(document, "seeds", root, 1);
+  p.horizon = at_least(document, "horizon", root, 1);
+  p.ensemble = at_least(document, "ensemble", root, 2);
+  p.n_rep = at_least(document, "n_rep", root, 1);
+  p.eval_episodes = at_least(document, "eval_episodes", root, 1);
+  p.truth_episodes = at_least(document, "truth_episodes", root, 2);
+  p.bc = parse_bc(json_required(document, "bc", root), root.member("bc"));
+  p.game = parse_game(json_required(document, "game", root), root.member("game"));
+  return p;
+}
+
+CompassPreset parse_compass_preset(const json& document, const std::string& source) {
+  const JsonLocation root{source, ""};
+  json_object(document, root);
+  json_reject_unknown(document, {"name", "description", "ns", "seeds", "variant", "ensemble", "n_rep",
+                                 "eval_episodes", "truth_episodes", "bootstrap", "split", "bc", "game"},
+                      root);
+  CompassPreset p;
+  p.ns = ns_of(document, root);
+  p.seeds = at_least(document, "seeds", root, 1);
+  p.variant = json_string(json_required(document, "variant", root), root.member("variant"));
+  try {
+    check_variant(p.variant);
+  } catch (const InputError& e) {
+    root.member("variant").fail(e.what());
+  }
+  p.ensemble = at_least(document, "ensemble", root, 2);
+  p.n_rep = at_least(document, "n_rep", root, 1);
+  p.eval_episodes = at_least(document, "eval_episodes", root, 1);
+  p.truth_episodes = at_least(document, "truth_episodes", root, 2);
+  p.bootstrap = at_least(document, "bootstrap", root, 1);
+  p.split = positive(document, "split", root);
+  if (p.split >= 1) root.member("split").fail(fmt::format("{} must be below 1", p.split));
+  p.bc = parse_bc(json_required(document, "bc", root), root.member("bc"));
+  p.game = parse_game(json_required(document, "game", root), root.member("game"));
+  return p;
+}
+
+WalkerPreset load_walker_preset(const std::string& preset_or_path, const std::filesystem::path& preset_dir) {
+  std::string source;
+  const json document = read_preset(preset_or_path, preset_dir, source);
+  return parse_walker_preset(document, source);
+}
+
+CompassPreset load_compass_preset(const std::string& preset_or_path, const std::filesystem::path& preset_dir) {
+  std::string source;
+  const json document = read_preset(preset_or_path, preset_dir, source);
+  return parse_compass_preset(document, source);
+}
+
+void apply_overrides(WalkerPreset& p, const PresetOverrides& o) {
+  if (!o.envs.empty()) p.envs = o.envs;
+  if (!o.variants.empty()) p.variants = o.variants;
+  if (!o.ns.empty()) p.ns = o.ns;
+  if (o.seeds) p.seeds = *o.seeds;
+  if (o.rounds) p.game.rounds = *o.rounds;
+  if (o.rollouts) p.game.rollouts = *o.rollouts;
+  if (o.ars_iterations) p.game.ars_iterations = *o.ars_iterations;
+  if (o.step_size) p.game.step_size = *o.step_size;
+}
+
+void apply_overrides(CompassPreset& p, const PresetOverrides& o) {
+  if (!o.ns.empty()) p.ns = o.ns;
+  if (o.seeds) p.seeds = *o.seeds;
+  if (o.rounds) p.game.rounds = *o.rounds;
+  if (o.rollouts) p.game.rollouts = *o.rollouts;
+  if (o.ars_iterations) p.game.ars_iterations = *o.ars_iterations;
+  if (o.step_size) p.game.step_size = *o.step_size;
+  if (o.variant) p.variant = *o.variant;
+  if (o.bc_features) p.bc.features = parse_bc_features(*o.bc_features);
+}
+
+json game_config_json(const w::GameConfig& g) {
+  return {{"rounds", g.rounds}, {"ars_iterations", g.ars_iterations}, {"directions", g.directions},
+          {"top", g.top}, {"step_size", g.step_size}, {"noise", g.noise},
+          {"discriminator_step", g.discriminator_step}, {"optimistic", g.optimistic},
+          {"n_features", g.n_features}, {"rollouts", g.rollouts}};
+}
+
+}  // namespace ilgap
