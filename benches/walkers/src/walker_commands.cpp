@@ -167,7 +167,7 @@ ReplayStudy run_replay_study(const MujocoVariant& setup, const ReplayStudyOption
   study.bc_return = bc.mean;
   study.bc_return_std = bc.stddev;
   study.expert_return = w::return_stats(truth).mean;
-  const int horizon = 1000;  // the 1/H of the samples (their moments' scale)
+  const int horizon = setup.learner_env->max_steps();  // H of the samples' 1/H
   const Eigen::VectorXd true_m = w::state_action_moments(w::empirical_sample(truth, horizon));
   const auto moment_error = [&](const w::WeightedSample& sample) {
     return (w::state_action_moments(sample) - true_m).norm();

@@ -9,11 +9,12 @@
 #include <mutex>
 #include <thread>
 
+#include "ilgap/walkers/streams.hpp"
+
 namespace ilgap::walkers {
 
 std::uint64_t episode_seed(std::uint64_t base, std::uint64_t index) {
-  const std::array<std::uint64_t, 2> words{0x77616c6b6572ULL /* "walker" */, index};
-  return mix_seed(base, words);
+  return stream_seed(base, Stream::episode, index);
 }
 
 Trajectory rollout(Environment& env, const ContinuousPolicy& policy, std::uint64_t seed, bool record) {

@@ -11,6 +11,7 @@
 namespace ilgap::walkers {
 
 enum class Stream : std::uint64_t {
+  episode = 0x77616c6b6572,  // "walker": episode i of a rollout batch
   demos = 0xde305,        // the expert's demonstrations D
   bc = 0xbc,              // BC on all of D; the ensemble of `walker replay`
   bc_member = 0x6263,     // "bc": member i of a BC ensemble
