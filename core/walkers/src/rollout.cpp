@@ -8,14 +8,15 @@
 #include "ilgap/mean.hpp"
 #include "ilgap/ordered_pool.hpp"
 
+#include "ilgap/walkers/streams.hpp"
+
 namespace ilgap::walkers {
 
 std::uint64_t episode_seed(std::uint64_t base, std::uint64_t index) {
-  const std::array<std::uint64_t, 2> words{0x77616c6b6572ULL /* "walker" */, index};
-  return mix_seed(base, words);
+  return stream_seed(base, Stream::episode, index);
 }
 
-Trajectory rollout(Environment& env, const Policy& policy, std::uint64_t seed, bool record) {
+Trajectory rollout(Environment& env, const ContinuousPolicy& policy, std::uint64_t seed, bool record) {
   Rng rng(seed);
   std::vector<double> observations, actions, rewards;
   Trajectory out;
@@ -61,7 +62,7 @@ void parallel_for(int n, int threads, const std::function<void(int, int)>& body)
       [](std::size_t, bool) {});
 }
 
-std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const Policy& policy,
+std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const ContinuousPolicy& policy,
                                       std::span<const std::uint64_t> seeds, int threads,
                                       bool record) {
   std::vector<Trajectory> out(seeds.size());
@@ -79,7 +80,7 @@ std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const P
   return out;
 }
 
-std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const Policy& policy,
+std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const ContinuousPolicy& policy,
                                       int n, std::uint64_t base, int threads, bool record) {
   std::vector<std::uint64_t> seeds(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i)
