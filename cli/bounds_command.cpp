@@ -13,6 +13,7 @@
 #include "validators.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/estimators.hpp"
+#include "ilgap/expected_gap.hpp"
 #include "ilgap/instances.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/rates.hpp"
@@ -266,6 +267,50 @@ void run_theorem_main(const TheoremMainOptions& o) {
   row("Theorem RE-tabular bound", re_bound);
 }
 
+// ---- expected-gap ------------------------------------------------------------
+
+struct ExpectedGapOptions {
+  std::string instance, estimator;
+  int n = 0, horizon = 0, states = 0, actions = 0;
+  bool json = false;
+};
+
+// The instance is built once so that it validates the parameters and resolves
+// its default S and A; bounds/ does the rest.
+void run_expected_gap(const ExpectedGapOptions& o) {
+  InstanceParameters parameters;
+  parameters.n = o.n;
+  parameters.horizon = o.horizon;
+  parameters.states = o.states;
+  parameters.actions = o.actions;
+  const InstanceSpec spec = make_instance(o.instance, parameters);
+  const ExpectedGapQuery query{o.instance, parse_algorithm(o.estimator), o.n, o.horizon,
+                               spec.states, spec.actions, {}};
+  const auto exact = expected_gap(query);
+  if (!exact)
+    throw InputError(fmt::format(
+        "--estimator: {} on --instance {} has no exact expectation (known: bc, mm on "
+        "mm-lower-bound; bc, mm on bc-lower-bound; bc on re-lower-bound)",
+        o.estimator, o.instance));
+  const nlohmann::json out = {{"instance", o.instance},      {"estimator", o.estimator},
+                              {"n", o.n},                    {"horizon", o.horizon},
+                              {"states", spec.states},       {"actions", spec.actions},
+                              {"lower", exact->lower},       {"upper", exact->upper},
+                              {"unique", exact->unique},     {"dropped_mass", exact->dropped_mass},
+                              {"reduction", exact->reduction}};
+  if (o.json) return print(out);
+  std::cout << fmt::format("{} on {}, N = {}, H = {}, S = {}, A = {}\n", o.estimator, o.instance,
+                           o.n, o.horizon, spec.states, spec.actions);
+  if (exact->unique)
+    std::cout << fmt::format("E[gap] = {:.12g}\n", exact->lower);
+  else
+    std::cout << fmt::format("E[gap] over the optimal set: [{:.12g}, {:.12g}] (E[min gap], E[max gap]; "
+                             "ilgap's LP vertex lies in between)\n",
+                             exact->lower, exact->upper);
+  std::cout << fmt::format("reduction: {}\ndropped mass: {:g}\n", exact->reduction,
+                           exact->dropped_mass);
+}
+
 }  // namespace
 
 void add_bounds_command(CLI::App& app) {
@@ -376,6 +421,22 @@ void add_bounds_command(CLI::App& app) {
       ->check(non_negative);
   main_command->add_flag("--json", main_terms->json, "Print one JSON object");
   main_command->callback([main_terms] { run_theorem_main(*main_terms); });
+  auto expected = std::make_shared<ExpectedGapOptions>();
+  auto* expected_command = bounds->add_subcommand(
+      "expected-gap", "The exact E[gap] of an estimator on a lower-bound instance over the data "
+                      "distribution, or its range over the LP's optimal set (docs/bounds.md)");
+  expected_command->add_option("--instance,-i", expected->instance, "Instance name")->required();
+  expected_command->add_option("--estimator,-e", expected->estimator, "bc, mm or re")->required();
+  expected_command->add_option("--n", expected->n, "Number of expert trajectories N")
+      ->required()
+      ->check(positive);
+  expected_command->add_option("--horizon,-H", expected->horizon, "Horizon H")
+      ->required()
+      ->check(positive);
+  expected_command->add_option("--states,-S", expected->states, "Number of states (0: the instance's default)");
+  expected_command->add_option("--actions,-A", expected->actions, "Number of actions (0: the instance's default)");
+  expected_command->add_flag("--json", expected->json, "Print one JSON object");
+  expected_command->callback([expected] { run_expected_gap(*expected); });
 }
 
 }  // namespace ilgap::cli
