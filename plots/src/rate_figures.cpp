@@ -29,6 +29,38 @@ std::string ci_text(const nlohmann::json& ci) {
   return fmt::format("[{}, {}]", format_number(ci[0].get<double>()), format_number(ci[1].get<double>()));
 }
 
+// summary.json's exact expectations of (family, estimator), if it has them.
+const nlohmann::json* exact_entry(const Results& results, const Family& family, Algorithm estimator) {
+  if (!results.summary.contains("exact_expectations")) return nullptr;
+  for (const auto& e : results.summary["exact_expectations"])
+    if (e["instance"] == family.instance && e["states"] == family.states &&
+        e["actions"] == family.actions && e["estimator"] == to_string(estimator))
+      return &e;
+  return nullptr;
+}
+
+// The exact E[gap] of one line as a solid curve through its cells; for a range
+// both ends, except an end that is 0 (a log axis cannot show it).
+std::vector<Series> exact_curves(const nlohmann::json& entry, Axis axis, int line,
+                                 const std::string& shade, bool labelled) {
+  const bool unique = entry["unique"].get<bool>();
+  std::vector<Series> curves;
+  for (const char* end : {"exact_upper", "exact_lower"}) {
+    if (unique && std::string(end) == "exact_lower") break;
+    Series curve{"", shade, Series::Style::line, 0, {}};
+    for (const auto& cell : entry["cells"]) {
+      const CellKey key{cell["horizon"].get<int>(), cell["n"].get<int>()};
+      const double y = cell[end].get<double>();
+      if (axis.line(key) == line && y > 0.0) curve.points.push_back({static_cast<double>(axis.x(key)), y, y, y});
+    }
+    if (curve.points.size() < 2) continue;
+    if (!labelled && curves.empty())
+      curve.label = unique ? "exact E[gap]" : "exact E[max gap] over the optimal set";
+    curves.push_back(std::move(curve));
+  }
+  return curves;
+}
+
 std::optional<Figure> rate_figure(const Results& results, const Family& family, Algorithm estimator,
                                   const std::string& metric, Axis axis,
                                   std::vector<std::pair<std::string, std::string>>& skipped) {
@@ -77,6 +109,8 @@ std::optional<Figure> rate_figure(const Results& results, const Family& family, 
   int index = 0;
   const int line_count = static_cast<int>(lines.size());
   std::vector<Series> fits;
+  const nlohmann::json* exact = metric == "gap" ? exact_entry(results, family, estimator) : nullptr;
+  std::vector<Series> exact_lines;
   for (const int line : lines) {
     const std::string shade = style::shade(colour, index, line_count);
     Series data{fmt::format("{} = {}", axis.line_symbol(), line), shade, Series::Style::points_with_ci,
@@ -120,10 +154,14 @@ std::optional<Figure> rate_figure(const Results& results, const Family& family, 
       }
       fits.push_back(std::move(fitted));
     }
+    if (exact)
+      for (auto& curve : exact_curves(*exact, axis, line, shade, !exact_lines.empty()))
+        exact_lines.push_back(std::move(curve));
     panel.series.push_back(std::move(data));
     ++index;
   }
   for (auto& f : fits) panel.series.push_back(std::move(f));
+  for (auto& e : exact_lines) panel.series.push_back(std::move(e));
   if (!saturated_series.points.empty()) panel.series.push_back(std::move(saturated_series));
   const double slope = axis.against_n ? rate_alpha(rate) : rate_beta(rate);
   {
@@ -168,6 +206,15 @@ std::optional<Figure> rate_figure(const Results& results, const Family& family, 
   }
   caption += fmt::format(" Dotted: a line with the theory slope of {} ({}^{}), placed under the data.",
                          style::rate_text(rate), axis.symbol(), format_number(slope));
+  if (exact) {
+    int flagged = 0;
+    for (const auto& cell : (*exact)["cells"]) flagged += cell["flagged"].get<bool>();
+    caption += fmt::format(
+        " Solid: the exact {} over the data distribution at the grid's cells (docs/bounds.md); "
+        "summary.json flags {} of {} cells whose mean is more than 4 standard errors from it.",
+        (*exact)["unique"].get<bool>() ? "E[gap]" : "E[max gap] over the LP's optimal set (E[min gap] = 0)",
+        flagged, (*exact)["cells"].size());
+  }
   if (entry && entry->contains("verdict"))
     caption += " Verdict in summary.json: " + (*entry)["verdict"].get<std::string>() + ".";
   if (clipped) caption += " Error bars whose CI reaches 0 are cut at mean/10 (log axis).";

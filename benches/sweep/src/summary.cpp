@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "ilgap/expected_gap.hpp"
 #include "ilgap/fit.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/rates.hpp"
@@ -238,6 +239,77 @@ json mixture_comparison(const Grouped& grouped) {
   return out;
 }
 
+// Each cell's mean gap beside the exact expectation of bounds/ (expected_gap.hpp)
+// where one exists: z = (mean − exact) / (sd/√k), or for an exact range the
+// distance to it in standard errors (0 inside); |z| > 4 is flagged. Where every
+// trial has the same gap (sd = 0; e.g. all 0 where the exact mean is e^{−√N}
+// small), the standard error comes from Var ≤ H E[gap], true for 0 ≤ gap ≤ H.
+json exact_comparison(const SweepConfig& config, const Grouped& grouped) {
+  constexpr double kFlag = 4.0;
+  json out = json::array();
+  for (const auto& [family, by_estimator] : grouped)
+    for (const auto& [estimator, cells] : by_estimator) {
+      json table = json::array();
+      bool unique = true;
+      for (const auto& [key, trial_rows] : cells) {
+        const ExpectedGapQuery query{family.instance, estimator,      key.second,     key.first,
+                                     family.states,   family.actions, config.options};
+        const auto exact = expected_gap(query);
+        if (!exact) break;
+        unique = exact->unique;
+        std::vector<double> values;
+        for (const auto* r : trial_rows) values.push_back(r->gap);
+        const MeanEstimate m = mean_with_ci(values);
+        const double k = static_cast<double>(values.size());
+        const bool constant = m.sd == 0.0;
+        const double se = constant ? std::sqrt(key.first * std::max(exact->upper, m.mean) / k)
+                                   : m.sd / std::sqrt(k);
+        const double miss = m.mean < exact->lower   ? m.mean - exact->lower
+                            : m.mean > exact->upper ? m.mean - exact->upper
+                                                    : 0.0;
+        const double z = se > 0.0 ? miss / se : 0.0;  // se = 0: mean = exact = 0
+        table.push_back({{"horizon", key.first}, {"n", key.second}, {"mean", m.mean},
+                         {"standard_error", se}, {"exact_lower", exact->lower},
+                         {"exact_upper", exact->upper}, {"dropped_mass", exact->dropped_mass},
+                         {"standard_error_from_bound", constant}, {"z", z},
+                         {"flagged", std::abs(z) > kFlag}});
+      }
+      if (table.empty()) continue;
+      out.push_back({{"instance", family.instance}, {"states", family.states},
+                     {"actions", family.actions}, {"estimator", to_string(estimator)},
+                     {"metric", "gap"}, {"unique", unique}, {"cells", table}});
+    }
+  return out;
+}
+
+std::string exact_markdown(const json& comparisons) {
+  if (comparisons.empty()) return "";
+  std::string md =
+      "\n## Exact expectations: mean gap against E[gap] over the data distribution "
+      "(docs/bounds.md)\n\nz = (mean − exact)/standard error; for a range [E min, E max] over "
+      "the LP's optimal set, the distance to it (0 inside); where every trial has the same gap "
+      "(sd = 0) the standard error is √(H E[gap]/k), from Var ≤ H E[gap]. Flagged: |z| > 4.\n";
+  for (const auto& c : comparisons) {
+    md += fmt::format("\n{} (S={}, A={}), {} gap{}:\n\n| H | N | mean ± se | exact | z | |\n"
+                      "|---|---|---|---|---|---|\n",
+                      c["instance"].get<std::string>(), c["states"].get<int>(),
+                      c["actions"].get<int>(), c["estimator"].get<std::string>(),
+                      c["unique"].get<bool>() ? "" : " (exact range over the optimal set)");
+    for (const auto& cell : c["cells"]) {
+      const double lower = cell["exact_lower"].get<double>(), upper = cell["exact_upper"].get<double>();
+      md += fmt::format("| {} | {} | {:.5g} ± {:.2g} | {} | {} | {} |\n", cell["horizon"].get<int>(),
+                        cell["n"].get<int>(), cell["mean"].get<double>(),
+                        cell["standard_error"].get<double>(),
+                        lower == upper ? fmt::format("{:.5g}", lower)
+                                       : fmt::format("[{:.5g}, {:.5g}]", lower, upper),
+                        fmt::format("{:+.2f}{}", cell["z"].get<double>(),
+                                    cell["standard_error_from_bound"].get<bool>() ? " (sd = 0)" : ""),
+                        cell["flagged"].get<bool>() ? "**flagged**" : "");
+    }
+  }
+  return md;
+}
+
 std::string ci_text(const json& ci) {
   return fmt::format("[{:.3f}, {:.3f}]", ci[0].get<double>(), ci[1].get<double>());
 }
@@ -259,7 +331,8 @@ json summarise(const SweepConfig& config, const std::vector<TrialRow>& rows) {
   return {{"ilgap_version", ILGAP_VERSION}, {"config", config.document},
           {"seed", config.seed}, {"trials_per_cell", config.trials},
           {"rows", rows.size()}, {"fits", fits}, {"constants", constants},
-          {"mixture_comparison", mixture_comparison(grouped)}};
+          {"mixture_comparison", mixture_comparison(grouped)},
+          {"exact_expectations", exact_comparison(config, grouped)}};
 }
 
 std::string summary_markdown(const json& s) {
@@ -324,6 +397,7 @@ std::string summary_markdown(const json& s) {
                         m["re"]["mean"].get<double>(), ci_text(m["re"]["ci"]),
                         m["verdict"].get<std::string>());
   }
+  md += exact_markdown(s["exact_expectations"]);
   return md;
 }
 
