@@ -39,15 +39,15 @@ const nlohmann::json* exact_entry(const Results& results, const Family& family, 
   return nullptr;
 }
 
-// The exact E[gap] of one line as a solid curve through its cells; for a range
+// The exact E[gap] of one line as a solid black curve through its cells; for a range
 // both ends, except an end that is 0 (a log axis cannot show it).
-std::vector<Series> exact_curves(const nlohmann::json& entry, Axis axis, int line,
-                                 const std::string& shade, bool labelled) {
+std::vector<Series> exact_curves(const nlohmann::json& entry, Axis axis, int line, bool labelled) {
   const bool unique = entry["unique"].get<bool>();
   std::vector<Series> curves;
   for (const char* end : {"exact_upper", "exact_lower"}) {
     if (unique && std::string(end) == "exact_lower") break;
-    Series curve{"", shade, Series::Style::line, 0, {}};
+    // Black, so that it stands apart from the data's own connecting lines.
+    Series curve{"", style::kReferenceColour, Series::Style::line, 0, {}};
     for (const auto& cell : entry["cells"]) {
       const CellKey key{cell["horizon"].get<int>(), cell["n"].get<int>()};
       const double y = cell[end].get<double>();
@@ -155,7 +155,7 @@ std::optional<Figure> rate_figure(const Results& results, const Family& family, 
       fits.push_back(std::move(fitted));
     }
     if (exact)
-      for (auto& curve : exact_curves(*exact, axis, line, shade, !exact_lines.empty()))
+      for (auto& curve : exact_curves(*exact, axis, line, !exact_lines.empty()))
         exact_lines.push_back(std::move(curve));
     panel.series.push_back(std::move(data));
     ++index;
@@ -210,7 +210,7 @@ std::optional<Figure> rate_figure(const Results& results, const Family& family, 
     int flagged = 0;
     for (const auto& cell : (*exact)["cells"]) flagged += cell["flagged"].get<bool>();
     caption += fmt::format(
-        " Solid: the exact {} over the data distribution at the grid's cells (docs/bounds.md); "
+        " Solid black: the exact {} over the data distribution at the grid's cells (docs/bounds.md); "
         "summary.json flags {} of {} cells whose mean is more than 4 standard errors from it.",
         (*exact)["unique"].get<bool>() ? "E[gap]" : "E[max gap] over the LP's optimal set (E[min gap] = 0)",
         flagged, (*exact)["cells"].size());

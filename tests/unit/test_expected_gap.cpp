@@ -1,0 +1,340 @@
+// Exact expected gaps (bounds/ilgap/expected_gap.hpp, docs/bounds.md): each
+// reduction against ilgap's own estimators, by enumerating every dataset of a
+// tiny instance with its probability, by 20,000 sampled datasets, and by
+// datasets that share the claimed sufficient counts.
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "ilgap/estimators.hpp"
+#include "ilgap/expected_gap.hpp"
+#include "ilgap/instances.hpp"
+#include "ilgap/occupancy.hpp"
+#include "ilgap/rng.hpp"
+#include "../support/run.hpp"
+
+namespace {
+
+using ilgap::Algorithm;
+
+struct Case {
+  std::string instance;
+  Algorithm estimator;
+  int n, horizon, states = 0, actions = 0;
+};
+
+ilgap::TabularMDP build(const Case& c) {
+  ilgap::InstanceParameters p;
+  p.n = c.n;
+  p.horizon = c.horizon;
+  p.states = c.states;
+  p.actions = c.actions;
+  p.seed = 7;
+  return ilgap::build_mdp(ilgap::make_instance(c.instance, p));
+}
+
+ilgap::ExpectedGap exact(const Case& c, const ilgap::TabularMDP& mdp) {
+  ilgap::ExpectedGapQuery q{c.instance, c.estimator, c.n, c.horizon, mdp.states(), mdp.actions(), {}};
+  const auto e = ilgap::expected_gap(q);
+  REQUIRE(e.has_value());
+  return *e;
+}
+
+// One expert trajectory: states and actions by t, and its probability.
+struct Trajectory {
+  std::vector<int> states, actions;
+  double probability = 1.0;
+};
+
+std::vector<Trajectory> expert_trajectories(const ilgap::TabularMDP& mdp) {
+  std::vector<Trajectory> done;
+  std::function<void(Trajectory)> extend = [&](Trajectory path) {
+    const int t = static_cast<int>(path.states.size()) - 1, s = path.states.back();
+    path.actions.push_back(mdp.expert_action(t, s));
+    if (t + 1 == mdp.horizon()) return done.push_back(std::move(path));
+    for (const auto& succ : mdp.transitions(t).successors(s, path.actions.back())) {
+      Trajectory next = path;
+      next.states.push_back(succ.state);
+      next.probability *= succ.probability;
+      extend(std::move(next));
+    }
+  };
+  for (int s = 0; s < mdp.states(); ++s)
+    if (mdp.initial()(s) > 0.0) extend({{s}, {}, mdp.initial()(s)});
+  return done;
+}
+
+ilgap::Dataset dataset_of(const std::vector<const Trajectory*>& chosen, int horizon) {
+  std::vector<int> states, actions;
+  for (const auto* path : chosen) {
+    states.insert(states.end(), path->states.begin(), path->states.end());
+    actions.insert(actions.end(), path->actions.begin(), path->actions.end());
+  }
+  return ilgap::Dataset(horizon, std::move(states), std::move(actions));
+}
+
+// Calls visit(data, probability) for every ordered dataset of n trajectories.
+void for_each_dataset(const ilgap::TabularMDP& mdp, int n,
+                      const std::function<void(const ilgap::Dataset&, double)>& visit) {
+  const auto paths = expert_trajectories(mdp);
+  std::vector<std::size_t> index(static_cast<std::size_t>(n), 0);
+  while (true) {
+    std::vector<const Trajectory*> chosen;
+    double probability = 1.0;
+    for (const auto i : index) {
+      chosen.push_back(&paths[i]);
+      probability *= paths[i].probability;
+    }
+    visit(dataset_of(chosen, mdp.horizon()), probability);
+    std::size_t k = 0;
+    while (k < index.size() && ++index[k] == paths.size()) index[k++] = 0;
+    if (k == index.size()) return;
+  }
+}
+
+// TV(ρ_t, p̂_t) of the data's state distribution at step t against the expert's.
+double last_step_tv(const ilgap::TabularMDP& mdp, const ilgap::Occupancy& expert,
+                    const ilgap::Dataset& data) {
+  const int t = mdp.horizon() - 1;
+  Eigen::VectorXd empirical = Eigen::VectorXd::Zero(mdp.states());
+  for (int i = 0; i < data.size(); ++i) empirical(data.state(i, t)) += 1.0 / data.size();
+  return 0.5 * (empirical - expert.state_marginal(t)).cwiseAbs().sum();
+}
+
+struct Moments {
+  double sum = 0, squares = 0;
+  int count = 0;
+  void add(double v) {
+    sum += v;
+    squares += v * v;
+    ++count;
+  }
+  double mean() const { return sum / count; }
+  double standard_error() const {
+    return std::sqrt(std::max(0.0, squares / count - mean() * mean()) / (count - 1));
+  }
+};
+
+}  // namespace
+
+TEST_CASE("Exact expected gaps equal the expectation over every dataset of a tiny instance",
+          "[bounds][expected-gap]") {
+  const std::vector<Case> cases = {
+      {"mm-lower-bound", Algorithm::mm, 5, 4},  {"mm-lower-bound", Algorithm::mm, 6, 4},
+      {"mm-lower-bound", Algorithm::bc, 4, 4},  {"bc-lower-bound", Algorithm::bc, 3, 3, 3, 2},
+      {"bc-lower-bound", Algorithm::bc, 2, 4, 3, 3}, {"bc-lower-bound", Algorithm::bc, 2, 3, 4, 2},
+      {"re-lower-bound", Algorithm::bc, 4, 4},  {"re-lower-bound", Algorithm::bc, 3, 3, 5},
+  };
+  for (const auto& c : cases) {
+    const auto mdp = build(c);
+    const auto expert = ilgap::expert_reference(mdp);
+    ilgap::TvMatchingLp lp(mdp);
+    double total = 0.0, expected = 0.0;
+    for_each_dataset(mdp, c.n, [&](const ilgap::Dataset& data, double probability) {
+      total += probability;
+      expected += probability * ilgap::estimate(c.estimator, mdp, expert, data, {}, lp).gap;
+    });
+    const auto e = exact(c, mdp);
+    INFO(c.instance << " " << ilgap::to_string(c.estimator) << " N = " << c.n << " H = " << c.horizon
+                    << " S = " << mdp.states() << " A = " << mdp.actions());
+    REQUIRE(total == Approx(1.0).margin(1e-12));
+    CHECK(e.unique);
+    CHECK(expected > 0.0);
+    CHECK(e.lower == Approx(expected).epsilon(1e-10).margin(1e-14));
+  }
+}
+
+TEST_CASE("MM's gap on bc-lower-bound lies in the exact range over its optimal face",
+          "[bounds][expected-gap]") {
+  // Every dataset's gap is in [0, TV(ρ, p̂_{H−1})], and the range's upper end is
+  // the exact expectation of that TV.
+  for (const Case& c : {Case{"bc-lower-bound", Algorithm::mm, 3, 3, 3, 2},
+                        Case{"bc-lower-bound", Algorithm::mm, 2, 3, 4, 2}}) {
+    const auto mdp = build(c);
+    const auto expert = ilgap::expert_reference(mdp);
+    ilgap::TvMatchingLp lp(mdp);
+    double expected_gap = 0.0, expected_tv = 0.0;
+    bool inside = true;
+    for_each_dataset(mdp, c.n, [&](const ilgap::Dataset& data, double probability) {
+      const double gap = ilgap::estimate(c.estimator, mdp, expert, data, {}, lp).gap;
+      const double tv = last_step_tv(mdp, expert.occupancy, data);
+      inside = inside && gap >= -1e-12 && gap <= tv + 1e-12;
+      expected_gap += probability * gap;
+      expected_tv += probability * tv;
+    });
+    const auto e = exact(c, mdp);
+    INFO("S = " << mdp.states() << ", E[gap] = " << expected_gap);
+    CHECK(inside);
+    CHECK_FALSE(e.unique);
+    CHECK(e.lower == 0.0);
+    CHECK(e.upper == Approx(expected_tv).epsilon(1e-10));
+    CHECK(expected_gap <= e.upper + 1e-12);
+  }
+}
+
+namespace {
+
+// 20,000 sampled datasets per case; a false failure has probability < 1e-4 per check.
+void check_against_sampling(const std::vector<Case>& cases) {
+  const int datasets = 20000;
+  for (const auto& c : cases) {
+    const auto mdp = build(c);
+    const auto expert = ilgap::expert_reference(mdp);
+    const auto e = exact(c, mdp);
+    ilgap::TvMatchingLp lp(mdp);
+    ilgap::Rng rng(ilgap::trial_seed(20261217, c.instance, c.n, c.horizon, 0));
+    Moments gap, tv;
+    for (int k = 0; k < datasets; ++k) {
+      const auto data = ilgap::sample_dataset(mdp, c.n, rng);
+      gap.add(ilgap::estimate(c.estimator, mdp, expert, data, {}, lp).gap);
+      tv.add(last_step_tv(mdp, expert.occupancy, data));
+    }
+    INFO(c.instance << " " << ilgap::to_string(c.estimator) << " N = " << c.n << " H = " << c.horizon
+                    << ": mean " << gap.mean() << " ± " << gap.standard_error() << ", exact ["
+                    << e.lower << ", " << e.upper << "]");
+    CHECK(gap.standard_error() > 0.0);
+    CHECK(gap.mean() >= e.lower - 4.0 * gap.standard_error());
+    CHECK(gap.mean() <= e.upper + 4.0 * gap.standard_error());
+    if (e.unique) CHECK(std::abs(gap.mean() - e.lower) < 4.0 * gap.standard_error());
+    // MM on bc-lower-bound: the range's upper end is E[TV(ρ, p̂_{H−1})].
+    if (!e.unique) CHECK(std::abs(tv.mean() - e.upper) < 4.0 * tv.standard_error());
+  }
+}
+
+}  // namespace
+
+TEST_CASE("Exact expected gaps of BC match 20,000 sampled datasets within 4 standard errors",
+          "[bounds][expected-gap]") {
+  check_against_sampling({{"mm-lower-bound", Algorithm::bc, 4, 4},
+                          {"mm-lower-bound", Algorithm::bc, 9, 8},
+                          {"bc-lower-bound", Algorithm::bc, 50, 10},
+                          {"bc-lower-bound", Algorithm::bc, 100, 6},
+                          {"re-lower-bound", Algorithm::bc, 50, 12},
+                          {"re-lower-bound", Algorithm::bc, 100, 8}});
+}
+
+// 80,000 LP solves: the cells are small (H ≤ 8) so that this takes a few seconds.
+TEST_CASE("Exact expected gaps of MM match 20,000 sampled datasets within 4 standard errors",
+          "[bounds][expected-gap][slow]") {
+  check_against_sampling({{"mm-lower-bound", Algorithm::mm, 100, 4},
+                          {"mm-lower-bound", Algorithm::mm, 400, 8},
+                          {"bc-lower-bound", Algorithm::mm, 50, 4},
+                          {"bc-lower-bound", Algorithm::mm, 200, 3}});
+}
+
+namespace {
+
+// A dataset rebuilt from `data` by `rewrite(trajectory, states, actions)`,
+// which may change one trajectory's states and actions in place.
+ilgap::Dataset rewritten(const ilgap::Dataset& data,
+                         const std::function<void(int, std::vector<int>&, std::vector<int>&)>& rewrite) {
+  std::vector<int> states, actions;
+  for (int i = 0; i < data.size(); ++i) {
+    std::vector<int> s, a;
+    for (int t = 0; t < data.horizon(); ++t) {
+      s.push_back(data.state(i, t));
+      a.push_back(data.action(i, t));
+    }
+    rewrite(i, s, a);
+    states.insert(states.end(), s.begin(), s.end());
+    actions.insert(actions.end(), a.begin(), a.end());
+  }
+  return ilgap::Dataset(data.horizon(), std::move(states), std::move(actions));
+}
+
+}  // namespace
+
+TEST_CASE("Datasets with equal sufficient counts give the estimator the same gap",
+          "[bounds][expected-gap]") {
+  ilgap::Rng rng(20261217);
+  auto uniform_below = [&](int count) {
+    return std::min(count - 1, static_cast<int>(ilgap::uniform01(rng) * count));
+  };
+  auto check_same_gap = [](const Case& c, const ilgap::TabularMDP& mdp, const ilgap::Dataset& a,
+                           const ilgap::Dataset& b) {
+    const auto expert = ilgap::expert_reference(mdp);
+    ilgap::TvMatchingLp lp(mdp);
+    ilgap::check_dataset_fits(mdp, b);
+    const double first = ilgap::estimate(c.estimator, mdp, expert, a, {}, lp).gap;
+    const double second = ilgap::estimate(c.estimator, mdp, expert, b, {}, lp).gap;
+    CHECK(second == Approx(first).margin(1e-12));
+    return first != 0.0 && !(a == b);
+  };
+  int informative = 0;
+  for (int round = 0; round < 40; ++round) {
+    {  // MM on mm-lower-bound: only Y = #{s_1 = 0}; s_0 is re-drawn, the order reversed.
+      const Case c{"mm-lower-bound", Algorithm::mm, 16, 6};
+      const auto mdp = build(c);
+      const auto data = ilgap::sample_dataset(mdp, c.n, rng);
+      const auto other = rewritten(data, [&](int i, std::vector<int>& s, std::vector<int>&) {
+        s[0] = uniform_below(2);
+        const int later = data.state(c.n - 1 - i, 1);
+        std::fill(s.begin() + 1, s.end(), later);
+      });
+      informative += check_same_gap(c, mdp, data, other);
+    }
+    {  // BC on bc-lower-bound: the per-step counts; each step's column is shuffled.
+      const Case c{"bc-lower-bound", Algorithm::bc, 12, 5, 5, 3};
+      const auto mdp = build(c);
+      const auto data = ilgap::sample_dataset(mdp, c.n, rng);
+      std::vector<std::vector<int>> order(static_cast<std::size_t>(c.horizon));
+      for (auto& o : order) {
+        for (int i = 0; i < c.n; ++i) o.push_back(i);
+        for (int i = c.n - 1; i > 0; --i) std::swap(o[static_cast<std::size_t>(i)], o[static_cast<std::size_t>(uniform_below(i + 1))]);
+      }
+      const auto other = rewritten(data, [&](int i, std::vector<int>& s, std::vector<int>& a) {
+        for (int t = 0; t < c.horizon; ++t) {
+          s[static_cast<std::size_t>(t)] = data.state(order[static_cast<std::size_t>(t)][static_cast<std::size_t>(i)], t);
+          a[static_cast<std::size_t>(t)] = data.action(order[static_cast<std::size_t>(t)][static_cast<std::size_t>(i)], t);
+        }
+      });
+      informative += check_same_gap(c, mdp, data, other);
+    }
+    {  // BC on re-lower-bound: which (r, t) are seen; every leaver's sink is swapped.
+      const Case c{"re-lower-bound", Algorithm::bc, 8, 8};
+      const auto mdp = build(c);
+      const auto data = ilgap::sample_dataset(mdp, c.n, rng);
+      const auto other = rewritten(data, [&](int, std::vector<int>& s, std::vector<int>&) {
+        for (auto& state : s)
+          if (state == 2 || state == 3) state = 5 - state;
+      });
+      informative += check_same_gap(c, mdp, data, other);
+    }
+  }
+  // The rewrites are not vacuous: some of them change a dataset with a positive gap.
+  CHECK(informative >= 10);
+}
+
+TEST_CASE("ilgap bounds expected-gap prints the exact value at N = 10^6 and rejects pairs without one",
+          "[bounds][expected-gap][cli]") {
+  // E[min(1/√N, (1 − 2Y/N)^+)] by a direct sum of lgamma pmfs over every Y < N/2.
+  const int n = 1000000, horizon = 1000;
+  double sum = 0.0;
+  for (int y = 0; 2 * y < n; ++y) {
+    const double log_pmf = std::lgamma(n + 1.0) - std::lgamma(y + 1.0) - std::lgamma(n - y + 1.0) -
+                           n * std::log(2.0);
+    sum += std::min(1.0 / std::sqrt(n), 1.0 - 2.0 * y / n) * std::exp(log_pmf);
+  }
+  const auto run = ilgap::test::run_ilgap("bounds expected-gap --instance mm-lower-bound --estimator mm "
+                                          "--n 1000000 -H 1000 --json");
+  REQUIRE(run.exit_code == 0);
+  const auto out = nlohmann::json::parse(run.out);
+  CHECK(out["unique"].get<bool>());
+  CHECK(out["lower"].get<double>() == Approx(0.5 * (horizon - 1) * sum).epsilon(1e-9));
+  // The limit ½ E[min(1, Z^+)] = 0.157813 (docs/bounds.md), to 4 digits.
+  CHECK(out["lower"].get<double>() * std::sqrt(n) / horizon == Approx(0.15766).margin(5e-5));
+
+  const auto none = ilgap::test::run_ilgap("bounds expected-gap -i re-lower-bound -e re --n 100 -H 8");
+  CHECK(none.exit_code == 2);
+  CHECK_THAT(none.err, Catch::Matchers::Contains("no exact expectation"));
+  const auto bad = ilgap::test::run_ilgap("bounds expected-gap -i mm-lower-bound -e mm --n 100 -H 3");
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.err, Catch::Matchers::Contains("horizon"));
+}
