@@ -287,12 +287,13 @@ TEST_CASE("Datasets with equal sufficient counts give the estimator the same gap
       std::vector<std::vector<int>> order(static_cast<std::size_t>(c.horizon));
       for (auto& o : order) {
         for (int i = 0; i < c.n; ++i) o.push_back(i);
-        for (int i = c.n - 1; i > 0; --i) std::swap(o[static_cast<std::size_t>(i)], o[static_cast<std::size_t>(uniform_below(i + 1))]);
+        for (int i = c.n - 1; i > 0; --i) std::swap(o[i], o[uniform_below(i + 1)]);
       }
       const auto other = rewritten(data, [&](int i, std::vector<int>& s, std::vector<int>& a) {
         for (int t = 0; t < c.horizon; ++t) {
-          s[static_cast<std::size_t>(t)] = data.state(order[static_cast<std::size_t>(t)][static_cast<std::size_t>(i)], t);
-          a[static_cast<std::size_t>(t)] = data.action(order[static_cast<std::size_t>(t)][static_cast<std::size_t>(i)], t);
+          const int source = order[t][i];  // step t of trajectory i comes from trajectory `source`
+          s[t] = data.state(source, t);
+          a[t] = data.action(source, t);
         }
       });
       informative += check_same_gap(c, mdp, data, other);
