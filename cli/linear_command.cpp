@@ -9,6 +9,7 @@
 #include "ilgap/io.hpp"
 #include "ilgap/linear_sweep.hpp"
 #include "ilgap/linear_theory.hpp"
+#include "validators.hpp"
 
 namespace ilgap::cli {
 namespace {
@@ -164,10 +165,10 @@ void add_linear_command(CLI::App& app) {
       ->required();
   sweep->add_option("--out,-o", so->run.out, "Output directory")->required();
   sweep->add_option("--trials", so->trials, "Trials per cell (overrides the configuration)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive);
   sweep->add_option("--threads,-j", so->run.threads, "Worker threads (results do not depend on it)")
       ->default_val(std::max(1u, std::thread::hardware_concurrency()))
-      ->check(CLI::PositiveNumber);
+      ->check(positive);
   sweep->add_flag("--resume", so->run.resume,
                   "Continue an interrupted sweep in --out (skips trials already written)");
   sweep->add_flag("--quiet,-q", so->quiet, "No progress on stderr");

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cerrno>
 #include <charconv>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <initializer_list>
@@ -269,12 +270,44 @@ auto prefixed(const std::string& source, Validate validate) {
   }
 }
 
-std::filesystem::path temporary_beside(const std::filesystem::path& path) {
-  // pid and a counter keep concurrent writers (processes or threads) apart.
+[[noreturn]] void fail_writing(const std::filesystem::path& path, std::string_view problem,
+                               int error) {
+  throw IoError(fmt::format("{}: cannot write: {}: {}", path.string(), problem,
+                            std::strerror(error)));
+}
+
+// A new file beside `path`, created exclusively (O_EXCL, as mkstemp does), so
+// it never follows or clobbers an existing name; pid and a counter keep
+// concurrent writers apart. Not mkstemp itself: its mode 0600 would make every
+// new output private, where 0666 less the umask is what any program creates.
+struct Temporary {
+  std::filesystem::path path;
+  int fd = -1;
+};
+
+Temporary create_temporary_beside(const std::filesystem::path& path) {
   static std::atomic<unsigned> counter{0};
-  auto temporary = path;
-  temporary += fmt::format(".tmp.{}.{}", ::getpid(), counter++);
-  return temporary;
+  for (;;) {
+    auto temporary = path;
+    temporary += fmt::format(".tmp.{}.{}", ::getpid(), counter++);
+    const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0) return {temporary, fd};
+    if (errno != EEXIST) fail_writing(path, "cannot create " + temporary.string(), errno);
+  }
+}
+
+// After a rename, the directory entry reaches the disk only when the directory
+// is synced. Filesystems that cannot sync a directory say EINVAL.
+void sync_directory_of(const std::filesystem::path& path) {
+  const auto parent = path.parent_path();
+  const std::filesystem::path dir = parent.empty() ? "." : parent;
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) fail_writing(path, "cannot open its directory " + dir.string() + " to sync it", errno);
+  const int synced = ::fsync(fd);
+  const int error = errno;
+  ::close(fd);
+  if (synced != 0 && error != EINVAL)
+    fail_writing(path, "syncing its directory " + dir.string() + " failed", error);
 }
 
 // nlohmann's out_of_range.406 ("number overflow parsing '1e400'") names the
@@ -408,48 +441,43 @@ std::string read_text_file(const std::filesystem::path& path) {
   if (!in)
     throw InputError(fmt::format("{}: cannot open: {}", path.string(), std::strerror(errno)));
   std::string content{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (in.bad()) throw InputError(fmt::format("{}: read error", path.string()));
+  if (in.bad()) throw IoError(fmt::format("{}: read error", path.string()));
   return content;
 }
 
 void write_file_atomically(const std::filesystem::path& path, const std::string& content) {
-  const auto temporary = temporary_beside(path);
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0)
-    throw InputError(fmt::format("{}: cannot write: cannot create {}: {}", path.string(),
-                                 temporary.string(), std::strerror(errno)));
-  const auto fail = [&](std::string_view problem) {
-    const int saved = errno;
-    ::close(fd);
+  const Temporary temporary = create_temporary_beside(path);
+  const std::string name = temporary.path.string();
+  // Removes the temporary, so that a failure leaves no trace beside `path`.
+  const auto fail = [&](std::string_view problem, int error) {
     std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw InputError(fmt::format("{}: cannot write: {} {} failed: {}", path.string(), problem,
-                                 temporary.string(), std::strerror(saved)));
+    std::filesystem::remove(temporary.path, ignored);
+    fail_writing(path, problem, error);
+  };
+  const auto fail_open = [&](std::string_view problem) {
+    const int error = errno;
+    ::close(temporary.fd);
+    fail(fmt::format("{} {} failed", problem, name), error);
   };
   std::string_view rest = content;
   while (!rest.empty()) {
-    const auto written = ::write(fd, rest.data(), rest.size());
+    const auto written = ::write(temporary.fd, rest.data(), rest.size());
     if (written < 0 && errno == EINTR) continue;
-    if (written <= 0) fail("writing");
+    if (written <= 0) fail_open("writing");
     rest.remove_prefix(static_cast<std::size_t>(written));
   }
   // The data reach the disk before the name does, so a crash leaves the old
   // file or the new one, never an empty new one.
-  if (::fsync(fd) != 0) fail("syncing");
-  if (::close(fd) != 0) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw InputError(fmt::format("{}: cannot write: closing {} failed: {}", path.string(),
-                                 temporary.string(), std::strerror(errno)));
+  if (::fsync(temporary.fd) != 0) fail_open("syncing");
+  if (::close(temporary.fd) != 0) {
+    const int error = errno;
+    fail(fmt::format("closing {} failed", name), error);
   }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw InputError(fmt::format("{}: cannot write: cannot rename {} into place: {}",
-                                 path.string(), temporary.string(), error.message()));
+  if (::rename(name.c_str(), path.c_str()) != 0) {
+    const int error = errno;
+    fail(fmt::format("cannot rename {} into place", name), error);
   }
+  sync_directory_of(path);
 }
 
 }  // namespace ilgap

@@ -75,7 +75,8 @@ PlotReport plot_figures(const PlotOptions& options) {
   std::error_code ec;
   fs::create_directories(options.out, ec);
   if (ec || !fs::is_directory(options.out))
-    throw InputError(fmt::format("{}: cannot create the figure directory", options.out.string()));
+    throw IoError(fmt::format("{}: cannot create the figure directory: {}", options.out.string(),
+                              ec ? ec.message() : "exists and is not a directory"));
   PlotReport report;
   std::string index = fmt::format("Figures written by: {}\n\n", options.command);
   for (const auto& figure : set.figures) {

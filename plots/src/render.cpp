@@ -1,12 +1,17 @@
 // One renderer for every figure: a Figure becomes one gnuplot script whose data
-// go through gnuplot-iostream's send1d, drawn to a temporary file that is
-// renamed into place only when gnuplot exits cleanly.
+// go through gnuplot-iostream's send1d, drawn into a private scratch directory
+// and written to its place through write_file_atomically only when gnuplot
+// exits cleanly.
 #include <algorithm>
+#include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <csignal>
-#include <fstream>
-#include <random>
+#include <cstdlib>
+#include <cstring>
+#include <optional>
 #include <set>
+#include <sstream>
 #include <tuple>
 
 #include <fmt/format.h>
@@ -180,6 +185,44 @@ class IgnoreSigpipe {
   struct sigaction previous_ {};
 };
 
+// A directory of its own under the system's temporary directory for gnuplot's
+// image, log and exit status, removed with everything in it when done.
+class ScratchDirectory {
+ public:
+  ScratchDirectory() {
+    std::string name = (fs::temp_directory_path() / "ilgap-plot-XXXXXX").string();
+    if (::mkdtemp(name.data()) == nullptr)
+      throw IoError(fmt::format("{}: cannot create a scratch directory for gnuplot: {}", name,
+                                std::strerror(errno)));
+    path_ = name;
+  }
+  ~ScratchDirectory() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  ScratchDirectory(const ScratchDirectory&) = delete;
+  ScratchDirectory& operator=(const ScratchDirectory&) = delete;
+  fs::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  fs::path path_;
+};
+
+// The file's content, or "" if it does not exist (gnuplot never started).
+std::string read_if_present(const fs::path& path) {
+  std::error_code error;
+  return fs::exists(path, error) ? read_text_file(path) : std::string();
+}
+
+// The exit status the shell wrote ("1\n"), or nullopt if it wrote none.
+std::optional<int> parse_exit_status(const std::string& text) {
+  int status = 0;
+  const char* end = text.data() + text.size();
+  const auto [stop, error] = std::from_chars(text.data(), end, status);
+  if (error != std::errc() || stop == text.data()) return std::nullopt;
+  return status;
+}
+
 std::string first_error_line(const std::string& log) {
   std::istringstream in(log);
   std::string line, last;
@@ -197,20 +240,21 @@ void render_figure(const Figure& figure, const fs::path& out, ImageFormat format
                    const fs::path& gnuplot, const std::string& command) {
   const std::string extension = to_string(format);
   const fs::path target = out / (figure.name + "." + extension);
-  const std::string tag = fmt::format("{}-{}", ::getpid(), std::random_device{}());
-  const fs::path temporary = out / fmt::format(".{}.{}.{}", figure.name, tag, extension);
-  const fs::path log = fs::temp_directory_path() / fmt::format("ilgap-plot-{}.log", tag);
-  const fs::path status = fs::temp_directory_path() / fmt::format("ilgap-plot-{}.status", tag);
-  auto cleanup = [&] {
-    std::error_code ignored;
-    fs::remove(temporary, ignored);
-    fs::remove(log, ignored);
-    fs::remove(status, ignored);
-  };
+  // Checked before gnuplot starts: a figure built from results without values.
+  for (const Panel& panel : figure.panels)
+    if (std::none_of(panel.series.begin(), panel.series.end(),
+                     [](const Series& series) { return !series.points.empty(); }))
+      throw InputError(fmt::format("{}: the results hold no values for {}{}", target.string(),
+                                   figure.name,
+                                   panel.title.empty() ? "" : " (panel " + panel.title + ")"));
+  const ScratchDirectory scratch;
+  const fs::path image = scratch / ("figure." + extension);
+  const fs::path log = scratch / "gnuplot.log";
+  const fs::path status = scratch / "gnuplot.status";
 
   const bool multi = figure.panels.size() > 1;
   std::string head = "set encoding utf8\n" + style::terminal(format) + "\n";
-  head += "set output " + gnuplot_path_string(temporary) + "\n";
+  head += "set output " + gnuplot_path_string(image) + "\n";
   head += "set border 3 lw 1.1\nset tics nomirror out scale 0.6\n";
   head += "set grid xtics ytics lc rgb '#e4e4e4' lw 1 dt 1\nset bars small\n";
   if (multi) {
@@ -233,7 +277,6 @@ void render_figure(const Figure& figure, const fs::path& out, ImageFormat format
         std::vector<const Series*> drawn;
         for (const auto& series : panel.series)
           if (!series.points.empty()) drawn.push_back(&series);
-        if (drawn.empty()) throw std::logic_error("render_figure: a panel without data in " + figure.name);
         gp << panel_script(panel, i == 0, multi, figure);
         gp << "plot ";
         for (std::size_t k = 0; k < drawn.size(); ++k) gp << (k ? ", \\\n  " : "") << series_clause(*drawn[k]);
@@ -251,21 +294,19 @@ void render_figure(const Figure& figure, const fs::path& out, ImageFormat format
       // gnuplot stopped reading; its status and log below say why.
     }
   }
-  const std::string status_text = fs::exists(status) ? read_text_file(status) : "";
-  const std::string log_text = fs::exists(log) ? read_text_file(log) : "";
-  if (status_text.empty() || std::stoi(status_text) != 0 || !fs::exists(temporary) ||
-      fs::file_size(temporary) == 0) {
-    cleanup();
-    throw InputError(fmt::format("gnuplot ({}) failed drawing {}: {}", gnuplot.string(),
-                                 target.string(), first_error_line(log_text)));
-  }
-  fs::rename(temporary, target);
+  const auto exit_status = parse_exit_status(read_if_present(status));
+  const std::string drawn = read_if_present(image);
+  if (exit_status != 0 || drawn.empty())
+    throw IoError(fmt::format("gnuplot ({}) failed drawing {}: {} ({})", gnuplot.string(),
+                              target.string(), first_error_line(read_if_present(log)),
+                              exit_status ? fmt::format("exit status {}", *exit_status)
+                                          : std::string("no exit status")));
+  write_file_atomically(target, drawn);
   std::string caption = figure.name + "." + extension + ": " + figure.title + "\n\n";
   caption += figure.caption + "\n\n";
   caption += "Data: " + figure.provenance + "\n";
   caption += "Command: " + command + "\n";
   write_file_atomically(out / (figure.name + ".txt"), caption);
-  cleanup();
 }
 
 }  // namespace ilgap

@@ -70,6 +70,37 @@ void check_rejected(const Run& run, const std::vector<std::string>& expected) {
   for (const auto& fragment : expected) CHECK_THAT(run.err, Contains(fragment));
 }
 
+// Any failure's contract: `code`, one line on stderr starting with `prefix`
+// and containing every fragment.
+void check_failed(const Run& run, int code, const std::string& prefix,
+                  const std::vector<std::string>& expected) {
+  INFO("stderr: " << run.err);
+  CHECK(run.exit_code == code);
+  CHECK_THAT(run.err, StartsWith(prefix));
+  CHECK(std::count(run.err.begin(), run.err.end(), '\n') == 1);
+  for (const auto& fragment : expected) CHECK_THAT(run.err, Contains(fragment));
+}
+
+// Runs ilgap after `setup` (shell commands: ulimit, export) in the same bash.
+Run run_ilgap_after(const std::string& setup, const std::string& arguments) {
+  TempDir scratch("run-after");
+  const auto out = scratch / "stdout", err = scratch / "stderr";
+  std::string script = setup.empty() ? "" : setup + "; ";
+  script += "exec " + std::string(ILGAP_BINARY) + " " + arguments;
+  std::string quoted_script = "'";
+  for (const char c : script) quoted_script += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  quoted_script += '\'';
+  const std::string command = "bash -c " + quoted_script + " >" + quoted(out) + " 2>" + quoted(err);
+  const int status = std::system(command.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+}
+
+bool no_temporaries(const TempDir& dir) {
+  for (const auto& entry : fs::directory_iterator(dir.path()))
+    if (entry.path().filename().string().find(".tmp.") != std::string::npos) return false;
+  return true;
+}
+
 // Runs `command` (which ends in "--out ") twice: into an existing file, which
 // must keep its content, and into a fresh name, which must not appear.
 void check_rejected_with_output(const TempDir& dir, const std::string& command,
@@ -409,37 +440,113 @@ TEST_CASE("catalogue: unwritable outputs and a full disk", "[errors][cli]") {
   write_text(file, kKeep);
 
   SECTION("an output under a regular file") {
-    check_rejected(run_ilgap("sample --instance " + quoted(instance) + " --n 3 --out " +
-                             quoted(file / "sub" / "out.csv")),
-                   {(file / "sub" / "out.csv").string(), "cannot write", "Not a directory"});
+    check_failed(run_ilgap("sample --instance " + quoted(instance) + " --n 3 --out " +
+                           quoted(file / "sub" / "out.csv")),
+                 4, "ilgap: I/O error: ",
+                 {(file / "sub" / "out.csv").string(), "cannot write", "Not a directory"});
     check_rejected(run_ilgap("sweep quick -q --out " + quoted(file / "sub")),
                    {(file / "sub").string(), "cannot create the output directory",
                     "Not a directory"});
     CHECK(slurp(file) == kKeep);
   }
+  SECTION("an output in a directory that does not exist") {
+    const auto out = dir / "missing" / "out.csv";
+    check_failed(run_ilgap("sample --instance " + quoted(instance) + " --n 3 --out " + quoted(out)),
+                 4, "ilgap: I/O error: ",
+                 {out.string(), "cannot write: cannot create", "No such file or directory"});
+    CHECK_FALSE(fs::exists(dir / "missing"));
+  }
   SECTION("an output that is a directory") {
     fs::create_directories(dir / "adir");
-    check_rejected(run_ilgap("instance fig2 --out " + quoted(dir / "adir")),
-                   {"adir", "cannot write", "cannot rename"});
+    check_failed(run_ilgap("instance fig2 --out " + quoted(dir / "adir")), 4, "ilgap: I/O error: ",
+                 {"adir", "cannot write", "cannot rename"});
     CHECK(fs::is_directory(dir / "adir"));
+    CHECK(no_temporaries(dir));
   }
   SECTION("a full disk (RLIMIT_FSIZE of 1 KiB, SIGXFSZ ignored)") {
     const auto out = dir / "out.csv";
     write_text(out, kKeep);
     // bash's ulimit -f counts 1024-byte blocks; an ignored signal stays ignored across exec.
-    const std::string command = "bash -c \"trap '' XFSZ; ulimit -f 1; exec " +
-                                std::string(ILGAP_BINARY) + " sample --instance " +
-                                instance.string() + " --n 400 --out " + out.string() + "\" 2>" +
-                                (dir / "err").string();
-    const int status = std::system(command.c_str());
-    CHECK(WIFEXITED(status));
-    CHECK(WEXITSTATUS(status) == 2);
-    const std::string err = slurp(dir / "err");
-    CHECK_THAT(err, StartsWith("ilgap: error: " + out.string() + ": cannot write: writing"));
-    CHECK_THAT(err, Contains("File too large"));
+    const auto run = run_ilgap_after("trap '' XFSZ; ulimit -f 1", "sample --instance " +
+                                                                     quoted(instance) +
+                                                                     " --n 400 --out " + quoted(out));
+    check_failed(run, 4, "ilgap: I/O error: " + out.string() + ": cannot write: writing",
+                 {"File too large"});
     CHECK(slurp(out) == kKeep);
-    for (const auto& entry : fs::directory_iterator(dir.path()))
-      CHECK(entry.path().filename().string().find(".tmp.") == std::string::npos);
+    CHECK(no_temporaries(dir));
+  }
+  SECTION("standard output on a full disk") {
+    const auto run = run_ilgap_after("", "bounds rates -S 10 -H 10 --n 100 >/dev/full");
+    check_failed(run, 4, "ilgap: I/O error: ", {"standard output: write failed"});
+  }
+}
+
+TEST_CASE("exit codes: gnuplot failures are I/O errors and leave no file behind", "[errors][cli]") {
+  TempDir dir("errors-gnuplot");
+  const auto scratch = dir / "tmp", figures = dir / "figures";
+  fs::create_directories(scratch);
+  const auto failing = dir / "failing-gnuplot";
+  write_text(failing, "#!/bin/sh\necho 'line 3: error: no such terminal' >&2\nexit 1\n");
+  fs::permissions(failing, fs::perms::owner_all);
+  // TMPDIR: the renderer's scratch directory must be gone afterwards too.
+  for (const std::string& gnuplot : {std::string("false"), failing.string()}) {
+    INFO(gnuplot);
+    const auto run = run_ilgap_after("export TMPDIR=" + quoted(scratch) +
+                                         " ILGAP_GNUPLOT=" + quoted(gnuplot),
+                                     "plot --out " + quoted(figures));
+    check_failed(run, 4, "ilgap: I/O error: gnuplot (", {"failed drawing", "exit status 1"});
+    if (gnuplot != "false") CHECK_THAT(run.err, Contains("line 3: error: no such terminal"));
+    CHECK(fs::is_empty(figures));
+    CHECK(fs::is_empty(scratch));
+  }
+}
+
+TEST_CASE("exit codes: a figure without values is bad input, not an abort", "[errors][cli]") {
+  TempDir dir("errors-empty-figure");
+  const auto results = dir / "walker-results", figures = dir / "figures";
+  fs::create_directories(results);
+  // A walker experiment's summary whose only cell has no returns at any N.
+  write_text(results / "summary.json", R"({"kind": "walker-experiment", "estimators": ["bc"],
+    "config": {"preset": "p", "seed": 1, "seeds": 1, "eval_episodes": 1, "ns": [4]},
+    "cells": [{"env": "hopper", "variant": "plain", "horizon": 10, "returns": {"bc": []},
+               "expert_return": {"mean": 1.0}}]})");
+  const auto run = run_ilgap_after("export ILGAP_GNUPLOT=true",
+                                   "plot " + quoted(results) + " --out " + quoted(figures));
+  check_failed(run, 2, "ilgap: error: ",
+               {"walker-returns-hopper.png", "the results hold no values", "panel plain"});
+  CHECK(fs::is_empty(figures));
+}
+
+TEST_CASE("exit codes: every other failure has its own documented code", "[errors][cli]") {
+  TempDir dir("errors-codes");
+  SECTION("a filesystem error (a symbolic link that loops) is an I/O error") {
+    fs::create_symlink(dir / "loop", dir / "loop");
+    const auto run = run_ilgap_after("export ILGAP_GNUPLOT=true",
+                                     "plot " + quoted(dir / "loop") + " --out " + quoted(dir / "f"));
+    check_failed(run, 4, "ilgap: I/O error: ", {"loop", "Too many levels of symbolic links"});
+  }
+  SECTION("an exception nothing expects is an internal error (70)") {
+    check_failed(run_ilgap_after("export ILGAP_TEST_FAULT=internal", "bounds rates -S 2 -H 2 --n 4"),
+                 70, "ilgap: internal error: ", {"ILGAP_TEST_FAULT"});
+    check_failed(run_ilgap_after("export ILGAP_TEST_FAULT=unknown", "bounds rates -S 2 -H 2 --n 4"),
+                 70, "ilgap: internal error: ", {"unknown type"});
+  }
+  SECTION("an exception that escapes a worker thread keeps its code") {
+    check_failed(run_ilgap_after("export ILGAP_TEST_FAULT=thread", "bounds rates -S 2 -H 2 --n 4"),
+                 4, "ilgap: I/O error: ", {"ILGAP_TEST_FAULT", "worker thread"});
+  }
+  SECTION("running out of memory") {
+#if defined(__SANITIZE_ADDRESS__)
+    WARN("skipped: AddressSanitizer reserves terabytes of address space, so ulimit -v cannot apply");
+#else
+    // About 5 GB of transition entries (999 steps x 200,000), with policy tables
+    // (0.8 GB) inside the 8 GiB size check, under 256 MiB of address space.
+    const auto out = dir / "big.json";
+    check_failed(run_ilgap_after("ulimit -v 262144", "instance random -H 1000 -S 1000 -A 100 "
+                                                     "--successors 2 --out " + quoted(out)),
+                 5, "ilgap: out of memory", {});
+    CHECK_FALSE(fs::exists(out));
+#endif
   }
 }
 

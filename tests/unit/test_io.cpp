@@ -62,6 +62,18 @@ std::string input_error(Action action) {
   return {};
 }
 
+// Likewise for an IoError (the system failed, not the input).
+template <class Action>
+std::string io_error(Action action) {
+  try {
+    action();
+  } catch (const ilgap::IoError& error) {
+    return error.what();
+  }
+  FAIL("expected an ilgap::IoError");
+  return {};
+}
+
 // Rows of (s, a) -> successors, written out as [s, a, s', p] entries.
 void add_row(std::vector<ilgap::TransitionEntry>& list, int s, int a,
              std::vector<std::pair<int, double>> successors) {
@@ -521,7 +533,7 @@ TEST_CASE("write_file_atomically replaces the target or leaves it untouched", "[
     {
       const FileSizeLimit limit(4096);
       message =
-          input_error([&] { ilgap::write_file_atomically(target, std::string(1 << 16, 'x')); });
+          io_error([&] { ilgap::write_file_atomically(target, std::string(1 << 16, 'x')); });
     }
     CHECK_THAT(message, Contains(target.string() + ": cannot write"));
     CHECK(ilgap::read_text_file(target) == "old content");
@@ -529,7 +541,7 @@ TEST_CASE("write_file_atomically replaces the target or leaves it untouched", "[
   }
   SECTION("into a directory that does not exist") {
     const auto missing = dir.path / "missing" / "out.txt";
-    CHECK_THAT(input_error([&] { ilgap::write_file_atomically(missing, "x"); }),
+    CHECK_THAT(io_error([&] { ilgap::write_file_atomically(missing, "x"); }),
                Contains(missing.string() + ": cannot write"));
     CHECK_FALSE(fs::exists(dir.path / "missing"));
     CHECK(ilgap::read_text_file(target) == "old content");
@@ -537,7 +549,7 @@ TEST_CASE("write_file_atomically replaces the target or leaves it untouched", "[
   SECTION("onto a directory") {
     const auto directory = dir.path / "sub";
     fs::create_directory(directory);
-    CHECK_THAT(input_error([&] { ilgap::write_file_atomically(directory, "x"); }),
+    CHECK_THAT(io_error([&] { ilgap::write_file_atomically(directory, "x"); }),
                Contains(directory.string() + ": cannot write"));
     CHECK(fs::is_directory(directory));
     CHECK(dir.entries() == 2);

@@ -145,14 +145,14 @@ TEST_CASE("ilgap plot without a results directory draws the theory figures; --fo
   CHECK(count_images(dir / "f") == 0);
 }
 
-TEST_CASE("ilgap plot rejects bad results and a missing gnuplot with exit code 2", "[plots]") {
+TEST_CASE("ilgap plot rejects bad results and a missing gnuplot with exit code 2, a failing one with 4", "[plots]") {
   TempDir dir("plots-bad");
   const auto results = quick_results(dir);
   const auto figures = dir / "figures";
-  auto expect_error = [&](const std::string& arguments, const std::string& expected) {
+  auto expect_error = [&](const std::string& arguments, const std::string& expected, int code = 2) {
     const auto run = run_ilgap(arguments);
     INFO(arguments << "\n" << run.err);
-    CHECK(run.exit_code == 2);
+    CHECK(run.exit_code == code);
     CHECK_THAT(run.err, Contains(expected));
     CHECK(std::count(run.err.begin(), run.err.end(), '\n') == 1);
     CHECK(count_images(figures) == 0);
@@ -170,7 +170,7 @@ TEST_CASE("ilgap plot rejects bad results and a missing gnuplot with exit code 2
   }
   SECTION("ILGAP_GNUPLOT names a program that fails: no image is left behind") {
     ScopedEnv gnuplot("ILGAP_GNUPLOT", "false");
-    expect_error(plot, "gnuplot (");
+    expect_error(plot, "gnuplot (", 4);  // the system failed, not the input
   }
   SECTION("missing directory") { expect_error("plot " + quoted(dir / "nowhere") + " --out " + quoted(figures), "nowhere"); }
   SECTION("missing summary.json") {

@@ -28,10 +28,13 @@ Dataset read_dataset(const std::filesystem::path& path, const TabularMDP& mdp);
 std::string dataset_to_csv(const Dataset& data);
 void write_dataset(const Dataset& data, const std::filesystem::path& path);
 
-// Reads a whole file; throws InputError if it cannot.
+// Reads a whole file; throws InputError if it cannot be opened (IoError if
+// reading it fails).
 std::string read_text_file(const std::filesystem::path& path);
-// Writes to a temporary file beside `path` and renames it into place, so a
-// failure never leaves a partial or truncated file.
+// The one way ilgap writes a file (docs/errors.md, "The atomic write path"):
+// into a new temporary beside `path`, fsynced, renamed into place, and the
+// directory fsynced, so a crash or a failure leaves the old file or the new
+// one, never a partial one, and no temporary. Throws IoError naming `path`.
 void write_file_atomically(const std::filesystem::path& path, const std::string& content);
 
 }  // namespace ilgap
