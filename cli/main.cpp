@@ -15,6 +15,7 @@
 
 #include "commands.hpp"
 #include "ilgap/errors.hpp"
+#include "ilgap/stop_signal.hpp"
 
 namespace {
 
@@ -63,6 +64,8 @@ int exit_for_exception(std::exception_ptr failure) {
     return report("solver error: ", e.what(), kExitSolver);
   } catch (const ilgap::IoError& e) {
     return report("I/O error: ", e.what(), kExitSystem);
+  } catch (const ilgap::Interrupted& e) {
+    return report("interrupted: ", e.what(), 128 + e.signal);  // as the shell reports a signal
   } catch (const std::filesystem::filesystem_error& e) {
     // libstdc++'s what() names the operation, the paths and the errno text.
     return report("I/O error: ", e.what(), kExitSystem);

@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
+#include "ilgap/stop_signal.hpp"
 #include "ilgap/sweep.hpp"
 #include "ilgap/sweep_merge.hpp"
 #include "sweep_ranks.hpp"
@@ -63,6 +64,7 @@ void add_sweep_command(CLI::App& app) {
                     "written)");
   command->add_flag("--quiet,-q", o->quiet, "No progress on stderr");
   command->callback([o, preset_dir, threads] {
+    install_stop_handlers();
     SweepConfig config = load_sweep_config(o->config, preset_dir);
     if (o->trials > 0) {
       config.trials = o->trials;

@@ -35,11 +35,11 @@ struct LinearProgram::Backend {
   // A cold solve with the chosen algorithm; `automatic` is initialSolve's
   // default (presolve on, CLP picks the simplex).
   void solve_from_scratch() {
-    if (algorithm == LpAlgorithm::automatic) {
-      model.initialSolve();
-      return;
-    }
     ClpSolve options;
+    // initialSolve would install CLP's own SIGINT handler for the solve, which
+    // stops whichever model registered last (from any thread) and swallows the
+    // signal: an interrupted run would record a cut-short solve as a result.
+    options.setSpecialOption(2, 1);
     switch (algorithm) {
       case LpAlgorithm::dual: options.setSolveType(ClpSolve::useDual); break;
       case LpAlgorithm::primal: options.setSolveType(ClpSolve::usePrimal); break;

@@ -1,6 +1,17 @@
 // The `ilgap` command line end to end: files it writes, JSON it prints, and
 // exit code 2 with a one-line message (and no output file) on bad input.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <csignal>
+#include <fstream>
+#include <thread>
+#include <vector>
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -101,4 +112,104 @@ TEST_CASE("a dataset that does not fit the instance is rejected", "[cli]") {
   CHECK(run.exit_code == 2);
   CHECK_THAT(run.err, Contains("bc.csv"));
   CHECK_THAT(run.err, Contains("trajectory"));
+}
+
+namespace {
+
+// Starts ilgap with `arguments` (no shell, so signals reach it directly),
+// stdout to /dev/null and stderr into `err`.
+pid_t spawn_ilgap(const std::vector<std::string>& arguments, const std::filesystem::path& err) {
+  std::vector<std::string> words = {ILGAP_BINARY};
+  words.insert(words.end(), arguments.begin(), arguments.end());
+  std::vector<char*> argv;
+  for (auto& word : words) argv.push_back(word.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t files;
+  posix_spawn_file_actions_init(&files);
+  posix_spawn_file_actions_addopen(&files, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&files, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = -1;
+  const int spawned = posix_spawn(&pid, ILGAP_BINARY, &files, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&files);
+  REQUIRE(spawned == 0);
+  return pid;
+}
+
+std::size_t line_count(const std::filesystem::path& path) {
+  const std::string text = ilgap::test::slurp(path);
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+}  // namespace
+
+TEST_CASE("SIGINT and SIGTERM stop a sweep between trials; --resume completes it", "[cli][signals]") {
+  TempDir dir("signals");
+  const auto config = dir / "signals.json";
+  // 3 estimators x 6 cells x 30 trials: long enough to be interrupted midway.
+  std::ofstream(config) << nlohmann::json{
+      {"name", "signals"}, {"seed", 4}, {"trials", 30}, {"estimators", {"bc", "mm", "re"}},
+      {"grids", {{{"instance", "bc-lower-bound"}, {"horizons", {12, 40}}, {"n", {60, 500}}},
+                 {{"instance", "mm-lower-bound"}, {"horizons", {10}}, {"n", {30, 500}}}}}}
+                            .dump();
+  const auto full = dir / "full";
+  REQUIRE(run_ilgap("sweep " + quoted(config) + " -q --threads 2 --out " + quoted(full)).exit_code == 0);
+  const std::string full_trials = ilgap::test::slurp(full / "trials.csv");
+  const std::size_t full_lines = line_count(full / "trials.csv");
+
+  for (const int signal : {SIGINT, SIGTERM}) {
+    const std::string name = signal == SIGINT ? "SIGINT" : "SIGTERM";
+    INFO(name);
+    const auto out = dir / name;
+    const pid_t pid = spawn_ilgap(
+        {"sweep", config.string(), "-q", "--threads", "2", "--out", out.string()}, dir / "err");
+    // A fifth of the trials written, then the signal.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
+    while (line_count(out / "trials.csv") < full_lines / 5 &&
+           std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    REQUIRE(::kill(pid, signal) == 0);
+    int status = 0;
+    REQUIRE(::waitpid(pid, &status, 0) == pid);
+    const std::string err = ilgap::test::slurp(dir / "err");
+    INFO(err);
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 128 + signal);
+    CHECK(err == "ilgap: interrupted: " + name +
+                     ": stopped between trials; the files hold every trial before, and --resume "
+                     "continues\n");
+    // A prefix of whole trials (3 rows each) of the uninterrupted file.
+    const std::string part = ilgap::test::slurp(out / "trials.csv");
+    CHECK(part.size() < full_trials.size());
+    CHECK(full_trials.compare(0, part.size(), part) == 0);
+    CHECK((line_count(out / "trials.csv") - 1) % 3 == 0);
+    CHECK_FALSE(std::filesystem::exists(out / "summary.json"));
+    REQUIRE(run_ilgap("sweep " + quoted(config) + " -q --threads 2 --resume --out " + quoted(out))
+                .exit_code == 0);
+    CHECK(ilgap::test::slurp(out / "trials.csv") == full_trials);
+    CHECK(ilgap::test::slurp(out / "summary.json") == ilgap::test::slurp(full / "summary.json"));
+  }
+}
+
+TEST_CASE("SIGINT stops a linear sweep between trials too", "[cli][signals][linear]") {
+  TempDir dir("signals-linear");
+  const auto full = dir / "full", out = dir / "interrupted";
+  REQUIRE(run_ilgap("linear sweep linear-quick -q --threads 2 --out " + quoted(full)).exit_code == 0);
+  const std::string full_trials = ilgap::test::slurp(full / "trials.csv");
+  const pid_t pid = spawn_ilgap(
+      {"linear", "sweep", "linear-quick", "-q", "--threads", "2", "--out", out.string()}, dir / "err");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
+  while (line_count(out / "trials.csv") < 3 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  REQUIRE(::kill(pid, SIGINT) == 0);
+  int status = 0;
+  REQUIRE(::waitpid(pid, &status, 0) == pid);
+  INFO(ilgap::test::slurp(dir / "err"));
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 130);
+  const std::string part = ilgap::test::slurp(out / "trials.csv");
+  CHECK(part.size() < full_trials.size());
+  CHECK(full_trials.compare(0, part.size(), part) == 0);
+  REQUIRE(run_ilgap("linear sweep linear-quick -q --threads 2 --resume --out " + quoted(out))
+              .exit_code == 0);
+  CHECK(ilgap::test::slurp(out / "trials.csv") == full_trials);
 }

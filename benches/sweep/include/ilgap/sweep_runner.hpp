@@ -13,6 +13,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <csignal>
 #include <cstddef>
 #include <exception>
 #include <filesystem>
@@ -26,6 +27,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ilgap/stop_signal.hpp"
 #include "ilgap/sweep_partition.hpp"
 
 namespace ilgap {
@@ -112,9 +114,12 @@ RunLoad run_in_order(std::size_t first, std::size_t count, int threads, Compute 
   std::exception_ptr failure;
   std::atomic<std::size_t> next{first};
   std::atomic<bool> stop{false};
+  const int workers = std::max(1, threads);
+  int workers_left = workers;  // guarded by mutex
   RunLoad load;
   auto worker = [&] {
-    for (std::size_t i; !stop && (i = next++) < count;) {
+    // SIGINT or SIGTERM (stop_signal.hpp): no new task; the writer stops at the gap.
+    for (std::size_t i; !stop && stop_signal() == 0 && (i = next++) < count;) {
       try {
         const auto start = std::chrono::steady_clock::now();
         const double cpu_start = thread_cpu_seconds();
@@ -132,7 +137,11 @@ RunLoad run_in_order(std::size_t first, std::size_t count, int threads, Compute 
       }
       ready.notify_one();
     }
+    std::lock_guard lock(mutex);
+    --workers_left;
+    ready.notify_one();
   };
+  bool written_all = true;
   {
     // Raises the stop flag when the writer leaves, normally or by an exception
     // (declared after the pool, so it runs before the pool joins).
@@ -141,20 +150,27 @@ RunLoad run_in_order(std::size_t first, std::size_t count, int threads, Compute 
       ~StopOnExit() { flag = true; }
     };
     std::vector<std::jthread> pool;
-    for (int t = 0; t < std::max(1, threads); ++t) pool.emplace_back(worker);
+    for (int t = 0; t < workers; ++t) pool.emplace_back(worker);
     const StopOnExit stop_on_exit{stop};
     for (std::size_t i = first; i < count; ++i) {
       std::optional<Result> result;
       {
         std::unique_lock lock(mutex);
-        ready.wait(lock, [&] { return finished.contains(i) || failure; });
-        if (!finished.contains(i)) break;
+        ready.wait(lock, [&] { return finished.contains(i) || failure || workers_left == 0; });
+        if (!finished.contains(i)) {
+          written_all = false;
+          break;
+        }
         result.emplace(std::move(finished.extract(i).mapped()));
       }
       write(i, *result);
     }
   }
   if (failure) std::rethrow_exception(failure);
+  if (!written_all)
+    throw Interrupted(stop_signal(), std::string(stop_signal() == SIGTERM ? "SIGTERM" : "SIGINT") +
+                                         ": stopped between trials; the files hold every trial "
+                                         "before, and --resume continues");
   return load;
 }
 
