@@ -9,19 +9,11 @@
 #include "ilgap/io.hpp"
 #include "ilgap/linear_sweep.hpp"
 #include "ilgap/linear_theory.hpp"
+#include "ilgap/stop_signal.hpp"
 #include "validators.hpp"
 
 namespace ilgap::cli {
 namespace {
-
-nlohmann::json read_json(const std::filesystem::path& path) {
-  const std::string text = read_text_file(path);
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(fmt::format("{}: malformed JSON: {}", path.string(), e.what()));
-  }
-}
 
 // A preset name in `dir` or a path to a JSON file.
 std::filesystem::path resolve_preset(const std::string& name, const std::filesystem::path& dir) {
@@ -79,7 +71,8 @@ void add_linear_command(CLI::App& app) {
   instance->add_option("--tabular", io->tabular,
                        "Also write the equivalent tabular instance JSON here (small S only)");
   instance->callback([io] {
-    const auto p = parse_linear_instance(read_json(io->config), io->config);
+    if (!io->tabular.empty()) require_distinct_output(io->tabular, io->config);
+    const auto p = parse_linear_instance(read_json_file(io->config), io->config);
     const LinearMDP mdp = build_linear_mdp(linear_instance(p));
     const BoundedDensity density = bounded_density(p);
     nlohmann::json out = linear_instance_to_json(p);
@@ -116,7 +109,7 @@ void add_linear_command(CLI::App& app) {
       ->default_val("max-margin");
   run->add_flag("--no-lp", ro->no_lp, "Targets and estimation errors only (no MM/RE LP)");
   run->callback([ro] {
-    const auto p = parse_linear_instance(read_json(ro->config), ro->config);
+    const auto p = parse_linear_instance(read_json_file(ro->config), ro->config);
     const LinearMDP mdp = build_linear_mdp(linear_instance(p));
     LinearEstimatorOptions options;
     options.oracle = parse_epsilon_option(ro->epsilon);
@@ -173,8 +166,9 @@ void add_linear_command(CLI::App& app) {
                   "Continue an interrupted sweep in --out (skips trials already written)");
   sweep->add_flag("--quiet,-q", so->quiet, "No progress on stderr");
   sweep->callback([so, preset_dir] {
+    install_stop_handlers();
     const auto path = resolve_preset(so->config, preset_dir);
-    LinearSweepConfig config = parse_linear_sweep_config(read_json(path), path.string());
+    LinearSweepConfig config = parse_linear_sweep_config(read_json_file(path), path.string());
     if (so->trials > 0) {
       config.trials = so->trials;
       config.document["trials"] = so->trials;

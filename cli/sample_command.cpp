@@ -28,6 +28,7 @@ void add_sample_command(CLI::App& app) {
       ->check(non_negative);
   command->add_option("--out,-o", options->out, "Output CSV file")->required();
   command->callback([options] {
+    require_distinct_output(options->out, options->instance);
     const TabularMDP mdp = read_instance(options->instance);
     Rng rng(trial_seed(options->seed, mdp.name(), options->n, mdp.horizon(), options->trial));
     write_dataset(sample_dataset(mdp, options->n, rng), options->out);

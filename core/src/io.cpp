@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -16,6 +17,7 @@
 #include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string_view>
 #include <utility>
 
@@ -333,6 +335,80 @@ std::string number_overflow_message(const std::string& text, const std::string& 
                      source, number, line, column);
 }
 
+// "line L, column C" of the byte at `offset`, for messages.
+std::string text_position(std::string_view text, std::size_t offset) {
+  const auto before = text.substr(0, offset);
+  const auto line = 1 + static_cast<std::size_t>(std::count(before.begin(), before.end(), '\n'));
+  const auto newline = before.rfind('\n');
+  const auto column = newline == std::string_view::npos ? offset + 1 : offset - newline;
+  return fmt::format("line {}, column {}", line, column);
+}
+
+// Refuses nesting deeper than kMaxJsonDepth before the parser sees the text:
+// parsing is iterative, but printing a value into a message and walking it
+// are recursive, and 60,000 levels overflow the stack.
+void check_json_nesting(std::string_view text, const std::string& source) {
+  std::size_t depth = 0;
+  bool in_string = false, escaped = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth)
+        throw InputError(fmt::format("{}: invalid JSON: nested deeper than {} levels at {}", source,
+                                     kMaxJsonDepth, text_position(text, i)));
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+}
+
+std::string file_kind(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+// The file write_file_atomically replaces, with its status if it exists: for
+// a symbolic link, the file it points to (so the link stays a link).
+struct OutputTarget {
+  std::filesystem::path path;
+  std::optional<struct stat> existing;
+};
+
+OutputTarget output_target(const std::filesystem::path& path) {
+  struct stat status {};
+  // Absent, or under something that is not a directory: creating the
+  // temporary says why.
+  if (::lstat(path.c_str(), &status) != 0) return {path, std::nullopt};
+  std::filesystem::path target = path;
+  if (S_ISLNK(status.st_mode)) {
+    std::error_code error;
+    target = std::filesystem::canonical(path, error);
+    if (error || ::stat(target.c_str(), &status) != 0)
+      throw InputError(fmt::format("{}: is a symbolic link to a missing file; ilgap writes through "
+                                   "a link only to an existing file",
+                                   path.string()));
+  }
+  if (!S_ISREG(status.st_mode))
+    throw InputError(fmt::format("{}: is {}; ilgap writes only regular files", path.string(),
+                                 file_kind(status.st_mode)));
+  // Root may write anything: the mode says what the owner meant.
+  if ((status.st_mode & 0222) == 0 || ::access(target.c_str(), W_OK) != 0)
+    throw IoError(fmt::format("{}: cannot write: the file is read-only (mode {:04o}); ilgap does "
+                              "not replace it",
+                              path.string(), status.st_mode & 07777));
+  return {target, status};
+}
+
 }  // namespace
 
 InstanceSpec parse_instance_spec(const json& document, const std::string& source) {
@@ -380,19 +456,28 @@ json instance_to_json(const TabularMDP& mdp) {
   return document;
 }
 
-TabularMDP read_instance(const std::filesystem::path& path) {
-  const auto source = path.string();
-  const auto text = read_text_file(path);
-  json document;
+nlohmann::json parse_json(const std::string& text, const std::string& source) {
+  if (text.size() > kMaxJsonBytes)
+    throw InputError(fmt::format("{}: {} bytes, more than the {} GiB limit for JSON inputs", source,
+                                 text.size(), kMaxJsonBytes >> 30));
+  check_json_nesting(text, source);
   try {
-    document = json::parse(text);
+    return json::parse(text);
   } catch (const json::out_of_range& error) {
     throw InputError(number_overflow_message(text, source, error));
   } catch (const json::exception& error) {
     // parse_error carries "at line L, column C".
     throw InputError(fmt::format("{}: invalid JSON: {}", source, error.what()));
   }
-  const auto spec = parse_instance_spec(document, source);
+}
+
+nlohmann::json read_json_file(const std::filesystem::path& path) {
+  return parse_json(read_text_file(path, kMaxJsonBytes), path.string());
+}
+
+TabularMDP read_instance(const std::filesystem::path& path) {
+  const auto source = path.string();
+  const auto spec = parse_instance_spec(read_json_file(path), source);
   return prefixed(source, [&] { return build_mdp(spec); });
 }
 
@@ -433,20 +518,60 @@ void write_dataset(const Dataset& data, const std::filesystem::path& path) {
   write_file_atomically(path, dataset_to_csv(data));
 }
 
-std::string read_text_file(const std::filesystem::path& path) {
-  // An ifstream opens a directory without complaint and then reads nothing.
-  if (std::error_code ignored; std::filesystem::is_directory(path, ignored))
-    throw InputError(fmt::format("{}: cannot read: is a directory", path.string()));
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
+std::string read_text_file(const std::filesystem::path& path, std::uint64_t max_bytes) {
+  struct stat status {};
+  if (::stat(path.c_str(), &status) != 0)
     throw InputError(fmt::format("{}: cannot open: {}", path.string(), std::strerror(errno)));
-  std::string content{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (in.bad()) throw IoError(fmt::format("{}: read error", path.string()));
+  if (S_ISDIR(status.st_mode))
+    throw InputError(fmt::format("{}: cannot read: is a directory", path.string()));
+  // A pipe (a FIFO, <(...)) ends when its writer does; a device such as
+  // /dev/zero may never end.
+  if (!S_ISREG(status.st_mode) && !S_ISFIFO(status.st_mode))
+    throw InputError(fmt::format("{}: cannot read: is {}, not a regular file or a pipe",
+                                 path.string(), file_kind(status.st_mode)));
+  const auto too_large = [&] {
+    return InputError(fmt::format("{}: more than {} bytes, the limit for this input",
+                                  path.string(), max_bytes));
+  };
+  if (S_ISREG(status.st_mode) && static_cast<std::uint64_t>(status.st_size) > max_bytes)
+    throw too_large();
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0)
+    throw InputError(fmt::format("{}: cannot open: {}", path.string(), std::strerror(errno)));
+  std::string content;
+  if (S_ISREG(status.st_mode)) content.reserve(static_cast<std::size_t>(status.st_size));
+  std::array<char, 1 << 16> buffer{};
+  for (;;) {
+    const auto got = ::read(fd, buffer.data(), buffer.size());
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) {
+      const int error = errno;
+      ::close(fd);
+      throw IoError(fmt::format("{}: read error: {}", path.string(), std::strerror(error)));
+    }
+    if (got == 0) break;
+    content.append(buffer.data(), static_cast<std::size_t>(got));
+    if (content.size() > max_bytes) {
+      ::close(fd);
+      throw too_large();
+    }
+  }
+  ::close(fd);
   return content;
 }
 
+void require_distinct_output(const std::filesystem::path& output,
+                             const std::filesystem::path& input) {
+  struct stat out {}, in {};
+  if (::stat(output.c_str(), &out) == 0 && ::stat(input.c_str(), &in) == 0 &&
+      out.st_dev == in.st_dev && out.st_ino == in.st_ino)
+    throw InputError(fmt::format("{}: is the input {} itself; writing it would destroy the input",
+                                 output.string(), input.string()));
+}
+
 void write_file_atomically(const std::filesystem::path& path, const std::string& content) {
-  const Temporary temporary = create_temporary_beside(path);
+  const OutputTarget target = output_target(path);
+  const Temporary temporary = create_temporary_beside(target.path);
   const std::string name = temporary.path.string();
   // Removes the temporary, so that a failure leaves no trace beside `path`.
   const auto fail = [&](std::string_view problem, int error) {
@@ -466,6 +591,14 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
     if (written <= 0) fail_open("writing");
     rest.remove_prefix(static_cast<std::size_t>(written));
   }
+  // A replaced file keeps its owner (where ilgap may set it) and its mode, so
+  // that a private file never becomes readable by others.
+  if (target.existing) {
+    // Only root may give a file away; anyone else owns what they write.
+    [[maybe_unused]] const int owned =
+        ::fchown(temporary.fd, target.existing->st_uid, target.existing->st_gid);
+    if (::fchmod(temporary.fd, target.existing->st_mode & 07777) != 0) fail_open("setting the mode of");
+  }
   // The data reach the disk before the name does, so a crash leaves the old
   // file or the new one, never an empty new one.
   if (::fsync(temporary.fd) != 0) fail_open("syncing");
@@ -473,11 +606,11 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
     const int error = errno;
     fail(fmt::format("closing {} failed", name), error);
   }
-  if (::rename(name.c_str(), path.c_str()) != 0) {
+  if (::rename(name.c_str(), target.path.c_str()) != 0) {
     const int error = errno;
     fail(fmt::format("cannot rename {} into place", name), error);
   }
-  sync_directory_of(path);
+  sync_directory_of(target.path);
 }
 
 }  // namespace ilgap

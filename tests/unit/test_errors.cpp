@@ -4,11 +4,19 @@
 // file is created (a fresh name does not appear) or truncated (an existing one
 // keeps its content). Also the other reliability checks at library level: the LP
 // certificate on corrupted solutions, and prefix weights at H = 10^5.
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <limits>
 #include <span>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <catch2/catch.hpp>
@@ -458,8 +466,8 @@ TEST_CASE("catalogue: unwritable outputs and a full disk", "[errors][cli]") {
   }
   SECTION("an output that is a directory") {
     fs::create_directories(dir / "adir");
-    check_failed(run_ilgap("instance fig2 --out " + quoted(dir / "adir")), 4, "ilgap: I/O error: ",
-                 {"adir", "cannot write", "cannot rename"});
+    check_rejected(run_ilgap("instance fig2 --out " + quoted(dir / "adir")),
+                   {(dir / "adir").string() + ": is a directory; ilgap writes only regular files"});
     CHECK(fs::is_directory(dir / "adir"));
     CHECK(no_temporaries(dir));
   }
@@ -492,7 +500,7 @@ TEST_CASE("exit codes: gnuplot failures are I/O errors and leave no file behind"
   for (const std::string& gnuplot : {std::string("false"), failing.string()}) {
     INFO(gnuplot);
     const auto run = run_ilgap_after("export TMPDIR=" + quoted(scratch) +
-                                         " ILGAP_GNUPLOT=" + quoted(gnuplot),
+                                         " ILGAP_GNUPLOT=" + quoted(fs::path(gnuplot)),
                                      "plot --out " + quoted(figures));
     check_failed(run, 4, "ilgap: I/O error: gnuplot (", {"failed drawing", "exit status 1"});
     if (gnuplot != "false") CHECK_THAT(run.err, Contains("line 3: error: no such terminal"));
@@ -642,4 +650,150 @@ TEST_CASE("prefix weights of soft oracles at H = 10^5 neither underflow nor stic
     CHECK(p[1073] == std::numeric_limits<double>::denorm_min());
     CHECK(p.back() == std::numeric_limits<double>::denorm_min());
   }
+}
+
+// ---- hostile conditions: outputs that are not plain files, hostile inputs ----
+
+TEST_CASE("hostile outputs: only regular files are written, and never the input",
+          "[errors][cli][hostile]") {
+  TempDir dir("hostile-out");
+  const auto instance = dir / "tiny.json";
+  write_text(instance, tiny_instance().dump());
+  const std::string sample = "sample --instance " + quoted(instance) + " --n 3 --out ";
+
+  SECTION("a FIFO and a device stay what they are") {
+    const auto fifo = dir / "fifo";
+    REQUIRE(::mkfifo(fifo.c_str(), 0644) == 0);
+    check_rejected(run_ilgap(sample + quoted(fifo)),
+                   {fifo.string() + ": is a FIFO; ilgap writes only regular files"});
+    CHECK(fs::is_fifo(fifo));
+    const auto device = dir / "null";  // /dev/null's numbers, in the test's own directory
+    REQUIRE(::mknod(device.c_str(), S_IFCHR | 0666, makedev(1, 3)) == 0);
+    check_rejected(run_ilgap(sample + quoted(device)),
+                   {device.string() + ": is a character device; ilgap writes only regular files"});
+    CHECK(fs::is_character_file(device));
+    CHECK(no_temporaries(dir));
+  }
+  SECTION("a symbolic link is written through and stays a link") {
+    const auto real = dir / "real.csv", link = dir / "link.csv";
+    write_text(real, kKeep);
+    fs::create_symlink(real, link);
+    REQUIRE(run_ilgap(sample + quoted(link)).exit_code == 0);
+    CHECK(fs::is_symlink(link));
+    CHECK_THAT(slurp(real), StartsWith("trajectory,t,state,action\n"));
+    const auto dangling = dir / "dangling.csv";
+    fs::create_symlink(dir / "nowhere.csv", dangling);
+    check_rejected(run_ilgap(sample + quoted(dangling)),
+                   {dangling.string() + ": is a symbolic link to a missing file"});
+    CHECK_FALSE(fs::exists(dir / "nowhere.csv"));
+  }
+  SECTION("the output is the input, by name or through a link") {
+    const std::string before = slurp(instance);
+    check_rejected(run_ilgap(sample + quoted(instance)),
+                   {instance.string() + ": is the input " + instance.string() + " itself"});
+    const auto alias = dir / "alias.json";
+    fs::create_symlink(instance, alias);
+    check_rejected(run_ilgap(sample + quoted(alias)), {alias.string() + ": is the input"});
+    CHECK(slurp(instance) == before);
+  }
+  SECTION("a replaced file keeps its mode; a read-only file is not replaced") {
+    const auto owner_only = fs::perms::owner_read | fs::perms::owner_write;
+    const auto private_file = dir / "private.csv";
+    write_text(private_file, kKeep);
+    fs::permissions(private_file, owner_only);
+    REQUIRE(run_ilgap(sample + quoted(private_file)).exit_code == 0);
+    CHECK(fs::status(private_file).permissions() == owner_only);
+    CHECK_THAT(slurp(private_file), StartsWith("trajectory,t,state,action\n"));
+    const auto read_only = dir / "read-only.csv";
+    write_text(read_only, kKeep);
+    fs::permissions(read_only,
+                    fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+    check_failed(run_ilgap(sample + quoted(read_only)), 4, "ilgap: I/O error: ",
+                 {read_only.string() + ": cannot write: the file is read-only (mode 0444)"});
+    CHECK(slurp(read_only) == kKeep);
+  }
+}
+
+TEST_CASE("hostile inputs: deep nesting, oversized files and devices are refused",
+          "[errors][cli][hostile]") {
+  TempDir dir("hostile-in");
+  const std::string out = " --n 3 --out " + quoted(dir / "out.csv");
+  SECTION("120 KB nested 60,000 deep (printing it into a message overflowed the stack)") {
+    write_text(dir / "deep.json", std::string(60000, '[') + std::string(60000, ']'));
+    check_rejected(run_ilgap("sample --instance " + quoted(dir / "deep.json") + out),
+                   {"deep.json: invalid JSON: nested deeper than 256 levels at line 1, column 257"});
+  }
+  SECTION("256 levels are within the limit") {
+    write_text(dir / "nested.json", std::string(256, '[') + std::string(256, ']'));
+    check_rejected(run_ilgap("sample --instance " + quoted(dir / "nested.json") + out),
+                   {"nested.json: expected an instance object"});
+  }
+  SECTION("a JSON file over 1 GiB (sparse) is refused before it is read") {
+    write_text(dir / "big.json", "{");
+    fs::resize_file(dir / "big.json", (std::uintmax_t{1} << 30) + 1);
+    check_rejected(run_ilgap("sample --instance " + quoted(dir / "big.json") + out),
+                   {"big.json: more than 1073741824 bytes, the limit for this input"});
+  }
+  SECTION("a device that never ends") {
+    check_rejected(run_ilgap("sample --instance /dev/zero" + out),
+                   {"/dev/zero: cannot read: is a character device, not a regular file or a pipe"});
+  }
+  SECTION("a pipe is read") {
+    write_text(dir / "tiny.json", tiny_instance().dump());
+    const auto run = run_ilgap_after("", "sample --instance <(cat " + quoted(dir / "tiny.json") +
+                                             ")" + out);
+    CHECK(run.exit_code == 0);
+    CHECK_THAT(slurp(dir / "out.csv"), StartsWith("trajectory,t,state,action\n"));
+  }
+}
+
+TEST_CASE("no solver keeps a SIGINT handler of its own while it solves", "[errors][signals]") {
+  using namespace ilgap;
+  static std::atomic<int> caught{0};
+  struct sigaction ours {}, previous {};
+  ours.sa_handler = [](int) { caught.fetch_add(1); };
+  sigemptyset(&ours.sa_mask);
+  sigaction(SIGINT, &ours, &previous);
+
+  InstanceParameters parameters;
+  parameters.n = 200;
+  parameters.horizon = 30;
+  const TabularMDP mdp = build_mdp(bc_lower_bound(parameters));
+  const auto solve = [&](int trial) {
+    Rng rng(trial_seed(5, mdp.name(), 200, 30, trial));
+    const Dataset data = sample_dataset(mdp, 200, rng);
+    TvMatchingLp lp(mdp);  // cold: CLP's initialSolve every time
+    return lp.solve(empirical_occupancy(mdp, data), behavioural_cloning(mdp, data, BcFallback{}))
+        .lp_objective;
+  };
+  std::vector<double> reference;
+  for (int trial = 0; trial < 40; ++trial) reference.push_back(solve(trial));
+
+  // While the same solves run again, one thread watches the SIGINT disposition
+  // and another sends SIGINT: each must reach our handler and change nothing.
+  std::atomic<bool> done{false};
+  std::atomic<int> foreign{0};
+  std::thread watcher([&] {
+    while (!done) {
+      struct sigaction now {};
+      sigaction(SIGINT, nullptr, &now);
+      if (now.sa_handler != ours.sa_handler) ++foreign;
+    }
+  });
+  std::thread sender([&] {
+    for (int k = 0; !done && k < 2000; ++k) {
+      ::kill(::getpid(), SIGINT);
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  });
+  std::vector<double> again;
+  for (int trial = 0; trial < 40; ++trial) again.push_back(solve(trial));
+  done = true;
+  watcher.join();
+  sender.join();
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // a signal still on its way
+  sigaction(SIGINT, &previous, nullptr);
+  CHECK(foreign == 0);
+  CHECK(caught > 0);
+  CHECK(again == reference);
 }

@@ -549,8 +549,8 @@ TEST_CASE("write_file_atomically replaces the target or leaves it untouched", "[
   SECTION("onto a directory") {
     const auto directory = dir.path / "sub";
     fs::create_directory(directory);
-    CHECK_THAT(io_error([&] { ilgap::write_file_atomically(directory, "x"); }),
-               Contains(directory.string() + ": cannot write"));
+    CHECK_THAT(input_error([&] { ilgap::write_file_atomically(directory, "x"); }),
+               Contains(directory.string() + ": is a directory"));
     CHECK(fs::is_directory(directory));
     CHECK(dir.entries() == 2);
   }

@@ -1,6 +1,7 @@
 #pragma once
 // Instance JSON and dataset CSV in the formats of docs/formats.md, and atomic file writes.
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -28,13 +29,34 @@ Dataset read_dataset(const std::filesystem::path& path, const TabularMDP& mdp);
 std::string dataset_to_csv(const Dataset& data);
 void write_dataset(const Dataset& data, const std::filesystem::path& path);
 
-// Reads a whole file; throws InputError if it cannot be opened (IoError if
-// reading it fails).
-std::string read_text_file(const std::filesystem::path& path);
+// Limits on inputs (docs/errors.md, "Hostile inputs"), far beyond any real file.
+inline constexpr std::uint64_t kMaxInputBytes = std::uint64_t{16} << 30;  // any input file
+inline constexpr std::uint64_t kMaxJsonBytes = std::uint64_t{1} << 30;    // a JSON file
+inline constexpr std::size_t kMaxJsonDepth = 256;                         // nested [ and {
+
+// Reads a whole regular file or pipe of at most `max_bytes`; throws InputError
+// if it cannot be opened, is a directory, a device or a socket, or is larger
+// (IoError if reading it fails).
+std::string read_text_file(const std::filesystem::path& path,
+                           std::uint64_t max_bytes = kMaxInputBytes);
+// JSON text within the limits above; InputError names `source`, the line and
+// the column.
+nlohmann::json parse_json(const std::string& text, const std::string& source);
+nlohmann::json read_json_file(const std::filesystem::path& path);
+
+// Throws InputError if `output` is the file `input` (same device and inode,
+// through symbolic links): a command that reads one and writes the other
+// checks this before it starts.
+void require_distinct_output(const std::filesystem::path& output,
+                             const std::filesystem::path& input);
 // The one way ilgap writes a file (docs/errors.md, "The atomic write path"):
 // into a new temporary beside `path`, fsynced, renamed into place, and the
 // directory fsynced, so a crash or a failure leaves the old file or the new
 // one, never a partial one, and no temporary. Throws IoError naming `path`.
+// Writes only regular files: a directory, device, FIFO or socket (or a link
+// to a missing file) is refused with InputError, a read-only file with
+// IoError; a symbolic link is written through (its target is replaced); a
+// replaced file keeps its mode and, where possible, its owner.
 void write_file_atomically(const std::filesystem::path& path, const std::string& content);
 
 }  // namespace ilgap
