@@ -90,7 +90,7 @@ TEST_CASE("bad input exits with code 2, one line naming the problem, and no outp
       {"solve --instance " + quoted(instance) + " --data " + quoted(data) + " --algos bc,xx", "xx"},
       {"solve --instance " + quoted(instance) + " --data " + quoted(data) + " --re-second-term d3", "d3"},
       {"solve --instance " + quoted(instance) + " --data " + quoted(dir / "none.csv"), "none.csv"},
-      {"sample --instance " + quoted(instance) + " --n 5 --out " + quoted(dir / "no" / "dir" / "x.csv"), "x.csv"},
+      // An --out in a missing directory is an I/O failure (exit 4, test_errors.cpp).
   };
   for (const auto& c : cases) {
     INFO(c.arguments);
