@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ilgap/plots.hpp"
+#include "ilgap/stop_signal.hpp"
 #include "ilgap/walker_commands.hpp"
 #include "validators.hpp"
 #include "walker_commands.hpp"
@@ -54,6 +55,7 @@ void add_walker_experiment_command(CLI::App& walker) {
   c->add_flag("--no-plot", o->no_plot, "Skip the figures (no gnuplot needed)");
   c->add_flag("--quiet", o->quiet, "No progress line");
   c->callback([o] {
+    install_stop_handlers();
     WalkerPreset preset = load_walker_preset(o->preset, walker_preset_dir("walkers"));
     apply_overrides(preset, o->overrides);
     const ImageFormat format = parse_image_format(o->format);

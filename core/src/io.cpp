@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -9,12 +10,14 @@
 #include <atomic>
 #include <cerrno>
 #include <charconv>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <initializer_list>
 #include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string_view>
 #include <utility>
 
@@ -244,12 +247,44 @@ auto prefixed(const std::string& source, Validate validate) {
   }
 }
 
-std::filesystem::path temporary_beside(const std::filesystem::path& path) {
-  // pid and a counter keep concurrent writers (processes or threads) apart.
+[[noreturn]] void fail_writing(const std::filesystem::path& path, std::string_view problem,
+                               int error) {
+  throw IoError(fmt::format("{}: cannot write: {}: {}", path.string(), problem,
+                            std::strerror(error)));
+}
+
+// A new file beside `path`, created exclusively (O_EXCL, as mkstemp does), so
+// it never follows or clobbers an existing name; pid and a counter keep
+// concurrent writers apart. Not mkstemp itself: its mode 0600 would make every
+// new output private, where 0666 less the umask is what any program creates.
+struct Temporary {
+  std::filesystem::path path;
+  int fd = -1;
+};
+
+Temporary create_temporary_beside(const std::filesystem::path& path) {
   static std::atomic<unsigned> counter{0};
-  auto temporary = path;
-  temporary += fmt::format(".tmp.{}.{}", ::getpid(), counter++);
-  return temporary;
+  for (;;) {
+    auto temporary = path;
+    temporary += fmt::format(".tmp.{}.{}", ::getpid(), counter++);
+    const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0) return {temporary, fd};
+    if (errno != EEXIST) fail_writing(path, "cannot create " + temporary.string(), errno);
+  }
+}
+
+// After a rename, the directory entry reaches the disk only when the directory
+// is synced. Filesystems that cannot sync a directory say EINVAL.
+void sync_directory_of(const std::filesystem::path& path) {
+  const auto parent = path.parent_path();
+  const std::filesystem::path dir = parent.empty() ? "." : parent;
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) fail_writing(path, "cannot open its directory " + dir.string() + " to sync it", errno);
+  const int synced = ::fsync(fd);
+  const int error = errno;
+  ::close(fd);
+  if (synced != 0 && error != EINVAL)
+    fail_writing(path, "syncing its directory " + dir.string() + " failed", error);
 }
 
 // nlohmann's out_of_range.406 ("number overflow parsing '1e400'") names the
@@ -273,6 +308,80 @@ std::string number_overflow_message(const std::string& text, const std::string& 
   return fmt::format("{}: invalid JSON: number {} at line {}, column {} does not fit in a double "
                      "(JSON has no NaN or infinity; every value must be finite)",
                      source, number, line, column);
+}
+
+// "line L, column C" of the byte at `offset`, for messages.
+std::string text_position(std::string_view text, std::size_t offset) {
+  const auto before = text.substr(0, offset);
+  const auto line = 1 + static_cast<std::size_t>(std::count(before.begin(), before.end(), '\n'));
+  const auto newline = before.rfind('\n');
+  const auto column = newline == std::string_view::npos ? offset + 1 : offset - newline;
+  return fmt::format("line {}, column {}", line, column);
+}
+
+// Refuses nesting deeper than kMaxJsonDepth before the parser sees the text:
+// parsing is iterative, but printing a value into a message and walking it
+// are recursive, and 60,000 levels overflow the stack.
+void check_json_nesting(std::string_view text, const std::string& source) {
+  std::size_t depth = 0;
+  bool in_string = false, escaped = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth)
+        throw InputError(fmt::format("{}: invalid JSON: nested deeper than {} levels at {}", source,
+                                     kMaxJsonDepth, text_position(text, i)));
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+}
+
+std::string file_kind(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+// The file write_file_atomically replaces, with its status if it exists: for
+// a symbolic link, the file it points to (so the link stays a link).
+struct OutputTarget {
+  std::filesystem::path path;
+  std::optional<struct stat> existing;
+};
+
+OutputTarget output_target(const std::filesystem::path& path) {
+  struct stat status {};
+  // Absent, or under something that is not a directory: creating the
+  // temporary says why.
+  if (::lstat(path.c_str(), &status) != 0) return {path, std::nullopt};
+  std::filesystem::path target = path;
+  if (S_ISLNK(status.st_mode)) {
+    std::error_code error;
+    target = std::filesystem::canonical(path, error);
+    if (error || ::stat(target.c_str(), &status) != 0)
+      throw InputError(fmt::format("{}: is a symbolic link to a missing file; ilgap writes through "
+                                   "a link only to an existing file",
+                                   path.string()));
+  }
+  if (!S_ISREG(status.st_mode))
+    throw InputError(fmt::format("{}: is {}; ilgap writes only regular files", path.string(),
+                                 file_kind(status.st_mode)));
+  // Root may write anything: the mode says what the owner meant.
+  if ((status.st_mode & 0222) == 0 || ::access(target.c_str(), W_OK) != 0)
+    throw IoError(fmt::format("{}: cannot write: the file is read-only (mode {:04o}); ilgap does "
+                              "not replace it",
+                              path.string(), status.st_mode & 07777));
+  return {target, status};
 }
 
 }  // namespace
@@ -322,19 +431,28 @@ json instance_to_json(const TabularMDP& mdp) {
   return document;
 }
 
-TabularMDP read_instance(const std::filesystem::path& path) {
-  const auto source = path.string();
-  const auto text = read_text_file(path);
-  json document;
+nlohmann::json parse_json(const std::string& text, const std::string& source) {
+  if (text.size() > kMaxJsonBytes)
+    throw InputError(fmt::format("{}: {} bytes, more than the {} GiB limit for JSON inputs", source,
+                                 text.size(), kMaxJsonBytes >> 30));
+  check_json_nesting(text, source);
   try {
-    document = json::parse(text);
+    return json::parse(text);
   } catch (const json::out_of_range& error) {
     throw InputError(number_overflow_message(text, source, error));
   } catch (const json::exception& error) {
     // parse_error carries "at line L, column C".
     throw InputError(fmt::format("{}: invalid JSON: {}", source, error.what()));
   }
-  const auto spec = parse_instance_spec(document, source);
+}
+
+nlohmann::json read_json_file(const std::filesystem::path& path) {
+  return parse_json(read_text_file(path, kMaxJsonBytes), path.string());
+}
+
+TabularMDP read_instance(const std::filesystem::path& path) {
+  const auto source = path.string();
+  const auto spec = parse_instance_spec(read_json_file(path), source);
   return prefixed(source, [&] { return build_mdp(spec); });
 }
 
@@ -369,56 +487,99 @@ void write_dataset(const Dataset& data, const std::filesystem::path& path) {
   write_file_atomically(path, dataset_to_csv(data));
 }
 
-std::string read_text_file(const std::filesystem::path& path) {
-  // An ifstream opens a directory without complaint and then reads nothing.
-  if (std::error_code ignored; std::filesystem::is_directory(path, ignored))
-    throw InputError(fmt::format("{}: cannot read: is a directory", path.string()));
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
+std::string read_text_file(const std::filesystem::path& path, std::uint64_t max_bytes) {
+  struct stat status {};
+  if (::stat(path.c_str(), &status) != 0)
     throw InputError(fmt::format("{}: cannot open: {}", path.string(), std::strerror(errno)));
-  std::string content{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (in.bad()) throw InputError(fmt::format("{}: read error", path.string()));
+  if (S_ISDIR(status.st_mode))
+    throw InputError(fmt::format("{}: cannot read: is a directory", path.string()));
+  // A pipe (a FIFO, <(...)) ends when its writer does; a device such as
+  // /dev/zero may never end.
+  if (!S_ISREG(status.st_mode) && !S_ISFIFO(status.st_mode))
+    throw InputError(fmt::format("{}: cannot read: is {}, not a regular file or a pipe",
+                                 path.string(), file_kind(status.st_mode)));
+  const auto too_large = [&] {
+    return InputError(fmt::format("{}: more than {} bytes, the limit for this input",
+                                  path.string(), max_bytes));
+  };
+  if (S_ISREG(status.st_mode) && static_cast<std::uint64_t>(status.st_size) > max_bytes)
+    throw too_large();
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0)
+    throw InputError(fmt::format("{}: cannot open: {}", path.string(), std::strerror(errno)));
+  std::string content;
+  if (S_ISREG(status.st_mode)) content.reserve(static_cast<std::size_t>(status.st_size));
+  std::array<char, 1 << 16> buffer{};
+  for (;;) {
+    const auto got = ::read(fd, buffer.data(), buffer.size());
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) {
+      const int error = errno;
+      ::close(fd);
+      throw IoError(fmt::format("{}: read error: {}", path.string(), std::strerror(error)));
+    }
+    if (got == 0) break;
+    content.append(buffer.data(), static_cast<std::size_t>(got));
+    if (content.size() > max_bytes) {
+      ::close(fd);
+      throw too_large();
+    }
+  }
+  ::close(fd);
   return content;
 }
 
+void require_distinct_output(const std::filesystem::path& output,
+                             const std::filesystem::path& input) {
+  struct stat out {}, in {};
+  if (::stat(output.c_str(), &out) == 0 && ::stat(input.c_str(), &in) == 0 &&
+      out.st_dev == in.st_dev && out.st_ino == in.st_ino)
+    throw InputError(fmt::format("{}: is the input {} itself; writing it would destroy the input",
+                                 output.string(), input.string()));
+}
+
 void write_file_atomically(const std::filesystem::path& path, const std::string& content) {
-  const auto temporary = temporary_beside(path);
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0)
-    throw InputError(fmt::format("{}: cannot write: cannot create {}: {}", path.string(),
-                                 temporary.string(), std::strerror(errno)));
-  const auto fail = [&](std::string_view problem) {
-    const int saved = errno;
-    ::close(fd);
+  const OutputTarget target = output_target(path);
+  const Temporary temporary = create_temporary_beside(target.path);
+  const std::string name = temporary.path.string();
+  // Removes the temporary, so that a failure leaves no trace beside `path`.
+  const auto fail = [&](std::string_view problem, int error) {
     std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw InputError(fmt::format("{}: cannot write: {} {} failed: {}", path.string(), problem,
-                                 temporary.string(), std::strerror(saved)));
+    std::filesystem::remove(temporary.path, ignored);
+    fail_writing(path, problem, error);
+  };
+  const auto fail_open = [&](std::string_view problem) {
+    const int error = errno;
+    ::close(temporary.fd);
+    fail(fmt::format("{} {} failed", problem, name), error);
   };
   std::string_view rest = content;
   while (!rest.empty()) {
-    const auto written = ::write(fd, rest.data(), rest.size());
+    const auto written = ::write(temporary.fd, rest.data(), rest.size());
     if (written < 0 && errno == EINTR) continue;
-    if (written <= 0) fail("writing");
+    if (written <= 0) fail_open("writing");
     rest.remove_prefix(static_cast<std::size_t>(written));
+  }
+  // A replaced file keeps its owner (where ilgap may set it) and its mode, so
+  // that a private file never becomes readable by others.
+  if (target.existing) {
+    // Only root may give a file away; anyone else owns what they write.
+    [[maybe_unused]] const int owned =
+        ::fchown(temporary.fd, target.existing->st_uid, target.existing->st_gid);
+    if (::fchmod(temporary.fd, target.existing->st_mode & 07777) != 0) fail_open("setting the mode of");
   }
   // The data reach the disk before the name does, so a crash leaves the old
   // file or the new one, never an empty new one.
-  if (::fsync(fd) != 0) fail("syncing");
-  if (::close(fd) != 0) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw InputError(fmt::format("{}: cannot write: closing {} failed: {}", path.string(),
-                                 temporary.string(), std::strerror(errno)));
+  if (::fsync(temporary.fd) != 0) fail_open("syncing");
+  if (::close(temporary.fd) != 0) {
+    const int error = errno;
+    fail(fmt::format("closing {} failed", name), error);
   }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw InputError(fmt::format("{}: cannot write: cannot rename {} into place: {}",
-                                 path.string(), temporary.string(), error.message()));
+  if (::rename(name.c_str(), target.path.c_str()) != 0) {
+    const int error = errno;
+    fail(fmt::format("cannot rename {} into place", name), error);
   }
+  sync_directory_of(target.path);
 }
 
 }  // namespace ilgap

@@ -12,6 +12,7 @@
 #include "ilgap/json_fields.hpp"
 #include "ilgap/linear_theory.hpp"
 #include "ilgap/ordered_pool.hpp"
+#include "ilgap/stop_signal.hpp"
 #include "ilgap/progress.hpp"
 #include "ilgap/results_directory.hpp"
 #include "ilgap/rng.hpp"
@@ -256,6 +257,7 @@ SweepReport run_linear_sweep(const LinearSweepConfig& config, const SweepRunOpti
   report.busy_seconds = run_in_order(
       done, tasks.size(), options.threads,
       [&](std::size_t i) {
+        stop_if_signalled();
         const auto trial_start = std::chrono::steady_clock::now();
         LinearTrialRow row = run_linear_trial(config, cells[tasks[i].cell], tasks[i]);
         return Timed{std::move(row), std::chrono::duration<double>(

@@ -17,6 +17,7 @@
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/ordered_pool.hpp"
+#include "ilgap/stop_signal.hpp"
 #include "ilgap/progress.hpp"
 #include "ilgap/results_directory.hpp"
 #include "ilgap/summary.hpp"
@@ -140,7 +141,10 @@ SweepReport run_sweep(const SweepConfig& config, const SweepRunOptions& options)
                     tasks.size(), done, options.progress);
   const PoolLoad load = run_in_order(
       done, tasks.size(), options.threads,
-      [&](std::size_t i) { return detail::run_trial(config, cells[tasks[i].cell], tasks[i].trial); },
+      [&](std::size_t i) {
+        stop_if_signalled();
+        return detail::run_trial(config, cells[tasks[i].cell], tasks[i].trial);
+      },
       [&](std::size_t i, detail::TrialOutput& output) {
         if (output.failure) {
           failures_file.append(

@@ -12,6 +12,7 @@
 #include "ilgap/io.hpp"
 #include "ilgap/mean.hpp"
 #include "ilgap/ordered_pool.hpp"
+#include "ilgap/stop_signal.hpp"
 #include "ilgap/progress.hpp"
 #include "ilgap/results_directory.hpp"
 
@@ -215,6 +216,7 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
   const PoolLoad load = run_in_order(
       done, tasks.size(), options.threads,
       [&](std::size_t i) {
+        stop_if_signalled();
         const auto trial_start = std::chrono::steady_clock::now();
         const double cpu_start = thread_cpu_seconds();
         WalkerTrial trial = run_walker_trial(cells[tasks[i].cell].experiment, tasks[i].seed, tasks[i].n);
