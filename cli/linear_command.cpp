@@ -10,25 +10,13 @@
 #include "ilgap/linear_sweep.hpp"
 #include "ilgap/linear_theory.hpp"
 #include "ilgap/stop_signal.hpp"
+#include "ilgap/sweep_config.hpp"
 #include "validators.hpp"
 
 namespace ilgap::cli {
 namespace {
 
 // A preset name in `dir` or a path to a JSON file.
-std::filesystem::path resolve_preset(const std::string& name, const std::filesystem::path& dir) {
-  if (std::filesystem::exists(name)) return name;
-  const auto candidate = dir / (name + ".json");
-  if (std::filesystem::exists(candidate)) return candidate;
-  std::string known;
-  for (const auto& entry : std::filesystem::directory_iterator(dir))
-    if (entry.path().extension() == ".json")
-      known += (known.empty() ? "" : ", ") + entry.path().stem().string();
-  throw InputError(fmt::format("unknown linear preset '{}' (known: {}; or give a path to a .json "
-                               "file)",
-                               name, known));
-}
-
 MarginOracleOptions parse_epsilon_option(const std::string& text) {
   MarginOracleOptions o;
   if (text == "exact") return o;

@@ -20,11 +20,7 @@ std::optional<double> metric_value(const TrialRow& row, const std::string& metri
 }
 
 nlohmann::json read_json(const fs::path& path) {
-  try {
-    return nlohmann::json::parse(read_text_file(path));
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(fmt::format("{}: malformed JSON: {}", path.string(), e.what()));
-  }
+  return read_json_file(path);
 }
 
 // The fields the figures read, checked here so that drawing never meets a

@@ -75,7 +75,7 @@ bool is_walker_experiment(const std::filesystem::path& dir) {
 void add_walker_figures(const std::filesystem::path& dir, FigureSet& set) {
   const auto path = dir / "summary.json";
   try {
-    const json summary = json::parse(read_text_file(path));
+    const json summary = read_json_file(path);
     const auto estimators = summary.at("estimators").get<std::vector<std::string>>();
     const json& config = summary.at("config");
     const std::string provenance =

@@ -79,7 +79,7 @@ void read_balance(ShardBalance& balance) {
   const auto path = balance.dir / "shard.json";
   if (!fs::exists(path)) return;
   try {
-    const json report = json::parse(read_text_file(path));
+    const json report = read_json_file(path);
     balance.seconds = report.at("seconds").get<double>();
     balance.busy_seconds = report.at("busy_seconds").get<double>();
     balance.cpu_seconds = report.at("cpu_seconds").get<double>();

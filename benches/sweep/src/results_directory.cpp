@@ -32,11 +32,7 @@ nlohmann::json read_stamp(const fs::path& dir) {
   const auto path = dir / "sweep.json";
   if (!fs::exists(path))
     throw InputError(fmt::format("{}: missing; not a sweep directory", path.string()));
-  try {
-    return nlohmann::json::parse(read_text_file(path));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(fmt::format("{}: malformed JSON: {}", path.string(), e.what()));
-  }
+  return read_json_file(path);
 }
 
 std::optional<Shard> stamp_shard(const nlohmann::json& stamp, const fs::path& dir) {

@@ -185,8 +185,8 @@ SweepConfig parse_sweep_config(const json& document, const std::string& source) 
   return config;
 }
 
-SweepConfig load_sweep_config(const std::string& preset_or_path,
-                              const std::filesystem::path& preset_dir) {
+std::filesystem::path resolve_preset(const std::string& preset_or_path,
+                                     const std::filesystem::path& preset_dir) {
   const bool is_file = preset_or_path.ends_with(".json") ||
                        preset_or_path.find('/') != std::string::npos;
   const std::filesystem::path path =
@@ -197,14 +197,13 @@ SweepConfig load_sweep_config(const std::string& preset_or_path,
     throw InputError(fmt::format("unknown preset '{}' (known: {}; or give a path to a .json file)",
                                  preset_or_path, known));
   }
-  const std::string text = read_text_file(path);
-  json document;
-  try {
-    document = json::parse(text);
-  } catch (const json::exception& e) {
-    throw InputError(fmt::format("{}: malformed JSON: {}", path.string(), e.what()));
-  }
-  return parse_sweep_config(document, path.string());
+  return path;
+}
+
+SweepConfig load_sweep_config(const std::string& preset_or_path,
+                              const std::filesystem::path& preset_dir) {
+  const std::filesystem::path path = resolve_preset(preset_or_path, preset_dir);
+  return parse_sweep_config(read_json_file(path), path.string());
 }
 
 std::vector<std::string> preset_names(const std::filesystem::path& preset_dir) {

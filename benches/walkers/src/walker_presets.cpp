@@ -110,21 +110,9 @@ w::GameConfig parse_game(const json& value, const JsonLocation& where) {
 }
 
 json read_preset(const std::string& preset_or_path, const std::filesystem::path& preset_dir, std::string& source) {
-  const bool is_file = preset_or_path.ends_with(".json") || preset_or_path.find('/') != std::string::npos;
-  const std::filesystem::path path =
-      is_file ? std::filesystem::path(preset_or_path) : preset_dir / (preset_or_path + ".json");
-  if (!is_file && !std::filesystem::exists(path)) {
-    std::string known;
-    for (const auto& name : preset_names(preset_dir)) known += (known.empty() ? "" : ", ") + name;
-    throw InputError(fmt::format("unknown preset '{}' (known: {}; or give a path to a .json file)",
-                                 preset_or_path, known));
-  }
+  const std::filesystem::path path = resolve_preset(preset_or_path, preset_dir);
   source = path.string();
-  try {
-    return json::parse(read_text_file(path));
-  } catch (const json::exception& e) {
-    throw InputError(fmt::format("{}: malformed JSON: {}", source, e.what()));
-  }
+  return read_json_file(path);
 }
 
 }  // namespace

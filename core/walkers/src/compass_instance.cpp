@@ -1,9 +1,9 @@
 #include "ilgap/walkers/compass_instance.hpp"
 
-#include <fstream>
 #include <numbers>
 
 #include "ilgap/errors.hpp"
+#include "ilgap/io.hpp"
 #include "ilgap/json_fields.hpp"
 
 namespace ilgap::walkers {
@@ -123,15 +123,7 @@ CompassInstance compass_instance_from_json(const json& j, const std::string& sou
 }
 
 CompassInstance read_compass_instance(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError("cannot open compass instance " + path.string());
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::exception& e) {
-    throw InputError(path.string() + ": " + e.what());
-  }
-  return compass_instance_from_json(j, path.string());
+  return compass_instance_from_json(read_json_file(path), path.string());
 }
 
 std::filesystem::path default_compass_path() {

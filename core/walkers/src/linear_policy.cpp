@@ -1,9 +1,9 @@
 #include "ilgap/walkers/linear_policy.hpp"
 
-#include <fstream>
 #include <memory>
 
 #include "ilgap/errors.hpp"
+#include "ilgap/io.hpp"
 
 namespace ilgap::walkers {
 
@@ -65,10 +65,9 @@ LinearPolicy linear_policy_from_json(const nlohmann::json& j, Task task) {
 }
 
 LinearPolicy read_linear_policy(const std::filesystem::path& path, Task task) {
-  std::ifstream in(path);
-  if (!in) throw InputError("cannot open policy file " + path.string());
+  const nlohmann::json document = read_json_file(path);
   try {
-    return linear_policy_from_json(nlohmann::json::parse(in), task);
+    return linear_policy_from_json(document, task);
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path.string() + ": " + e.what());
   }

@@ -47,6 +47,11 @@ struct SweepConfig : SweepHeader {
 // Parses a configuration; `source` names it in errors (InputError naming the field).
 SweepConfig parse_sweep_config(const nlohmann::json& document, const std::string& source);
 // A preset name (a file in `preset_dir`) or a path to a JSON file.
+// The file a preset names: a path (ending in .json or holding a '/') as given,
+// otherwise PRESET_DIR/NAME.json; InputError listing the known names if none.
+// The tabular, linear and walker presets are all found this way.
+std::filesystem::path resolve_preset(const std::string& preset_or_path,
+                                     const std::filesystem::path& preset_dir);
 SweepConfig load_sweep_config(const std::string& preset_or_path,
                               const std::filesystem::path& preset_dir);
 // Preset names found in `preset_dir`, sorted.
