@@ -10,7 +10,6 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "validators.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/estimators.hpp"
 #include "ilgap/expected_gap.hpp"
@@ -19,6 +18,7 @@
 #include "ilgap/rates.hpp"
 #include "ilgap/rng.hpp"
 #include "ilgap/theory.hpp"
+#include "validators.hpp"
 
 namespace ilgap::cli {
 namespace {
@@ -54,9 +54,10 @@ void run_rates(const RatesOptions& o) {
                              r["label"].get<std::string>(), r["value"].get<double>(),
                              r["saturated"].get<bool>() ? "yes" : "no", r["alpha"].get<double>(),
                              r["beta"].get<double>());
-  std::cout << fmt::format("Theorem RE-tabular: min(S H^1.5/N, H sqrt(S/N)) log(S H/delta) = "
-                           "{:.6g} (delta = {})\n",
-                           out["re_tabular_bound"].get<double>(), o.delta);
+  std::cout << fmt::format(
+      "Theorem RE-tabular: min(S H^1.5/N, H sqrt(S/N)) log(S H/delta) = "
+      "{:.6g} (delta = {})\n",
+      out["re_tabular_bound"].get<double>(), o.delta);
 }
 
 // ---- missing-mass ----------------------------------------------------------
@@ -83,9 +84,8 @@ void run_missing_mass(const MissingMassOptions& o) {
                      {"bound", missing_mass_bound(static_cast<double>(support), o.n)}});
   }
   const double bound_total = mdp.horizon() * missing_mass_bound(mdp.states(), o.n);
-  nlohmann::json out = {{"instance", mdp.name()},      {"n", o.n},
-                        {"states", mdp.states()},      {"horizon", mdp.horizon()},
-                        {"per_step", steps},           {"total", total},
+  nlohmann::json out = {{"instance", mdp.name()},    {"n", o.n},          {"states", mdp.states()},
+                        {"horizon", mdp.horizon()},  {"per_step", steps}, {"total", total},
                         {"bound_total", bound_total}};
   if (o.json) return print(out);
   std::cout << fmt::format(
@@ -94,10 +94,9 @@ void run_missing_mass(const MissingMassOptions& o) {
   std::cout << fmt::format("{:>5}{:>9}{:>16}{:>16}\n", "t", "support", "E[missing]",
                            "support/(e n)");
   for (const auto& step : steps)
-    std::cout << fmt::format("{:>5}{:>9}{:>16.6g}{:>16.6g}\n", step["t"].get<int>(),
-                             step["support"].get<long>(),
-                             step["expected_missing_mass"].get<double>(),
-                             step["bound"].get<double>());
+    std::cout << fmt::format(
+        "{:>5}{:>9}{:>16.6g}{:>16.6g}\n", step["t"].get<int>(), step["support"].get<long>(),
+        step["expected_missing_mass"].get<double>(), step["bound"].get<double>());
   std::cout << fmt::format("{:>5}{:>9}{:>16.6g}{:>16.6g}  (H S/(e n))\n", "sum", "", total,
                            bound_total);
 }
@@ -116,10 +115,10 @@ void run_l1_error(const L1ErrorOptions& o) {
   const int states = uniform ? o.states : static_cast<int>(o.probabilities.size());
   const double expected =
       uniform ? expected_l1_error_uniform(states, o.n)
-              : expected_l1_error(Eigen::Map<const Eigen::VectorXd>(
-                                      o.probabilities.data(),
-                                      static_cast<Eigen::Index>(o.probabilities.size())),
-                                  o.n);
+              : expected_l1_error(
+                    Eigen::Map<const Eigen::VectorXd>(
+                        o.probabilities.data(), static_cast<Eigen::Index>(o.probabilities.size())),
+                    o.n);
   nlohmann::json out = {{"states", states},
                         {"n", o.n},
                         {"distribution", uniform ? "uniform" : "given"},
@@ -183,8 +182,8 @@ void run_lemma7(const Lemma7Options& o) {
     }
   }
   out["events"] = events;
-  if (estimate) out["monte_carlo"] = {{"datasets", o.monte_carlo}, {"seed", o.seed},
-                                      {"horizon", o.horizon}};
+  if (estimate)
+    out["monte_carlo"] = {{"datasets", o.monte_carlo}, {"seed", o.seed}, {"horizon", o.horizon}};
   if (o.json) return print(out);
   std::cout << fmt::format(
       "Lemma 7 on mm-lower-bound, N = {}: X = #(s_0 = 1) ~ Bin(N, 1/sqrt(N)), Y = #(s_1 = 0) ~ "
@@ -201,8 +200,7 @@ void run_lemma7(const Lemma7Options& o) {
     std::cout << '\n';
   }
   if (estimate)
-    std::cout << fmt::format("({} datasets, H = {}, seed {})\n", o.monte_carlo, o.horizon,
-                             o.seed);
+    std::cout << fmt::format("({} datasets, H = {}, seed {})\n", o.monte_carlo, o.horizon, o.seed);
 }
 
 // ---- theorem-main ----------------------------------------------------------
@@ -230,27 +228,27 @@ void run_theorem_main(const TheoremMainOptions& o) {
   const TheoremMainTerms terms = theorem_main_terms(mdp, re.membership, re.bc, parameters);
   const double re_bound = re_tabular_bound(mdp.states(), mdp.horizon(), data.size(), o.delta);
   const double missing = expected_missing_mass(mdp, n1);
-  nlohmann::json out = {{"instance", mdp.name()},
-                        {"n", data.size()},
-                        {"d1", n1},
-                        {"replay_rollouts", o.replay_rollouts == 0
-                                                ? nlohmann::json("infinity")
-                                                : nlohmann::json(o.replay_rollouts)},
-                        {"log_fmax", parameters.log_fmax},
-                        {"delta", o.delta},
-                        {"log_factor", terms.log_factor},
-                        {"L1", terms.l1},
-                        {"L2", terms.l2},
-                        {"L3", terms.l3},
-                        {"tail", terms.tail},
-                        {"total", terms.total()},
-                        {"non_membership", terms.non_membership},
-                        {"expected_missing_mass_d1", missing},
-                        {"re_tabular_bound", re_bound}};
+  nlohmann::json out = {
+      {"instance", mdp.name()},
+      {"n", data.size()},
+      {"d1", n1},
+      {"replay_rollouts",
+       o.replay_rollouts == 0 ? nlohmann::json("infinity") : nlohmann::json(o.replay_rollouts)},
+      {"log_fmax", parameters.log_fmax},
+      {"delta", o.delta},
+      {"log_factor", terms.log_factor},
+      {"L1", terms.l1},
+      {"L2", terms.l2},
+      {"L3", terms.l3},
+      {"tail", terms.tail},
+      {"total", terms.total()},
+      {"non_membership", terms.non_membership},
+      {"expected_missing_mass_d1", missing},
+      {"re_tabular_bound", re_bound}};
   if (o.json) return print(out);
   std::cout << fmt::format(
-      "{}: H = {}, S = {}, N = {}, |D1| = {}, N_rep = {}, log F_max = {}, delta = {}\n",
-      mdp.name(), mdp.horizon(), mdp.states(), data.size(), n1,
+      "{}: H = {}, S = {}, N = {}, |D1| = {}, N_rep = {}, log F_max = {}, delta = {}\n", mdp.name(),
+      mdp.horizon(), mdp.states(), data.size(), n1,
       o.replay_rollouts == 0 ? std::string("inf") : std::to_string(o.replay_rollouts),
       parameters.log_fmax, o.delta);
   const auto row = [](const std::string& name, double value) {
@@ -283,19 +281,24 @@ void run_expected_gap(const ExpectedGapOptions& o) {
   parameters.states = o.states;
   parameters.actions = o.actions;
   const InstanceSpec spec = make_instance(o.instance, parameters);
-  const ExpectedGapQuery query{o.instance, parse_algorithm(o.estimator), o.n, o.horizon,
-                               spec.states, spec.actions, {}};
+  const ExpectedGapQuery query{
+      o.instance, parse_algorithm(o.estimator), o.n, o.horizon, spec.states, spec.actions, {}};
   const auto exact = expected_gap(query);
   if (!exact)
-    throw InputError(fmt::format(
-        "--estimator: {} on --instance {} has no exact expectation (known: bc, mm on "
-        "mm-lower-bound; bc, mm on bc-lower-bound; bc on re-lower-bound)",
-        o.estimator, o.instance));
-  const nlohmann::json out = {{"instance", o.instance},      {"estimator", o.estimator},
-                              {"n", o.n},                    {"horizon", o.horizon},
-                              {"states", spec.states},       {"actions", spec.actions},
-                              {"lower", exact->lower},       {"upper", exact->upper},
-                              {"unique", exact->unique},     {"dropped_mass", exact->dropped_mass},
+    throw InputError(
+        fmt::format("--estimator: {} on --instance {} has no exact expectation (known: bc, mm on "
+                    "mm-lower-bound; bc, mm on bc-lower-bound; bc on re-lower-bound)",
+                    o.estimator, o.instance));
+  const nlohmann::json out = {{"instance", o.instance},
+                              {"estimator", o.estimator},
+                              {"n", o.n},
+                              {"horizon", o.horizon},
+                              {"states", spec.states},
+                              {"actions", spec.actions},
+                              {"lower", exact->lower},
+                              {"upper", exact->upper},
+                              {"unique", exact->unique},
+                              {"dropped_mass", exact->dropped_mass},
                               {"reduction", exact->reduction}};
   if (o.json) return print(out);
   std::cout << fmt::format("{} on {}, N = {}, H = {}, S = {}, A = {}\n", o.estimator, o.instance,
@@ -303,9 +306,10 @@ void run_expected_gap(const ExpectedGapOptions& o) {
   if (exact->unique)
     std::cout << fmt::format("E[gap] = {:.12g}\n", exact->lower);
   else
-    std::cout << fmt::format("E[gap] over the optimal set: [{:.12g}, {:.12g}] (E[min gap], E[max gap]; "
-                             "ilgap's LP vertex lies in between)\n",
-                             exact->lower, exact->upper);
+    std::cout << fmt::format(
+        "E[gap] over the optimal set: [{:.12g}, {:.12g}] (E[min gap], E[max gap]; "
+        "ilgap's LP vertex lies in between)\n",
+        exact->lower, exact->upper);
   std::cout << fmt::format("reduction: {}\ndropped mass: {:g}\n", exact->reduction,
                            exact->dropped_mass);
 }
@@ -321,8 +325,9 @@ void add_bounds_command(CLI::App& app) {
 
   auto rates = std::make_shared<RatesOptions>();
   auto* rates_command = bounds->add_subcommand(
-      "rates", "The BC, MM and RE rates (no constants) at S, H, N, whether each saturates, and "
-               "Theorem RE-tabular's bound");
+      "rates",
+      "The BC, MM and RE rates (no constants) at S, H, N, whether each saturates, and "
+      "Theorem RE-tabular's bound");
   rates_command->add_option("--states,-S", rates->states, "Number of states S")
       ->required()
       ->check(positive);
@@ -343,8 +348,7 @@ void add_bounds_command(CLI::App& app) {
       "missing-mass",
       "Exact expected missing mass sum_s d^E_t(s)(1 - d^E_t(s))^n of the expert's state "
       "marginal per step, beside the bound S/(e n)");
-  missing_command->add_option("--instance,-i", missing->instance, "Instance JSON file")
-      ->required();
+  missing_command->add_option("--instance,-i", missing->instance, "Instance JSON file")->required();
   missing_command->add_option("--n", missing->n, "Number of samples n (e.g. |D1|)")
       ->required()
       ->check(non_negative);
@@ -356,15 +360,13 @@ void add_bounds_command(CLI::App& app) {
       "l1-error",
       "Exact E||p_n - p||_1 of the empirical distribution of n samples (de Moivre's binomial "
       "mean absolute deviation), beside sqrt((S-1)/n) and the uniform asymptote");
-  auto* states_option = l1_command->add_option("--states,-S", l1->states,
-                                               "Uniform distribution on S atoms")
-                            ->check(positive);
+  auto* states_option =
+      l1_command->add_option("--states,-S", l1->states, "Uniform distribution on S atoms")
+          ->check(positive);
   l1_command->add_option("--probs", l1->probabilities, "Comma-separated probabilities p1,p2,...")
       ->delimiter(',')
       ->excludes(states_option);
-  l1_command->add_option("--n", l1->n, "Number of samples n")
-      ->required()
-      ->check(positive);
+  l1_command->add_option("--n", l1->n, "Number of samples n")->required()->check(positive);
   l1_command->add_flag("--json", l1->json, "Print one JSON object");
   l1_command->callback([l1] { run_l1_error(*l1); });
 
@@ -401,8 +403,7 @@ void add_bounds_command(CLI::App& app) {
       "theorem-main",
       "Theorem main's L1, L2, L3 computed exactly for the tabular oracle and BC trained on D1 "
       "(the first floor(split*N) trajectories), beside Theorem RE-tabular's bound");
-  main_command->add_option("--instance,-i", main_terms->instance, "Instance JSON file")
-      ->required();
+  main_command->add_option("--instance,-i", main_terms->instance, "Instance JSON file")->required();
   main_command->add_option("--data,-d", main_terms->data, "Dataset CSV file")->required();
   main_command
       ->add_option("--split", main_terms->split, "|D1| = floor(split*N) clamped to [1, N-1]")
@@ -422,8 +423,9 @@ void add_bounds_command(CLI::App& app) {
   main_command->callback([main_terms] { run_theorem_main(*main_terms); });
   auto expected = std::make_shared<ExpectedGapOptions>();
   auto* expected_command = bounds->add_subcommand(
-      "expected-gap", "The exact E[gap] of an estimator on a lower-bound instance over the data "
-                      "distribution, or its range over the LP's optimal set (docs/bounds.md)");
+      "expected-gap",
+      "The exact E[gap] of an estimator on a lower-bound instance over the data "
+      "distribution, or its range over the LP's optimal set (docs/bounds.md)");
   expected_command->add_option("--instance,-i", expected->instance, "Instance name")->required();
   expected_command->add_option("--estimator,-e", expected->estimator, "bc, mm or re")->required();
   expected_command->add_option("--n", expected->n, "Number of expert trajectories N")
@@ -432,8 +434,10 @@ void add_bounds_command(CLI::App& app) {
   expected_command->add_option("--horizon,-H", expected->horizon, "Horizon H")
       ->required()
       ->check(positive);
-  expected_command->add_option("--states,-S", expected->states, "Number of states (0: the instance's default)");
-  expected_command->add_option("--actions,-A", expected->actions, "Number of actions (0: the instance's default)");
+  expected_command->add_option("--states,-S", expected->states,
+                               "Number of states (0: the instance's default)");
+  expected_command->add_option("--actions,-A", expected->actions,
+                               "Number of actions (0: the instance's default)");
   expected_command->add_flag("--json", expected->json, "Print one JSON object");
   expected_command->callback([expected] { run_expected_gap(*expected); });
 }

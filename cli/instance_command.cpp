@@ -18,17 +18,24 @@ void add_instance_command(CLI::App& app) {
   std::string names;
   for (const auto& name : instance_names()) names += (names.empty() ? "" : ", ") + name;
   command->add_option("name", options->name, "Instance: " + names)->required();
-  command->add_option("--n", options->parameters.n, "Number of expert trajectories N the instance is built for")
+  command
+      ->add_option("--n", options->parameters.n,
+                   "Number of expert trajectories N the instance is built for")
       ->default_val(100);
   command->add_option("--horizon,-H", options->parameters.horizon, "Horizon H")->default_val(20);
-  command->add_option("--states,-S", options->parameters.states, "States S (0: the instance's default)")
+  command
+      ->add_option("--states,-S", options->parameters.states,
+                   "States S (0: the instance's default)")
       ->default_val(0);
-  command->add_option("--actions,-A", options->parameters.actions, "Actions A (0: the instance's default)")
+  command
+      ->add_option("--actions,-A", options->parameters.actions,
+                   "Actions A (0: the instance's default)")
       ->default_val(0);
   command->add_option("--seed", options->parameters.seed, "Seed of the instance's random parts")
       ->default_val(0);
-  command->add_option("--successors", options->successors,
-                      "random: next states per (s, a), 0 for dense")
+  command
+      ->add_option("--successors", options->successors,
+                   "random: next states per (s, a), 0 for dense")
       ->default_val(0);
   command->add_option("--out,-o", options->out, "Output JSON file")->required();
   command->callback([options] {

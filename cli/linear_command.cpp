@@ -33,7 +33,8 @@ MarginOracleOptions parse_epsilon_option(const std::string& text) {
     }
   } catch (const std::exception&) {
   }
-  throw InputError(fmt::format("--epsilon: '{}' is not exact, bound or a non-negative number", text));
+  throw InputError(
+      fmt::format("--epsilon: '{}' is not exact, bound or a non-negative number", text));
 }
 
 BcLearner parse_bc_option(const std::string& text) {
@@ -45,8 +46,9 @@ BcLearner parse_bc_option(const std::string& text) {
 
 void add_linear_command(CLI::App& app) {
   auto* linear = app.add_subcommand(
-      "linear", "The linear-expert setting: linear BC, the margin membership oracle, RE and MM "
-                "with linear discriminators, sweeps over N, d and H");
+      "linear",
+      "The linear-expert setting: linear BC, the margin membership oracle, RE and MM "
+      "with linear discriminators, sweeps over N, d and H");
   linear->require_subcommand(1);
 
   struct InstanceOptions {
@@ -66,10 +68,12 @@ void add_linear_command(CLI::App& app) {
     nlohmann::json out = linear_instance_to_json(p);
     out["name"] = mdp.name();
     out["lipschitz"] = mdp.lipschitz();
-    out["bounded_density"] = {{"holds", density.holds}, {"c_min", density.c_min},
-                              {"c_max", density.holds ? nlohmann::json(density.c_max)
-                                                      : nlohmann::json(nullptr)}};
-    if (density.holds) out["weak_margin_lemma_mu"] = weak_margin_lemma_mu(p.dimension, density.c_max);
+    out["bounded_density"] = {
+        {"holds", density.holds},
+        {"c_min", density.c_min},
+        {"c_max", density.holds ? nlohmann::json(density.c_max) : nlohmann::json(nullptr)}};
+    if (density.holds)
+      out["weak_margin_lemma_mu"] = weak_margin_lemma_mu(p.dimension, density.c_max);
     out["expert_value"] =
         linear_expected_reward(mdp, linear_occupancy(mdp, linear_expert_policy(mdp)));
     if (!io->tabular.empty()) write_instance(build_mdp(linear_to_tabular(mdp)), io->tabular);
@@ -86,8 +90,9 @@ void add_linear_command(CLI::App& app) {
   auto* run = linear->add_subcommand(
       "run", "Sample N expert trajectories and run BC, MM and RE once; prints the outcome as JSON");
   run->add_option("config", ro->config, "Instance description (JSON file)")->required();
-  run->add_option("-n,--n", ro->n, "Number of expert trajectories")->required()->check(
-      CLI::Range(2, 1 << 24));
+  run->add_option("-n,--n", ro->n, "Number of expert trajectories")
+      ->required()
+      ->check(CLI::Range(2, 1 << 24));
   run->add_option("--seed", ro->seed, "Seed of the dataset")->default_val(0);
   run->add_option("--epsilon", ro->epsilon,
                   "ε of the margin oracle: exact (‖θ̂ − θ*‖₂), bound (Lemma Etheta) or a number")
@@ -112,21 +117,29 @@ void add_linear_command(CLI::App& app) {
     const auto optional = [](const std::optional<double>& v) {
       return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
     };
-    nlohmann::json out = {
-        {"expert_value", o.expert_value},
-        {"bc", {{"gap", o.bc_gap}, {"worst_case_gap", o.bc_worst_case_gap},
-                {"parameter_error", o.bc_parameter_error},
-                {"angle", o.bc_angle}, {"disagreement", o.bc_disagreement}}},
-        {"re", {{"estimation_error", o.re_estimation_error},
-                {"estimation_error_l2", o.re_estimation_error_l2}, {"gap", optional(o.re_gap)},
-                {"worst_case_gap", optional(o.re_worst_case_gap)},
-                {"objective", optional(o.re_objective)}, {"unmasked", o.re_unmasked},
-                {"epsilon", o.re_epsilon}, {"parameter_error", o.re_parameter_error},
-                {"agreement_violations", o.re_agreement_violations}}},
-        {"mm", {{"estimation_error", o.mm_estimation_error},
-                {"estimation_error_l2", o.mm_estimation_error_l2}, {"gap", optional(o.mm_gap)},
-                {"worst_case_gap", optional(o.mm_worst_case_gap)},
-                {"objective", optional(o.mm_objective)}}}};
+    nlohmann::json out = {{"expert_value", o.expert_value},
+                          {"bc",
+                           {{"gap", o.bc_gap},
+                            {"worst_case_gap", o.bc_worst_case_gap},
+                            {"parameter_error", o.bc_parameter_error},
+                            {"angle", o.bc_angle},
+                            {"disagreement", o.bc_disagreement}}},
+                          {"re",
+                           {{"estimation_error", o.re_estimation_error},
+                            {"estimation_error_l2", o.re_estimation_error_l2},
+                            {"gap", optional(o.re_gap)},
+                            {"worst_case_gap", optional(o.re_worst_case_gap)},
+                            {"objective", optional(o.re_objective)},
+                            {"unmasked", o.re_unmasked},
+                            {"epsilon", o.re_epsilon},
+                            {"parameter_error", o.re_parameter_error},
+                            {"agreement_violations", o.re_agreement_violations}}},
+                          {"mm",
+                           {{"estimation_error", o.mm_estimation_error},
+                            {"estimation_error_l2", o.mm_estimation_error_l2},
+                            {"gap", optional(o.mm_gap)},
+                            {"worst_case_gap", optional(o.mm_worst_case_gap)},
+                            {"objective", optional(o.mm_objective)}}}};
     std::cout << out.dump(2) << '\n';
   });
 
@@ -139,10 +152,12 @@ void add_linear_command(CLI::App& app) {
   auto so = std::make_shared<SweepOptions>();
   const std::filesystem::path preset_dir = std::filesystem::path(ILGAP_PRESET_DIR) / "linear";
   auto* sweep = linear->add_subcommand(
-      "sweep", "Run a linear sweep over N, d and H; writes trials.csv, timings.csv, summary.json "
-               "and summary.md");
-  sweep->add_option("config", so->config,
-                    "Preset in benches/sweeps/linear (e.g. linear-quick) or a JSON file")
+      "sweep",
+      "Run a linear sweep over N, d and H; writes trials.csv, timings.csv, summary.json "
+      "and summary.md");
+  sweep
+      ->add_option("config", so->config,
+                   "Preset in benches/sweeps/linear (e.g. linear-quick) or a JSON file")
       ->required();
   sweep->add_option("--out,-o", so->run.out, "Output directory")->required();
   sweep->add_option("--trials", so->trials, "Trials per cell (overrides the configuration)")

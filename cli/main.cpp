@@ -38,8 +38,8 @@ void reject_unknown_command(CLI::App& app, int argc, char** argv) {
     if (command->get_name() == argv[1]) return;
     known += (known.empty() ? "" : ", ") + command->get_name();
   }
-  throw ilgap::InputError(fmt::format("unknown command '{}' (known: {}; see 'ilgap --help')",
-                                      argv[1], known));
+  throw ilgap::InputError(
+      fmt::format("unknown command '{}' (known: {}; see 'ilgap --help')", argv[1], known));
 }
 
 // Exit codes of docs/errors.md, one per kind of failure.

@@ -17,9 +17,11 @@ void add_plot_command(CLI::App& app) {
   auto* command = app.add_subcommand(
       "plot",
       "Draw every figure of a sweep from RESULTS_DIR/trials.csv and summary.json (never re-runs "
-      "experiments), plus the Lemma 7 and missing-mass figures; gnuplot from PATH or $ILGAP_GNUPLOT");
+      "experiments), plus the Lemma 7 and missing-mass figures; gnuplot from PATH or "
+      "$ILGAP_GNUPLOT");
   command->add_option("results", o->results,
-                      "Results directory of `ilgap sweep` or `ilgap walker experiment` (omit for the theory figures only)");
+                      "Results directory of `ilgap sweep` or `ilgap walker experiment` (omit for "
+                      "the theory figures only)");
   command->add_option("--out,-o", o->out, "Figure directory (created if missing)")->required();
   command->add_option("--format,-f", o->format, "Image format")
       ->default_val("png")

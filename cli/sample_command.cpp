@@ -1,9 +1,9 @@
 // ilgap sample: draws N expert trajectories from an instance file.
 #include "commands.hpp"
-#include "validators.hpp"
 #include "ilgap/dataset.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/rng.hpp"
+#include "validators.hpp"
 
 namespace ilgap::cli {
 
@@ -19,9 +19,7 @@ void add_sample_command(CLI::App& app) {
       "Sample N expert trajectories; the stream is trial_seed(seed, stream_key, N, H, trial), the "
       "same one a sweep uses for that trial");
   command->add_option("--instance,-i", options->instance, "Instance JSON file")->required();
-  command->add_option("--n", options->n, "Number of trajectories N")
-      ->required()
-      ->check(positive);
+  command->add_option("--n", options->n, "Number of trajectories N")->required()->check(positive);
   command->add_option("--seed", options->seed, "Base seed")->default_val(0);
   command->add_option("--trial", options->trial, "Trial index within the seed's streams")
       ->default_val(0)

@@ -6,9 +6,9 @@
 #include <fmt/ranges.h>
 
 #include "commands.hpp"
-#include "validators.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/search.hpp"
+#include "validators.hpp"
 
 namespace ilgap::cli {
 namespace {
@@ -27,7 +27,8 @@ std::string family_help() {
 }
 
 // "gamma=0.3,mix=0.5" (every parameter of the family) → θ.
-std::vector<double> parse_start(const InstanceFamily& family, const std::vector<std::string>& items) {
+std::vector<double> parse_start(const InstanceFamily& family,
+                                const std::vector<std::string>& items) {
   std::map<std::string, double> values;
   for (const auto& item : items) {
     const auto equals = item.find('=');
@@ -75,34 +76,40 @@ void add_search_command(CLI::App& app) {
       "search.json");
   command->footer(family_help());
   command->add_option("family", o->family, "Instance family (listed below)")->required();
-  command->add_option("--estimator,-e", o->estimator, "Estimator whose gap is maximised: bc, mm, re")
+  command
+      ->add_option("--estimator,-e", o->estimator, "Estimator whose gap is maximised: bc, mm, re")
       ->default_val("mm");
   command->add_option("--n", o->problem.n, "Number of expert trajectories N")
       ->default_val(100)
       ->check(CLI::Range(2, 1000000));
-  command->add_option("--horizon,-H", o->problem.horizon, "Horizon H")->default_val(10)
+  command->add_option("--horizon,-H", o->problem.horizon, "Horizon H")
+      ->default_val(10)
       ->check(CLI::Range(1, 100000));
-  command->add_option("--trials", o->problem.trials,
-                      "Datasets per evaluation (the same streams at every point)")
+  command
+      ->add_option("--trials", o->problem.trials,
+                   "Datasets per evaluation (the same streams at every point)")
       ->default_val(32)
       ->check(CLI::Range(1, 1000000));
   command->add_option("--seed", o->seed, "Base seed of the datasets' streams (and of GN_ISRES)")
       ->default_val(1)
       ->check(CLI::Range(0, 2147483647));
-  command->add_option("--method", o->method,
-                      "local: LN_SBPLX from --start; global: GN_ISRES over the box, then LN_SBPLX")
+  command
+      ->add_option("--method", o->method,
+                   "local: LN_SBPLX from --start; global: GN_ISRES over the box, then LN_SBPLX")
       ->default_val("local");
   command->add_option("--evaluations", o->settings.evaluations, "Objective evaluations in all")
       ->default_val(200)
       ->check(CLI::Range(1, 1000000));
-  command->add_option("--start", o->start,
-                      "Start point NAME=VALUE for every parameter (default: the box's centre)")
+  command
+      ->add_option("--start", o->start,
+                   "Start point NAME=VALUE for every parameter (default: the box's centre)")
       ->delimiter(',');
   command->add_option("--tolerance", o->settings.tolerance, "Relative tolerance on θ (LN_SBPLX)")
       ->default_val(1e-4)
       ->check(positive);
-  command->add_option("--threads,-j", o->problem.threads,
-                      "Worker threads per evaluation (results do not depend on it)")
+  command
+      ->add_option("--threads,-j", o->problem.threads,
+                   "Worker threads per evaluation (results do not depend on it)")
       ->default_val(1)
       ->check(positive);
   command->add_option("--out,-o", o->out, "Output directory")->required();
@@ -121,7 +128,7 @@ void add_search_command(CLI::App& app) {
     SearchProgress progress;
     if (!o->quiet)
       progress = [&family, total = o->settings.evaluations](int k, const PointValue& current,
-                                                             const PointValue& best) {
+                                                            const PointValue& best) {
         std::cerr << fmt::format("[{:>4}/{}] gap/rate {:.5g} ± {:.2g} at {}   best {:.5g}\n", k,
                                  total, current.normalised_gap, current.standard_error,
                                  point_text(family, current), best.normalised_gap);
@@ -135,9 +142,9 @@ void add_search_command(CLI::App& app) {
         "  {}: gap/rate {:.6g} ± {:.2g} at {}\n"
         "  wrote {}/instance.json, sweep.json, search.json\n",
         family.name, to_string(problem.estimator), problem.n, problem.horizon, problem.trials,
-        problem.seed, result.history.size(), result.best.normalised_gap,
-        result.best.standard_error, result.best.mean_gap, point_text(family, result.best),
-        result.start.normalised_gap, point_text(family, result.start), family.reference_instance,
+        problem.seed, result.history.size(), result.best.normalised_gap, result.best.standard_error,
+        result.best.mean_gap, point_text(family, result.best), result.start.normalised_gap,
+        point_text(family, result.start), family.reference_instance,
         result.reference.normalised_gap, result.reference.standard_error,
         point_text(family, result.reference), o->out);
   });

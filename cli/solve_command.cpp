@@ -127,20 +127,23 @@ void add_solve_command(CLI::App& app) {
       ->default_str("bc,mm,re");
   command->add_option("--split", o->split, "RE: |D1| = floor(split*N) clamped to [1, N-1]")
       ->default_val(0.5);
-  command->add_option("--replay", o->replay,
-                      "RE: 'exact' (N_rep = infinity, closed form) or a number of BC rollouts")
+  command
+      ->add_option("--replay", o->replay,
+                   "RE: 'exact' (N_rep = infinity, closed form) or a number of BC rollouts")
       ->default_val("exact");
   command->add_option("--replay-seed", o->replay_seed, "RE: seed of the BC rollouts")
       ->default_val(0);
-  command->add_option("--re-second-term", o->second_term,
-                      "RE: empirical term over 'd2' (Algorithm 1) or 'all' of D")
+  command
+      ->add_option("--re-second-term", o->second_term,
+                   "RE: empirical term over 'd2' (Algorithm 1) or 'all' of D")
       ->default_val("d2");
-  command->add_option("--bc-fallback", o->fallback,
-                      "BC at unseen (s, t): 'uniform' or a fixed action")
+  command
+      ->add_option("--bc-fallback", o->fallback, "BC at unseen (s, t): 'uniform' or a fixed action")
       ->default_val("uniform");
-  command->add_option("--lp-solver", o->lp_solver,
-                      "MM/RE: 'clp' (an exact vertex, CLP) or 'staircase-ipm' (interior point on "
-                      "the time staircase, certified by bounds; for large H and S)")
+  command
+      ->add_option("--lp-solver", o->lp_solver,
+                   "MM/RE: 'clp' (an exact vertex, CLP) or 'staircase-ipm' (interior point on "
+                   "the time staircase, certified by bounds; for large H and S)")
       ->check(CLI::IsMember({"clp", "staircase-ipm"}))
       ->default_val("clp");
   command->add_flag("--json", o->json, "Print one JSON object keyed by algorithm");

@@ -47,15 +47,16 @@ void add_sweep_command(CLI::App& app) {
   command->add_option("config", o->config, "Preset (" + presets + ") or a sweep JSON file")
       ->required();
   command->add_option("--out,-o", o->run.out, "Output directory")->required();
-  command->add_option("--seeds,--trials", o->trials,
-                      "Trials per cell (overrides the configuration's `trials`)")
+  command
+      ->add_option("--seeds,--trials", o->trials,
+                   "Trials per cell (overrides the configuration's `trials`)")
       ->check(positive);
-  auto* threads =
-      command->add_option("--threads,-j", o->run.threads,
-                          "Worker threads (results do not depend on it; under mpirun: the "
-                          "node's cores shared among its ranks)")
-          ->default_val(std::max(1u, std::thread::hardware_concurrency()))
-          ->check(positive);
+  auto* threads = command
+                      ->add_option("--threads,-j", o->run.threads,
+                                   "Worker threads (results do not depend on it; under mpirun: the "
+                                   "node's cores shared among its ranks)")
+                      ->default_val(std::max(1u, std::thread::hardware_concurrency()))
+                      ->check(positive);
   command->add_option("--shard", o->shard,
                       "Run only shard i of K (0-based, \"i/K\"): a cost-balanced share of the "
                       "trials, for job arrays; `ilgap merge` joins the K directories");

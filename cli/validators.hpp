@@ -14,7 +14,8 @@ namespace detail {
 // Rejects values that do not parse as numbers or fail `accept`, as
 // "<value> <requirement>".
 template <typename Accept>
-CLI::Validator number_check(Accept accept, const std::string& requirement, const std::string& name) {
+CLI::Validator number_check(Accept accept, const std::string& requirement,
+                            const std::string& name) {
   return CLI::Validator(
       [accept, requirement](std::string& text) -> std::string {
         double value = 0.0;

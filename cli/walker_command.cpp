@@ -19,8 +19,9 @@ namespace w = ilgap::walkers;
 
 void add_walker_command(CLI::App& app) {
   auto* walker = app.add_subcommand(
-      "walker", "MuJoCo Hopper/Walker2d and the compass gait: ARS experts, demonstrations, BC "
-                "ensembles, membership oracles and the replay estimate (docs/walkers.md, docs/compass.md)");
+      "walker",
+      "MuJoCo Hopper/Walker2d and the compass gait: ARS experts, demonstrations, BC "
+      "ensembles, membership oracles and the replay estimate (docs/walkers.md, docs/compass.md)");
   walker->require_subcommand(1);
   add_walker_replay_commands(*walker);
   add_walker_compass_commands(*walker);
@@ -33,40 +34,55 @@ void add_walker_command(CLI::App& app) {
     int final_episodes = 50;
   };
   auto o = std::make_shared<Options>();
-  auto* c = walker->add_subcommand("train-expert", "Train a linear expert with ARS V2-t and write its weight file");
+  auto* c = walker->add_subcommand("train-expert",
+                                   "Train a linear expert with ARS V2-t and write its weight file");
   c->add_option("--env", o->env, "hopper or walker2d")->default_val("hopper");
   c->add_option("--out,-o", o->out, "Weight file (JSON)")->required();
   c->add_option("--log", o->log, "Optional CSV of the training evaluations");
   c->add_option("--seed", o->ars.seed, "Seed")->default_val(0);
-  c->add_option("--iterations", o->ars.iterations, "Maximum ARS iterations")->default_val(1000)->check(positive);
-  c->add_option("--directions", o->ars.directions, "N directions per iteration")->default_val(8)->check(positive);
+  c->add_option("--iterations", o->ars.iterations, "Maximum ARS iterations")
+      ->default_val(1000)
+      ->check(positive);
+  c->add_option("--directions", o->ars.directions, "N directions per iteration")
+      ->default_val(8)
+      ->check(positive);
   c->add_option("--top", o->ars.top, "b best directions used")->default_val(4)->check(positive);
   c->add_option("--step-size", o->ars.step_size, "alpha")->default_val(0.02)->check(positive);
-  c->add_option("--noise", o->ars.noise, "nu (exploration noise)")->default_val(0.03)->check(positive);
+  c->add_option("--noise", o->ars.noise, "nu (exploration noise)")
+      ->default_val(0.03)
+      ->check(positive);
   c->add_option("--shift", o->ars.shift, "Survival-bonus shift per step")->default_val(1.0);
-  c->add_option("--eval-every", o->ars.eval_every, "Iterations between evaluations")->default_val(10)->check(positive);
-  c->add_option("--eval-episodes", o->ars.eval_episodes, "Episodes per evaluation")->default_val(10)
+  c->add_option("--eval-every", o->ars.eval_every, "Iterations between evaluations")
+      ->default_val(10)
+      ->check(positive);
+  c->add_option("--eval-episodes", o->ars.eval_episodes, "Episodes per evaluation")
+      ->default_val(10)
       ->check(non_negative);
   c->add_option("--target", o->ars.target_return, "Stop once an evaluation reaches this");
-  c->add_option("--max-seconds", o->ars.max_seconds, "Wall-clock budget in seconds")->check(positive);
+  c->add_option("--max-seconds", o->ars.max_seconds, "Wall-clock budget in seconds")
+      ->check(positive);
   c->add_option("--threads", o->ars.threads, "Rollout threads")->default_val(1)->check(positive);
-  c->add_option("--final-episodes", o->final_episodes, "Noise-free episodes of the final evaluation")
-      ->default_val(50)->check(positive);
+  c->add_option("--final-episodes", o->final_episodes,
+                "Noise-free episodes of the final evaluation")
+      ->default_val(50)
+      ->check(positive);
   c->callback([o] {
     const w::Task task = w::parse_task(o->env);
     std::string log = "iteration,env_steps,seconds,eval_mean,eval_std\n";
-    const ExpertTraining t = train_expert(task, o->ars, o->final_episodes, [&](const w::ArsLogEntry& e) {
-      std::cerr << fmt::format("iter {:5d} steps {:9d} {:7.1f}s return {:8.1f} +- {:6.1f}\n", e.iteration,
-                               e.env_steps, e.seconds, e.eval_mean, e.eval_std);
-      log += fmt::format("{},{},{:.3f},{:.6g},{:.6g}\n", e.iteration, e.env_steps, e.seconds, e.eval_mean,
-                         e.eval_std);
-    });
+    const ExpertTraining t =
+        train_expert(task, o->ars, o->final_episodes, [&](const w::ArsLogEntry& e) {
+          std::cerr << fmt::format("iter {:5d} steps {:9d} {:7.1f}s return {:8.1f} +- {:6.1f}\n",
+                                   e.iteration, e.env_steps, e.seconds, e.eval_mean, e.eval_std);
+          log += fmt::format("{},{},{:.3f},{:.6g},{:.6g}\n", e.iteration, e.env_steps, e.seconds,
+                             e.eval_mean, e.eval_std);
+        });
     if (!o->log.empty()) write_walker_output(o->log, log);
     const auto metadata = expert_metadata(t, o->ars, o->final_episodes, walker_invocation());
     write_walker_output(o->out, w::to_json(t.ars.best, task, metadata).dump(1) + "\n");
-    std::cout << fmt::format("{}: best iteration {} ({} steps, {:.1f}s); {} episodes: {:.1f} +- {:.1f}\n",
-                             w::task_name(task), t.ars.best_iteration, t.ars.best_env_steps, t.ars.seconds,
-                             o->final_episodes, t.final_eval.mean, t.final_eval.stddev);
+    std::cout << fmt::format(
+        "{}: best iteration {} ({} steps, {:.1f}s); {} episodes: {:.1f} +- {:.1f}\n",
+        w::task_name(task), t.ars.best_iteration, t.ars.best_env_steps, t.ars.seconds,
+        o->final_episodes, t.final_eval.mean, t.final_eval.stddev);
   });
 }
 

@@ -33,23 +33,33 @@ void add_walker_experiment_command(CLI::App& walker) {
       "BC, MM and RE (M_EXP, M_RND, M_VAR, M_MAX) on Hopper and Walker2d over variants, N and "
       "seeds: the paper's Figures res and moreres. Writes trials.csv, curves.csv, timings.csv, "
       "summary.json, summary.md and the figures; resumable with --resume");
-  c->add_option("preset", o->preset,
-                "paper (Hopper, Walker2d x standard, noisy, shifted x N = 6, 12, 18 x 5 seeds), quick, "
-                "or a JSON file (benches/sweeps/walkers)")
+  c->add_option(
+       "preset", o->preset,
+       "paper (Hopper, Walker2d x standard, noisy, shifted x N = 6, 12, 18 x 5 seeds), quick, "
+       "or a JSON file (benches/sweeps/walkers)")
       ->required();
-  c->add_option("--out-dir,--out", o->out_dir, "Output directory (must not hold a run unless --resume)")->required();
-  c->add_flag("--resume", o->resume, "Continue an interrupted run in --out-dir (same configuration)");
+  c->add_option("--out-dir,--out", o->out_dir,
+                "Output directory (must not hold a run unless --resume)")
+      ->required();
+  c->add_flag("--resume", o->resume,
+              "Continue an interrupted run in --out-dir (same configuration)");
   c->add_option("--threads", o->threads, "Worker threads (results do not depend on it)")
-      ->default_val(1)->check(positive);
+      ->default_val(1)
+      ->check(positive);
   auto& ov = o->overrides;
-  c->add_option("--envs", ov.envs, "Override the preset's environments (hopper, walker2d)")->delimiter(',');
-  c->add_option("--variants", ov.variants, "Override the preset's variants (standard, noisy, shifted)")->delimiter(',');
+  c->add_option("--envs", ov.envs, "Override the preset's environments (hopper, walker2d)")
+      ->delimiter(',');
+  c->add_option("--variants", ov.variants,
+                "Override the preset's variants (standard, noisy, shifted)")
+      ->delimiter(',');
   c->add_option("--ns", ov.ns, "Override the preset's N values")->delimiter(',');
   c->add_option("--seeds", ov.seeds, "Override the preset's number of seeds")->check(positive);
   c->add_option("--rounds", ov.rounds, "Override the games' number of rounds")->check(non_negative);
-  c->add_option("--rollouts", ov.rollouts, "Override the games' measurement rollouts per round")->check(positive);
+  c->add_option("--rollouts", ov.rollouts, "Override the games' measurement rollouts per round")
+      ->check(positive);
   c->add_option("--shift-sigma", o->shift_sigma, "Initial-velocity shift of the shifted variant")
-      ->default_val(0.1)->check(non_negative);
+      ->default_val(0.1)
+      ->check(non_negative);
   c->add_option("--seed", o->seed, "Base seed")->default_val(0);
   c->add_option("--format", o->format, "Figure format: png, svg or pdf")->default_val("png");
   c->add_flag("--no-plot", o->no_plot, "Skip the figures (no gnuplot needed)");
@@ -61,7 +71,8 @@ void add_walker_experiment_command(CLI::App& walker) {
     const ImageFormat format = parse_image_format(o->format);
     const WalkerGridSetup grid = make_walker_grid(preset, o->preset, o->shift_sigma, o->seed);
     const std::filesystem::path out(o->out_dir);
-    const WalkerGridReport report = run_walker_grid(grid.cells, grid.config, {out, o->resume, o->threads, !o->quiet});
+    const WalkerGridReport report =
+        run_walker_grid(grid.cells, grid.config, {out, o->resume, o->threads, !o->quiet});
     if (!o->no_plot) {
       PlotOptions plot;
       plot.results = out;
@@ -70,9 +81,9 @@ void add_walker_experiment_command(CLI::App& walker) {
       plot.command = walker_invocation();
       plot_figures(plot);
     }
-    std::cout << fmt::format("walker experiment {}: {} trials ({} resumed) in {:.1f} s wall, {:.1f} s CPU -> {}\n",
-                             o->preset, report.trials, report.resumed, report.seconds, report.cpu_seconds,
-                             out.string());
+    std::cout << fmt::format(
+        "walker experiment {}: {} trials ({} resumed) in {:.1f} s wall, {:.1f} s CPU -> {}\n",
+        o->preset, report.trials, report.resumed, report.seconds, report.cpu_seconds, out.string());
   });
 }
 

@@ -44,14 +44,17 @@ void add_common(CLI::App* c, Common& o) {
   c->add_option("--expert", o.expert, "Expert weight file (default: the shipped one)");
   c->add_option("--variant", o.variant, "standard, noisy or shifted")->default_val("standard");
   c->add_option("--shift-sigma", o.shift_sigma, "Initial-velocity shift (shifted variant)")
-      ->default_val(0.1)->check(non_negative);
+      ->default_val(0.1)
+      ->check(non_negative);
   c->add_option("--seed", o.seed, "Seed")->default_val(0);
   c->add_option("--threads", o.threads, "Rollout threads")->default_val(1)->check(positive);
 }
 
 void add_bc_options(CLI::App* c, Common& o) {
   c->add_option("--features", o.features, "BC features: linear or fourier")->default_val("fourier");
-  c->add_option("--n-fourier", o.n_fourier, "Random Fourier features")->default_val(256)->check(positive);
+  c->add_option("--n-fourier", o.n_fourier, "Random Fourier features")
+      ->default_val(256)
+      ->check(positive);
   c->add_option("--ridge", o.ridge, "Ridge lambda")->default_val(1e-3)->check(positive);
 }
 
@@ -62,12 +65,14 @@ void add_walker_replay_commands(CLI::App& walker) {
   {
     auto o = std::make_shared<Common>();
     auto episodes = std::make_shared<int>(50);
-    auto* c = walker.add_subcommand("eval", "Mean return of the expert over noise-free (or variant) episodes");
+    auto* c = walker.add_subcommand(
+        "eval", "Mean return of the expert over noise-free (or variant) episodes");
     add_common(c, *o);
     c->add_option("--episodes", *episodes, "Episodes")->default_val(50)->check(positive);
     c->callback([o, episodes] {
       const MujocoVariant setup = o->setup();
-      const PolicyEvaluation e = evaluate_policy(*setup.learner_env, setup.expert, *episodes, o->seed, o->threads);
+      const PolicyEvaluation e =
+          evaluate_policy(*setup.learner_env, setup.expert, *episodes, o->seed, o->threads);
       json out = o->to_json();
       out["episodes"] = *episodes;
       out["return"] = return_stats_json(e.stats);
@@ -80,7 +85,8 @@ void add_walker_replay_commands(CLI::App& walker) {
     auto n = std::make_shared<int>(0);
     auto out_path = std::make_shared<std::string>();
     auto* c = walker.add_subcommand(
-        "demos", "Write N expert trajectories as CSV (episode,t,obs_*,act_*,reward) plus <out>.json");
+        "demos",
+        "Write N expert trajectories as CSV (episode,t,obs_*,act_*,reward) plus <out>.json");
     add_common(c, *o);
     c->add_option("--n", *n, "Trajectories")->required()->check(positive);
     c->add_option("--out,-o", *out_path, "CSV file")->required();
@@ -109,14 +115,22 @@ void add_walker_replay_commands(CLI::App& walker) {
     add_bc_options(c, *o);
     c->add_option("--n", o->study.n, "Expert trajectories N")->default_val(12)->check(positive);
     c->add_option("--n1", o->study.n1, "|D1| (default: table datasplit)")->check(positive);
-    c->add_option("--n-rep", o->study.n_rep, "BC rollouts N_rep")->default_val(100)->check(positive);
+    c->add_option("--n-rep", o->study.n_rep, "BC rollouts N_rep")
+        ->default_val(100)
+        ->check(positive);
     c->add_option("--k", o->study.k, "Ensemble size")->default_val(5)->check(positive);
-    c->add_option("--rule", o->rule, "Prefix rule of the estimate: product or average")->default_val("average");
-    c->add_option("--oracle", o->oracle, "Oracle of the written weighted sample")->default_val("max");
-    c->add_option("--truth-episodes", o->study.truth_episodes, "Expert episodes for the reference moments")
-        ->default_val(50)->check(positive);
-    c->add_flag("--calibrate", o->study.calibrate, "Calibrate (mu, beta) of RND/VAR/MAX against M_EXP");
-    c->add_option("--out-dir", o->out_dir, "Directory for replay.json and weighted_sample.csv")->required();
+    c->add_option("--rule", o->rule, "Prefix rule of the estimate: product or average")
+        ->default_val("average");
+    c->add_option("--oracle", o->oracle, "Oracle of the written weighted sample")
+        ->default_val("max");
+    c->add_option("--truth-episodes", o->study.truth_episodes,
+                  "Expert episodes for the reference moments")
+        ->default_val(50)
+        ->check(positive);
+    c->add_flag("--calibrate", o->study.calibrate,
+                "Calibrate (mu, beta) of RND/VAR/MAX against M_EXP");
+    c->add_option("--out-dir", o->out_dir, "Directory for replay.json and weighted_sample.csv")
+        ->required();
     c->callback([o] {
       ReplayStudyOptions options = o->study;
       options.bc = o->bc();
@@ -141,13 +155,19 @@ void add_walker_replay_commands(CLI::App& walker) {
       std::string out;
     };
     auto o = std::make_shared<Options>();
-    auto* c = walker.add_subcommand("bc-returns", "BC (member 0, trained on D1) return against N and variant");
+    auto* c = walker.add_subcommand("bc-returns",
+                                    "BC (member 0, trained on D1) return against N and variant");
     add_common(c, *o);
     add_bc_options(c, *o);
-    c->add_option("--ns", o->returns.ns, "Numbers of demonstrations")->delimiter(',')->check(positive);
+    c->add_option("--ns", o->returns.ns, "Numbers of demonstrations")
+        ->delimiter(',')
+        ->check(positive);
     c->add_option("--variants", o->returns.variants, "Variants")->delimiter(',');
-    c->add_option("--seeds", o->returns.seeds, "Seeds 0..S-1 (offset by --seed)")->default_val(5)->check(positive);
-    c->add_option("--episodes", o->returns.episodes, "Evaluation episodes per BC policy")->default_val(10)
+    c->add_option("--seeds", o->returns.seeds, "Seeds 0..S-1 (offset by --seed)")
+        ->default_val(5)
+        ->check(positive);
+    c->add_option("--episodes", o->returns.episodes, "Evaluation episodes per BC policy")
+        ->default_val(10)
         ->check(positive);
     c->add_option("--out,-o", o->out, "CSV")->required();
     c->callback([o] {
@@ -158,10 +178,12 @@ void add_walker_replay_commands(CLI::App& walker) {
       options.bc = o->bc();
       options.seed = o->seed;
       options.threads = o->threads;
-      std::string csv = "# " + o->to_json().dump() + "\nenv,variant,n,n1,seed,bc_return_mean,bc_return_std,bc_mean_length\n";
+      std::string csv = "# " + o->to_json().dump() +
+                        "\nenv,variant,n,n1,seed,bc_return_mean,bc_return_std,bc_mean_length\n";
       for (const BcReturnRow& r : run_bc_returns(options))
-        csv += fmt::format("{},{},{},{},{},{:.6g},{:.6g},{:.6g}\n", w::task_name(options.task), r.variant, r.n, r.n1,
-                           r.seed, r.stats.mean, r.stats.stddev, r.stats.mean_length);
+        csv += fmt::format("{},{},{},{},{},{:.6g},{:.6g},{:.6g}\n", w::task_name(options.task),
+                           r.variant, r.n, r.n1, r.seed, r.stats.mean, r.stats.stddev,
+                           r.stats.mean_length);
       write_walker_output(o->out, csv);
     });
   }
@@ -169,9 +191,12 @@ void add_walker_replay_commands(CLI::App& walker) {
   {
     auto o = std::make_shared<Common>();
     auto episodes = std::make_shared<int>(8);
-    auto* c = walker.add_subcommand("bench", "env.step vs raw mj_step x frame_skip; rollout throughput 1 vs N threads");
+    auto* c = walker.add_subcommand(
+        "bench", "env.step vs raw mj_step x frame_skip; rollout throughput 1 vs N threads");
     add_common(c, *o);
-    c->add_option("--episodes", *episodes, "Expert episodes per measurement")->default_val(8)->check(positive);
+    c->add_option("--episodes", *episodes, "Expert episodes per measurement")
+        ->default_val(8)
+        ->check(positive);
     c->callback([o, episodes] {
       const WalkerBench b = bench_walker(o->setup("standard"), *episodes, o->seed, o->threads);
       json out = o->to_json();

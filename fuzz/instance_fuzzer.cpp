@@ -20,8 +20,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       return 0;
     const auto mdp = ilgap::build_mdp(spec);
     // A valid instance must survive its own writer unchanged.
-    const auto again = ilgap::build_mdp(
-        ilgap::parse_instance_spec(ilgap::instance_to_json(mdp), "round-trip"));
+    const auto again =
+        ilgap::build_mdp(ilgap::parse_instance_spec(ilgap::instance_to_json(mdp), "round-trip"));
     if (ilgap::instance_to_json(again) != ilgap::instance_to_json(mdp)) __builtin_trap();
   } catch (const ilgap::InputError&) {
   }

@@ -3,10 +3,10 @@
 // baseline: warm vs cold TV-matching solves, CLP's algorithms on the scale
 // instance and the growth grid, exact occupancy evaluation against a memory
 // copy, and trajectory sampling. Run through benches/perf/run.sh.
-#include <optional>
-#include <string>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -148,19 +148,22 @@ void solve_cold_with(benchmark::State& state, const TabularMDP& mdp, LpAlgorithm
 
 // Arguments: algorithm, form, H, S, A.
 void BM_TvMatchingSolver(benchmark::State& state) {
-  const TabularMDP mdp = random_mdp(static_cast<int>(state.range(2)),
-                                    static_cast<int>(state.range(3)),
-                                    static_cast<int>(state.range(4)));
+  const TabularMDP mdp =
+      random_mdp(static_cast<int>(state.range(2)), static_cast<int>(state.range(3)),
+                 static_cast<int>(state.range(4)));
   solve_cold_with(state, mdp, static_cast<LpAlgorithm>(state.range(0)),
                   static_cast<TvMatchingForm>(state.range(1)));
 }
 void solver_arguments(benchmark::internal::Benchmark* b) {
   for (const auto form : {TvMatchingForm::cover_rows, TvMatchingForm::capped_split})
-    for (const auto algorithm : {LpAlgorithm::automatic, LpAlgorithm::dual, LpAlgorithm::primal,
-                                 LpAlgorithm::barrier})
+    for (const auto algorithm :
+         {LpAlgorithm::automatic, LpAlgorithm::dual, LpAlgorithm::primal, LpAlgorithm::barrier})
       b->Args({static_cast<long>(algorithm), static_cast<long>(form), 50, 50, 4});
 }
-BENCHMARK(BM_TvMatchingSolver)->Apply(solver_arguments)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_TvMatchingSolver)
+    ->Apply(solver_arguments)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 // The scale instance, H = 1000, S = 100, A = 4, on the capped split (the cover
 // rows' simplex does not finish in minutes). Argument: algorithm.
@@ -170,20 +173,28 @@ void BM_TvMatchingScale(benchmark::State& state) {
                   TvMatchingForm::capped_split);
 }
 BENCHMARK(BM_TvMatchingScale)
-    ->Arg(static_cast<long>(LpAlgorithm::barrier))->Arg(static_cast<long>(LpAlgorithm::dual))
+    ->Arg(static_cast<long>(LpAlgorithm::barrier))
+    ->Arg(static_cast<long>(LpAlgorithm::dual))
     ->Arg(static_cast<long>(LpAlgorithm::primal))
-    ->Unit(benchmark::kMillisecond)->Iterations(1);
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 // Growth in H (S = 50) and in S (H = 200): capped split, barrier.
 void BM_TvMatchingGrowth(benchmark::State& state) {
-  const TabularMDP mdp = random_mdp(static_cast<int>(state.range(0)),
-                                    static_cast<int>(state.range(1)), 4);
+  const TabularMDP mdp =
+      random_mdp(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), 4);
   solve_cold_with(state, mdp, LpAlgorithm::barrier, TvMatchingForm::capped_split);
 }
 BENCHMARK(BM_TvMatchingGrowth)
-    ->Args({100, 50})->Args({200, 50})->Args({400, 50})->Args({800, 50})
-    ->Args({200, 25})->Args({200, 100})->Args({200, 200})
-    ->Unit(benchmark::kMillisecond)->Iterations(1);
+    ->Args({100, 50})
+    ->Args({200, 50})
+    ->Args({400, 50})
+    ->Args({800, 50})
+    ->Args({200, 25})
+    ->Args({200, 100})
+    ->Args({200, 200})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 // ---- target 5: the floor. Exact occupancy evaluation streams every P_t once;
 // the bytes it must touch are the kernels (CSR), the policy and the output.
@@ -200,9 +211,9 @@ struct FloorCase {
       : mdp(random_mdp(100, states, 4, 20)), policy(uniform_policy(mdp)) {
     double kernel_bytes = 0.0;
     for (int t = 0; t + 1 < mdp.horizon(); ++t)
-      kernel_bytes += static_cast<double>(mdp.transitions(t).nonzeros() * sizeof(Successor) +
-                                          (static_cast<std::size_t>(mdp.states() * mdp.actions()) + 1) *
-                                              sizeof(std::size_t));
+      kernel_bytes += static_cast<double>(
+          mdp.transitions(t).nonzeros() * sizeof(Successor) +
+          (static_cast<std::size_t>(mdp.states() * mdp.actions()) + 1) * sizeof(std::size_t));
     bytes = kernel_bytes + 2.0 * step_matrices_bytes(mdp.horizon(), mdp.states(), mdp.actions());
   }
 };
@@ -253,8 +264,7 @@ void BM_SampleDataset(benchmark::State& state) {
   InstanceParameters p;
   p.horizon = 32;
   p.n = 6400;
-  const TabularMDP mdp =
-      state.range(0) == 0 ? build_mdp(mm_lower_bound(p)) : floor_case(0).mdp;
+  const TabularMDP mdp = state.range(0) == 0 ? build_mdp(mm_lower_bound(p)) : floor_case(0).mdp;
   const int n = static_cast<int>(state.range(1));
   Rng rng(8);
   for (auto _ : state) {
@@ -265,7 +275,11 @@ void BM_SampleDataset(benchmark::State& state) {
       static_cast<double>(n) * mdp.horizon() * static_cast<double>(state.iterations()),
       benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_SampleDataset)->Args({0, 6400})->Args({1, 1000})->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_SampleDataset)
+    ->Args({0, 6400})
+    ->Args({1, 1000})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0);
 
 }  // namespace
 }  // namespace ilgap

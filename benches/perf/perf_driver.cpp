@@ -17,8 +17,8 @@
 #include <ctime>
 #include <iostream>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "ilgap/dataset.hpp"
@@ -39,8 +39,8 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }
 
 LpAlgorithm parse_lp_algorithm(const std::string& name) {
-  for (const auto a : {LpAlgorithm::automatic, LpAlgorithm::dual, LpAlgorithm::primal,
-                       LpAlgorithm::barrier})
+  for (const auto a :
+       {LpAlgorithm::automatic, LpAlgorithm::dual, LpAlgorithm::primal, LpAlgorithm::barrier})
     if (to_string(a) == name) return a;
   throw InputError(fmt::format("unknown LP algorithm '{}'", name));
 }
@@ -65,8 +65,10 @@ TvMatchingSolution solve_cold(const TabularMDP& mdp, const Occupancy& target,
   if (choice.algorithm == "staircase-ipm") {
     const StaircaseIpmSolution ipm = solve_tv_matching_staircase(
         mdp, target, fallback, {.correctors = choice.correctors, .kernels = choice.kernels});
-    extra = {{"lower_bound", ipm.lower_bound}, {"relative_gap", ipm.relative_gap},
-             {"regularised_blocks", ipm.regularised_blocks}, {"kernels", ipm.kernels}};
+    extra = {{"lower_bound", ipm.lower_bound},
+             {"relative_gap", ipm.relative_gap},
+             {"regularised_blocks", ipm.regularised_blocks},
+             {"kernels", ipm.kernels}};
     return ipm.solution;
   }
   TvMatchingLp model(mdp, parse_lp_algorithm(choice.algorithm), parse_form(choice.form));
@@ -76,7 +78,9 @@ TvMatchingSolution solve_cold(const TabularMDP& mdp, const Occupancy& target,
 nlohmann::json history_json(const NoRegretSolution& s) {
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& p : s.history)
-    rows.push_back({{"iteration", p.iteration}, {"upper", p.upper}, {"lower", p.lower},
+    rows.push_back({{"iteration", p.iteration},
+                    {"upper", p.upper},
+                    {"lower", p.lower},
                     {"seconds", p.seconds}});
   return rows;
 }
@@ -126,8 +130,12 @@ nlohmann::json growth(const std::vector<std::pair<int, int>>& points, int action
       const auto s = solve_cold(mdp, target, fallback, choice, row);
       const double cpu = cpu_seconds() - start;
       cell.values.push_back(cpu);
-      row.update({{"H", horizon}, {"S", states}, {"A", actions}, {"repeat", k},
-                  {"cpu_seconds", cpu}, {"lp_seconds", s.lp_seconds},
+      row.update({{"H", horizon},
+                  {"S", states},
+                  {"A", actions},
+                  {"repeat", k},
+                  {"cpu_seconds", cpu},
+                  {"lp_seconds", s.lp_seconds},
                   {"lp_iterations", s.lp_iterations},
                   {"certificate_residual", s.certificate_residual}});
       rows.push_back(std::move(row));
@@ -215,8 +223,8 @@ int main(int argc, char** argv) {
       std::vector<std::pair<int, int>> points;
       for (const int h : horizons) points.emplace_back(h, fixed_states);
       for (const int s : state_counts)
-        if (s != fixed_states || std::find(horizons.begin(), horizons.end(), fixed_horizon) ==
-                                     horizons.end())
+        if (s != fixed_states ||
+            std::find(horizons.begin(), horizons.end(), fixed_horizon) == horizons.end())
           points.emplace_back(fixed_horizon, s);
       out = growth(points, actions, n, repeats, choice);
     } else if (lp->parsed()) {
@@ -230,13 +238,18 @@ int main(int argc, char** argv) {
       const double solve_cpu_start = cpu_seconds();
       nlohmann::json extra = nlohmann::json::object();
       const TvMatchingSolution s = solve_cold(mdp, target, fallback, choice, extra);
-      out = {{"H", mdp.horizon()},           {"S", mdp.states()},
-             {"A", mdp.actions()},           {"algorithm", choice.algorithm},
+      out = {{"H", mdp.horizon()},
+             {"S", mdp.states()},
+             {"A", mdp.actions()},
+             {"algorithm", choice.algorithm},
              {"form", choice.form},
-             {"read_seconds", read_seconds}, {"solve_seconds", seconds_since(solve_start)},
+             {"read_seconds", read_seconds},
+             {"solve_seconds", seconds_since(solve_start)},
              {"solve_cpu_seconds", cpu_seconds() - solve_cpu_start},
-             {"lp_seconds", s.lp_seconds},   {"lp_iterations", s.lp_iterations},
-             {"objective", s.objective},     {"lp_objective", s.lp_objective},
+             {"lp_seconds", s.lp_seconds},
+             {"lp_iterations", s.lp_iterations},
+             {"objective", s.objective},
+             {"lp_objective", s.lp_objective},
              {"certificate_residual", s.certificate_residual}};
       out.update(extra);
     } else {
@@ -246,9 +259,9 @@ int main(int argc, char** argv) {
       p.states = states;
       p.actions = actions;
       p.seed = 8;
-      const TabularMDP mdp = nr->parsed() ? build_mdp(random_instance(p, successors))
-                                          : stationary_random(horizon, states, actions,
-                                                              successors, 8);
+      const TabularMDP mdp = nr->parsed()
+                                 ? build_mdp(random_instance(p, successors))
+                                 : stationary_random(horizon, states, actions, successors, 8);
       Rng rng(trial_seed(8, mdp.name(), n, horizon, 0));
       const Dataset d = sample_dataset(mdp, n, rng);
       const Occupancy target = empirical_occupancy(mdp, d);

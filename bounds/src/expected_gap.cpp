@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-#include <boost/math/distributions/binomial.hpp>
 #include <fmt/format.h>
+#include <boost/math/distributions/binomial.hpp>
 
 #include "ilgap/errors.hpp"
 #include "ilgap/theory.hpp"
@@ -54,8 +54,8 @@ ExpectedGap mm_on_mm_lower_bound(const ExpectedGapQuery& q) {
 ExpectedGap bc_on_mm_lower_bound(const ExpectedGapQuery& q) {
   require_at_least(q, "horizon", q.horizon, 1);
   const double p = 1.0 / std::sqrt(static_cast<double>(q.n));
-  const double gap =
-      0.5 * (q.horizon - 1) * p * fallback_deviation(q.options.fallback) * power_of_complement(p, q.n);
+  const double gap = 0.5 * (q.horizon - 1) * p * fallback_deviation(q.options.fallback) *
+                     power_of_complement(p, q.n);
   return {gap, gap, true, 0.0,
           "X = #{i : s_0^i = 1} ~ Bin(N, 1/sqrt(N)); gap = (H-1)/sqrt(N) w/2 1{X = 0}"};
 }

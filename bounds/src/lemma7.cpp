@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include <boost/math/distributions/binomial.hpp>
 #include <fmt/format.h>
+#include <boost/math/distributions/binomial.hpp>
 
 #include "ilgap/errors.hpp"
 #include "ilgap/theory.hpp"
@@ -17,8 +17,8 @@ namespace {
 
 void require_multiplier(double delta_multiplier) {
   if (!(delta_multiplier >= 0.0) || !std::isfinite(delta_multiplier))
-    throw InputError(fmt::format("Lemma 7: delta multiplier c = {} must be finite and >= 0",
-                                 delta_multiplier));
+    throw InputError(
+        fmt::format("Lemma 7: delta multiplier c = {} must be finite and >= 0", delta_multiplier));
 }
 
 // E2: X ≤ √N ⇔ X² ≤ N, in integers.
@@ -61,7 +61,8 @@ double binomial_interval(int n, double q, int lo, int hi) {
     const double below_lo = lo > 0 ? boost::math::cdf(binomial, lo - 1) : 0.0;
     return below_hi - below_lo;
   }
-  const double above_lo = lo > 0 ? boost::math::cdf(boost::math::complement(binomial, lo - 1)) : 1.0;
+  const double above_lo =
+      lo > 0 ? boost::math::cdf(boost::math::complement(binomial, lo - 1)) : 1.0;
   const double above_hi = boost::math::cdf(boost::math::complement(binomial, hi));
   return above_lo - above_hi;
 }
@@ -134,8 +135,7 @@ Lemma7Estimate lemma7_monte_carlo(const TabularMDP& mdp, int n, int datasets, Rn
     const double p = static_cast<double>(count) / datasets;
     return EventFrequency{p, std::sqrt(p * (1.0 - p) / datasets)};
   };
-  return {datasets, frequency(e1), frequency(e2), frequency(e3), frequency(e23),
-          frequency(e123)};
+  return {datasets, frequency(e1), frequency(e2), frequency(e3), frequency(e23), frequency(e123)};
 }
 
 }  // namespace ilgap

@@ -5,8 +5,8 @@
 #include <numeric>
 #include <stdexcept>
 
-#include <boost/math/special_functions/beta.hpp>
 #include <fmt/format.h>
+#include <boost/math/special_functions/beta.hpp>
 
 namespace ilgap {
 namespace {
@@ -36,7 +36,9 @@ double sphere_margin_cdf(int dimension, double eta) {
   return boost::math::ibeta(0.5, 0.5 * (dimension - 1), eta * eta);
 }
 
-double weak_margin_lemma_mu(int dimension, double c_max) { return 2.0 * c_max * std::sqrt(dimension); }
+double weak_margin_lemma_mu(int dimension, double c_max) {
+  return 2.0 * c_max * std::sqrt(dimension);
+}
 
 double measured_weak_margin(const std::vector<double>& margins, const std::vector<double>& weights,
                             double eta_min) {

@@ -13,9 +13,9 @@ namespace {
 
 void require_shapes(const TabularMDP& mdp, const Membership& membership) {
   if (membership.horizon() != mdp.horizon() || membership.states() != mdp.states())
-    throw InputError(fmt::format(
-        "membership oracle is {} steps x {} states, the MDP {} steps x {} states",
-        membership.horizon(), membership.states(), mdp.horizon(), mdp.states()));
+    throw InputError(
+        fmt::format("membership oracle is {} steps x {} states, the MDP {} steps x {} states",
+                    membership.horizon(), membership.states(), mdp.horizon(), mdp.states()));
 }
 
 void require_shapes(const TabularMDP& mdp, const Policy& policy) {

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <string_view>
 
-#include <Eigen/Dense>
 #include <fmt/format.h>
+#include <Eigen/Dense>
 
 #include "ilgap/errors.hpp"
 

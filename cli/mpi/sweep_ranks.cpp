@@ -42,7 +42,8 @@ Outcome guarded(const Action& action) {
 // The outcomes of every rank, on rank 0.
 std::vector<Outcome> gather(const Outcome& mine, int rank, int size) {
   int severity = mine.severity, length = static_cast<int>(mine.message.size());
-  std::vector<int> severities(static_cast<std::size_t>(size)), lengths(static_cast<std::size_t>(size));
+  std::vector<int> severities(static_cast<std::size_t>(size)),
+      lengths(static_cast<std::size_t>(size));
   MPI_Gather(&severity, 1, MPI_INT, severities.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
   MPI_Gather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
   std::vector<int> offsets(static_cast<std::size_t>(size), 0);
@@ -91,12 +92,14 @@ std::optional<RanksReport> run_sweep_on_ranks(const SweepConfig& config, SweepRu
   if (!threads_given) options.threads = threads_per_rank();
   const fs::path out = options.out;
   std::vector<fs::path> shard_dirs;
-  for (int r = 0; r < size; ++r) shard_dirs.push_back(out / "shards" / shard_directory_name({r, size}));
+  for (int r = 0; r < size; ++r)
+    shard_dirs.push_back(out / "shards" / shard_directory_name({r, size}));
 
   const Outcome mine = guarded([&] {
     if (fs::exists(out / "trials.csv") && !options.resume)
-      throw InputError(fmt::format("{}: exists; pass --resume to continue it, or choose another --out",
-                                   (out / "trials.csv").string()));
+      throw InputError(
+          fmt::format("{}: exists; pass --resume to continue it, or choose another --out",
+                      (out / "trials.csv").string()));
     options.shard = Shard{rank, size};
     options.out = shard_dirs[static_cast<std::size_t>(rank)];
     options.progress = options.progress && rank == 0;

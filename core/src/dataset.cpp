@@ -89,8 +89,8 @@ Dataset sample_rollouts(const TabularMDP& mdp, const Policy& policy, int n, Rng&
       const auto row = policy.at(t).row(s);
       // A deterministic row needs no draw, so expert data uses one draw per step.
       Eigen::Index a = 0;
-      const int action = row.maxCoeff(&a) == 1.0 ? static_cast<int>(a)
-                                                 : draw_index(row, uniform01(rng));
+      const int action =
+          row.maxCoeff(&a) == 1.0 ? static_cast<int>(a) : draw_index(row, uniform01(rng));
       states.push_back(s);
       actions.push_back(action);
       if (t + 1 < H) s = draw_successor(mdp.transitions(t).successors(s, action), uniform01(rng));

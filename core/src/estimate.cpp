@@ -18,9 +18,12 @@ Occupancy sum(Occupancy a, const Occupancy& b) {
 
 std::string to_string(Algorithm algorithm) {
   switch (algorithm) {
-    case Algorithm::bc: return "bc";
-    case Algorithm::mm: return "mm";
-    case Algorithm::re: return "re";
+    case Algorithm::bc:
+      return "bc";
+    case Algorithm::mm:
+      return "mm";
+    case Algorithm::re:
+      return "re";
   }
   return "?";
 }

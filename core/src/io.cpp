@@ -193,8 +193,7 @@ std::array<int, 4> to_cells(const CsvLine& line) {
 
 using RowTable = std::map<std::pair<int, int>, DatasetRow>;  // (trajectory, t) -> row
 
-RowTable read_rows(const std::vector<CsvRecord>& records, int horizon,
-                   const std::string& source) {
+RowTable read_rows(const std::vector<CsvRecord>& records, int horizon, const std::string& source) {
   RowTable rows;
   for (const CsvRecord& record : records) {
     const CsvLine line{source, record.line, record.fields};
@@ -248,8 +247,8 @@ auto prefixed(const std::string& source, Validate validate) {
 
 [[noreturn]] void fail_writing(const std::filesystem::path& path, std::string_view problem,
                                int error) {
-  throw IoError(fmt::format("{}: cannot write: {}: {}", path.string(), problem,
-                            std::strerror(error)));
+  throw IoError(
+      fmt::format("{}: cannot write: {}: {}", path.string(), problem, std::strerror(error)));
 }
 
 // A new file beside `path`, created exclusively (O_EXCL, as mkstemp does), so
@@ -278,7 +277,8 @@ void sync_directory_of(const std::filesystem::path& path) {
   const auto parent = path.parent_path();
   const std::filesystem::path dir = parent.empty() ? "." : parent;
   const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) fail_writing(path, "cannot open its directory " + dir.string() + " to sync it", errno);
+  if (fd < 0)
+    fail_writing(path, "cannot open its directory " + dir.string() + " to sync it", errno);
   const int synced = ::fsync(fd);
   const int error = errno;
   ::close(fd);
@@ -304,9 +304,10 @@ std::string number_overflow_message(const std::string& text, const std::string& 
       ++line;
       column = 0;
     }
-  return fmt::format("{}: invalid JSON: number {} at line {}, column {} does not fit in a double "
-                     "(JSON has no NaN or infinity; every value must be finite)",
-                     source, number, line, column);
+  return fmt::format(
+      "{}: invalid JSON: number {} at line {}, column {} does not fit in a double "
+      "(JSON has no NaN or infinity; every value must be finite)",
+      source, number, line, column);
 }
 
 // "line L, column C" of the byte at `offset`, for messages.
@@ -327,9 +328,12 @@ void check_json_nesting(std::string_view text, const std::string& source) {
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (in_string) {
-      if (escaped) escaped = false;
-      else if (c == '\\') escaped = true;
-      else if (c == '"') in_string = false;
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        in_string = false;
     } else if (c == '"') {
       in_string = true;
     } else if (c == '[' || c == '{') {
@@ -368,18 +372,20 @@ OutputTarget output_target(const std::filesystem::path& path) {
     std::error_code error;
     target = std::filesystem::canonical(path, error);
     if (error || ::stat(target.c_str(), &status) != 0)
-      throw InputError(fmt::format("{}: is a symbolic link to a missing file; ilgap writes through "
-                                   "a link only to an existing file",
-                                   path.string()));
+      throw InputError(
+          fmt::format("{}: is a symbolic link to a missing file; ilgap writes through "
+                      "a link only to an existing file",
+                      path.string()));
   }
   if (!S_ISREG(status.st_mode))
     throw InputError(fmt::format("{}: is {}; ilgap writes only regular files", path.string(),
                                  file_kind(status.st_mode)));
   // Root may write anything: the mode says what the owner meant.
   if ((status.st_mode & 0222) == 0 || ::access(target.c_str(), W_OK) != 0)
-    throw IoError(fmt::format("{}: cannot write: the file is read-only (mode {:04o}); ilgap does "
-                              "not replace it",
-                              path.string(), status.st_mode & 07777));
+    throw IoError(
+        fmt::format("{}: cannot write: the file is read-only (mode {:04o}); ilgap does "
+                    "not replace it",
+                    path.string(), status.st_mode & 07777));
   return {target, status};
 }
 
@@ -498,8 +504,8 @@ std::string read_text_file(const std::filesystem::path& path, std::uint64_t max_
     throw InputError(fmt::format("{}: cannot read: is {}, not a regular file or a pipe",
                                  path.string(), file_kind(status.st_mode)));
   const auto too_large = [&] {
-    return InputError(fmt::format("{}: more than {} bytes, the limit for this input",
-                                  path.string(), max_bytes));
+    return InputError(
+        fmt::format("{}: more than {} bytes, the limit for this input", path.string(), max_bytes));
   };
   if (S_ISREG(status.st_mode) && static_cast<std::uint64_t>(status.st_size) > max_bytes)
     throw too_large();
@@ -530,7 +536,8 @@ std::string read_text_file(const std::filesystem::path& path, std::uint64_t max_
 
 void require_distinct_output(const std::filesystem::path& output,
                              const std::filesystem::path& input) {
-  struct stat out {}, in {};
+  struct stat out {
+  }, in{};
   if (::stat(output.c_str(), &out) == 0 && ::stat(input.c_str(), &in) == 0 &&
       out.st_dev == in.st_dev && out.st_ino == in.st_ino)
     throw InputError(fmt::format("{}: is the input {} itself; writing it would destroy the input",
@@ -565,7 +572,8 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
     // Only root may give a file away; anyone else owns what they write.
     [[maybe_unused]] const int owned =
         ::fchown(temporary.fd, target.existing->st_uid, target.existing->st_gid);
-    if (::fchmod(temporary.fd, target.existing->st_mode & 07777) != 0) fail_open("setting the mode of");
+    if (::fchmod(temporary.fd, target.existing->st_mode & 07777) != 0)
+      fail_open("setting the mode of");
   }
   // The data reach the disk before the name does, so a crash leaves the old
   // file or the new one, never an empty new one.

@@ -84,8 +84,8 @@ const nlohmann::json& json_required(const nlohmann::json& object, std::string_vi
   return *it;
 }
 
-void json_reject_unknown(const nlohmann::json& object, std::initializer_list<std::string_view> known,
-                         const JsonLocation& where) {
+void json_reject_unknown(const nlohmann::json& object,
+                         std::initializer_list<std::string_view> known, const JsonLocation& where) {
   for (const auto& item : object.items())
     if (std::find(known.begin(), known.end(), item.key()) == known.end()) {
       std::string list;

@@ -16,7 +16,7 @@ LinearClassifier max_margin_classifier(const LinearMDP& mdp,
     throw InputError(fmt::format("linear BC on {}: no labelled states to fit", mdp.name()));
   const int d = mdp.dimension(), A = mdp.actions();
   LinearProgram lp;
-  for (int j = 0; j < d; ++j) lp.add_column(-1.0, 1.0, 0.0);  // θ_j, ‖θ‖∞ ≤ 1
+  for (int j = 0; j < d; ++j) lp.add_column(-1.0, 1.0, 0.0);     // θ_j, ‖θ‖∞ ≤ 1
   const int gamma = lp.add_column(-kInfinity, kInfinity, -1.0);  // maximise γ
 
   std::vector<int> columns(static_cast<std::size_t>(d) + 1);
@@ -28,8 +28,7 @@ LinearClassifier max_margin_classifier(const LinearMDP& mdp,
     for (int other = 0; other < A; ++other) {
       if (other == e.action) continue;
       differences.push_back(chosen - mdp.feature(e.t, e.state, other));
-      for (int j = 0; j < d; ++j)
-        coefficients[static_cast<std::size_t>(j)] = differences.back()(j);
+      for (int j = 0; j < d; ++j) coefficients[static_cast<std::size_t>(j)] = differences.back()(j);
       coefficients[static_cast<std::size_t>(d)] = -1.0;
       lp.add_row(columns, coefficients, 0.0, kInfinity);  // ⟨θ, Δ⟩ − γ ≥ 0
     }
@@ -45,9 +44,10 @@ LinearClassifier max_margin_classifier(const LinearMDP& mdp,
   double worst = kInfinity;
   for (const auto& delta : differences) worst = std::min(worst, delta.dot(theta));
   if (!(worst >= margin - 1e-9))
-    throw SolverError(fmt::format("max-margin LP on {}: certificate failed, the smallest "
-                                  "margin {:.17g} is below the LP's γ = {:.17g}",
-                                  mdp.name(), worst, margin));
+    throw SolverError(
+        fmt::format("max-margin LP on {}: certificate failed, the smallest "
+                    "margin {:.17g} is below the LP's γ = {:.17g}",
+                    mdp.name(), worst, margin));
   LinearClassifier classifier;
   classifier.margin = margin;
   classifier.examples = static_cast<int>(examples.size());
@@ -70,8 +70,7 @@ std::optional<BcLearner> bc_learner_named(const std::string& name) {
   return std::nullopt;
 }
 
-LinearBc linear_behavioural_cloning(const LinearMDP& mdp, const Dataset& data,
-                                    BcLearner learner) {
+LinearBc linear_behavioural_cloning(const LinearMDP& mdp, const Dataset& data, BcLearner learner) {
   const int H = mdp.horizon();
   std::vector<std::vector<LabelledState>> steps(mdp.shared_expert() ? 1 : H);
   for (int i = 0; i < data.size(); ++i)
@@ -124,7 +123,9 @@ std::vector<double> oracle_epsilons(const LinearMDP& mdp, const LinearBc& bc,
       case EpsilonRule::exact:
         epsilons.push_back(parameter_error(c.theta, mdp.expert_parameter(t)).distance);
         break;
-      case EpsilonRule::fixed: epsilons.push_back(options.value); break;
+      case EpsilonRule::fixed:
+        epsilons.push_back(options.value);
+        break;
       case EpsilonRule::bound: {
         // Failure probability δ/H per classifier (the union bound of eq. class-f).
         const double n = c.examples;

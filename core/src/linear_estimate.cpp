@@ -71,10 +71,10 @@ LinearOutcome run_linear_estimators(const LinearMDP& mdp, const Occupancy& exper
       if (m.at(t, s) > 0.0 && out.bc_d1.policy(t, s, mdp.expert_action(t, s)) < 1.0)
         out.re_agreement_violations += expert_mass;
     }
-  const Dataset second = options.second_term == SecondTerm::all ? data : data.slice(n1, data.size());
-  const Occupancy target =
-      sum(linear_replay_term(mdp, out.bc_d1.policy, m),
-          empirical_residual_term(mdp.states(), mdp.actions(), m, second));
+  const Dataset second =
+      options.second_term == SecondTerm::all ? data : data.slice(n1, data.size());
+  const Occupancy target = sum(linear_replay_term(mdp, out.bc_d1.policy, m),
+                               empirical_residual_term(mdp.states(), mdp.actions(), m, second));
   const Eigen::MatrixXd re_moments = reward_feature_moments(mdp, target);
   out.re_estimation_error = linear_ipm(expert_moments, re_moments);
   out.re_estimation_error_l2 = linear_ipm_l2(expert_moments, re_moments);

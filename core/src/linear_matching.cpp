@@ -89,9 +89,10 @@ LinearMatchingSolution LinearMatchingLp::certify(const LpSolution& lp,
                                                  const Policy& fallback) const {
   const auto& mdp = *mdp_;
   if (lp.status != LpStatus::optimal)
-    throw SolverError(fmt::format("linear moment-matching LP on {}: solver status is not "
-                                  "optimal ({})",
-                                  mdp.name(), static_cast<int>(lp.status)));
+    throw SolverError(
+        fmt::format("linear moment-matching LP on {}: solver status is not "
+                    "optimal ({})",
+                    mdp.name(), static_cast<int>(lp.status)));
   const int H = mdp.horizon(), S = mdp.good_states(), A = mdp.actions();
   LinearMatchingSolution solution;
   solution.lp_objective = lp.objective;
@@ -120,10 +121,10 @@ LinearMatchingSolution LinearMatchingLp::solve(const Eigen::MatrixXd& target_mom
   const auto& mdp = *mdp_;
   const int H = mdp.horizon(), rows = mdp.dimension() + 1;
   if (target_moments.rows() != rows || target_moments.cols() != H)
-    throw InputError(fmt::format("linear moment matching on {}: target moments are {} x {}, "
-                                 "expected {} x {}",
-                                 mdp.name(), target_moments.rows(), target_moments.cols(), rows,
-                                 H));
+    throw InputError(
+        fmt::format("linear moment matching on {}: target moments are {} x {}, "
+                    "expected {} x {}",
+                    mdp.name(), target_moments.rows(), target_moments.cols(), rows, H));
   for (int t = 0; t < H; ++t)
     for (int j = 0; j < rows; ++j)
       lp_.set_row_bounds(first_moment_row_ + t * rows + j, target_moments(j, t),

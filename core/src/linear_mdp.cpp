@@ -18,9 +18,9 @@ namespace {
 template <class T>
 void check_steps(const LinearSpec& spec, const std::vector<T>& tables, const char* field) {
   if (tables.size() != 1 && tables.size() != static_cast<std::size_t>(spec.horizon))
-    reject(spec, field,
-           fmt::format("holds {} entries, expected 1 or horizon = {}", tables.size(),
-                       spec.horizon));
+    reject(
+        spec, field,
+        fmt::format("holds {} entries, expected 1 or horizon = {}", tables.size(), spec.horizon));
 }
 
 }  // namespace
@@ -36,12 +36,12 @@ LinearMDP build_linear_mdp(LinearSpec spec) {
   if (A < 2) reject(spec, "actions", fmt::format("{} is not at least 2", A));
   if (d < 1) reject(spec, "dimension", fmt::format("{} is not at least 1", d));
   if (spec.initial.size() != S)
-    reject(spec, "initial", fmt::format("has {} entries, expected states = {}",
-                                        spec.initial.size(), S));
+    reject(spec, "initial",
+           fmt::format("has {} entries, expected states = {}", spec.initial.size(), S));
   for (int s = 0; s < S; ++s)
     if (!(spec.initial(s) >= 0.0))
-      reject(spec, fmt::format("initial[{}]", s), fmt::format("{} is not a probability",
-                                                               spec.initial(s)));
+      reject(spec, fmt::format("initial[{}]", s),
+             fmt::format("{} is not a probability", spec.initial(s)));
   if (std::abs(spec.initial.sum() - 1.0) > 1e-9)
     reject(spec, "initial", fmt::format("sums to {:.17g}, not 1", spec.initial.sum()));
   if (!(spec.expert_failure >= 0.0 && spec.expert_failure < 1.0))
@@ -57,8 +57,8 @@ LinearMDP build_linear_mdp(LinearSpec spec) {
     const auto& phi = spec.features[k];
     if (phi.rows() != static_cast<Eigen::Index>(S) * A || phi.cols() != d)
       reject(spec, fmt::format("features[{}]", k),
-             fmt::format("is {} x {}, expected (states·actions) x dimension = {} x {}",
-                         phi.rows(), phi.cols(), S * A, d));
+             fmt::format("is {} x {}, expected (states·actions) x dimension = {} x {}", phi.rows(),
+                         phi.cols(), S * A, d));
     for (Eigen::Index row = 0; row < phi.rows(); ++row) {
       const double norm = phi.row(row).norm();
       if (!std::isfinite(norm) || norm > 1.0 + 1e-12)
@@ -92,8 +92,7 @@ LinearMDP build_linear_mdp(LinearSpec spec) {
   for (int t = 0; t < expert_steps; ++t) {
     auto& row = mdp.experts_.emplace_back(static_cast<std::size_t>(total), 0);
     for (int state = 0; state < S; ++state)
-      row[static_cast<std::size_t>(state)] =
-          linear_argmax(mdp, t, state, mdp.expert_parameter(t));
+      row[static_cast<std::size_t>(state)] = linear_argmax(mdp, t, state, mdp.expert_parameter(t));
   }
   // r_t(s,a) = ⟨ω*_t, (φ_t(s,a), 1)⟩ at good states, 0 at b.
   const bool shared_reward = s.reward_weights.size() == 1 && s.features.size() == 1;
@@ -181,8 +180,7 @@ Occupancy weighted_forward(const LinearMDP& mdp, const Policy& policy, Weight we
     // policy that never fails puts exactly 0 at b when q = 0.
     double expert = 0.0, failed = term.at(t).row(mdp.bad_state()).sum();
     for (int s = 0; s < S; ++s)
-      for (int a = 0; a < A; ++a)
-        (a == mdp.expert_action(t, s) ? expert : failed) += term(t, s, a);
+      for (int a = 0; a < A; ++a) (a == mdp.expert_action(t, s) ? expert : failed) += term(t, s, a);
     const double q = mdp.expert_failure();
     carried = mdp.initial() * (expert * (1.0 - q));
     carried(mdp.bad_state()) = failed + expert * q;
@@ -215,7 +213,8 @@ Eigen::MatrixXd reward_feature_moments(const LinearMDP& mdp, const Occupancy& d)
       for (int a = 0; a < A; ++a) {
         const double mass = d(t, s, a);
         if (mass == 0.0) continue;
-        moments.col(t).head(dim) += mass * phi.row(static_cast<Eigen::Index>(s) * A + a).transpose();
+        moments.col(t).head(dim) +=
+            mass * phi.row(static_cast<Eigen::Index>(s) * A + a).transpose();
         moments(dim, t) += mass;
       }
   }
@@ -234,8 +233,8 @@ namespace {
 
 int draw_from(const std::vector<double>& cumulative, double u) {
   const auto it = std::upper_bound(cumulative.begin(), cumulative.end(), u);
-  return static_cast<int>(std::min<std::ptrdiff_t>(it - cumulative.begin(),
-                                                   static_cast<std::ptrdiff_t>(cumulative.size()) - 1));
+  return static_cast<int>(std::min<std::ptrdiff_t>(
+      it - cumulative.begin(), static_cast<std::ptrdiff_t>(cumulative.size()) - 1));
 }
 
 }  // namespace
@@ -269,9 +268,10 @@ InstanceSpec linear_to_tabular(const LinearMDP& mdp) {
   const int kernels = H <= 1 ? 0 : (per_step ? H - 1 : 1);
   const double entries = static_cast<double>(kernels) * S * A * S;
   if (entries > 1e7)
-    throw InputError(fmt::format("linear instance {}: {:.3g} transition entries are too many "
-                                 "for a tabular instance (at most 1e7)",
-                                 mdp.name(), entries));
+    throw InputError(
+        fmt::format("linear instance {}: {:.3g} transition entries are too many "
+                    "for a tabular instance (at most 1e7)",
+                    mdp.name(), entries));
   InstanceSpec spec;
   spec.name = mdp.name();
   spec.horizon = H;
@@ -288,7 +288,8 @@ InstanceSpec linear_to_tabular(const LinearMDP& mdp) {
         }
         const double survive = 1.0 - mdp.expert_failure();
         for (int next = 0; next < S; ++next)
-          if (const double p = mdp.initial()(next); p > 0.0) list.push_back({s, a, next, p * survive});
+          if (const double p = mdp.initial()(next); p > 0.0)
+            list.push_back({s, a, next, p * survive});
         if (mdp.expert_failure() > 0.0)
           list.push_back({s, a, mdp.bad_state(), mdp.expert_failure()});
       }

@@ -41,10 +41,17 @@ struct LinearProgram::Backend {
     // signal: an interrupted run would record a cut-short solve as a result.
     options.setSpecialOption(2, 1);
     switch (algorithm) {
-      case LpAlgorithm::dual: options.setSolveType(ClpSolve::useDual); break;
-      case LpAlgorithm::primal: options.setSolveType(ClpSolve::usePrimal); break;
-      case LpAlgorithm::barrier: options.setSolveType(ClpSolve::useBarrier); break;
-      case LpAlgorithm::automatic: break;
+      case LpAlgorithm::dual:
+        options.setSolveType(ClpSolve::useDual);
+        break;
+      case LpAlgorithm::primal:
+        options.setSolveType(ClpSolve::usePrimal);
+        break;
+      case LpAlgorithm::barrier:
+        options.setSolveType(ClpSolve::useBarrier);
+        break;
+      case LpAlgorithm::automatic:
+        break;
     }
     model.initialSolve(options);
   }
@@ -134,10 +141,14 @@ std::string to_string(WarmAlgorithm algorithm) {
 
 std::string to_string(LpAlgorithm algorithm) {
   switch (algorithm) {
-    case LpAlgorithm::automatic: return "automatic";
-    case LpAlgorithm::dual: return "dual";
-    case LpAlgorithm::primal: return "primal";
-    case LpAlgorithm::barrier: return "barrier";
+    case LpAlgorithm::automatic:
+      return "automatic";
+    case LpAlgorithm::dual:
+      return "dual";
+    case LpAlgorithm::primal:
+      return "primal";
+    case LpAlgorithm::barrier:
+      return "barrier";
   }
   return "?";
 }
@@ -166,10 +177,18 @@ LpSolution LinearProgram::run(bool cold) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   solution.iterations = b.model.numberIterations();
   switch (b.model.status()) {
-    case 0: solution.status = LpStatus::optimal; break;
-    case 1: solution.status = LpStatus::infeasible; break;
-    case 2: solution.status = LpStatus::unbounded; break;
-    default: solution.status = LpStatus::failed; break;
+    case 0:
+      solution.status = LpStatus::optimal;
+      break;
+    case 1:
+      solution.status = LpStatus::infeasible;
+      break;
+    case 2:
+      solution.status = LpStatus::unbounded;
+      break;
+    default:
+      solution.status = LpStatus::failed;
+      break;
   }
   if (solution.status == LpStatus::optimal) {
     solution.objective = b.model.objectiveValue();

@@ -1,7 +1,7 @@
 #include "ilgap/mdp.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 #include <set>
 #include <utility>
 
@@ -17,8 +17,7 @@ constexpr double kMaxTableBytes = 8.0 * 1024 * 1024 * 1024;
 
 [[noreturn]] void fail(const std::string& message) { throw InputError(message); }
 
-void require_count(std::size_t count, std::size_t per_step, std::size_t shared,
-                   const char* field) {
+void require_count(std::size_t count, std::size_t per_step, std::size_t shared, const char* field) {
   if (count != shared && count != per_step)
     fail(fmt::format("{}: has {} lists, expected {} (one per step) or 1 (shared by all steps)",
                      field, count, per_step));
@@ -55,10 +54,11 @@ void require_tables_fit(int horizon, int states, int actions) {
   if (states < 1) fail(fmt::format("states: {} must be at least 1", states));
   if (actions < 1) fail(fmt::format("actions: {} must be at least 1", actions));
   if (const double bytes = step_matrices_bytes(horizon, states, actions); bytes > kMaxTableBytes)
-    fail(fmt::format("horizon x states x actions: {} x {} x {} needs {:.3g} GiB per policy table, "
-                     "more than the {:.0f} GiB limit",
-                     horizon, states, actions, bytes / (1024.0 * 1024 * 1024),
-                     kMaxTableBytes / (1024.0 * 1024 * 1024)));
+    fail(
+        fmt::format("horizon x states x actions: {} x {} x {} needs {:.3g} GiB per policy table, "
+                    "more than the {:.0f} GiB limit",
+                    horizon, states, actions, bytes / (1024.0 * 1024 * 1024),
+                    kMaxTableBytes / (1024.0 * 1024 * 1024)));
 }
 
 TabularMDP build_mdp(const InstanceSpec& spec) {
@@ -111,9 +111,10 @@ TabularMDP build_mdp(const InstanceSpec& spec) {
       for (int a = 0; a < A; ++a) {
         const double sum = row_sum[static_cast<std::size_t>(s * A + a)];
         if (std::abs(sum - 1.0) > kRowTolerance)
-          fail(fmt::format("transitions[{}]: row (state {}, action {}) sums to {:.17g}, not 1 "
-                           "(tolerance 1e-9)",
-                           t, s, a, sum));
+          fail(
+              fmt::format("transitions[{}]: row (state {}, action {}) sums to {:.17g}, not 1 "
+                          "(tolerance 1e-9)",
+                          t, s, a, sum));
       }
     kernels.emplace_back(S, A, list);
   }
@@ -133,7 +134,8 @@ TabularMDP build_mdp(const InstanceSpec& spec) {
       if (!std::isfinite(e.reward) || e.reward < 0.0 || e.reward > 1.0)
         fail(fmt::format("{}: reward {} is not in [0, 1]", where, e.reward));
       if (!seen.emplace(e.state, e.action).second)
-        fail(fmt::format("{}: duplicate entry for (state {}, action {})", where, e.state, e.action));
+        fail(
+            fmt::format("{}: duplicate entry for (state {}, action {})", where, e.state, e.action));
       r(e.state, e.action) = e.reward;
     }
     rewards.push_back(std::move(r));

@@ -15,8 +15,8 @@ namespace {
 // state distribution it induces, H x S each (the optimistic prediction of the
 // next gain is d^{π_last} − τ, rebuilt from these).
 struct Iterate {
-  std::vector<int> action;     // (t, s) -> a
-  std::vector<double> mass;    // (t, s) -> μ_t(s)
+  std::vector<int> action;   // (t, s) -> a
+  std::vector<double> mass;  // (t, s) -> μ_t(s)
 };
 
 // Σ_t TV(D_t / count, τ_t).
@@ -109,8 +109,8 @@ NoRegretSolution solve_tv_matching_no_regret(const TabularMDP& mdp, const Occupa
       }
     }
     std::swap(last, next);
-    const bool report = k == options.iterations ||
-                        (options.report_every > 0 && k % options.report_every == 0);
+    const bool report =
+        k == options.iterations || (options.report_every > 0 && k % options.report_every == 0);
     if (report)
       solution.history.push_back(
           {k, averaged_objective(sums, static_cast<double>(k), target), solution.lower_bound,

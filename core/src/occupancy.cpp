@@ -52,8 +52,8 @@ void push_forward(const TransitionKernel& kernel, int states, int actions, Mass&
     for (int a = 0; a < actions; ++a, ++row_end) {
       const double m = mass(s, a);
       const Successor* end = entries + *row_end;
-      for (const auto stop = reinterpret_cast<std::uintptr_t>(end) + kPrefetchBytes;
-           ahead < stop; ahead += kCacheLine)
+      for (const auto stop = reinterpret_cast<std::uintptr_t>(end) + kPrefetchBytes; ahead < stop;
+           ahead += kCacheLine)
         __builtin_prefetch(reinterpret_cast<const void*>(ahead), 0, 0);
       if (m != 0.0)
 #pragma GCC unroll 2
@@ -83,8 +83,8 @@ Occupancy occupancy(const TabularMDP& mdp, const Policy& policy) {
     const Eigen::MatrixXd& pi = policy.at(t);
     next.setZero();
     push_forward(
-        mdp.transitions(t), S, A,
-        [&](int s, int a) { return step(s, a) = pi(s, a) * state(s); }, next.data());
+        mdp.transitions(t), S, A, [&](int s, int a) { return step(s, a) = pi(s, a) * state(s); },
+        next.data());
     state.swap(next);
   }
   d.at(H - 1) = policy.at(H - 1).array().colwise() * state.array();

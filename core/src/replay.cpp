@@ -82,12 +82,10 @@ Occupancy replay_term_exact(const TabularMDP& mdp, const Policy& bc, const Membe
 Occupancy replay_term_sampled(const TabularMDP& mdp, const Policy& bc, const Membership& m,
                               int rollouts, Rng& rng) {
   const Dataset replay = sample_rollouts(mdp, bc, rollouts, rng);
-  return prefix_weighted_visits(mdp.states(), mdp.actions(), m, replay,
-                                [](double p) { return p; });
+  return prefix_weighted_visits(mdp.states(), mdp.actions(), m, replay, [](double p) { return p; });
 }
 
-Occupancy empirical_residual_term(const TabularMDP& mdp, const Membership& m,
-                                  const Dataset& data) {
+Occupancy empirical_residual_term(const TabularMDP& mdp, const Membership& m, const Dataset& data) {
   return empirical_residual_term(mdp.states(), mdp.actions(), m, data);
 }
 

@@ -27,7 +27,11 @@ using Index = Eigen::Index;
 class Staircase {
  public:
   Staircase(const TabularMDP& mdp, const staircase::BlockKernels& kernels)
-      : mdp_(mdp), kernels_(kernels), H_(mdp.horizon()), S_(mdp.states()), A_(mdp.actions()),
+      : mdp_(mdp),
+        kernels_(kernels),
+        H_(mdp.horizon()),
+        S_(mdp.states()),
+        A_(mdp.actions()),
         diagonal_(static_cast<std::size_t>(H_), MatrixXd(S_, S_)),
         below_(static_cast<std::size_t>(H_), MatrixXd(S_, S_)),
         scratch_(S_, S_) {}
@@ -163,9 +167,10 @@ struct Measures {
 // slack v = τ − u and their duals su, wu (all four are 0 off the support).
 class InteriorPoint {
  public:
-  InteriorPoint(const TabularMDP& mdp, const VectorXd& cap,
-                const staircase::BlockKernels& kernels)
-      : staircase_(mdp, kernels), cap_(cap), n_(cap.size()),
+  InteriorPoint(const TabularMDP& mdp, const VectorXd& cap, const staircase::BlockKernels& kernels)
+      : staircase_(mdp, kernels),
+        cap_(cap),
+        n_(cap.size()),
         b_(VectorXd::Zero(static_cast<Index>(mdp.horizon()) * mdp.states())) {
     const int H = mdp.horizon(), S = mdp.states(), A = mdp.actions();
     b_.head(S) = mdp.initial();
@@ -190,8 +195,7 @@ class InteriorPoint {
     }
     y_ = VectorXd::Zero(b_.size());
     pairs_ = static_cast<double>(n_) + 2.0 * static_cast<double>((cap_.array() > 0.0).count());
-    for (auto* w : {&rcx_, &rcu_, &theta_x_, &theta_u_, &rho_x_, &rho_u_, &work_})
-      w->resize(n_);
+    for (auto* w : {&rcx_, &rcu_, &theta_x_, &theta_u_, &rho_x_, &rho_u_, &work_}) w->resize(n_);
   }
 
   // Residuals rb = b − A(x + u), rc = c − Aᵀy − s + w, objectives and μ.
@@ -352,9 +356,9 @@ void certify_iterate(const TabularMDP& mdp, const Occupancy& target, const Polic
                      const InteriorPoint& ipm, double primal, StaircaseIpmSolution& result) {
   const int H = mdp.horizon(), S = mdp.states(), A = mdp.actions();
   const auto certify = [&](const VectorXd& d) {
-    return certify_tv_matching(mdp, target, fallback,
-                               std::span<const double>(d.data(), static_cast<std::size_t>(d.size())),
-                               primal);
+    return certify_tv_matching(
+        mdp, target, fallback,
+        std::span<const double>(d.data(), static_cast<std::size_t>(d.size())), primal);
   };
   VectorXd d = ipm.occupancy_vector();
   result.solution = certify(d);
@@ -377,8 +381,8 @@ void certify_iterate(const TabularMDP& mdp, const Occupancy& target, const Polic
         pairing += f * target(t, s, a);
       }
   result.lower_bound = 0.5 * (-backward_induction(mdp, reward).value - pairing);
-  result.relative_gap = (result.solution.objective - result.lower_bound) /
-                        std::max(1.0, result.solution.objective);
+  result.relative_gap =
+      (result.solution.objective - result.lower_bound) / std::max(1.0, result.solution.objective);
   result.solution.certificate_residual = result.relative_gap;
 }
 
@@ -399,9 +403,10 @@ StaircaseIpmSolution solve_tv_matching_staircase(const TabularMDP& mdp, const Oc
       for (int a = 0; a < A; ++a) {
         const double tau = target(t, s, a);
         if (!std::isfinite(tau) || tau < 0.0)
-          throw InputError(fmt::format("staircase IPM on {}: target(t={}, s={}, a={}) = {} must "
-                                       "be finite and non-negative",
-                                       mdp.name(), t, s, a, tau));
+          throw InputError(
+              fmt::format("staircase IPM on {}: target(t={}, s={}, a={}) = {} must "
+                          "be finite and non-negative",
+                          mdp.name(), t, s, a, tau));
         cap[tv_matching_occupancy_column(mdp, t, s, a)] = tau;
         constant += 0.5 * tau;
       }
@@ -425,9 +430,10 @@ StaircaseIpmSolution solve_tv_matching_staircase(const TabularMDP& mdp, const Oc
     const Measures m = ipm.measure();
     const double primal = constant + m.primal;
     // The certificate is tried once the iterate is nearly optimal and decides.
-    const bool nearly_optimal =
-        m.primal_residual <= options.tolerance && m.dual_residual <= options.tolerance &&
-        std::abs(m.primal - m.dual) <= 0.5 * kCertificateTolerance * std::max(1.0, std::abs(primal));
+    const bool nearly_optimal = m.primal_residual <= options.tolerance &&
+                                m.dual_residual <= options.tolerance &&
+                                std::abs(m.primal - m.dual) <=
+                                    0.5 * kCertificateTolerance * std::max(1.0, std::abs(primal));
     if (nearly_optimal || k == options.max_iterations) {
       certify_iterate(mdp, target, fallback, ipm, primal, result);
       result.solution.lp_iterations = k;

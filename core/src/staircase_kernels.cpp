@@ -50,8 +50,7 @@ void forward(int size, const double* lower, const double* coupling, const double
 void backward(int size, const double* lower, const double* coupling, const double* next,
               double* x) {
   Vector v(x, size);
-  if (next)
-    v.noalias() -= ConstBlock(coupling, size, size).transpose() * ConstVector(next, size);
+  if (next) v.noalias() -= ConstBlock(coupling, size, size).transpose() * ConstVector(next, size);
   const ConstBlock l(lower, size, size);
   l.triangularView<Eigen::Lower>().transpose().solveInPlace(v);
 }
@@ -84,9 +83,10 @@ const BlockKernels& staircase_kernels(std::string_view isa) {
   if (isa.empty()) isa = has_avx512 ? "avx512" : has_avx2 ? "avx2" : "baseline";
   if (isa == "baseline") return generic::kernels;
   if ((isa == "avx2" && !has_avx2) || (isa == "avx512" && !has_avx512))
-    throw InputError(fmt::format("staircase IPM: kernels '{}' need an instruction set this CPU "
-                                 "or build lacks (baseline always runs)",
-                                 isa));
+    throw InputError(
+        fmt::format("staircase IPM: kernels '{}' need an instruction set this CPU "
+                    "or build lacks (baseline always runs)",
+                    isa));
 #ifdef ILGAP_HAVE_ISA_KERNELS
   if (isa == "avx2") return avx2::kernels;
   if (isa == "avx512") return avx512::kernels;

@@ -111,10 +111,11 @@ TvMatchingSolution TvMatchingLp::certify(const LpSolution& lp, const Occupancy& 
   };
   if (form_ == TvMatchingForm::cover_rows) return certified(lp.primal);
   // d = x + u.
-  std::vector<double> occupancy(lp.primal.begin(),
-                                lp.primal.begin() + static_cast<std::ptrdiff_t>(capped_column_.size()));
+  std::vector<double> occupancy(
+      lp.primal.begin(), lp.primal.begin() + static_cast<std::ptrdiff_t>(capped_column_.size()));
   for (std::size_t k = 0; k < capped_column_.size(); ++k)
-    if (capped_column_[k] >= 0) occupancy[k] += lp.primal[static_cast<std::size_t>(capped_column_[k])];
+    if (capped_column_[k] >= 0)
+      occupancy[k] += lp.primal[static_cast<std::size_t>(capped_column_[k])];
   return certified(occupancy);
 }
 

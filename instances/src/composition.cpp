@@ -1,8 +1,8 @@
 // Composite instances: the disjoint union of two MDPs and the mixture of
 // Remark bothbad.
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 
 #include "ilgap/errors.hpp"
 #include "ilgap/instances.hpp"
@@ -43,7 +43,7 @@ InstanceSpec disjoint_union(const InstanceSpec& first, const InstanceSpec& secon
   if (first.actions != second.actions)
     throw InputError(fmt::format("{}: actions = {} (\"{}\") differs from actions = {} (\"{}\")",
                                  name, first.actions, first.name, second.actions, second.name));
-  (void)build_mdp(first);   // throws InputError naming the field
+  (void)build_mdp(first);  // throws InputError naming the field
   (void)build_mdp(second);
 
   const int shift = first.states;
@@ -63,16 +63,16 @@ InstanceSpec disjoint_union(const InstanceSpec& first, const InstanceSpec& secon
         }
         return list;
       });
-  spec.rewards = combine_lists(first.rewards, second.rewards, H,
-                               [shift](const std::vector<RewardEntry>& a,
-                                       const std::vector<RewardEntry>& b) {
-                                 auto list = a;
-                                 for (auto e : b) {
-                                   e.state += shift;
-                                   list.push_back(e);
-                                 }
-                                 return list;
-                               });
+  spec.rewards =
+      combine_lists(first.rewards, second.rewards, H,
+                    [shift](const std::vector<RewardEntry>& a, const std::vector<RewardEntry>& b) {
+                      auto list = a;
+                      for (auto e : b) {
+                        e.state += shift;
+                        list.push_back(e);
+                      }
+                      return list;
+                    });
   spec.expert = combine_lists(first.expert, second.expert, H,
                               [](const std::vector<int>& a, const std::vector<int>& b) {
                                 auto row = a;

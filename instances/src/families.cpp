@@ -105,8 +105,8 @@ const Entry& find_entry(const std::string& name) {
     if (entry.family.name == name) return entry;
   std::vector<std::string> names;
   for (const auto& entry : entries()) names.push_back(entry.family.name);
-  throw InputError(
-      fmt::format("family: name = \"{}\" is unknown; known families: {}", name, fmt::join(names, ", ")));
+  throw InputError(fmt::format("family: name = \"{}\" is unknown; known families: {}", name,
+                               fmt::join(names, ", ")));
 }
 
 void check_point(const InstanceFamily& family, std::span<const double> theta) {

@@ -42,9 +42,10 @@ Eigen::VectorXd uniform_direction(Rng& rng, int d, int k) {
 LinearSpec linear_instance(const LinearInstanceParameters& p) {
   const std::string& f = p.family;
   if (f != "sphere" && f != "subspace")
-    throw InputError(fmt::format("linear instance: family = \"{}\" is unknown (known: sphere, "
-                                 "subspace)",
-                                 f));
+    throw InputError(
+        fmt::format("linear instance: family = \"{}\" is unknown (known: sphere, "
+                    "subspace)",
+                    f));
   if (p.states < 1) reject(f, "states", p.states, "must be at least 1");
   if (p.dimension < 1) reject(f, "dimension", p.dimension, "must be at least 1");
   if (p.horizon < 1) reject(f, "horizon", p.horizon, "must be at least 1");
@@ -55,15 +56,16 @@ LinearSpec linear_instance(const LinearInstanceParameters& p) {
     if (p.dimension < 2) reject(f, "dimension", p.dimension, "must be at least 2 for a subspace");
     k = p.subspace_dimension == 0 ? (p.dimension + 1) / 2 : p.subspace_dimension;
     if (k < 1 || k >= p.dimension)
-      reject(f, "subspace_dimension", k, fmt::format("must be in [1, dimension - 1 = {}]",
-                                                     p.dimension - 1));
+      reject(f, "subspace_dimension", k,
+             fmt::format("must be in [1, dimension - 1 = {}]", p.dimension - 1));
   }
   std::string reward = p.reward;
   if (reward.empty()) reward = p.dynamics == LinearDynamics::absorbing ? "survival" : "aligned";
   if (reward != "survival" && reward != "aligned")
-    throw InputError(fmt::format("linear-{}: reward = \"{}\" is unknown (known: survival, "
-                                 "aligned)",
-                                 f, reward));
+    throw InputError(
+        fmt::format("linear-{}: reward = \"{}\" is unknown (known: survival, "
+                    "aligned)",
+                    f, reward));
 
   const int H = p.horizon, S = p.states, d = p.dimension, A = 2;
   LinearSpec spec;
@@ -109,8 +111,8 @@ LinearInstanceParameters parse_linear_instance(const nlohmann::json& document,
   const JsonLocation root{source, ""};
   json_object(document, root);
   json_reject_unknown(document,
-                      {"family", "states", "dimension", "horizon", "subspace_dimension",
-                       "dynamics", "expert", "features", "reward", "expert_failure", "seed"},
+                      {"family", "states", "dimension", "horizon", "subspace_dimension", "dynamics",
+                       "expert", "features", "reward", "expert_failure", "seed"},
                       root);
   LinearInstanceParameters p;
   const auto text = [&](const char* key, std::string& out) {
@@ -123,8 +125,8 @@ LinearInstanceParameters parse_linear_instance(const nlohmann::json& document,
     std::string value = first;
     text(key, value);
     if (value != first && value != second)
-      root.member(key).fail(fmt::format("expected \"{}\" or \"{}\", got \"{}\"", first, second,
-                                        value));
+      root.member(key).fail(
+          fmt::format("expected \"{}\" or \"{}\", got \"{}\"", first, second, value));
     return value == first;
   };
   text("family", p.family);
@@ -133,7 +135,7 @@ LinearInstanceParameters parse_linear_instance(const nlohmann::json& document,
   integer("horizon", p.horizon);
   integer("subspace_dimension", p.subspace_dimension);
   p.dynamics = choice("dynamics", "absorbing", "redraw") ? LinearDynamics::absorbing
-                                                          : LinearDynamics::redraw;
+                                                         : LinearDynamics::redraw;
   p.shared_expert = !choice("expert", "per-step", "shared");
   p.shared_features = choice("features", "shared", "per-step");
   text("reward", p.reward);

@@ -2,8 +2,8 @@
 // (Theorem tvlb, Fig. mm-lowerbound) and bc-lower-bound (Theorem bclb, the
 // instance of Rajaraman et al. 2020, Theorem 6.1). See docs/instances.md.
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 
 #include "ilgap/instances.hpp"
 #include "parameters.hpp"
@@ -84,8 +84,10 @@ InstanceSpec bc_lower_bound(const InstanceParameters& p) {
       list.push_back({s, good[static_cast<std::size_t>(t)][static_cast<std::size_t>(s)], 1.0});
   }
   spec.expert = std::move(good);
-  spec.parameters = {{"n", p.n},          {"horizon", H},
-                     {"states", S},       {"actions", A},
+  spec.parameters = {{"n", p.n},
+                     {"horizon", H},
+                     {"states", S},
+                     {"actions", A},
                      {"seed", static_cast<double>(p.seed)}};
   return spec;
 }

@@ -1,8 +1,8 @@
 #include "parameters.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <numeric>
 
 #include "ilgap/errors.hpp"
@@ -21,7 +21,8 @@ int resolve(std::string_view instance, std::string_view parameter, int given, in
 
 void require_at_least(std::string_view instance, std::string_view parameter, int value,
                       int minimum) {
-  if (value < minimum) reject(instance, parameter, value, fmt::format("must be at least {}", minimum));
+  if (value < minimum)
+    reject(instance, parameter, value, fmt::format("must be at least {}", minimum));
 }
 
 void require_default_or(std::string_view instance, std::string_view parameter, int given,

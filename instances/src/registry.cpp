@@ -9,9 +9,8 @@
 namespace ilgap {
 
 const std::vector<std::string>& instance_names() {
-  static const std::vector<std::string> names{"mm-lower-bound", "bc-lower-bound", "re-lower-bound",
-                                              "mixture",        "fig2",           "fig3",
-                                              "random"};
+  static const std::vector<std::string> names{
+      "mm-lower-bound", "bc-lower-bound", "re-lower-bound", "mixture", "fig2", "fig3", "random"};
   return names;
 }
 

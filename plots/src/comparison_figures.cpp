@@ -15,8 +15,11 @@ namespace {
 // One series per estimator of a metric at one H, against N.
 Series estimator_series(const Results& results, const Family& family, Algorithm estimator,
                         const std::string& metric, int horizon, int index, bool& clipped) {
-  Series s{style::estimator_label(estimator), style::estimator_colour(estimator),
-           Series::Style::points_with_ci, style::point_type(index), {}};
+  Series s{style::estimator_label(estimator),
+           style::estimator_colour(estimator),
+           Series::Style::points_with_ci,
+           style::point_type(index),
+           {}};
   for (const auto& [key, m] : results.cell_means(family, estimator, metric))
     if (key.first == horizon && m.mean > 0)
       s.points.push_back({static_cast<double>(key.second), m.mean,
@@ -61,14 +64,18 @@ void add_comparison_figures(const Results& results, FigureSet& set) {
           set.skipped.emplace_back(figure.name, "every gap is 0");
           continue;
         }
-        figure.title = fmt::format("Figure samp: BC, MM and RE on {}, H = {}", family_text(family), horizon);
-        figure.subtitle = fmt::format("mean gap ± 95% CI over {} trials per cell · sweep {}, seed {}",
-                                      results.trials_per_cell, results.config_name, results.seed);
+        figure.title =
+            fmt::format("Figure samp: BC, MM and RE on {}, H = {}", family_text(family), horizon);
+        figure.subtitle =
+            fmt::format("mean gap ± 95% CI over {} trials per cell · sweep {}, seed {}",
+                        results.trials_per_cell, results.config_name, results.seed);
         figure.caption = fmt::format(
             "The paper's Figure samp on the mixture of Remark bothbad (a fair coin between "
             "mm-lower-bound and bc-lower-bound): mean imitation gap of BC, MM and RE against N on "
-            "log-log axes with 95% CIs. The paper expects RE to follow MM's small-N behaviour and to "
-            "beat both BC and MM once N is large (summary.json's mixture_comparison has the verdict "
+            "log-log axes with 95% CIs. The paper expects RE to follow MM's small-N behaviour and "
+            "to "
+            "beat both BC and MM once N is large (summary.json's mixture_comparison has the "
+            "verdict "
             "at each N).{}",
             clipped ? " Error bars whose CI reaches 0 are cut at mean/10 (log axis)." : "");
         figure.provenance = results.provenance();
@@ -90,7 +97,8 @@ void add_comparison_figures(const Results& results, FigureSet& set) {
       int index = 1;
       for (const Algorithm e : {Algorithm::mm, Algorithm::re}) {
         if (!has(estimators, e)) continue;
-        auto s = estimator_series(results, family, e, "estimation_error", horizon, index++, clipped);
+        auto s =
+            estimator_series(results, family, e, "estimation_error", horizon, index++, clipped);
         s.label = e == Algorithm::mm ? "MM: empirical target d^D" : "RE: replay target";
         if (!s.points.empty()) panel.series.push_back(std::move(s));
       }

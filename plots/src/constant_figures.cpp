@@ -23,8 +23,9 @@ void add_constant_figures(const Results& results, FigureSet& set) {
     const Family shown{family.instance, family.states, actions};
     const std::string name =
         fmt::format("constant-{}-{}-{}", family_stem(shown), to_string(estimator),
-                    metric == "worst_case_gap" ? "worst-case-gap"
-                    : metric == "estimation_error" ? "estimation-error" : "gap");
+                    metric == "worst_case_gap"     ? "worst-case-gap"
+                    : metric == "estimation_error" ? "estimation-error"
+                                                   : "gap");
 
     std::map<int, Panel> panels;  // by H
     double level = 0;
@@ -44,13 +45,18 @@ void add_constant_figures(const Results& results, FigureSet& set) {
         panel.y_label = fmt::format("{} / rate", style::metric_short(metric));
         panel.log_x = true;
         panel.y_min = 0.0;
-        panel.series.push_back({"mean / rate ± 95% CI", style::estimator_colour(estimator),
-                                Series::Style::points_with_ci, style::point_type(0), {}});
-        panel.series.push_back({"saturated cell", style::kSaturatedColour, Series::Style::open_points, 6, {}});
+        panel.series.push_back({"mean / rate ± 95% CI",
+                                style::estimator_colour(estimator),
+                                Series::Style::points_with_ci,
+                                style::point_type(0),
+                                {}});
+        panel.series.push_back(
+            {"saturated cell", style::kSaturatedColour, Series::Style::open_points, 6, {}});
       }
       const double n = cell["n"].get<double>();
       panel.series[0].points.push_back({n, constant, lower, upper});
-      if (saturated) panel.series[1].points.push_back({n, constant, constant, constant});
+      if (saturated)
+        panel.series[1].points.push_back({n, constant, constant, constant});
       else {
         level += constant;
         ++level_cells;
@@ -67,10 +73,13 @@ void add_constant_figures(const Results& results, FigureSet& set) {
                                style::metric_short(metric), style::rate_text_with_states(rate),
                                family_text(shown));
     bool any_saturated = false;
-    for (const auto& [h, panel] : panels) any_saturated = any_saturated || !panel.series[1].points.empty();
+    for (const auto& [h, panel] : panels)
+      any_saturated = any_saturated || !panel.series[1].points.empty();
     figure.subtitle = fmt::format(
         "mean/rate ± 95% CI{}{} · sweep {}, seed {}",
-        level_cells ? fmt::format(" · dashed: mean {} of unsaturated cells", format_number(level / level_cells)) : "",
+        level_cells ? fmt::format(" · dashed: mean {} of unsaturated cells",
+                                  format_number(level / level_cells))
+                    : "",
         any_saturated ? " · grey ring: saturated" : "", results.config_name, results.seed);
     double top = 0;
     for (const auto& [h, panel] : panels)
@@ -82,7 +91,8 @@ void add_constant_figures(const Results& results, FigureSet& set) {
         for (const auto& p : panel.series[0].points) ns.push_back(p.x);
         const auto [lo, hi] = std::minmax_element(ns.begin(), ns.end());
         const double l = level / level_cells;
-        panel.series.push_back({"", style::kFitColour, Series::Style::fit_line, 0, {{*lo, l, l, l}, {*hi, l, l, l}}});
+        panel.series.push_back(
+            {"", style::kFitColour, Series::Style::fit_line, 0, {{*lo, l, l, l}, {*hi, l, l, l}}});
       }
       if (panels.size() == 1) panel.title.clear();
       panel.y_max = top * 1.08;
@@ -91,12 +101,15 @@ void add_constant_figures(const Results& results, FigureSet& set) {
     const auto [rows, columns] = panel_layout(static_cast<int>(figure.panels.size()));
     figure.rows = rows;
     figure.columns = columns;
-    if (figure.panels.size() == 1) figure.subtitle = fmt::format("H = {} · {}", panels.begin()->first, figure.subtitle);
+    if (figure.panels.size() == 1)
+      figure.subtitle = fmt::format("H = {} · {}", panels.begin()->first, figure.subtitle);
     figure.caption = fmt::format(
         "summary.json's constants for {} {} on {}: the cell mean divided by the theory rate {} "
-        "(with S), against N, one panel per H, with the 95% CI of the mean divided by the same rate. "
+        "(with S), against N, one panel per H, with the 95% CI of the mean divided by the same "
+        "rate. "
         "If the rate is right the points are flat across N and H; their level is the constant the "
-        "theorem hides. Saturated cells (the rate's cap attains the minimum) are circled in grey and "
+        "theorem hides. Saturated cells (the rate's cap attains the minimum) are circled in grey "
+        "and "
         "left out of the dashed average.",
         style::estimator_label(estimator), style::metric_short(metric), family_text(shown),
         style::rate_text_with_states(rate));

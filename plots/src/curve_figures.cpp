@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "figures.hpp"
 #include "ilgap/csv.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/figure.hpp"
@@ -15,7 +16,6 @@
 #include "ilgap/plots.hpp"
 #include "ilgap/walker_experiment.hpp"
 #include "ilgap/walker_grid.hpp"
-#include "figures.hpp"
 #include "style.hpp"
 
 namespace ilgap {
@@ -30,7 +30,8 @@ struct CurveData {
 };
 
 // The rows at N (and, for a grid's file, of one (env, variant) cell).
-CurveData read_curves_csv(const std::filesystem::path& path, int n, const std::optional<plots::CurveCell>& cell) {
+CurveData read_curves_csv(const std::filesystem::path& path, int n,
+                          const std::optional<plots::CurveCell>& cell) {
   const std::string header = cell ? walker_grid_curves_header() : kWalkerCurvesHeader;
   const CsvTable csv = parse_csv(read_text_file(path), path.string(), header);
   const std::size_t first = cell ? 2 : 0;
@@ -73,8 +74,11 @@ Panel curve_panel(const Curves& curves, const std::string& title, const std::str
   const int re_count = static_cast<int>(curves.size()) - (curves.count("mm") ? 1 : 0);
   int re_index = 0, index = 0;
   for (const auto& [estimator, rounds] : curves) {
-    Series s{curve_label(estimator), curve_colour(estimator, re_index, std::max(re_count, 1)),
-             Series::Style::points_with_ci, style::point_type(index++), {}};
+    Series s{curve_label(estimator),
+             curve_colour(estimator, re_index, std::max(re_count, 1)),
+             Series::Style::points_with_ci,
+             style::point_type(index++),
+             {}};
     if (estimator != "mm") ++re_index;
     for (const auto& [round, values] : rounds) {
       const MeanEstimate m = mean_with_ci(values);
@@ -98,8 +102,10 @@ Figure learning_curves_figure(const std::filesystem::path& curves_csv, int n,
   f.title = title;
   f.subtitle = fmt::format("N = {}; mean over seeds with 95% CI; round 0 is BC", n);
   f.columns = 2;
-  f.panels = {curve_panel(data.ipm, "IPM ‖μ_π − μ̂‖_2 to the game's target", "IPM (measurement rollouts)"),
-              curve_panel(data.true_return, "true return of the current policy", "return J(π) (measurement rollouts)")};
+  f.panels = {
+      curve_panel(data.ipm, "IPM ‖μ_π − μ̂‖_2 to the game's target", "IPM (measurement rollouts)"),
+      curve_panel(data.true_return, "true return of the current policy",
+                  "return J(π) (measurement rollouts)")};
   f.caption =
       "Learning curves of the moment-matching games: at each round the current policy's "
       "measurement rollouts give the IPM to the game's target (MM: the demonstrations; RE: the "
@@ -114,7 +120,8 @@ Figure learning_curves_figure(const std::filesystem::path& curves_csv, int n,
 void plot_learning_curves(const std::filesystem::path& curves_csv, int n,
                           const std::filesystem::path& out, ImageFormat format,
                           const std::string& title, const std::string& command) {
-  const Figure f = plots::learning_curves_figure(curves_csv, n, std::nullopt, "learning-curves", title);
+  const Figure f =
+      plots::learning_curves_figure(curves_csv, n, std::nullopt, "learning-curves", title);
   std::filesystem::create_directories(out);
   render_figure(f, out, format, find_gnuplot(), command);
 }

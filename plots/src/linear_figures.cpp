@@ -44,11 +44,18 @@ Figure weak_margin_figure() {
     for (int s = 0; s < mdp.good_states(); ++s) margins.push_back(linear_margin(mdp, 0, s, theta));
     std::sort(margins.begin(), margins.end());
     const double lemma = weak_margin_lemma_mu(d, 1.0);
-    Series population{fmt::format("d = {}: sphere population", d), kColours[k], Series::Style::line, 0, {}};
-    Series instance{fmt::format("d = {}: {} states", d, kStates), kColours[k],
-                    Series::Style::markers_with_ci, 7, {}};
-    Series bound{fmt::format("d = {}: lemma 2√d = {:.2f}", d, lemma), kColours[k],
-                 Series::Style::reference_line, 0, {}};
+    Series population{
+        fmt::format("d = {}: sphere population", d), kColours[k], Series::Style::line, 0, {}};
+    Series instance{fmt::format("d = {}: {} states", d, kStates),
+                    kColours[k],
+                    Series::Style::markers_with_ci,
+                    7,
+                    {}};
+    Series bound{fmt::format("d = {}: lemma 2√d = {:.2f}", d, lemma),
+                 kColours[k],
+                 Series::Style::reference_line,
+                 0,
+                 {}};
     for (int i = 0; i <= 60; ++i) {
       const double eta = 1e-3 * std::pow(1.0 / (1e-3 * lemma), i / 60.0);  // up to 1/μ
       const double f = sphere_margin_cdf(d, eta) / eta;
@@ -58,7 +65,8 @@ Figure weak_margin_figure() {
         const auto below = std::lower_bound(margins.begin(), margins.end(), eta) - margins.begin();
         const double p = static_cast<double>(below) / kStates;
         const double se = std::sqrt(p * (1 - p) / kStates) / eta;
-        instance.points.push_back({eta, p / eta, std::max(p / eta - 2 * se, 0.0), p / eta + 2 * se});
+        instance.points.push_back(
+            {eta, p / eta, std::max(p / eta - 2 * se, 0.0), p / eta + 2 * se});
       }
     }
     series.push_back(std::move(population));
@@ -70,9 +78,10 @@ Figure weak_margin_figure() {
   figure.name = "weak-margin";
   figure.title = "Weak-margin lemma under A:bd on the sphere family";
   // Enhanced text: c_{max}, not c_max (which would subscript only the m).
-  figure.subtitle = fmt::format("Pr(|⟨θ, U⟩| < η)/η: population I_{{η²}}(½, (d−1)/2), {} states "
-                                "(seed {}); dotted: the lemma's 2·c_{{max}}·√d, c_{{max}} = 1",
-                                kStates, kLinearSeed);
+  figure.subtitle = fmt::format(
+      "Pr(|⟨θ, U⟩| < η)/η: population I_{{η²}}(½, (d−1)/2), {} states "
+      "(seed {}); dotted: the lemma's 2·c_{{max}}·√d, c_{{max}} = 1",
+      kStates, kLinearSeed);
   figure.caption =
       "A:wm with α = 1 asks Pr(margin < η) ≤ μη for η ≤ 1/μ; the curves are Pr(margin < η)/η for "
       "the sphere family's margin |⟨θ, u_s⟩| (lines: the population, from Boost.Math's incomplete "
@@ -99,10 +108,15 @@ Figure etheta_figure() {
   panel.x_label = "angle between θ̂ and θ* (radians)";
   panel.y_label = "disagreement mass Pr_ρ(π^θ̂ ≠ π^E)";
   panel.log_x = panel.log_y = true;
-  Series arc{"angle/π (Lemma Etheta, c_{min} = c_{max} = 1)", kColours[0], Series::Style::line, 0, {}};
-  Series chord{"‖θ̂ − θ*‖₂/π (the lemma's lower bound)", kColours[1], Series::Style::reference_line, 0, {}};
-  Series measured{fmt::format("{} states, d = {}", kStates, kDimension), kColours[2],
-                  Series::Style::markers_with_ci, 7, {}};
+  Series arc{
+      "angle/π (Lemma Etheta, c_{min} = c_{max} = 1)", kColours[0], Series::Style::line, 0, {}};
+  Series chord{
+      "‖θ̂ − θ*‖₂/π (the lemma's lower bound)", kColours[1], Series::Style::reference_line, 0, {}};
+  Series measured{fmt::format("{} states, d = {}", kStates, kDimension),
+                  kColours[2],
+                  Series::Style::markers_with_ci,
+                  7,
+                  {}};
   for (int i = 0; i <= 40; ++i) {
     const double angle = 1e-3 * std::pow(2000.0, i / 40.0);  // 1e-3 .. 2 radians
     const Eigen::VectorXd estimate = std::cos(angle) * truth + std::sin(angle) * orthogonal;

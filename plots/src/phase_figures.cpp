@@ -31,7 +31,8 @@ std::vector<PhaseRow> read_phase_csv(const std::filesystem::path& path) {
   const auto& header = csv.header;
   if (header.size() < 8 || !std::equal(header.begin(), header.begin() + 8,
                                        split_csv_record(columns, path.string(), 1).begin()))
-    throw InputError(fmt::format("{}: line 1: expected the header {}[,obs_4,...]", path.string(), columns));
+    throw InputError(
+        fmt::format("{}: line 1: expected the header {}[,obs_4,...]", path.string(), columns));
   std::vector<PhaseRow> rows;
   for (const CsvRecord& record : csv.records) {
     const auto& cells = record.fields;
@@ -45,7 +46,8 @@ std::vector<PhaseRow> read_phase_csv(const std::filesystem::path& path) {
       throw InputError(fmt::format("{}: line {}: not a number", path.string(), number));
     }
     if (row.panel != "demos" && row.panel != "bc" && row.panel != "d2" && row.panel != "re")
-      throw InputError(fmt::format("{}: line {}: unknown panel '{}'", path.string(), number, row.panel));
+      throw InputError(
+          fmt::format("{}: line {}: unknown panel '{}'", path.string(), number, row.panel));
     rows.push_back(row);
   }
   return rows;
@@ -75,7 +77,9 @@ void plot_phase_portrait(const std::filesystem::path& phase_csv, const std::file
   Figure f;
   f.name = "phase-portrait";
   f.title = title;
-  f.subtitle = "both legs: stance (θ_{st}, ω_{st}) and swing (θ_{sw}, ω_{sw}); colour = weight, red 0 → blue 1";
+  f.subtitle =
+      "both legs: stance (θ_{st}, ω_{st}) and swing (θ_{sw}, ω_{sw}); colour = weight, red 0 → "
+      "blue 1";
   f.columns = 3;
   f.key = false;
   Panel demos = phase_panel("expert demonstrations");

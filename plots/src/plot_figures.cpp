@@ -21,9 +21,12 @@ ImageFormat parse_image_format(const std::string& name) {
 
 std::string to_string(ImageFormat format) {
   switch (format) {
-    case ImageFormat::png: return "png";
-    case ImageFormat::svg: return "svg";
-    case ImageFormat::pdf: return "pdf";
+    case ImageFormat::png:
+      return "png";
+    case ImageFormat::svg:
+      return "svg";
+    case ImageFormat::pdf:
+      return "pdf";
   }
   return "?";
 }
@@ -37,20 +40,23 @@ fs::path find_gnuplot() {
   };
   if (wanted.find('/') != std::string::npos) {
     if (executable(wanted)) return wanted;
-    throw InputError(fmt::format("gnuplot not found: ILGAP_GNUPLOT={} is not an executable file", wanted));
+    throw InputError(
+        fmt::format("gnuplot not found: ILGAP_GNUPLOT={} is not an executable file", wanted));
   }
   const char* path_variable = std::getenv("PATH");
   const std::string path = path_variable ? path_variable : "";
   std::size_t start = 0;
   while (start <= path.size()) {
     const std::size_t end = std::min(path.find(':', start), path.size());
-    const fs::path candidate = fs::path(end > start ? path.substr(start, end - start) : ".") / wanted;
+    const fs::path candidate =
+        fs::path(end > start ? path.substr(start, end - start) : ".") / wanted;
     if (executable(candidate)) return candidate;
     start = end + 1;
   }
-  throw InputError(fmt::format("gnuplot not found: no executable '{}' in PATH={} (install gnuplot-nox "
-                               "or set ILGAP_GNUPLOT to its path)",
-                               wanted, path));
+  throw InputError(
+      fmt::format("gnuplot not found: no executable '{}' in PATH={} (install gnuplot-nox "
+                  "or set ILGAP_GNUPLOT to its path)",
+                  wanted, path));
 }
 
 PlotReport plot_figures(const PlotOptions& options) {

@@ -16,9 +16,7 @@ namespace {
 struct Axis {
   bool against_n;
   const char* stem() const { return against_n ? "vs-n" : "vs-h"; }
-  const char* label() const {
-    return against_n ? "N (expert trajectories)" : "H (horizon)";
-  }
+  const char* label() const { return against_n ? "N (expert trajectories)" : "H (horizon)"; }
   const char* symbol() const { return against_n ? "N" : "H"; }
   int x(const CellKey& k) const { return against_n ? k.second : k.first; }
   int line(const CellKey& k) const { return against_n ? k.first : k.second; }
@@ -26,11 +24,13 @@ struct Axis {
 };
 
 std::string ci_text(const nlohmann::json& ci) {
-  return fmt::format("[{}, {}]", format_number(ci[0].get<double>()), format_number(ci[1].get<double>()));
+  return fmt::format("[{}, {}]", format_number(ci[0].get<double>()),
+                     format_number(ci[1].get<double>()));
 }
 
 // summary.json's exact expectations of (family, estimator), if it has them.
-const nlohmann::json* exact_entry(const Results& results, const Family& family, Algorithm estimator) {
+const nlohmann::json* exact_entry(const Results& results, const Family& family,
+                                  Algorithm estimator) {
   if (!results.summary.contains("exact_expectations")) return nullptr;
   for (const auto& e : results.summary["exact_expectations"])
     if (e["instance"] == family.instance && e["states"] == family.states &&
@@ -51,7 +51,8 @@ std::vector<Series> exact_curves(const nlohmann::json& entry, Axis axis, int lin
     for (const auto& cell : entry["cells"]) {
       const CellKey key{cell["horizon"].get<int>(), cell["n"].get<int>()};
       const double y = cell[end].get<double>();
-      if (axis.line(key) == line && y > 0.0) curve.points.push_back({static_cast<double>(axis.x(key)), y, y, y});
+      if (axis.line(key) == line && y > 0.0)
+        curve.points.push_back({static_cast<double>(axis.x(key)), y, y, y});
     }
     if (curve.points.size() < 2) continue;
     if (!labelled && curves.empty())
@@ -64,11 +65,12 @@ std::vector<Series> exact_curves(const nlohmann::json& entry, Axis axis, int lin
 std::optional<Figure> rate_figure(const Results& results, const Family& family, Algorithm estimator,
                                   const std::string& metric, Axis axis,
                                   std::vector<std::pair<std::string, std::string>>& skipped) {
-  const std::string name = fmt::format("rate-{}-{}-{}-{}", family_stem(family), to_string(estimator),
-                                       metric == "worst_case_gap" ? "worst-case-gap"
-                                       : metric == "estimation_error" ? "estimation-error"
-                                                                      : "gap",
-                                       axis.stem());
+  const std::string name =
+      fmt::format("rate-{}-{}-{}-{}", family_stem(family), to_string(estimator),
+                  metric == "worst_case_gap"     ? "worst-case-gap"
+                  : metric == "estimation_error" ? "estimation-error"
+                                                 : "gap",
+                  axis.stem());
   const auto means = results.cell_means(family, estimator, metric);
   if (means.empty()) return std::nullopt;  // BC has no estimation error
   std::set<int> lines, xs;
@@ -101,8 +103,8 @@ std::optional<Figure> rate_figure(const Results& results, const Family& family, 
   panel.y_label = style::metric_axis_label(metric);
   panel.log_x = panel.log_y = true;
   bool clipped = false, fit_labelled = false;
-  Series saturated_series{"saturated (not fitted)", style::kSaturatedColour,
-                          Series::Style::open_points, 6, {}};
+  Series saturated_series{
+      "saturated (not fitted)", style::kSaturatedColour, Series::Style::open_points, 6, {}};
   // Anchor of the theory line: the geometric centre of one line, halved.
   double anchor_log_x = 0, anchor_log_y = 0;
   int anchor_count = 0;
@@ -113,15 +115,20 @@ std::optional<Figure> rate_figure(const Results& results, const Family& family, 
   std::vector<Series> exact_lines;
   for (const int line : lines) {
     const std::string shade = style::shade(colour, index, line_count);
-    Series data{fmt::format("{} = {}", axis.line_symbol(), line), shade, Series::Style::points_with_ci,
-                style::point_type(index), {}};
+    Series data{fmt::format("{} = {}", axis.line_symbol(), line),
+                shade,
+                Series::Style::points_with_ci,
+                style::point_type(index),
+                {}};
     std::vector<double> fitted_xs;
     for (const auto& [key, m] : means) {
       if (axis.line(key) != line || m.mean <= 0) continue;
       const double x = axis.x(key);
       data.points.push_back({x, m.mean, log_safe_lower(m.mean, m.ci.lower, clipped), m.ci.upper});
-      if (saturated.contains(key)) saturated_series.points.push_back({x, m.mean, m.mean, m.mean});
-      else fitted_xs.push_back(x);
+      if (saturated.contains(key))
+        saturated_series.points.push_back({x, m.mean, m.mean, m.mean});
+      else
+        fitted_xs.push_back(x);
     }
     if (data.points.empty()) {
       ++index;
@@ -147,9 +154,10 @@ std::optional<Figure> rate_figure(const Results& results, const Family& family, 
         fitted.points.push_back({x, y, y, y});
       }
       if (!fit_labelled) {
-        fitted.label = fit["beta"].is_null()
-                           ? fmt::format("fit: α = {}", format_number(alpha))
-                           : fmt::format("fit: α = {}, β = {}", format_number(alpha), format_number(beta));
+        fitted.label =
+            fit["beta"].is_null()
+                ? fmt::format("fit: α = {}", format_number(alpha))
+                : fmt::format("fit: α = {}, β = {}", format_number(alpha), format_number(beta));
         fit_labelled = true;
       }
       fits.push_back(std::move(fitted));
@@ -166,9 +174,12 @@ std::optional<Figure> rate_figure(const Results& results, const Family& family, 
   const double slope = axis.against_n ? rate_alpha(rate) : rate_beta(rate);
   {
     const double cx = anchor_log_x / anchor_count, cy = anchor_log_y / anchor_count + std::log(0.5);
-    Series reference{fmt::format("theory slope {} ({}^{{{}}})", style::rate_text(rate), axis.symbol(),
-                                 format_number(slope)),
-                     style::kReferenceColour, Series::Style::reference_line, 0, {}};
+    Series reference{fmt::format("theory slope {} ({}^{{{}}})", style::rate_text(rate),
+                                 axis.symbol(), format_number(slope)),
+                     style::kReferenceColour,
+                     Series::Style::reference_line,
+                     0,
+                     {}};
     for (const double x : {static_cast<double>(*xs.begin()), static_cast<double>(*xs.rbegin())}) {
       const double y = std::exp(cy + slope * (std::log(x) - cx));
       reference.points.push_back({x, y, y, y});
@@ -188,14 +199,16 @@ std::optional<Figure> rate_figure(const Results& results, const Family& family, 
   figure.subtitle = fmt::format("mean ± 95% CI over {} trials per cell · {} · sweep {}, seed {}",
                                 results.trials_per_cell, claim, results.config_name, results.seed);
   std::string caption = fmt::format(
-      "Mean {} of {} per cell against {} on log-log axes, one line per {} (shades of the {} colour, "
+      "Mean {} of {} per cell against {} on log-log axes, one line per {} (shades of the {} "
+      "colour, "
       "darker = larger {}), with 95% normal-approximation confidence intervals over the trials.",
-      style::metric_short(metric), style::estimator_label(estimator), axis.symbol(), axis.line_symbol(),
-      style::estimator_label(estimator), axis.line_symbol());
+      style::metric_short(metric), style::estimator_label(estimator), axis.symbol(),
+      axis.line_symbol(), style::estimator_label(estimator), axis.line_symbol());
   if (has_fit) {
     const auto& fit = (*entry)["fit"];
     caption += fmt::format(
-        " Dashed: the least-squares fit log E[metric] = c + α log N + β log H from summary.json over "
+        " Dashed: the least-squares fit log E[metric] = c + α log N + β log H from summary.json "
+        "over "
         "the unsaturated cells: α = {} {}{} (95% bootstrap CIs).",
         format_number(fit["alpha"].get<double>()), ci_text(fit["alpha_ci"]),
         fit["beta"].is_null() ? std::string(" (one H: no β)")
@@ -204,15 +217,18 @@ std::optional<Figure> rate_figure(const Results& results, const Family& family, 
   } else {
     caption += " summary.json has no fit for this row.";
   }
-  caption += fmt::format(" Dotted: a line with the theory slope of {} ({}^{}), placed under the data.",
-                         style::rate_text(rate), axis.symbol(), format_number(slope));
+  caption +=
+      fmt::format(" Dotted: a line with the theory slope of {} ({}^{}), placed under the data.",
+                  style::rate_text(rate), axis.symbol(), format_number(slope));
   if (exact) {
     int flagged = 0;
     for (const auto& cell : (*exact)["cells"]) flagged += cell["flagged"].get<bool>();
     caption += fmt::format(
-        " Solid black: the exact {} over the data distribution at the grid's cells (docs/bounds.md); "
+        " Solid black: the exact {} over the data distribution at the grid's cells "
+        "(docs/bounds.md); "
         "summary.json flags {} of {} cells whose mean is more than 4 standard errors from it.",
-        (*exact)["unique"].get<bool>() ? "E[gap]" : "E[max gap] over the LP's optimal set (E[min gap] = 0)",
+        (*exact)["unique"].get<bool>() ? "E[gap]"
+                                       : "E[max gap] over the LP's optimal set (E[min gap] = 0)",
         flagged, (*exact)["cells"].size());
   }
   if (entry && entry->contains("verdict"))
@@ -231,7 +247,8 @@ void add_rate_figures(const Results& results, FigureSet& set) {
     for (const Algorithm estimator : results.estimators(family))
       for (const char* metric : kMetrics)
         for (const bool against_n : {true, false})
-          if (auto f = rate_figure(results, family, estimator, metric, Axis{against_n}, set.skipped))
+          if (auto f =
+                  rate_figure(results, family, estimator, metric, Axis{against_n}, set.skipped))
             set.figures.push_back(std::move(*f));
 }
 

@@ -47,9 +47,12 @@ std::string tick_label(double v) { return fmt::format("{:g}", v); }
 std::vector<double> log_ticks(double lo, double hi) {
   const double decades = std::log10(hi / lo);
   std::vector<double> mantissas = {1};
-  if (decades < 1.2) mantissas = {1, 1.5, 2, 3, 5, 7};
-  else if (decades < 3.5) mantissas = {1, 2, 5};
-  else if (decades < 6) mantissas = {1, 3};
+  if (decades < 1.2)
+    mantissas = {1, 1.5, 2, 3, 5, 7};
+  else if (decades < 3.5)
+    mantissas = {1, 2, 5};
+  else if (decades < 6)
+    mantissas = {1, 3};
   // At most about eight labelled decades.
   const int step = std::max(1, static_cast<int>(std::ceil(decades / 8.0)));
   std::vector<double> ticks;
@@ -87,14 +90,16 @@ Range padded(double lo, double hi, bool log, double factor) {
 }
 
 std::string panel_script(const Panel& panel, bool first_panel, bool multi, const Figure& figure) {
-  std::string s = "unset logscale\nunset label\nunset title\nset xtics autofreq\nset ytics autofreq\n";
+  std::string s =
+      "unset logscale\nunset label\nunset title\nset xtics autofreq\nset ytics autofreq\n";
   std::vector<double> xs, ys;
   std::set<double> x_values;
   for (const auto& series : panel.series)
     for (const auto& p : series.points) {
       xs.push_back(p.x);
       x_values.insert(p.x);
-      if (series.style == Series::Style::reference_line || series.style == Series::Style::fit_line) {
+      if (series.style == Series::Style::reference_line ||
+          series.style == Series::Style::fit_line) {
         ys.push_back(p.y);
         continue;
       }
@@ -109,8 +114,10 @@ std::string panel_script(const Panel& panel, bool first_panel, bool multi, const
   if (panel.y_max) yr.hi = *panel.y_max;
   if (panel.log_x) {
     s += "set logscale x 10\n";
-    if (x_values.size() <= 8) s += tics_command("x", {x_values.begin(), x_values.end()});
-    else s += tics_command("x", log_ticks(xr.lo, xr.hi));
+    if (x_values.size() <= 8)
+      s += tics_command("x", {x_values.begin(), x_values.end()});
+    else
+      s += tics_command("x", log_ticks(xr.lo, xr.hi));
   }
   if (panel.log_y) {
     s += "set logscale y 10\n";
@@ -123,7 +130,8 @@ std::string panel_script(const Panel& panel, bool first_panel, bool multi, const
   s += fmt::format("set xlabel {}\nset ylabel {}\n", style::quote(panel.x_label),
                    style::quote(panel.y_label));
   if (multi) {
-    if (!panel.title.empty()) s += fmt::format("set title {} font ',11'\n", style::quote(panel.title));
+    if (!panel.title.empty())
+      s += fmt::format("set title {} font ',11'\n", style::quote(panel.title));
     if (first_panel && figure.key)
       s += "set key at screen 0.5, screen 0.01 center bottom horizontal Left reverse maxrows 1 "
            "samplen 2.5 width 2\n";
@@ -161,8 +169,8 @@ std::string series_clause(const Series& series) {
     case Series::Style::open_points:
       return fmt::format("'-' using 1:2 with points {} pt 6 ps 2.4 lw 1.2 {}", colour, title);
     case Series::Style::dots:
-      return fmt::format("'-' using 1:2 with points {} pt {} ps 0.35 {}", colour,
-                         series.point_type, title);
+      return fmt::format("'-' using 1:2 with points {} pt {} ps 0.35 {}", colour, series.point_type,
+                         title);
   }
   return "";
 }
@@ -279,7 +287,8 @@ void render_figure(const Figure& figure, const fs::path& out, ImageFormat format
           if (!series.points.empty()) drawn.push_back(&series);
         gp << panel_script(panel, i == 0, multi, figure);
         gp << "plot ";
-        for (std::size_t k = 0; k < drawn.size(); ++k) gp << (k ? ", \\\n  " : "") << series_clause(*drawn[k]);
+        for (std::size_t k = 0; k < drawn.size(); ++k)
+          gp << (k ? ", \\\n  " : "") << series_clause(*drawn[k]);
         gp << "\n";
         for (const Series* series : drawn) {
           std::vector<std::tuple<double, double, double, double>> rows;
@@ -297,10 +306,10 @@ void render_figure(const Figure& figure, const fs::path& out, ImageFormat format
   const auto exit_status = parse_exit_status(read_if_present(status));
   const std::string drawn = read_if_present(image);
   if (exit_status != 0 || drawn.empty())
-    throw IoError(fmt::format("gnuplot ({}) failed drawing {}: {} ({})", gnuplot.string(),
-                              target.string(), first_error_line(read_if_present(log)),
-                              exit_status ? fmt::format("exit status {}", *exit_status)
-                                          : std::string("no exit status")));
+    throw IoError(fmt::format(
+        "gnuplot ({}) failed drawing {}: {} ({})", gnuplot.string(), target.string(),
+        first_error_line(read_if_present(log)),
+        exit_status ? fmt::format("exit status {}", *exit_status) : std::string("no exit status")));
   write_file_atomically(target, drawn);
   std::string caption = figure.name + "." + extension + ": " + figure.title + "\n\n";
   caption += figure.caption + "\n\n";

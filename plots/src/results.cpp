@@ -19,9 +19,7 @@ std::optional<double> metric_value(const TrialRow& row, const std::string& metri
   throw InputError("unknown metric '" + metric + "'");
 }
 
-nlohmann::json read_json(const fs::path& path) {
-  return read_json_file(path);
-}
+nlohmann::json read_json(const fs::path& path) { return read_json_file(path); }
 
 // The fields the figures read, checked here so that drawing never meets a
 // malformed entry.
@@ -34,7 +32,8 @@ void check_summary(const nlohmann::json& s, const fs::path& path) {
   need(s, "config", "");
   need(s["config"], "name", "config.");
   for (const auto& f : need(s, "fits", "")) {
-    for (const char* key : {"instance", "states", "estimator", "metric", "rate", "fit"}) need(f, key, "fits[].");
+    for (const char* key : {"instance", "states", "estimator", "metric", "rate", "fit"})
+      need(f, key, "fits[].");
     if (!f["fit"].is_null())
       for (const char* key : {"alpha", "beta", "constant"}) need(f["fit"], key, "fits[].fit.");
   }
@@ -47,9 +46,10 @@ void check_summary(const nlohmann::json& s, const fs::path& path) {
 }  // namespace
 
 std::string Results::provenance() const {
-  return fmt::format("results directory {} (sweep `{}`, seed {}, {} trials per cell, ilgap {}): "
-                     "trials.csv and summary.json",
-                     dir.string(), config_name, seed, trials_per_cell, version);
+  return fmt::format(
+      "results directory {} (sweep `{}`, seed {}, {} trials per cell, ilgap {}): "
+      "trials.csv and summary.json",
+      dir.string(), config_name, seed, trials_per_cell, version);
 }
 
 std::vector<Algorithm> Results::estimators(const Family& family) const {
@@ -99,9 +99,10 @@ Results load_results(const fs::path& dir) {
     r.trials_per_cell = r.summary.value("trials_per_cell", 0);
     const auto described = r.summary.value("rows", std::size_t{0});
     if (described != r.rows.size())
-      throw InputError(fmt::format(
-          "{}: describes {} rows but trials.csv has {} (stale summary; rerun `ilgap sweep ... --resume`)",
-          summary_path.string(), described, r.rows.size()));
+      throw InputError(
+          fmt::format("{}: describes {} rows but trials.csv has {} (stale summary; rerun `ilgap "
+                      "sweep ... --resume`)",
+                      summary_path.string(), described, r.rows.size()));
   } catch (const nlohmann::json::exception& e) {
     throw InputError(fmt::format("{}: malformed summary: {}", summary_path.string(), e.what()));
   }
@@ -109,20 +110,25 @@ Results load_results(const fs::path& dir) {
   if (fs::exists(stamp)) {
     const auto sweep = read_json(stamp);
     if (!sweep.is_object() || sweep.value("config", nlohmann::json()) != r.summary["config"])
-      throw InputError(fmt::format("{}: its configuration differs from summary.json's", stamp.string()));
+      throw InputError(
+          fmt::format("{}: its configuration differs from summary.json's", stamp.string()));
   }
   for (const auto& row : r.rows) {
     const Family f{row.instance, row.states, row.actions};
-    if (std::find(r.families.begin(), r.families.end(), f) == r.families.end()) r.families.push_back(f);
+    if (std::find(r.families.begin(), r.families.end(), f) == r.families.end())
+      r.families.push_back(f);
   }
   return r;
 }
 
 Rate rate_for(Algorithm estimator, const std::string& metric) {
   switch (estimator) {
-    case Algorithm::bc: return Rate::bc;
-    case Algorithm::mm: return Rate::mm;
-    case Algorithm::re: return metric == "estimation_error" ? Rate::re_estimation : Rate::re;
+    case Algorithm::bc:
+      return Rate::bc;
+    case Algorithm::mm:
+      return Rate::mm;
+    case Algorithm::re:
+      return metric == "estimation_error" ? Rate::re_estimation : Rate::re;
   }
   return Rate::re;
 }

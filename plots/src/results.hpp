@@ -38,7 +38,8 @@ struct Results {
   nlohmann::json summary;
   std::vector<Family> families;  // in the order of trials.csv
 
-  // "results DIR (sweep `paper`, seed 20221128, 200 trials per cell, ilgap 0.1.0): trials.csv, summary.json"
+  // "results DIR (sweep `paper`, seed 20221128, 200 trials per cell, ilgap 0.1.0): trials.csv,
+  // summary.json"
   std::string provenance() const;
   std::vector<Algorithm> estimators(const Family& family) const;
   // Mean and 95% CI (mean.hpp's mean_with_ci) of a metric per cell; cells where

@@ -16,8 +16,9 @@ std::string terminal(ImageFormat format) {
       return fmt::format("set terminal pngcairo size {},{} enhanced {} linewidth 1.2", kFigureWidth,
                          kFigureHeight, font);
     case ImageFormat::svg:
-      return fmt::format("set terminal svg size {},{} enhanced {} linewidth 1.2 background '#ffffff'",
-                         kFigureWidth, kFigureHeight, font);
+      return fmt::format(
+          "set terminal svg size {},{} enhanced {} linewidth 1.2 background '#ffffff'",
+          kFigureWidth, kFigureHeight, font);
     case ImageFormat::pdf:
       return fmt::format("set terminal pdfcairo size {:.3f}in,{:.3f}in enhanced {} linewidth 1.2",
                          kFigureWidth / 96.0, kFigureHeight / 96.0, font);
@@ -27,18 +28,24 @@ std::string terminal(ImageFormat format) {
 
 std::string estimator_colour(Algorithm estimator) {
   switch (estimator) {
-    case Algorithm::bc: return "#0072B2";
-    case Algorithm::mm: return "#D55E00";
-    case Algorithm::re: return "#009E73";
+    case Algorithm::bc:
+      return "#0072B2";
+    case Algorithm::mm:
+      return "#D55E00";
+    case Algorithm::re:
+      return "#009E73";
   }
   return "#000000";
 }
 
 std::string estimator_label(Algorithm estimator) {
   switch (estimator) {
-    case Algorithm::bc: return "BC";
-    case Algorithm::mm: return "MM";
-    case Algorithm::re: return "RE";
+    case Algorithm::bc:
+      return "BC";
+    case Algorithm::mm:
+      return "MM";
+    case Algorithm::re:
+      return "RE";
   }
   return "?";
 }
@@ -79,20 +86,27 @@ std::string metric_short(const std::string& metric) {
 
 std::string rate_text(Rate rate) {
   switch (rate) {
-    case Rate::bc: return "H^2/N";
-    case Rate::mm: return "H/√N";
+    case Rate::bc:
+      return "H^2/N";
+    case Rate::mm:
+      return "H/√N";
     case Rate::re:
-    case Rate::re_estimation: return "H^{3/2}/N";
+    case Rate::re_estimation:
+      return "H^{3/2}/N";
   }
   return "?";
 }
 
 std::string rate_text_with_states(Rate rate) {
   switch (rate) {
-    case Rate::bc: return "min(H, S H^2/N)";
-    case Rate::mm: return "min(H, H√(S/N))";
-    case Rate::re: return "min(H, S H^{3/2}/N, H√(S/N))";
-    case Rate::re_estimation: return "S H^{3/2}/N";
+    case Rate::bc:
+      return "min(H, S H^2/N)";
+    case Rate::mm:
+      return "min(H, H√(S/N))";
+    case Rate::re:
+      return "min(H, S H^{3/2}/N, H√(S/N))";
+    case Rate::re_estimation:
+      return "S H^{3/2}/N";
   }
   return "?";
 }

@@ -15,7 +15,7 @@ inline constexpr int kFontSize = 11;
 inline constexpr const char* kReferenceColour = "#000000";  // theory slopes
 inline constexpr const char* kFitColour = "#555555";
 inline constexpr const char* kSaturatedColour = "#999999";
-inline constexpr const char* kExactColour = "#000000";      // exact curves (theory figures)
+inline constexpr const char* kExactColour = "#000000";  // exact curves (theory figures)
 
 // `set terminal ...` for the format at kFigureWidth × kFigureHeight.
 std::string terminal(ImageFormat format);

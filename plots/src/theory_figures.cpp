@@ -24,8 +24,8 @@ inline constexpr const char* kCurveColours[] = {"#CC79A7", "#56B4E9", "#E69F00"}
 std::vector<int> log_spaced(int lo, int hi, int count) {
   std::set<int> out;
   for (int i = 0; i < count; ++i)
-    out.insert(static_cast<int>(std::lround(lo * std::pow(static_cast<double>(hi) / lo,
-                                                           static_cast<double>(i) / (count - 1)))));
+    out.insert(static_cast<int>(std::lround(
+        lo * std::pow(static_cast<double>(hi) / lo, static_cast<double>(i) / (count - 1)))));
   return {out.begin(), out.end()};
 }
 
@@ -57,8 +57,7 @@ Figure lemma7_figure() {
     if (p2.e1_e2_e3 > 0) paper.points.push_back({x, p2.e1_e2_e3, p2.e1_e2_e3, p2.e1_e2_e3});
   }
   Series e2_mc{"Monte Carlo ± 2 s.e.", kCurveColours[1], Series::Style::markers_with_ci, 5, {}};
-  Series small_mc{"", kCurveColours[0],
-                  Series::Style::markers_with_ci, 7, {}};
+  Series small_mc{"", kCurveColours[0], Series::Style::markers_with_ci, 7, {}};
   for (const int n : {25, 100, 400, 1600}) {
     InstanceParameters parameters;
     parameters.n = n;
@@ -67,27 +66,33 @@ Figure lemma7_figure() {
     Rng rng(trial_seed(kTheorySeed, mdp.name(), n, kHorizon, 0));
     const Lemma7Estimate estimate = lemma7_monte_carlo(mdp, n, kDatasets, rng, kSmallC);
     e2_mc.points.push_back(frequency_point(n, estimate.e2));
-    if (estimate.e1_e2_e3.probability > 0) small_mc.points.push_back(frequency_point(n, estimate.e1_e2_e3));
+    if (estimate.e1_e2_e3.probability > 0)
+      small_mc.points.push_back(frequency_point(n, estimate.e1_e2_e3));
   }
-  panel.series = {std::move(e2), std::move(small), std::move(paper), std::move(e2_mc), std::move(small_mc)};
+  panel.series = {std::move(e2), std::move(small), std::move(paper), std::move(e2_mc),
+                  std::move(small_mc)};
   Figure figure;
   figure.name = "lemma7";
   figure.title = "Lemma 7 on mm-lower-bound: Pr(E1 ∩ E2 ∩ E3) against N";
-  figure.subtitle = fmt::format("exact (Boost.Math binomials) with Monte Carlo on {} datasets per N, "
-                                "H = {}, seed {}; E3: δ ≥ c/√N",
-                                kDatasets, kHorizon, kTheorySeed);
+  figure.subtitle = fmt::format(
+      "exact (Boost.Math binomials) with Monte Carlo on {} datasets per N, "
+      "H = {}, seed {}; E3: δ ≥ c/√N",
+      kDatasets, kHorizon, kTheorySeed);
   figure.caption = fmt::format(
       "Exact probabilities of Lemma 7's events from bounds/ lemma7_probabilities, against N, with "
       "Monte Carlo frequencies (± 2 standard errors) from lemma7_monte_carlo on {} datasets of "
-      "mm-lower-bound (H = {}) per N. Theorem tvlb needs Pr(E1 ∩ E2 ∩ E3) ≥ C > 0 independent of N: "
+      "mm-lower-bound (H = {}) per N. Theorem tvlb needs Pr(E1 ∩ E2 ∩ E3) ≥ C > 0 independent of "
+      "N: "
       "the curves are flat in N, but with the paper's c = 2 the constant is about 2·10^-5 "
       "(E3 asks for 4 standard deviations), too rare to sample, so Monte Carlo points are shown "
-      "for c = 1/2 and for Pr(E2), which does not depend on c. Computed by `ilgap plot` itself from "
-      "the bounds module with the fixed seed {} (stream trial_seed(seed, mm-lower-bound, N, H, 0)), "
+      "for c = 1/2 and for Pr(E2), which does not depend on c. Computed by `ilgap plot` itself "
+      "from "
+      "the bounds module with the fixed seed {} (stream trial_seed(seed, mm-lower-bound, N, H, "
+      "0)), "
       "not read from any results directory.",
       kDatasets, kHorizon, kTheorySeed);
-  figure.provenance = fmt::format("computed by ilgap plot (bounds module), fixed seed {}; no results directory",
-                                  kTheorySeed);
+  figure.provenance = fmt::format(
+      "computed by ilgap plot (bounds module), fixed seed {}; no results directory", kTheorySeed);
   figure.panels.push_back(std::move(panel));
   return figure;
 }
@@ -113,8 +118,7 @@ Figure missing_mass_figure() {
     if (m >= 1e-4) exact.points.push_back({static_cast<double>(n), m, m, m});
     bound.points.push_back({static_cast<double>(n), b, b, b});
   }
-  Series sampled{"Monte Carlo ± 2 s.e.",
-                 kCurveColours[0], Series::Style::markers_with_ci, 7, {}};
+  Series sampled{"Monte Carlo ± 2 s.e.", kCurveColours[0], Series::Style::markers_with_ci, 7, {}};
   for (const int n : {2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000}) {
     Rng rng(trial_seed(kTheorySeed, mdp.name(), n, horizon, 0));
     double sum = 0, sum_squares = 0;
@@ -125,17 +129,22 @@ Figure missing_mass_figure() {
       sum_squares += v * v;
     }
     const double mean = sum / kDatasets;
-    const double se = std::sqrt(std::max(0.0, sum_squares / kDatasets - mean * mean) / (kDatasets - 1));
-    if (mean > 0) sampled.points.push_back({static_cast<double>(n), mean, std::max(mean - 2 * se, mean / 10), mean + 2 * se});
+    const double se =
+        std::sqrt(std::max(0.0, sum_squares / kDatasets - mean * mean) / (kDatasets - 1));
+    if (mean > 0)
+      sampled.points.push_back(
+          {static_cast<double>(n), mean, std::max(mean - 2 * se, mean / 10), mean + 2 * se});
   }
   panel.series = {std::move(exact), std::move(bound), std::move(sampled)};
   Figure figure;
   figure.name = "missing-mass";
-  figure.title = fmt::format("Missing mass of the tabular oracle on bc-lower-bound (S = {}, A = {}, H = {})",
-                             states, mdp.actions(), horizon);
-  figure.subtitle = fmt::format("exact Σ_t Σ_s d^E_t(s)(1 − d^E_t(s))^n; Monte Carlo: {} datasets per n, "
-                                "seed {}; instance tuned to N = {}",
-                                kDatasets, kTheorySeed, parameters.n);
+  figure.title =
+      fmt::format("Missing mass of the tabular oracle on bc-lower-bound (S = {}, A = {}, H = {})",
+                  states, mdp.actions(), horizon);
+  figure.subtitle = fmt::format(
+      "exact Σ_t Σ_s d^E_t(s)(1 − d^E_t(s))^n; Monte Carlo: {} datasets per n, "
+      "seed {}; instance tuned to N = {}",
+      kDatasets, kTheorySeed, parameters.n);
   figure.caption = fmt::format(
       "Σ_t E_{{D1}} E_E[1 − M(s_t, t)] for the tabular membership oracle built from n expert "
       "trajectories: the exact expected missing mass of the expert's state marginals (bounds/ "
@@ -147,8 +156,8 @@ Figure missing_mass_figure() {
       "from the bounds module with the fixed seed {} (stream trial_seed(seed, instance, n, H, 0)), "
       "not read from any results directory.",
       kDatasets, kTheorySeed);
-  figure.provenance = fmt::format("computed by ilgap plot (bounds module), fixed seed {}; no results directory",
-                                  kTheorySeed);
+  figure.provenance = fmt::format(
+      "computed by ilgap plot (bounds module), fixed seed {}; no results directory", kTheorySeed);
   figure.panels.push_back(std::move(panel));
   return figure;
 }

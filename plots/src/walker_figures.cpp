@@ -34,31 +34,41 @@ std::string estimator_colour(const std::string& est, int re_index, int re_count)
   return style::shade(style::estimator_colour(Algorithm::re), re_index, re_count);
 }
 
-std::string env_text(const std::string& env) { return env == "walker2d" ? "Walker2d" : env == "hopper" ? "Hopper" : env; }
+std::string env_text(const std::string& env) {
+  return env == "walker2d" ? "Walker2d" : env == "hopper" ? "Hopper" : env;
+}
 
 Panel returns_panel(const json& cell, const std::vector<std::string>& estimators) {
   Panel p;
   p.title = cell.at("variant").get<std::string>();
   p.x_label = "N";  // short: the key sits beside the bottom panel's label
   p.y_label = "return J(π)";
-  const int re_count = static_cast<int>(std::count_if(estimators.begin(), estimators.end(),
-                                                       [](const std::string& e) { return e.rfind("re_", 0) == 0; }));
+  const int re_count =
+      static_cast<int>(std::count_if(estimators.begin(), estimators.end(),
+                                     [](const std::string& e) { return e.rfind("re_", 0) == 0; }));
   int re_index = 0, index = 0;
   double n_min = 1e300, n_max = -1e300;
   for (const auto& est : estimators) {
-    Series s{estimator_label(est), estimator_colour(est, re_index, std::max(re_count, 1)),
-             Series::Style::points_with_ci, style::point_type(index++), {}};
+    Series s{estimator_label(est),
+             estimator_colour(est, re_index, std::max(re_count, 1)),
+             Series::Style::points_with_ci,
+             style::point_type(index++),
+             {}};
     if (est.rfind("re_", 0) == 0) ++re_index;
     for (const auto& r : cell.at("returns").at(est)) {
       const double n = r.at("n").get<double>();
       n_min = std::min(n_min, n), n_max = std::max(n_max, n);
-      s.points.push_back({n, r.at("mean").get<double>(), r.at("ci95")[0].get<double>(), r.at("ci95")[1].get<double>()});
+      s.points.push_back({n, r.at("mean").get<double>(), r.at("ci95")[0].get<double>(),
+                          r.at("ci95")[1].get<double>()});
     }
     p.series.push_back(std::move(s));
   }
   const double expert = cell.at("expert_return").at("mean").get<double>();
   if (n_min <= n_max)
-    p.series.push_back({"expert", style::kReferenceColour, Series::Style::line, 0,
+    p.series.push_back({"expert",
+                        style::kReferenceColour,
+                        Series::Style::line,
+                        0,
                         {{n_min, expert, expert, expert}, {n_max, expert, expert, expert}}});
   return p;
 }
@@ -78,10 +88,10 @@ void add_walker_figures(const std::filesystem::path& dir, FigureSet& set) {
     const json summary = read_json_file(path);
     const auto estimators = summary.at("estimators").get<std::vector<std::string>>();
     const json& config = summary.at("config");
-    const std::string provenance =
-        fmt::format("results {} (walker experiment `{}`, seed {}, {} seeds per cell): summary.json, curves.csv",
-                    dir.string(), config.at("preset").get<std::string>(), config.at("seed").get<std::uint64_t>(),
-                    config.at("seeds").get<int>());
+    const std::string provenance = fmt::format(
+        "results {} (walker experiment `{}`, seed {}, {} seeds per cell): summary.json, curves.csv",
+        dir.string(), config.at("preset").get<std::string>(),
+        config.at("seed").get<std::uint64_t>(), config.at("seeds").get<int>());
     std::map<std::string, std::vector<const json*>> by_env;
     std::vector<std::string> envs;
     for (const auto& cell : summary.at("cells")) {
@@ -94,7 +104,9 @@ void add_walker_figures(const std::filesystem::path& dir, FigureSet& set) {
       f.name = "walker-returns-" + env;
       f.title = fmt::format("{}: final return against N (H = {})", env_text(env),
                             by_env[env].front()->at("horizon").get<int>());
-      f.subtitle = "mean over seeds with 95% CI; the line is the expert's return in the learner's environment";
+      f.subtitle =
+          "mean over seeds with 95% CI; the line is the expert's return in the learner's "
+          "environment";
       for (const json* cell : by_env[env]) f.panels.push_back(returns_panel(*cell, estimators));
       std::tie(f.rows, f.columns) = panel_layout(static_cast<int>(f.panels.size()));
       f.caption = fmt::format(
@@ -115,7 +127,8 @@ void add_walker_figures(const std::filesystem::path& dir, FigureSet& set) {
           fmt::format("{} ({} variant): MM and RE games", env_text(key.env), key.variant)));
     }
   } catch (const json::exception& e) {
-    throw InputError(fmt::format("{}: malformed walker experiment summary: {}", path.string(), e.what()));
+    throw InputError(
+        fmt::format("{}: malformed walker experiment summary: {}", path.string(), e.what()));
   }
 }
 

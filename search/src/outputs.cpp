@@ -37,18 +37,18 @@ json search_sweep_config(const SearchProblem& problem, const PointValue& best) {
                      {"theta", named_point(problem.family, best.theta)},
                      {"horizons", ladder({h / 2, h, 2 * h}, problem.family.min_horizon)},
                      {"n", ladder({n / 4, n / 2, n, 2 * n, 4 * n}, 2)}};
-  return {{"name", fmt::format("search-{}-{}", problem.family.name, to_string(problem.estimator))},
-          {"description",
-           fmt::format("The hardest {} point ilgap search found for {} at N = {}, H = {} "
-                       "(normalised gap {:.6g}); cell (N, H) with this seed repeats its trials.",
-                       problem.family.name, to_string(problem.estimator), n, h,
-                       best.normalised_gap)},
-          {"seed", problem.seed},
-          {"trials", problem.trials},
-          {"estimators", {"bc", "mm", "re"}},
-          {"options",
-           {{"split", 0.5}, {"replay", "exact"}, {"re_second_term", "d2"}, {"bc_fallback", "uniform"}}},
-          {"grids", json::array({grid})}};
+  return {
+      {"name", fmt::format("search-{}-{}", problem.family.name, to_string(problem.estimator))},
+      {"description",
+       fmt::format("The hardest {} point ilgap search found for {} at N = {}, H = {} "
+                   "(normalised gap {:.6g}); cell (N, H) with this seed repeats its trials.",
+                   problem.family.name, to_string(problem.estimator), n, h, best.normalised_gap)},
+      {"seed", problem.seed},
+      {"trials", problem.trials},
+      {"estimators", {"bc", "mm", "re"}},
+      {"options",
+       {{"split", 0.5}, {"replay", "exact"}, {"re_second_term", "d2"}, {"bc_fallback", "uniform"}}},
+      {"grids", json::array({grid})}};
 }
 
 json search_report(const SearchProblem& problem, const SearchSettings& settings,

@@ -9,8 +9,8 @@
 #include <set>
 #include <stdexcept>
 
-#include <Eigen/Dense>
 #include <fmt/format.h>
+#include <Eigen/Dense>
 
 #include "ilgap/rng.hpp"
 
@@ -92,17 +92,19 @@ FitOutcome fit_exponents(const std::vector<CellSamples>& cells, int bootstrap_re
     if (cell->dimension > 0.0) distinct_d.insert(cell->dimension);
   }
   if (distinct_n.size() < 2)
-    return {std::nullopt, fmt::format(
-        "fit_exponents: {} of {} cells have a positive mean, with {} distinct N; at least two "
-        "distinct N are needed",
-        used.size(), cells.size(), distinct_n.size())};
+    return {
+        std::nullopt,
+        fmt::format(
+            "fit_exponents: {} of {} cells have a positive mean, with {} distinct N; at least two "
+            "distinct N are needed",
+            used.size(), cells.size(), distinct_n.size())};
   const bool with_beta = distinct_h.size() >= 2;
   const bool with_gamma = distinct_d.size() >= 2;
   const auto point = least_squares(points, with_beta, with_gamma);
   if (!point)
-    return {std::nullopt, fmt::format(
-        "fit_exponents: log N, log H{} are collinear over the {} usable cells",
-        with_gamma ? " and log d" : "", used.size())};
+    return {std::nullopt,
+            fmt::format("fit_exponents: log N, log H{} are collinear over the {} usable cells",
+                        with_gamma ? " and log d" : "", used.size())};
 
   ExponentFit fit;
   fit.alpha = point->alpha;

@@ -5,8 +5,8 @@
 #include <numeric>
 #include <stdexcept>
 
-#include <boost/math/distributions/normal.hpp>
 #include <fmt/format.h>
+#include <boost/math/distributions/normal.hpp>
 
 namespace ilgap {
 double sample_mean(const std::vector<double>& values) {

@@ -45,9 +45,8 @@ double missing_mass_bound(const TabularMDP& mdp, const Occupancy& expert, const 
 }
 
 rc::Gen<InstanceSpec> random_or_bc_lower_bound() {
-  return rc::gen::oneOf(tabular_spec(), rc::gen::map(bc_lower_bound_instance(), [](PaperInstance p) {
-                          return p.spec;
-                        }));
+  return rc::gen::oneOf(tabular_spec(), rc::gen::map(bc_lower_bound_instance(),
+                                                     [](PaperInstance p) { return p.spec; }));
 }
 
 }  // namespace
@@ -57,8 +56,9 @@ rc::Gen<InstanceSpec> random_or_bc_lower_bound() {
 // ≤ H · (missing mass of D summed over t) (tabular BC copies the expert at seen
 // (t, s), so TV_t(s) ≤ 1{s unseen at t}). The reduction holds for any policy,
 // so a random stochastic policy is checked too.
-TEST_CASE("BC upper bound: gap(BC) <= H sum_t E_{d^E_t}[TV(pi^E_t, pi^BC_t)] per dataset (Ross-Bagnell)",
-          "[property][bc]") {
+TEST_CASE(
+    "BC upper bound: gap(BC) <= H sum_t E_{d^E_t}[TV(pi^E_t, pi^BC_t)] per dataset (Ross-Bagnell)",
+    "[property][bc]") {
   rc::prop("instance reward, random rewards, random policies", [] {
     const TabularMDP mdp = build_mdp(*random_or_bc_lower_bound());
     const int H = mdp.horizon(), S = mdp.states(), A = mdp.actions();
@@ -154,8 +154,8 @@ TEST_CASE("BC (eq. bc): the expert's action where D visits (t, s), the uniform f
         for (int i = 0; i < d.data.size(); ++i)
           if (d.data.state(i, t) == s) ++counts[static_cast<std::size_t>(d.data.action(i, t))];
         const auto best = std::max_element(counts.begin(), counts.end());
-        RC_LOG() << "t = " << t << ", s = " << s << ", counts [" << fmt::format("{}", fmt::join(counts, ","))
-                 << "]\n";
+        RC_LOG() << "t = " << t << ", s = " << s << ", counts ["
+                 << fmt::format("{}", fmt::join(counts, ",")) << "]\n";
         for (int a = 0; a < A; ++a) {
           double expected = 0.0;
           if (*best > 0) {

@@ -14,22 +14,22 @@
 #include "ilgap/occupancy.hpp"
 
 // lhs ≤ rhs + tolerance, reporting both sides to 17 digits.
-#define ILGAP_RC_LE(lhs, rhs, tolerance)                                                      \
-  do {                                                                                        \
-    const double ilgap_lhs_ = (lhs), ilgap_rhs_ = (rhs), ilgap_tol_ = (tolerance);            \
-    if (!(ilgap_lhs_ <= ilgap_rhs_ + ilgap_tol_))                                             \
-      RC_FAIL(fmt::format("{} = {:.17g} exceeds {} = {:.17g} (tolerance {:g})", #lhs,         \
-                          ilgap_lhs_, #rhs, ilgap_rhs_, ilgap_tol_));                         \
+#define ILGAP_RC_LE(lhs, rhs, tolerance)                                                          \
+  do {                                                                                            \
+    const double ilgap_lhs_ = (lhs), ilgap_rhs_ = (rhs), ilgap_tol_ = (tolerance);                \
+    if (!(ilgap_lhs_ <= ilgap_rhs_ + ilgap_tol_))                                                 \
+      RC_FAIL(fmt::format("{} = {:.17g} exceeds {} = {:.17g} (tolerance {:g})", #lhs, ilgap_lhs_, \
+                          #rhs, ilgap_rhs_, ilgap_tol_));                                         \
   } while (false)
 
 // |lhs − rhs| ≤ tolerance.
-#define ILGAP_RC_NEAR(lhs, rhs, tolerance)                                                    \
-  do {                                                                                        \
-    const double ilgap_lhs_ = (lhs), ilgap_rhs_ = (rhs), ilgap_tol_ = (tolerance);            \
-    if (!(std::abs(ilgap_lhs_ - ilgap_rhs_) <= ilgap_tol_))                                   \
-      RC_FAIL(fmt::format("{} = {:.17g} differs from {} = {:.17g} by {:.3g} > {:g}", #lhs,    \
-                          ilgap_lhs_, #rhs, ilgap_rhs_, std::abs(ilgap_lhs_ - ilgap_rhs_),    \
-                          ilgap_tol_));                                                       \
+#define ILGAP_RC_NEAR(lhs, rhs, tolerance)                                                 \
+  do {                                                                                     \
+    const double ilgap_lhs_ = (lhs), ilgap_rhs_ = (rhs), ilgap_tol_ = (tolerance);         \
+    if (!(std::abs(ilgap_lhs_ - ilgap_rhs_) <= ilgap_tol_))                                \
+      RC_FAIL(fmt::format("{} = {:.17g} differs from {} = {:.17g} by {:.3g} > {:g}", #lhs, \
+                          ilgap_lhs_, #rhs, ilgap_rhs_, std::abs(ilgap_lhs_ - ilgap_rhs_), \
+                          ilgap_tol_));                                                    \
   } while (false)
 
 namespace ilgap::prop {

@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Dense>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <rapidcheck.h>
+#include <Eigen/Dense>
 
 #include "ilgap/dataset.hpp"
 #include "ilgap/estimators.hpp"
@@ -116,8 +116,7 @@ inline rc::Gen<InstanceSpec> tabular_spec(SpecLimits limits = {}) {
           for (int q = 0; q < S; ++q)
             if (mask & (1 << q)) next.push_back(q);
           const auto weights = pick_distribution(static_cast<int>(next.size()), false);
-          for (std::size_t k = 0; k < next.size(); ++k)
-            list.push_back({s, a, next[k], weights[k]});
+          for (std::size_t k = 0; k < next.size(); ++k) list.push_back({s, a, next[k], weights[k]});
         }
     }
 
@@ -274,8 +273,8 @@ inline rc::Gen<PaperInstance> paper_instance() {
 // arrangement of the t = 1 states over trajectories is a valid dataset.
 struct LemmaSevenData {
   int n = 0, horizon = 0;
-  int at0_state1 = 0;  // k: trajectories starting in state 1
-  int at1_state0 = 0;  // m: trajectories in state 0 from t = 1 on
+  int at0_state1 = 0;             // k: trajectories starting in state 1
+  int at1_state0 = 0;             // m: trajectories in state 0 from t = 1 on
   std::uint64_t arrangement = 0;  // seed of the shuffle of the t = 1 states
   Dataset data;
   double delta_prime() const { return static_cast<double>(at0_state1) / n; }
@@ -381,7 +380,8 @@ namespace ilgap::prop {
 
 inline void showValue(const StepFunction& f, std::ostream& os) {
   os << "{f_t(s,a):";
-  for (std::size_t t = 0; t < f.steps.size(); ++t) os << fmt::format(" t{}[{}]", t, compact(f.steps[t]));
+  for (std::size_t t = 0; t < f.steps.size(); ++t)
+    os << fmt::format(" t{}[{}]", t, compact(f.steps[t]));
   os << '}';
 }
 

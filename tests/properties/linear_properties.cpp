@@ -39,7 +39,8 @@ LinearMDP pick_linear_mdp() {
   spec.initial = Eigen::Map<const Eigen::VectorXd>(rho.data(), spec.states);
   for (int t = 0; t < spec.horizon; ++t) {
     Eigen::MatrixXd& phi = spec.features.emplace_back(spec.states * spec.actions, spec.dimension);
-    for (int row = 0; row < phi.rows(); ++row) phi.row(row) = pick_ball_vector(spec.dimension).transpose();
+    for (int row = 0; row < phi.rows(); ++row)
+      phi.row(row) = pick_ball_vector(spec.dimension).transpose();
     spec.expert_parameters.push_back(pick_unit_vector(spec.dimension));
   }
   Eigen::VectorXd omega = Eigen::VectorXd::Zero(spec.dimension + 1);
@@ -59,9 +60,10 @@ LinearMDP sphere_instance(int states, int dimension, std::uint64_t seed) {
 
 }  // namespace
 
-TEST_CASE("memdef lemma on linear MDPs: M(s,t) = 1 implies pi^BC_t(s) = pi^E_t(s) when "
-          "||theta^ - theta*|| <= eps",
-          "[property][linear]") {
+TEST_CASE(
+    "memdef lemma on linear MDPs: M(s,t) = 1 implies pi^BC_t(s) = pi^E_t(s) when "
+    "||theta^ - theta*|| <= eps",
+    "[property][linear]") {
   rc::prop("margin_membership with threshold 2 L eps", [] {
     const LinearMDP mdp = pick_linear_mdp();
     const double epsilon = *unit_interval() / 2.0;
@@ -107,8 +109,9 @@ TEST_CASE("weak-margin lemma under A:bd: Pr(margin < eta) <= 2 c_max sqrt(d) eta
   });
 }
 
-TEST_CASE("Lemma Etheta on sphere instances: disagreement mass = angle/pi >= ||theta^ - theta*||/pi",
-          "[property][linear]") {
+TEST_CASE(
+    "Lemma Etheta on sphere instances: disagreement mass = angle/pi >= ||theta^ - theta*||/pi",
+    "[property][linear]") {
   rc::prop("theta^ any unit vector", [] {
     const int d = *rc::gen::inRange(2, 9);
     constexpr int kStates = 4000;
@@ -124,9 +127,10 @@ TEST_CASE("Lemma Etheta on sphere instances: disagreement mass = angle/pi >= ||t
   });
 }
 
-TEST_CASE("Corollary linearcov: an explicit xi-cover of the unit-ball linear class has at most "
-          "(2 sqrt(d)/xi + 1)^d elements",
-          "[property][linear]") {
+TEST_CASE(
+    "Corollary linearcov: an explicit xi-cover of the unit-ball linear class has at most "
+    "(2 sqrt(d)/xi + 1)^d elements",
+    "[property][linear]") {
   rc::prop("d <= 3", [] {
     const int d = *rc::gen::inRange(1, 4);
     const double xi = *rc::gen::inRange(15, 101) / 100.0;
@@ -157,8 +161,8 @@ TEST_CASE("linear forward passes equal occupancy() and replay_term_exact() on th
     Membership m(mdp.horizon(), mdp.states());
     for (int t = 0; t < mdp.horizon(); ++t)
       for (int s = 0; s < mdp.states(); ++s) m.at(t, s) = *unit_interval();
-    ILGAP_RC_LE(max_difference(linear_replay_term(mdp, policy, m),
-                               replay_term_exact(tabular, policy, m)),
-                0.0, 1e-14);
+    ILGAP_RC_LE(
+        max_difference(linear_replay_term(mdp, policy, m), replay_term_exact(tabular, policy, m)),
+        0.0, 1e-14);
   });
 }

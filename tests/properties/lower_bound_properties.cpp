@@ -68,14 +68,17 @@ TEST_CASE("Lemma 8: TV(d_t^pi, d_t^D) >= TV(d_1^pi(.), d_1^D(.)) on mm-lower-bou
 // a state with more learner than data mass (x_s p_s ≥ y_s) tolerates p_s < 1.
 // The paper's "only if" is false as stated (see the fixed counter-example
 // below); this property checks the exact slack under E1–E3.
-TEST_CASE("Lemma 8: under E1-E3 the slack of eq. 1231200 is sum_s min(x_s(1-p_s), (y_s - x_s p_s)^+); equality if pi_t = pi^E_t",
-          "[property][lower-bound][lemma8]") {
+TEST_CASE(
+    "Lemma 8: under E1-E3 the slack of eq. 1231200 is sum_s min(x_s(1-p_s), (y_s - x_s p_s)^+); "
+    "equality if pi_t = pi^E_t",
+    "[property][lower-bound][lemma8]") {
   rc::prop("exact slack, and equality for expert rows", [] {
     const LemmaSevenData d = *lemma7_data();
     const TabularMDP mdp = build_mdp(mm_lower_bound({.n = d.n, .horizon = d.horizon}));
     check_dataset_fits(mdp, d.data);
-    const Policy policy = *rc::gen::oneOf(stochastic_policy(d.horizon, 2, 2),
-                                          rc::gen::exec([h = d.horizon] { return expert_or_random_after_zero(h); }));
+    const Policy policy =
+        *rc::gen::oneOf(stochastic_policy(d.horizon, 2, 2),
+                        rc::gen::exec([h = d.horizon] { return expert_or_random_after_zero(h); }));
     const Occupancy data = empirical_occupancy(mdp, d.data);
     const Occupancy pi = occupancy(mdp, policy);
     for (int s = 0; s < 2; ++s) RC_ASSERT(data.state_marginal(1)(s) > 0.0);  // E1
@@ -150,7 +153,8 @@ TEST_CASE("Lemma 9: p = 0 is the unique minimiser of eq. minimizer under E2, E3 
 // Lemma 9 by the LP: on E1–E3 data, MM's π_0(a_2 | s_2) = 1 (our π_0(1 | 1)),
 // and the MM objective is ½ (F(0) + |1/√N − δ'|) (eq. minimizer at p = 0, plus
 // state s_1's p-independent term at t = 1, in the Σ_t TV convention).
-TEST_CASE("Lemma 9 by the LP: MM plays a_2 at s_2 at t = 1 under E1-E3", "[property][lower-bound][lemma9][lp]") {
+TEST_CASE("Lemma 9 by the LP: MM plays a_2 at s_2 at t = 1 under E1-E3",
+          "[property][lower-bound][lemma9][lp]") {
   rc::prop("pi^MM_0(1|1) = 1 and the objective equals eq. minimizer at p = 0", [] {
     const LemmaSevenData d = *lemma7_data();
     const TabularMDP mdp = build_mdp(mm_lower_bound({.n = d.n, .horizon = d.horizon}));

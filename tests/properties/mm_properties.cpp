@@ -20,8 +20,9 @@ double reward_value(const StepFunction& r, const Occupancy& d) { return r.integr
 // Theorem folklore, eq. final-decomp: J_r(π^E) − J_r(π^MM) ≤ 2 Σ_t TV(d^E_t, d^D_t)
 // for every reward r_t ∈ [0, 1] (here: the instance's reward, three random
 // rewards and the worst case Σ_t TV(d^E_t, d^MM_t)).
-TEST_CASE("Theorem folklore: J(pi^E) - J(pi^MM) <= 2 sum_t TV(d^E_t, d^D_t) for every reward in [0,1]",
-          "[property][mm][folklore]") {
+TEST_CASE(
+    "Theorem folklore: J(pi^E) - J(pi^MM) <= 2 sum_t TV(d^E_t, d^D_t) for every reward in [0,1]",
+    "[property][mm][folklore]") {
   rc::prop("gap under random rewards <= worst-case gap <= 2 sum_t TV(d^E_t, d^D_t)", [] {
     const InstanceSpec spec = *tabular_spec();
     const TabularMDP mdp = build_mdp(spec);
@@ -29,7 +30,8 @@ TEST_CASE("Theorem folklore: J(pi^E) - J(pi^MM) <= 2 sum_t TV(d^E_t, d^D_t) for 
     const ExpertReference expert = expert_reference(mdp);
     TvMatchingLp lp(mdp);
     const Estimate mm = estimate(Algorithm::mm, mdp, expert, d.data, {}, lp);
-    const double bound = 2.0 * summed_total_variation(expert.occupancy, empirical_occupancy(mdp, d.data));
+    const double bound =
+        2.0 * summed_total_variation(expert.occupancy, empirical_occupancy(mdp, d.data));
     ILGAP_RC_LE(mm.gap, mm.worst_case_gap, 1e-12);
     ILGAP_RC_LE(mm.worst_case_gap, bound, kLp);
     for (int k = 0; k < 3; ++k) {
@@ -44,8 +46,10 @@ TEST_CASE("Theorem folklore: J(pi^E) - J(pi^MM) <= 2 sum_t TV(d^E_t, d^D_t) for 
 // Σ_t TV(d^π_t, d^D_t), so its objective is at most the expert's and at most
 // that of any (random, stochastic or deterministic) policy; the LP certificate
 // holds.
-TEST_CASE("Theorem folklore: sum_t TV(d^MM_t, d^D_t) <= sum_t TV(d^pi_t, d^D_t) for the expert and random policies",
-          "[property][mm][folklore][lp]") {
+TEST_CASE(
+    "Theorem folklore: sum_t TV(d^MM_t, d^D_t) <= sum_t TV(d^pi_t, d^D_t) for the expert and "
+    "random policies",
+    "[property][mm][folklore][lp]") {
   rc::prop("MM's objective is minimal", [] {
     const TabularMDP mdp = build_mdp(*tabular_spec());
     const ExpertData d = *expert_data(mdp, 1, 40);

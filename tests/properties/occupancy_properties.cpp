@@ -18,9 +18,9 @@ double polytope_violation(const TabularMDP& mdp, const Occupancy& d) {
   for (int t = 0; t < mdp.horizon(); ++t) worst = std::max(worst, -d.at(t).minCoeff());
   worst = std::max(worst, (d.state_marginal(0) - mdp.initial()).cwiseAbs().maxCoeff());
   for (int t = 0; t + 1 < mdp.horizon(); ++t)
-    worst = std::max(worst, (d.state_marginal(t + 1) - propagate(mdp.transitions(t), d.at(t)))
-                                .cwiseAbs()
-                                .maxCoeff());
+    worst = std::max(
+        worst,
+        (d.state_marginal(t + 1) - propagate(mdp.transitions(t), d.at(t))).cwiseAbs().maxCoeff());
   return worst;
 }
 
@@ -44,8 +44,9 @@ TEST_CASE("occupancy: each d_t of a policy is a distribution", "[property][occup
 // π_t(a|s) = d_t(s,a)/d_t(s). Points are generated as convex combinations of
 // two policies' occupancies (the polytope is convex, and a mixture is in
 // general not the occupancy of either policy).
-TEST_CASE("occupancy: every point of the occupancy polytope is the occupancy of its read-off policy",
-          "[property][occupancy]") {
+TEST_CASE(
+    "occupancy: every point of the occupancy polytope is the occupancy of its read-off policy",
+    "[property][occupancy]") {
   rc::prop("occupancy(read_off(d)) = d for d = lambda d^pi1 + (1 - lambda) d^pi2", [] {
     const TabularMDP mdp = build_mdp(*tabular_spec());
     const int H = mdp.horizon(), S = mdp.states(), A = mdp.actions();
@@ -106,7 +107,8 @@ TEST_CASE("occupancy: the fused pass equals the step-by-step definition bit for 
 // expectation over enumerated trajectories.
 TEST_CASE("occupancy: the forward pass equals trajectory enumeration", "[property][occupancy]") {
   rc::prop("d_t(s,a) = sum over trajectories of Pr(tau) 1{(s_t,a_t) = (s,a)}", [] {
-    const TabularMDP mdp = build_mdp(*tabular_spec({.max_states = 3, .max_actions = 3, .max_horizon = 5}));
+    const TabularMDP mdp =
+        build_mdp(*tabular_spec({.max_states = 3, .max_actions = 3, .max_horizon = 5}));
     const Policy policy = *stochastic_policy(mdp.horizon(), mdp.states(), mdp.actions());
     Occupancy enumerated(mdp.horizon(), mdp.states(), mdp.actions());
     double total_reward = 0.0;

@@ -28,7 +28,8 @@ std::ostream& operator<<(std::ostream& os, const LinearClassification& c) {
      << " theta*=[" << c.theta_star.transpose() << "] theta^=[" << c.theta_hat.transpose()
      << "] phi:";
   for (int s = 0; s < c.states; ++s)
-    for (int a = 0; a < c.actions; ++a) os << " (" << s << "," << a << ")=[" << c.phi(s, a).transpose() << "]";
+    for (int a = 0; a < c.actions; ++a)
+      os << " (" << s << "," << a << ")=[" << c.phi(s, a).transpose() << "]";
   return os << '}';
 }
 
@@ -38,7 +39,8 @@ rc::Gen<LinearClassification> linear_classification() {
     c.dimension = *rc::gen::inRange(1, 5);
     c.states = *rc::gen::inRange(1, 9);
     c.actions = *rc::gen::inRange(2, 6);
-    for (int k = 0; k < c.states * c.actions; ++k) c.features.push_back(pick_ball_vector(c.dimension));
+    for (int k = 0; k < c.states * c.actions; ++k)
+      c.features.push_back(pick_ball_vector(c.dimension));
     c.theta_star = pick_ball_vector(c.dimension);
     c.epsilon = *unit_interval() / 2.0;
     // θ̂ = θ* + ε·u with u in the unit ball: the oracle's event of Assumption A:class.

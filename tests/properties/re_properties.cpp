@@ -22,8 +22,8 @@ EstimatorOptions pick_options(int actions) {
   EstimatorOptions options;
   options.split = *rc::gen::element(0.25, 0.5, 0.75);
   options.second_term = *rc::gen::element(SecondTerm::d2, SecondTerm::all);
-  options.replay_rollouts = *rc::gen::weightedOneOf<int>(
-      {{3, rc::gen::just(0)}, {1, rc::gen::inRange(1, 60)}});
+  options.replay_rollouts =
+      *rc::gen::weightedOneOf<int>({{3, rc::gen::just(0)}, {1, rc::gen::inRange(1, 60)}});
   options.replay_seed = *rc::gen::arbitrary<std::uint64_t>();
   options.fallback.fixed_action = *rc::gen::inRange(-1, actions);
   RC_LOG() << "options: split " << options.split << ", second term "
@@ -112,8 +112,10 @@ TEST_CASE("eq. MD: J(pi^E) - J(pi^RE) <= 2 sup_f |J_f(pi^E) - E^(f)| = 4 sum_t T
 //   Σ_h (H − h) E_E[P_{h−1} M(s_h, h) TV_h(s_h)]   (0-based h, P_{−1} = 1),
 // and, for f ∈ [−1, 1] (the symmetric class of Theorem main), twice that bound:
 // the proof's step (i) needs ρ^M ∈ [0, 1], so signed f cost a factor 2.
-TEST_CASE("Lemma B1: |J_f^(1)(pi^E) - E[E^(1)(f)|D1]| <= H sum_h E_E[M(s_h,h) TV(pi^E_h, pi^BC_h)] for f in [0,1]",
-          "[property][re][lemmaB1]") {
+TEST_CASE(
+    "Lemma B1: |J_f^(1)(pi^E) - E[E^(1)(f)|D1]| <= H sum_h E_E[M(s_h,h) TV(pi^E_h, pi^BC_h)] for f "
+    "in [0,1]",
+    "[property][re][lemmaB1]") {
   rc::prop("sup over f in [0,1] <= cascading bound <= paper's bound; signed f within twice", [] {
     const TabularMDP mdp = build_mdp(*tabular_spec());
     const int H = mdp.horizon(), S = mdp.states(), A = mdp.actions();
@@ -156,8 +158,10 @@ TEST_CASE("Lemma B1: |J_f^(1)(pi^E) - E[E^(1)(f)|D1]| <= H sum_h E_E[M(s_h,h) TV
 // the expert's action wherever M = 1 ("M(s,t) = 1 ⟺ π^BC_t(·|s) = π^E_t(·|s)"),
 // so with N_rep = ∞ the replay term under π^BC equals the one under π^E
 // entrywise (the term (I) of eq. final is 0, and so is Lemma B1's bound).
-TEST_CASE("eq. tabular: M(s,t) = 1 implies pi^BC_t(s) = pi^E_t(s), so the N_rep = inf replay term equals J_f^(1)(pi^E)",
-          "[property][re][tabular]") {
+TEST_CASE(
+    "eq. tabular: M(s,t) = 1 implies pi^BC_t(s) = pi^E_t(s), so the N_rep = inf replay term equals "
+    "J_f^(1)(pi^E)",
+    "[property][re][tabular]") {
   rc::prop("replay_term_exact(BC, M) == replay_term_exact(expert, M)", [] {
     const TabularMDP mdp = build_mdp(*tabular_spec());
     const ExpertData d1 = *expert_data(mdp, 1, 20);

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
 #include <rapidcheck/catch.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include "checks.hpp"
 #include "generators.hpp"
@@ -83,7 +83,8 @@ nlohmann::json pick_sweep_document() {
   json estimators = json::array();
   const int mask = *rc::gen::inRange(1, 8);
   for (int i = 0; i < 3; ++i)
-    if (mask & (1 << i)) estimators.push_back(std::vector<std::string>{"bc", "mm", "re"}[static_cast<std::size_t>(i)]);
+    if (mask & (1 << i))
+      estimators.push_back(std::vector<std::string>{"bc", "mm", "re"}[static_cast<std::size_t>(i)]);
   doc["estimators"] = estimators;
   json options;
   options["split"] = *rc::gen::element(0.25, 0.5, 0.75);
@@ -142,8 +143,10 @@ nlohmann::json pick_sweep_document() {
 //     are integers in [0, 8], so q ≤ 8/9 then, and the property draws
 //     N = ⌈ln(1e-9)/ln q⌉ ≤ 176 trajectories so that a spurious failure has
 //     probability ≤ 1e-9 per case.
-TEST_CASE("reproducibility: the same seed gives the same dataset, and different seeds differ unless q = 1",
-          "[property][reproducibility]") {
+TEST_CASE(
+    "reproducibility: the same seed gives the same dataset, and different seeds differ unless q = "
+    "1",
+    "[property][reproducibility]") {
   rc::prop("random instances, N and seeds", [] {
     const InstanceSpec spec = *tabular_spec();
     const TabularMDP mdp = build_mdp(spec);

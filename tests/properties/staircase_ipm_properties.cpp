@@ -17,7 +17,6 @@ namespace {
 // objectives agree to about twice that.
 constexpr double kBoth = 3 * kCertificateTolerance;
 
-
 // An empirical occupancy, or a table of [0, 1] entries that need not sum to 1
 // at any step (an RE-style target).
 Occupancy pick_target(const TabularMDP& mdp) {
@@ -53,8 +52,8 @@ TEST_CASE("the staircase IPM's lower bound is below every policy's objective",
   rc::prop("lower bound <= sum_t TV(d^pi_t, target_t) for random policies", [] {
     const TabularMDP mdp = build_mdp(*tabular_spec());
     const Occupancy target = pick_target(mdp);
-    const StaircaseIpmSolution ipm =
-        solve_tv_matching_staircase(mdp, target, Policy::uniform(mdp.horizon(), mdp.states(), mdp.actions()));
+    const StaircaseIpmSolution ipm = solve_tv_matching_staircase(
+        mdp, target, Policy::uniform(mdp.horizon(), mdp.states(), mdp.actions()));
     for (int k = 0; k < 3; ++k) {
       const Policy pi = *stochastic_policy(mdp.horizon(), mdp.states(), mdp.actions());
       ILGAP_RC_LE(ipm.lower_bound, summed_total_variation(occupancy(mdp, pi), target), 1e-12);

@@ -16,8 +16,8 @@
 #include <numbers>
 #include <vector>
 
-#include <boost/math/distributions/binomial.hpp>
 #include <rapidcheck/catch.h>
+#include <boost/math/distributions/binomial.hpp>
 
 #include "checks.hpp"
 #include "generators.hpp"
@@ -40,8 +40,9 @@ bool binomial_count_plausible(int datasets, double p, long long count, double de
   const boost::math::binomial_distribution<double> binomial(datasets, p);
   const double at_most = boost::math::cdf(binomial, static_cast<double>(count));
   const double at_least =
-      count == 0 ? 1.0
-                 : boost::math::cdf(boost::math::complement(binomial, static_cast<double>(count - 1)));
+      count == 0
+          ? 1.0
+          : boost::math::cdf(boost::math::complement(binomial, static_cast<double>(count - 1)));
   return at_most > delta / 2.0 && at_least > delta / 2.0;
 }
 
@@ -59,7 +60,8 @@ double bernstein_radius(int samples, double variance, double range, double delta
 double binomial_interval_by_sum(int n, double q, int lo, int hi) {
   double total = 0.0;
   for (int k = std::max(lo, 0); k <= std::min(hi, n); ++k) {
-    const double log_choose = std::lgamma(n + 1.0) - std::lgamma(k + 1.0) - std::lgamma(n - k + 1.0);
+    const double log_choose =
+        std::lgamma(n + 1.0) - std::lgamma(k + 1.0) - std::lgamma(n - k + 1.0);
     const double log_q = k == 0 ? 0.0 : k * std::log(q);
     const double log_rest = n - k == 0 ? 0.0 : (n - k) * std::log1p(-q);
     total += std::exp(log_choose + log_q + log_rest);
@@ -120,8 +122,10 @@ LiteralEvents literal_events(const Dataset& data, double c) {
 //       literally on the same datasets (same seed, recounted here);
 // (iii) each of the five counts passes the exact two-sided binomial test at
 //       δ = 1e-9 against the exact probability (union bound in the file header).
-TEST_CASE("Lemma 7: the exact Pr(E1), Pr(E2), Pr(E3), Pr(E1 E2 E3) agree with Monte Carlo on mm-lower-bound",
-          "[property][lemma7][statistical]") {
+TEST_CASE(
+    "Lemma 7: the exact Pr(E1), Pr(E2), Pr(E3), Pr(E1 E2 E3) agree with Monte Carlo on "
+    "mm-lower-bound",
+    "[property][lemma7][statistical]") {
   rc::prop("exact = pmf sum; Monte Carlo counts = literal events; exact binomial test at 1e-9", [] {
     const int n = *rc::gen::inRange(9, 41);
     const int horizon = *rc::gen::inRange(4, 7);
@@ -141,8 +145,10 @@ TEST_CASE("Lemma 7: the exact Pr(E1), Pr(E2), Pr(E3), Pr(E1 E2 E3) agree with Mo
     }
     RC_ASSERT(exact.e2_max_count == x_max);
     RC_ASSERT(exact.e3_max_count == y_max);
-    ILGAP_RC_NEAR(exact.e1, binomial_interval_by_sum(n, q, 1, n - 1) *
-                                binomial_interval_by_sum(n, 0.5, 1, n - 1), 1e-12);
+    ILGAP_RC_NEAR(
+        exact.e1,
+        binomial_interval_by_sum(n, q, 1, n - 1) * binomial_interval_by_sum(n, 0.5, 1, n - 1),
+        1e-12);
     ILGAP_RC_NEAR(exact.e2, binomial_interval_by_sum(n, q, 0, x_max), 1e-12);
     ILGAP_RC_NEAR(exact.e3, binomial_interval_by_sum(n, 0.5, 0, y_max), 1e-12);
     ILGAP_RC_NEAR(exact.e2_e3, exact.e2 * exact.e3, 1e-15);
@@ -175,13 +181,14 @@ TEST_CASE("Lemma 7: the exact Pr(E1), Pr(E2), Pr(E3), Pr(E1 E2 E3) agree with Mo
       RC_LOG() << names[i] << ": exact " << probabilities[i] << ", Monte Carlo " << p_hat << " ("
                << counts[i] << "/" << kDatasets << ")\n";
       ILGAP_RC_NEAR(p_hat * kDatasets, static_cast<double>(counts[i]), 1e-9);
-      ILGAP_RC_NEAR(frequencies[i]->standard_error,
-                    std::sqrt(p_hat * (1.0 - p_hat) / kDatasets), 1e-12);
+      ILGAP_RC_NEAR(frequencies[i]->standard_error, std::sqrt(p_hat * (1.0 - p_hat) / kDatasets),
+                    1e-12);
       // (iii) the exact binomial test.
       if (!binomial_count_plausible(kDatasets, probabilities[i], counts[i], kDelta))
-        RC_FAIL(fmt::format("{}: {} of {} datasets, exact probability {:.6g} (two-sided p-value "
-                            "below {:g})",
-                            names[i], counts[i], kDatasets, probabilities[i], kDelta));
+        RC_FAIL(
+            fmt::format("{}: {} of {} datasets, exact probability {:.6g} (two-sided p-value "
+                        "below {:g})",
+                        names[i], counts[i], kDatasets, probabilities[i], kDelta));
     }
   });
 }
@@ -195,8 +202,10 @@ TEST_CASE("Lemma 7: the exact Pr(E1), Pr(E2), Pr(E3), Pr(E1 E2 E3) agree with Mo
 // the mean missing mass of K = 1000 samples of size n (drawn here by inverse cdf
 // from uniform01) is within the Bernstein radius at δ = 1e-9, with Var ≤ μ(1 − μ)
 // (the missing mass lies in [0, 1]) and range 1.
-TEST_CASE("missing mass: E[missing mass] = sum_s rho(s)(1 - rho(s))^n <= S/(e n), and agrees with Monte Carlo",
-          "[property][missing-mass][statistical]") {
+TEST_CASE(
+    "missing mass: E[missing mass] = sum_s rho(s)(1 - rho(s))^n <= S/(e n), and agrees with Monte "
+    "Carlo",
+    "[property][missing-mass][statistical]") {
   rc::prop("random distributions and n", [] {
     const int S = *rc::gen::inRange(1, 9);
     const int n = *rc::gen::inRange(1, 61);
@@ -257,8 +266,9 @@ TEST_CASE("missing mass: E[missing mass] = sum_s rho(s)(1 - rho(s))^n <= S/(e n)
 // expected_non_membership(tabular_membership(D)) over K = 1000 datasets from
 // sample_dataset is within the Bernstein radius at δ = 1e-9 (the sum over t
 // lies in [0, H], so Var ≤ μ(H − μ), range H).
-TEST_CASE("missing mass: expected_missing_mass(mdp, n) agrees with Monte Carlo over tabular oracles",
-          "[property][missing-mass][statistical]") {
+TEST_CASE(
+    "missing mass: expected_missing_mass(mdp, n) agrees with Monte Carlo over tabular oracles",
+    "[property][missing-mass][statistical]") {
   rc::prop("random instances and n", [] {
     const TabularMDP mdp = build_mdp(*tabular_spec());
     const int H = mdp.horizon(), S = mdp.states();

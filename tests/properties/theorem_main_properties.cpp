@@ -55,8 +55,8 @@ TEST_CASE("Theorem main (N_rep = inf): gap <= 2 [L1 + sum_t TV(C_t, D_t)] for so
     const double term_one = summed_total_variation(a_term, b_term);
     const double term_three = summed_total_variation(c_term, d_term);
 
-    const TheoremMainTerms terms =
-        theorem_main_terms(mdp, m, bc, {.n = d2.n, .replay_rollouts = 0, .log_fmax = 0.0, .delta = 0.05});
+    const TheoremMainTerms terms = theorem_main_terms(
+        mdp, m, bc, {.n = d2.n, .replay_rollouts = 0, .log_fmax = 0.0, .delta = 0.05});
     ILGAP_RC_NEAR(terms.l1, lemma_b1_bound(mdp, m, bc), 1e-12);
     ILGAP_RC_NEAR(terms.l3, 0.0, 0.0);
 
@@ -89,8 +89,8 @@ TEST_CASE("Theorem main, tabular instantiation: L1 = 0 and gap <= 2 sum_t TV(C_t
     const Dataset d1 = d.data.slice(0, n1), d2 = d.data.slice(n1, d.data.size());
     const Membership m = tabular_membership(mdp, d1);
     const Policy bc = behavioural_cloning(mdp, d1, options.fallback);
-    const TheoremMainTerms terms =
-        theorem_main_terms(mdp, m, bc, {.n = d.n, .replay_rollouts = 0, .log_fmax = 0.0, .delta = 0.05});
+    const TheoremMainTerms terms = theorem_main_terms(
+        mdp, m, bc, {.n = d.n, .replay_rollouts = 0, .log_fmax = 0.0, .delta = 0.05});
     RC_ASSERT(terms.l1 == 0.0);
 
     const Occupancy a_term = replay_term_exact(mdp, expert_policy(mdp), m);

@@ -44,7 +44,6 @@ LpSolution maximise_difference(const Eigen::VectorXd& p, const Eigen::VectorXd& 
 
 }  // namespace
 
-
 namespace {
 
 std::ostream& operator<<(std::ostream& os, const MeasurePair& m) {
@@ -71,9 +70,8 @@ TEST_CASE("TV: sup over ||f||_inf <= 1 of E_P f - E_Q f equals ||P - Q||_1 (LP a
       ILGAP_RC_LE(f.cwiseAbs().maxCoeff(), 1.0, kLpTolerance);
       ILGAP_RC_NEAR(f.dot(m.p - m.q), l1, kLpTolerance);
       // The closed-form maximiser sign(P − Q), and a random bounded f never beats it.
-      const Eigen::VectorXd sign = (m.p - m.q).unaryExpr([](double x) {
-        return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0);
-      });
+      const Eigen::VectorXd sign =
+          (m.p - m.q).unaryExpr([](double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); });
       ILGAP_RC_NEAR(sign.dot(m.p - m.q), l1, 1e-15);
       Eigen::VectorXd g(m.p.size());
       for (Eigen::Index k = 0; k < g.size(); ++k) g(k) = *signed_unit_interval();

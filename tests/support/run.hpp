@@ -53,8 +53,8 @@ inline std::string quoted(const std::filesystem::path& path) {
 inline Run run_ilgap(const std::string& arguments) {
   TempDir scratch("run");
   const auto out = scratch / "stdout", err = scratch / "stderr";
-  const std::string command = std::string(ILGAP_BINARY) + " " + arguments + " >" + out.string() +
-                              " 2>" + err.string();
+  const std::string command =
+      std::string(ILGAP_BINARY) + " " + arguments + " >" + out.string() + " 2>" + err.string();
   const int status = std::system(command.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
 }
@@ -62,8 +62,8 @@ inline Run run_ilgap(const std::string& arguments) {
 // Runs ilgap with `arguments` and SIGKILLs it after `seconds` if it is still
 // running (an interrupted sweep for the resume tests); output discarded.
 inline void run_ilgap_killed_after(double seconds, const std::string& arguments) {
-  const std::string command = "timeout -s KILL " + std::to_string(seconds) + " " + ILGAP_BINARY + " " +
-                              arguments + " >/dev/null 2>&1";
+  const std::string command = "timeout -s KILL " + std::to_string(seconds) + " " + ILGAP_BINARY +
+                              " " + arguments + " >/dev/null 2>&1";
   (void)std::system(command.c_str());
 }
 

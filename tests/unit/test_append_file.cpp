@@ -49,7 +49,8 @@ TEST_CASE("the resume scan keeps whole tasks and stops at a torn row", "[sweep][
 
 TEST_CASE("the resume scan refuses another header and rows out of place", "[sweep][resume]") {
   const std::vector<TaskRows> tasks = {{{"a"}}, {{"b"}}};
-  CHECK_THROWS_WITH(scan("other\na,1\n", tasks), Contains("r.csv: line 1: expected the header \"key,value\""));
+  CHECK_THROWS_WITH(scan("other\na,1\n", tasks),
+                    Contains("r.csv: line 1: expected the header \"key,value\""));
   CHECK_THROWS_WITH(scan(kHeader + "\na,1\nc,2\n", tasks),
                     Contains("r.csv: line 3: row does not belong to this run at this position"));
   CHECK_THROWS_WITH(scan(kHeader + "\nb,1\n", tasks), Contains("r.csv: line 2:"));

@@ -172,8 +172,8 @@ TEST_CASE("expected L1 error equals enumeration of the multinomial", "[bounds]")
   for (int a = 0; a <= n; ++a)
     for (int b = 0; a + b <= n; ++b) {
       const int c = n - a - b;
-      const double log_coefficient = std::lgamma(n + 1.0) - std::lgamma(a + 1.0) -
-                                     std::lgamma(b + 1.0) - std::lgamma(c + 1.0);
+      const double log_coefficient =
+          std::lgamma(n + 1.0) - std::lgamma(a + 1.0) - std::lgamma(b + 1.0) - std::lgamma(c + 1.0);
       const double probability =
           std::exp(log_coefficient) * std::pow(p(0), a) * std::pow(p(1), b) * std::pow(p(2), c);
       enumerated += probability * (std::abs(a / 6.0 - p(0)) + std::abs(b / 6.0 - p(1)) +
@@ -455,12 +455,11 @@ TEST_CASE("ilgap bounds prints the same numbers as the library", "[bounds]") {
   REQUIRE(run_ilgap("instance mm-lower-bound --n 100 --horizon 8 --out " + quoted(instance))
               .exit_code == 0);
   // 10 trajectories (|D1| = 5) leave state 1 unseen at t = 0 with probability 0.9^5.
-  REQUIRE(run_ilgap("sample --instance " + quoted(instance) + " --n 10 --seed 1 --out " +
-                    quoted(data))
-              .exit_code == 0);
-  const auto main_run =
-      run_ilgap("bounds theorem-main --instance " + quoted(instance) + " --data " + quoted(data) +
-                " --json");
+  REQUIRE(
+      run_ilgap("sample --instance " + quoted(instance) + " --n 10 --seed 1 --out " + quoted(data))
+          .exit_code == 0);
+  const auto main_run = run_ilgap("bounds theorem-main --instance " + quoted(instance) +
+                                  " --data " + quoted(data) + " --json");
   REQUIRE(main_run.exit_code == 0);
   const auto m = nlohmann::json::parse(main_run.out);
   CHECK(m["L1"].get<double>() == 0.0);
@@ -472,7 +471,8 @@ TEST_CASE("ilgap bounds prints the same numbers as the library", "[bounds]") {
         Approx(std::pow(8.0, 1.5) *
                std::sqrt(log_factor / 10 * m["non_membership"].get<double>() / 8.0))
             .epsilon(1e-12));
-  const auto mass = run_ilgap("bounds missing-mass --instance " + quoted(instance) + " --n 5 --json");
+  const auto mass =
+      run_ilgap("bounds missing-mass --instance " + quoted(instance) + " --n 5 --json");
   REQUIRE(mass.exit_code == 0);
   CHECK(nlohmann::json::parse(mass.out)["total"].get<double>() ==
         Approx(m["expected_missing_mass_d1"].get<double>()).epsilon(1e-12));

@@ -2,14 +2,15 @@
 // conservation, the impact map's momenta, the passive limit cycle, and the
 // walker environment through the shared interface. Fast: under a second.
 
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
+#include <complex>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <complex>
 #include <vector>
 
+#include "../support/run.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/walkers/bc.hpp"
 #include "ilgap/walkers/compass_env.hpp"
@@ -18,7 +19,6 @@
 #include "ilgap/walkers/oracles.hpp"
 #include "ilgap/walkers/replay.hpp"
 #include "ilgap/walkers/rollout.hpp"
-#include "../support/run.hpp"
 
 namespace {
 
@@ -37,7 +37,8 @@ Eigen::Vector2d unit_rate(double theta, double omega) {
   return omega * Eigen::Vector2d(std::cos(theta), -std::sin(theta));
 }
 
-std::vector<Body> bodies(const CompassParams& p, const CompassState& x, const Eigen::Vector2d& foot) {
+std::vector<Body> bodies(const CompassParams& p, const CompassState& x,
+                         const Eigen::Vector2d& foot) {
   const double l = p.length();
   const Eigen::Vector2d hip = foot + l * unit(x[0]);
   const Eigen::Vector2d hip_velocity = l * unit_rate(x[0], x[2]);
@@ -52,7 +53,9 @@ double kinetic_energy(const std::vector<Body>& parts) {
   return total;
 }
 
-double cross(const Eigen::Vector2d& r, const Eigen::Vector2d& v) { return r.x() * v.y() - r.y() * v.x(); }
+double cross(const Eigen::Vector2d& r, const Eigen::Vector2d& v) {
+  return r.x() * v.y() - r.y() * v.x();
+}
 
 double angular_momentum(const std::vector<Body>& parts, const Eigen::Vector2d& about) {
   double total = 0;
@@ -108,7 +111,8 @@ TEST_CASE("the impact map conserves the two angular momenta", "[compass]") {
       const auto before = bodies(p, pre, old_foot);
       const auto after = bodies(p, post, new_foot);
       // The configuration is unchanged: the legs swap roles.
-      for (int i = 0; i < 3; ++i) REQUIRE((before[i].position - after[(3 - i) % 3].position).norm() < 1e-14);
+      for (int i = 0; i < 3; ++i)
+        REQUIRE((before[i].position - after[(3 - i) % 3].position).norm() < 1e-14);
       const double scale = p.hip_mass * p.length() * p.length() * std::abs(w_st);
       // (1) the whole system about the new contact point.
       CHECK(std::abs(angular_momentum(before, new_foot) - angular_momentum(after, new_foot)) <
@@ -177,11 +181,12 @@ TEST_CASE("compass walker: passive walking, the expert, failure rules", "[compas
     REQUIRE(e.length() == options.max_steps);
     CHECK_FALSE(e.terminated);
     // Return = distance walked: the gait's speed over 10 s, within a step.
-    CHECK(e.total_return == Approx(speed * options.max_steps * options.control_period)
-                                .margin(cycle.step_length));
+    CHECK(e.total_return ==
+          Approx(speed * options.max_steps * options.control_period).margin(cycle.step_length));
   }
   // The expert is zero on the limit cycle and bounded.
-  const LimitCycleTracker expert = make_tracking_expert(model, TrackingGains{}, options.torque_limit);
+  const LimitCycleTracker expert =
+      make_tracking_expert(model, TrackingGains{}, options.torque_limit);
   const Eigen::Vector4d on_cycle(cycle.fixed_point[0], cycle.fixed_point[1], cycle.fixed_point[2],
                                  cycle.fixed_point[3]);
   CHECK(std::abs(expert.act(on_cycle)[0]) < 1e-9);
@@ -191,7 +196,8 @@ TEST_CASE("compass walker: passive walking, the expert, failure rules", "[compas
   options.action_noise_sigma = 0.6;
   const CompassWalker noisy(model, options);
   int expert_falls = 0, passive_falls = 0;
-  for (const auto& e : rollout_batch(noisy, expert.as_policy(), 50, 11, 2)) expert_falls += e.terminated;
+  for (const auto& e : rollout_batch(noisy, expert.as_policy(), 50, 11, 2))
+    expert_falls += e.terminated;
   for (const auto& e : rollout_batch(noisy, zero, 50, 11, 2)) passive_falls += e.terminated;
   CHECK(expert_falls <= 5);
   CHECK(passive_falls >= 40);
@@ -212,7 +218,8 @@ TEST_CASE("compass rollouts are bit-identical per seed for any thread count", "[
   options.init_velocity_sigma = 0.1;
   options.max_steps = 60;
   const CompassWalker walker(model, options);
-  const ContinuousPolicy policy = make_tracking_expert(model, TrackingGains{}, options.torque_limit).as_policy();
+  const ContinuousPolicy policy =
+      make_tracking_expert(model, TrackingGains{}, options.torque_limit).as_policy();
   const auto one = rollout_batch(walker, policy, 6, 21, 1);
   const auto two = rollout_batch(walker, policy, 6, 21, 2);
   const auto again = rollout_batch(walker, policy, 6, 21, 2);
@@ -227,9 +234,11 @@ TEST_CASE("BC, the oracles and the replay estimate run on the compass walker", "
   options.action_noise_sigma = 0.5;
   options.max_steps = 80;
   const CompassWalker walker(model, options);
-  const ContinuousPolicy expert = make_tracking_expert(model, TrackingGains{}, options.torque_limit).as_policy();
+  const ContinuousPolicy expert =
+      make_tracking_expert(model, TrackingGains{}, options.torque_limit).as_policy();
   const auto demos = rollout_batch(walker, expert, 6, 5, 2);
-  const std::vector<Trajectory> d1(demos.begin(), demos.begin() + 4), d2(demos.begin() + 4, demos.end());
+  const std::vector<Trajectory> d1(demos.begin(), demos.begin() + 4),
+      d2(demos.begin() + 4, demos.end());
   BcConfig config;
   config.n_fourier = 32;
   config.ridge = 1e-5;  // the actions are O(0.3): 1e-3 over-regularises
@@ -256,7 +265,8 @@ TEST_CASE("BC, the oracles and the replay estimate run on the compass walker", "
   CHECK(error < 0.5 * baseline);
 }
 
-TEST_CASE("ilgap walker compass: cycle, the quick experiment, bad instance files", "[compass][cli]") {
+TEST_CASE("ilgap walker compass: cycle, the quick experiment, bad instance files",
+          "[compass][cli]") {
   using ilgap::test::quoted;
   using ilgap::test::run_ilgap;
   const auto cycle = run_ilgap("walker compass cycle");
@@ -266,8 +276,9 @@ TEST_CASE("ilgap walker compass: cycle, the quick experiment, bad instance files
   CHECK(j["eigenvalues"].size() == 3);
 
   ilgap::test::TempDir dir("compass");
-  const auto quick = run_ilgap("walker compass experiment --preset quick --seeds 2 --no-plot --threads 2 --out-dir " +
-                               quoted(dir / "out"));
+  const auto quick = run_ilgap(
+      "walker compass experiment --preset quick --seeds 2 --no-plot --threads 2 --out-dir " +
+      quoted(dir / "out"));
   REQUIRE(quick.exit_code == 0);
   const auto summary = nlohmann::json::parse(ilgap::test::slurp(dir / "out" / "summary.json"));
   CHECK(summary["metrics"].contains("value_error_re_max"));
@@ -277,8 +288,11 @@ TEST_CASE("ilgap walker compass: cycle, the quick experiment, bad instance files
   const std::string trials = ilgap::test::slurp(dir / "out" / "trials.csv");
   CHECK(std::count(trials.begin(), trials.end(), '\n') == 1 + 2 * 2);  // header + seeds x N
   // The same experiment on one thread writes the same trials, byte for byte.
-  REQUIRE(run_ilgap("walker compass experiment --preset quick --seeds 2 --no-plot --threads 1 --out-dir " +
-                    quoted(dir / "one")).exit_code == 0);
+  REQUIRE(
+      run_ilgap(
+          "walker compass experiment --preset quick --seeds 2 --no-plot --threads 1 --out-dir " +
+          quoted(dir / "one"))
+          .exit_code == 0);
   CHECK(ilgap::test::slurp(dir / "one" / "trials.csv") == trials);
   // Learning curves: 2 seeds x 2 N x 5 games x (rounds + 1) rows, identical too.
   const std::string curves = ilgap::test::slurp(dir / "out" / "curves.csv");
@@ -286,15 +300,19 @@ TEST_CASE("ilgap walker compass: cycle, the quick experiment, bad instance files
   CHECK(ilgap::test::slurp(dir / "one" / "curves.csv") == curves);
   // The game's output on fresh rollouts and its IPM are in trials.csv.
   CHECK(trials.find(",mm_return,mm_ipm,mm_bc_ipm,") != std::string::npos);
-  const auto no_game = run_ilgap("walker compass experiment --preset quick --seeds 1 --ns 4 --no-game --no-plot --out-dir " +
-                                 quoted(dir / "bc"));
+  const auto no_game = run_ilgap(
+      "walker compass experiment --preset quick --seeds 1 --ns 4 --no-game --no-plot --out-dir " +
+      quoted(dir / "bc"));
   REQUIRE(no_game.exit_code == 0);
   CHECK_FALSE(std::filesystem::exists(dir / "bc" / "curves.csv"));
-  CHECK(run_ilgap("walker compass experiment --preset quick --bc-features cubic --no-plot --out-dir " +
-                  quoted(dir / "bad")).exit_code == 2);
+  CHECK(run_ilgap(
+            "walker compass experiment --preset quick --bc-features cubic --no-plot --out-dir " +
+            quoted(dir / "bad"))
+            .exit_code == 2);
   CHECK_FALSE(std::filesystem::exists(dir / "bad"));
 
-  std::ofstream(dir / "bad.json") << R"({"format": "ilgap-compass-1", "control": {"control_period": -1}})";
+  std::ofstream(dir / "bad.json")
+      << R"({"format": "ilgap-compass-1", "control": {"control_period": -1}})";
   const auto bad = run_ilgap("walker compass cycle --instance " + quoted(dir / "bad.json"));
   CHECK(bad.exit_code == 2);
   CHECK(bad.err.find("control_period") != std::string::npos);
@@ -329,7 +347,8 @@ TEST_CASE("compass presets are validated JSON files", "[compass][cli]") {
   const auto split = refused("split", preset);
   CHECK(split.exit_code == 2);
   CHECK(split.err.find("split") != std::string::npos);
-  const auto missing = run_ilgap("walker compass experiment --preset huge --no-plot --out-dir " + quoted(dir / "x"));
+  const auto missing =
+      run_ilgap("walker compass experiment --preset huge --no-plot --out-dir " + quoted(dir / "x"));
   CHECK(missing.exit_code == 2);
   CHECK(missing.err.find("unknown preset 'huge' (known: compass, quick") != std::string::npos);
 }

@@ -61,8 +61,10 @@ TEST_CASE("quoted fields follow RFC 4180 within a line", "[csv]") {
 }
 
 TEST_CASE("a misplaced or unclosed quote is refused naming line and column", "[csv]") {
-  CHECK_THAT(input_error("ab\"c,d"), Contains("f.csv: line 7, column 3: a quote inside an unquoted field"));
-  CHECK_THAT(input_error("x,\"ab\"c"), Contains("f.csv: line 7, column 7: text after a closing quote"));
+  CHECK_THAT(input_error("ab\"c,d"),
+             Contains("f.csv: line 7, column 3: a quote inside an unquoted field"));
+  CHECK_THAT(input_error("x,\"ab\"c"),
+             Contains("f.csv: line 7, column 7: text after a closing quote"));
   CHECK_THAT(input_error("x,\"abc"), Contains("f.csv: line 7, column 3: quoted field not closed"));
 }
 

@@ -58,8 +58,14 @@ nlohmann::json tiny_instance() {
 
 // Fits tiny_instance: trajectory 0 visits 0,1,0,0 and trajectory 1 visits 0,0,1,0.
 const std::vector<std::string> kDatasetRows = {"trajectory,t,state,action",
-                                               "0,0,0,0", "0,1,1,0", "0,2,0,0", "0,3,0,0",
-                                               "1,0,0,0", "1,1,0,0", "1,2,1,0", "1,3,0,0"};
+                                               "0,0,0,0",
+                                               "0,1,1,0",
+                                               "0,2,0,0",
+                                               "0,3,0,0",
+                                               "1,0,0,0",
+                                               "1,1,0,0",
+                                               "1,2,1,0",
+                                               "1,3,0,0"};
 
 std::string join_lines(const std::vector<std::string>& lines) {
   std::string text;
@@ -161,62 +167,85 @@ TEST_CASE("catalogue: a bad instance file is rejected by field, step, entry and 
 
   const std::vector<InstanceCase> cases = {
       {"missing field", without("rewards"), {"bad.json", "rewards", "missing required field"}},
-      {"mistyped field (string)", with(P("/horizon"), "4"),
+      {"mistyped field (string)",
+       with(P("/horizon"), "4"),
        {"bad.json", "horizon", "expected an integer", "\"4\""}},
-      {"mistyped field (fraction)", with(P("/horizon"), 4.5),
+      {"mistyped field (fraction)",
+       with(P("/horizon"), 4.5),
        {"bad.json", "horizon", "expected an integer, got 4.5"}},
       {"unknown field", with(P("/horizion"), 4), {"bad.json", "horizion", "unknown field"}},
       {"not an object", "[1, 2]", {"bad.json", "expected an instance object", "[1,2]"}},
-      {"negative probability", with(P("/transitions/0/0/3"), -0.5),
+      {"negative probability",
+       with(P("/transitions/0/0/3"), -0.5),
        {"bad.json", "transitions[0][0]", "probability -0.5 is not in [0, 1]"}},
-      {"probability above 1", with(P("/initial/1"), 1.5),
+      {"probability above 1",
+       with(P("/initial/1"), 1.5),
        {"bad.json", "initial[1]", "probability 1.5 is not in [0, 1]"}},
-      {"infinite probability (overflowing literal)", overflow,
+      {"infinite probability (overflowing literal)",
+       overflow,
        {"bad.json", "number 1e400 at line 1, column 54", "does not fit in a double"}},
-      {"NaN probability (null)", with(P("/transitions/0/1/3"), nullptr),
+      {"NaN probability (null)",
+       with(P("/transitions/0/1/3"), nullptr),
        {"bad.json", "transitions[0][1][3]", "expected a number, got null"}},
       {"NaN probability (Python's NaN)", python_nan, {"bad.json", "invalid JSON", "line 1"}},
-      {"row not summing to 1", with(P("/transitions/0/1/3"), 0.4999999),
+      {"row not summing to 1",
+       with(P("/transitions/0/1/3"), 0.4999999),
        {"bad.json", "transitions[0]", "row (state 0, action 0)", "sums to 0.99999989999999994",
         "tolerance 1e-9"}},
-      {"initial not summing to 1", with(P("/initial/1"), 0.25),
+      {"initial not summing to 1",
+       with(P("/initial/1"), 0.25),
        {"bad.json", "initial", "sum to 0.75"}},
-      {"next state out of range", with(P("/transitions/0/1/2"), 2),
+      {"next state out of range",
+       with(P("/transitions/0/1/2"), 2),
        {"bad.json", "transitions[0][1]", "next state 2 out of range [0, 2)"}},
-      {"negative state index", with(P("/rewards/0/0/0"), -1),
+      {"negative state index",
+       with(P("/rewards/0/0/0"), -1),
        {"bad.json", "rewards[0][0]", "state -1 out of range [0, 2)"}},
-      {"expert action out of range", with(P("/expert/0/1"), 5),
+      {"expert action out of range",
+       with(P("/expert/0/1"), 5),
        {"bad.json", "expert[0][1]", "action 5 out of range [0, 2)"}},
-      {"duplicate transition entry", with(P("/transitions/0/1"), {0, 0, 0, 0.5}),
+      {"duplicate transition entry",
+       with(P("/transitions/0/1"), {0, 0, 0, 0.5}),
        {"bad.json", "transitions[0][1]", "duplicate entry for (state 0, action 0, next state 0)"}},
       {"wrong number of transition lists",
-       with(P("/transitions"), {tiny_instance()["transitions"][0], tiny_instance()["transitions"][0]}),
+       with(P("/transitions"),
+            {tiny_instance()["transitions"][0], tiny_instance()["transitions"][0]}),
        {"bad.json", "transitions: has 2 lists, expected 3 (one per step) or 1"}},
-      {"wrong number of reward lists", with(P("/rewards"), {nlohmann::json::array(),
-                                                            nlohmann::json::array(),
-                                                            nlohmann::json::array()}),
+      {"wrong number of reward lists",
+       with(P("/rewards"),
+            {nlohmann::json::array(), nlohmann::json::array(), nlohmann::json::array()}),
        {"bad.json", "rewards: has 3 lists, expected 4"}},
-      {"wrong expert list length", with(P("/expert/0"), {0}),
+      {"wrong expert list length",
+       with(P("/expert/0"), {0}),
        {"bad.json", "expert[0]: has 1 actions, expected states = 2"}},
-      {"wrong initial length", with(P("/initial"), {1.0}),
+      {"wrong initial length",
+       with(P("/initial"), {1.0}),
        {"bad.json", "initial: has 1 entries, expected states = 2"}},
-      {"entry of the wrong shape", with(P("/transitions/0/0"), {0, 0, 0.5}),
+      {"entry of the wrong shape",
+       with(P("/transitions/0/0"), {0, 0, 0.5}),
        {"bad.json", "transitions[0][0]", "expected an entry [s, a, s', p] of 4 numbers",
         "[0,0,0.5]"}},
-      {"reward above 1", with(P("/rewards/0/0/2"), 1.5),
+      {"reward above 1",
+       with(P("/rewards/0/0/2"), 1.5),
        {"bad.json", "rewards[0][0]", "reward 1.5 is not in [0, 1]"}},
-      {"negative reward", with(P("/rewards/0/0/2"), -0.25),
+      {"negative reward",
+       with(P("/rewards/0/0/2"), -0.25),
        {"bad.json", "rewards[0][0]", "reward -0.25 is not in [0, 1]"}},
       {"horizon 0", with(P("/horizon"), 0), {"bad.json", "horizon: 0 must be at least 1"}},
       {"states 0", with(P("/states"), 0), {"bad.json", "states: 0 must be at least 1"}},
       {"actions 0", with(P("/actions"), 0), {"bad.json", "actions: 0 must be at least 1"}},
-      {"absurdly large horizon", with(P("/horizon"), 3000000000LL),
+      {"absurdly large horizon",
+       with(P("/horizon"), 3000000000LL),
        {"bad.json", "horizon", "expected an integer that fits in int, got 3000000000"}},
-      {"instance too large for memory", too_large,
+      {"instance too large for memory",
+       too_large,
        {"bad.json", "horizon x states x actions: 100000 x 100000 x 2",
         "needs 149 GiB per policy table", "8 GiB limit"}},
-      {"empty file", "", {"bad.json", "invalid JSON", "line 1, column 1", "unexpected end of input"}},
-      {"truncated file", valid.substr(0, 60),
+      {"empty file",
+       "",
+       {"bad.json", "invalid JSON", "line 1, column 1", "unexpected end of input"}},
+      {"truncated file",
+       valid.substr(0, 60),
        {"bad.json", "invalid JSON", "unexpected end of input"}},
   };
   for (const auto& c : cases) {
@@ -237,8 +266,8 @@ TEST_CASE("catalogue: a bad instance file is rejected by field, step, entry and 
     }
   }
   SECTION("missing file and directory") {
-    check_rejected_with_output(dir, "sample --instance " + quoted(dir / "none.json") +
-                                        " --n 3 --out ",
+    check_rejected_with_output(dir,
+                               "sample --instance " + quoted(dir / "none.json") + " --n 3 --out ",
                                {"none.json", "cannot open: No such file or directory"});
     fs::create_directories(dir / "adir");
     check_rejected_with_output(dir, "sample --instance " + quoted(dir / "adir") + " --n 3 --out ",
@@ -297,27 +326,35 @@ TEST_CASE("catalogue: a dataset that does not fit is rejected by line, trajector
   };
   const std::vector<Case> cases = {
       {"t out of range", edited(4, "0,4,0,0"), {"bad.csv", "line 5", "t 4 out of range [0, 4)"}},
-      {"state out of range", edited(3, "0,2,5,0"),
+      {"state out of range",
+       edited(3, "0,2,5,0"),
        {"bad.csv", "trajectory 0, t 2", "state 5 out of range [0, 2)"}},
-      {"action out of range", edited(3, "0,2,0,9"),
+      {"action out of range",
+       edited(3, "0,2,0,9"),
        {"bad.csv", "trajectory 0, t 2", "action 9 out of range [0, 2)"}},
-      {"action not the expert's", edited(4, "0,3,0,1"),
+      {"action not the expert's",
+       edited(4, "0,3,0,1"),
        {"bad.csv", "trajectory 0, t 3", "action 1 is not the expert's action 0 at state 0"}},
-      {"impossible step", edited(3, "0,2,1,0"),
+      {"impossible step",
+       edited(3, "0,2,1,0"),
        {"bad.csv", "trajectory 0, t 2", "state 1 cannot follow (state 1, action 0) at t 1"}},
       {"missing row", dropped(7), {"bad.csv", "trajectory 1 has no row for t 2"}},
-      {"duplicated row", duplicated(2),
+      {"duplicated row",
+       duplicated(2),
        {"bad.csv", "line 10", "duplicate row for trajectory 0, t 1 (first at line 3)"}},
       {"trajectories not numbered 0..N-1",
        {kDatasetRows[0], "0,0,0,0", "0,1,1,0", "0,2,0,0", "0,3,0,0", "2,0,0,0", "2,1,0,0",
         "2,2,1,0", "2,3,0,0"},
        {"bad.csv", "line 6", "trajectory 2 appears but trajectory 1 has no rows"}},
-      {"negative cell", edited(2, "0,1,-1,0"),
+      {"negative cell",
+       edited(2, "0,1,-1,0"),
        {"bad.csv", "line 3", "state: expected a non-negative integer, got \"-1\""}},
-      {"non-numeric cell", edited(2, "0,1,one,0"),
+      {"non-numeric cell",
+       edited(2, "0,1,one,0"),
        {"bad.csv", "line 3", "state: expected a non-negative integer, got \"one\""}},
       {"truncated file", edited(8, "1,3"), {"bad.csv", "line 9", "expected 4 fields", "got 2"}},
-      {"wrong header", edited(0, "traj,t,s,a"),
+      {"wrong header",
+       edited(0, "traj,t,s,a"),
        {"bad.csv", "line 1", "expected the header \"trajectory,t,state,action\"", "traj,t,s,a"}},
       {"empty file", {}, {"bad.csv", "empty file"}},
       {"header only", {kDatasetRows[0]}, {"bad.csv", "no data rows"}},
@@ -332,8 +369,8 @@ TEST_CASE("catalogue: a dataset that does not fit is rejected by line, trajector
   }
   SECTION("the valid dataset is accepted") {
     write_text(dir / "good.csv", join_lines(kDatasetRows));
-    CHECK(run_ilgap("solve --instance " + quoted(instance) + " --data " +
-                    quoted(dir / "good.csv") + " --json")
+    CHECK(run_ilgap("solve --instance " + quoted(instance) + " --data " + quoted(dir / "good.csv") +
+                    " --json")
               .exit_code == 0);
   }
 }
@@ -346,8 +383,9 @@ TEST_CASE("catalogue: unknown names and conflicting options", "[errors][cli]") {
   const std::string solve = "solve --instance " + quoted(instance) + " --data " + quoted(data);
 
   SECTION("unknown instance name") {
-    check_rejected_with_output(dir, "instance no-such-instance --out ",
-                               {"instance: name = \"no-such-instance\" is unknown; known instances:", "mm-lower-bound"});
+    check_rejected_with_output(
+        dir, "instance no-such-instance --out ",
+        {"instance: name = \"no-such-instance\" is unknown; known instances:", "mm-lower-bound"});
   }
   SECTION("unknown preset name") {
     const auto out = dir / "sweep-out";
@@ -387,12 +425,13 @@ TEST_CASE("catalogue: unknown names and conflicting options", "[errors][cli]") {
     const auto out = dir / "sweep";
     REQUIRE(run_ilgap("sweep quick -q --seeds 1 --out " + quoted(out)).exit_code == 0);
     const std::string before = slurp(out / "trials.csv");
-    nlohmann::json other = nlohmann::json::parse(slurp(ILGAP_SOURCE_DIR "/benches/sweeps/quick.json"));
+    nlohmann::json other =
+        nlohmann::json::parse(slurp(ILGAP_SOURCE_DIR "/benches/sweeps/quick.json"));
     other["seed"] = 8;
     write_text(dir / "other.json", other.dump());
-    check_rejected(run_ilgap("sweep " + quoted(dir / "other.json") + " -q --resume --out " +
-                             quoted(out)),
-                   {"sweep.json", "different sweep configuration"});
+    check_rejected(
+        run_ilgap("sweep " + quoted(dir / "other.json") + " -q --resume --out " + quoted(out)),
+        {"sweep.json", "different sweep configuration"});
     check_rejected(run_ilgap("sweep quick -q --seeds 1 --out " + quoted(out)),
                    {"trials.csv", "exists; pass --resume"});
     CHECK(slurp(out / "trials.csv") == before);
@@ -422,9 +461,10 @@ TEST_CASE("catalogue: unknown names and conflicting options", "[errors][cli]") {
     config["grids"][1]["horizons"][0] = 1000000000;
     write_text(dir / "huge-sweep.json", config.dump());
     const auto out = dir / "huge-sweep";
-    check_rejected(run_ilgap("sweep " + quoted(dir / "huge-sweep.json") + " -q --out " + quoted(out)),
-                   {"huge-sweep.json", "grids[1]", "H = 1000000000",
-                    "needs 89.4 GiB per policy table, more than the 8 GiB limit"});
+    check_rejected(
+        run_ilgap("sweep " + quoted(dir / "huge-sweep.json") + " -q --out " + quoted(out)),
+        {"huge-sweep.json", "grids[1]", "H = 1000000000",
+         "needs 89.4 GiB per policy table, more than the 8 GiB limit"});
     CHECK_FALSE(fs::exists(out / "trials.csv"));
   }
   SECTION("a bad sweep configuration") {
@@ -432,8 +472,9 @@ TEST_CASE("catalogue: unknown names and conflicting options", "[errors][cli]") {
     config["grids"][1]["n"][1] = -4;
     write_text(dir / "bad-sweep.json", config.dump());
     const auto out = dir / "bad-sweep";
-    check_rejected(run_ilgap("sweep " + quoted(dir / "bad-sweep.json") + " -q --out " + quoted(out)),
-                   {"bad-sweep.json", "grids[1].n[1]", "-4 must be at least 1"});
+    check_rejected(
+        run_ilgap("sweep " + quoted(dir / "bad-sweep.json") + " -q --out " + quoted(out)),
+        {"bad-sweep.json", "grids[1].n[1]", "-4 must be at least 1"});
     CHECK_FALSE(fs::exists(out / "trials.csv"));
   }
 }
@@ -452,9 +493,9 @@ TEST_CASE("catalogue: unwritable outputs and a full disk", "[errors][cli]") {
                            quoted(file / "sub" / "out.csv")),
                  4, "ilgap: I/O error: ",
                  {(file / "sub" / "out.csv").string(), "cannot write", "Not a directory"});
-    check_rejected(run_ilgap("sweep quick -q --out " + quoted(file / "sub")),
-                   {(file / "sub").string(), "cannot create the output directory",
-                    "Not a directory"});
+    check_rejected(
+        run_ilgap("sweep quick -q --out " + quoted(file / "sub")),
+        {(file / "sub").string(), "cannot create the output directory", "Not a directory"});
     CHECK(slurp(file) == kKeep);
   }
   SECTION("an output in a directory that does not exist") {
@@ -475,9 +516,9 @@ TEST_CASE("catalogue: unwritable outputs and a full disk", "[errors][cli]") {
     const auto out = dir / "out.csv";
     write_text(out, kKeep);
     // bash's ulimit -f counts 1024-byte blocks; an ignored signal stays ignored across exec.
-    const auto run = run_ilgap_after("trap '' XFSZ; ulimit -f 1", "sample --instance " +
-                                                                     quoted(instance) +
-                                                                     " --n 400 --out " + quoted(out));
+    const auto run =
+        run_ilgap_after("trap '' XFSZ; ulimit -f 1",
+                        "sample --instance " + quoted(instance) + " --n 400 --out " + quoted(out));
     check_failed(run, 4, "ilgap: I/O error: " + out.string() + ": cannot write: writing",
                  {"File too large"});
     CHECK(slurp(out) == kKeep);
@@ -499,9 +540,9 @@ TEST_CASE("exit codes: gnuplot failures are I/O errors and leave no file behind"
   // TMPDIR: the renderer's scratch directory must be gone afterwards too.
   for (const std::string& gnuplot : {std::string("false"), failing.string()}) {
     INFO(gnuplot);
-    const auto run = run_ilgap_after("export TMPDIR=" + quoted(scratch) +
-                                         " ILGAP_GNUPLOT=" + quoted(fs::path(gnuplot)),
-                                     "plot --out " + quoted(figures));
+    const auto run = run_ilgap_after(
+        "export TMPDIR=" + quoted(scratch) + " ILGAP_GNUPLOT=" + quoted(fs::path(gnuplot)),
+        "plot --out " + quoted(figures));
     check_failed(run, 4, "ilgap: I/O error: gnuplot (", {"failed drawing", "exit status 1"});
     if (gnuplot != "false") CHECK_THAT(run.err, Contains("line 3: error: no such terminal"));
     CHECK(fs::is_empty(figures));
@@ -529,13 +570,15 @@ TEST_CASE("exit codes: every other failure has its own documented code", "[error
   TempDir dir("errors-codes");
   SECTION("a filesystem error (a symbolic link that loops) is an I/O error") {
     fs::create_symlink(dir / "loop", dir / "loop");
-    const auto run = run_ilgap_after("export ILGAP_GNUPLOT=true",
-                                     "plot " + quoted(dir / "loop") + " --out " + quoted(dir / "f"));
+    const auto run =
+        run_ilgap_after("export ILGAP_GNUPLOT=true",
+                        "plot " + quoted(dir / "loop") + " --out " + quoted(dir / "f"));
     check_failed(run, 4, "ilgap: I/O error: ", {"loop", "Too many levels of symbolic links"});
   }
   SECTION("an exception nothing expects is an internal error (70)") {
-    check_failed(run_ilgap_after("export ILGAP_TEST_FAULT=internal", "bounds rates -S 2 -H 2 --n 4"),
-                 70, "ilgap: internal error: ", {"ILGAP_TEST_FAULT"});
+    check_failed(
+        run_ilgap_after("export ILGAP_TEST_FAULT=internal", "bounds rates -S 2 -H 2 --n 4"), 70,
+        "ilgap: internal error: ", {"ILGAP_TEST_FAULT"});
     check_failed(run_ilgap_after("export ILGAP_TEST_FAULT=unknown", "bounds rates -S 2 -H 2 --n 4"),
                  70, "ilgap: internal error: ", {"unknown type"});
   }
@@ -545,13 +588,16 @@ TEST_CASE("exit codes: every other failure has its own documented code", "[error
   }
   SECTION("running out of memory") {
 #if defined(__SANITIZE_ADDRESS__)
-    WARN("skipped: AddressSanitizer reserves terabytes of address space, so ulimit -v cannot apply");
+    WARN(
+        "skipped: AddressSanitizer reserves terabytes of address space, so ulimit -v cannot apply");
 #else
     // About 5 GB of transition entries (999 steps x 200,000), with policy tables
     // (0.8 GB) inside the 8 GiB size check, under 256 MiB of address space.
     const auto out = dir / "big.json";
-    check_failed(run_ilgap_after("ulimit -v 262144", "instance random -H 1000 -S 1000 -A 100 "
-                                                     "--successors 2 --out " + quoted(out)),
+    check_failed(run_ilgap_after("ulimit -v 262144",
+                                 "instance random -H 1000 -S 1000 -A 100 "
+                                 "--successors 2 --out " +
+                                     quoted(out)),
                  5, "ilgap: out of memory", {});
     CHECK_FALSE(fs::exists(out));
 #endif
@@ -602,14 +648,14 @@ TEST_CASE("the certificate accepts a TV-matching solution and rejects corrupted 
         certify_tv_matching(mdp, target, fallback, primal, solved.lp_objective - 1e-6)));
   }
   SECTION("a NaN objective") {
-    CHECK_FALSE(certificate_holds(
-        certify_tv_matching(mdp, target, fallback, primal, std::nan(""))));
+    CHECK_FALSE(
+        certificate_holds(certify_tv_matching(mdp, target, fallback, primal, std::nan(""))));
   }
   SECTION("a primal vector of the wrong size") {
-    CHECK_THROWS_AS(certify_tv_matching(mdp, target, fallback,
-                                        std::span<const double>(primal.data(), 3),
-                                        solved.lp_objective),
-                    InputError);
+    CHECK_THROWS_AS(
+        certify_tv_matching(mdp, target, fallback, std::span<const double>(primal.data(), 3),
+                            solved.lp_objective),
+        InputError);
   }
 }
 
@@ -720,8 +766,9 @@ TEST_CASE("hostile inputs: deep nesting, oversized files and devices are refused
   const std::string out = " --n 3 --out " + quoted(dir / "out.csv");
   SECTION("120 KB nested 60,000 deep (printing it into a message overflowed the stack)") {
     write_text(dir / "deep.json", std::string(60000, '[') + std::string(60000, ']'));
-    check_rejected(run_ilgap("sample --instance " + quoted(dir / "deep.json") + out),
-                   {"deep.json: invalid JSON: nested deeper than 256 levels at line 1, column 257"});
+    check_rejected(
+        run_ilgap("sample --instance " + quoted(dir / "deep.json") + out),
+        {"deep.json: invalid JSON: nested deeper than 256 levels at line 1, column 257"});
   }
   SECTION("256 levels are within the limit") {
     write_text(dir / "nested.json", std::string(256, '[') + std::string(256, ']'));
@@ -740,8 +787,8 @@ TEST_CASE("hostile inputs: deep nesting, oversized files and devices are refused
   }
   SECTION("a pipe is read") {
     write_text(dir / "tiny.json", tiny_instance().dump());
-    const auto run = run_ilgap_after("", "sample --instance <(cat " + quoted(dir / "tiny.json") +
-                                             ")" + out);
+    const auto run =
+        run_ilgap_after("", "sample --instance <(cat " + quoted(dir / "tiny.json") + ")" + out);
     CHECK(run.exit_code == 0);
     CHECK_THAT(slurp(dir / "out.csv"), StartsWith("trajectory,t,state,action\n"));
   }
@@ -750,7 +797,8 @@ TEST_CASE("hostile inputs: deep nesting, oversized files and devices are refused
 TEST_CASE("no solver keeps a SIGINT handler of its own while it solves", "[errors][signals]") {
   using namespace ilgap;
   static std::atomic<int> caught{0};
-  struct sigaction ours {}, previous {};
+  struct sigaction ours {
+  }, previous{};
   ours.sa_handler = [](int) { caught.fetch_add(1); };
   sigemptyset(&ours.sa_mask);
   sigaction(SIGINT, &ours, &previous);

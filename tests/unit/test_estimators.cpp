@@ -29,7 +29,8 @@ Dataset lemma7_dataset(int horizon, int n, int k, int at1_state0) {
   std::vector<int> at0(static_cast<std::size_t>(n), 0), at1(static_cast<std::size_t>(n), 1);
   for (int i = 0; i < k; ++i) at0[static_cast<std::size_t>(i)] = 1;
   // Spread the t = 1 visits of state 0 so that both t = 0 states reach it.
-  for (int i = 0; i < at1_state0; ++i) at1[static_cast<std::size_t>(n - 1 - i * (n / at1_state0))] = 0;
+  for (int i = 0; i < at1_state0; ++i)
+    at1[static_cast<std::size_t>(n - 1 - i * (n / at1_state0))] = 0;
   return mm_dataset(horizon, at0, at1);
 }
 
@@ -52,7 +53,8 @@ Solved solve(const InstanceSpec& spec, const Dataset& data, Algorithm algorithm,
 
 TEST_CASE("occupancy measures sum to one at every step", "[occupancy]") {
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
-    const TabularMDP mdp = build_mdp(random_instance({.n = 10, .horizon = 7, .states = 5, .actions = 3, .seed = seed}, 2));
+    const TabularMDP mdp = build_mdp(
+        random_instance({.n = 10, .horizon = 7, .states = 5, .actions = 3, .seed = seed}, 2));
     Rng rng(seed);
     Policy policy(mdp.horizon(), mdp.states(), mdp.actions());
     for (int t = 0; t < mdp.horizon(); ++t) {
@@ -146,7 +148,8 @@ TEST_CASE("inclusive prefix weights and the RE split", "[re]") {
 }
 
 TEST_CASE("the finite-N_rep replay term concentrates on the exact one", "[re]") {
-  const TabularMDP mdp = build_mdp(random_instance({.horizon = 5, .states = 4, .actions = 2, .seed = 11}));
+  const TabularMDP mdp =
+      build_mdp(random_instance({.horizon = 5, .states = 4, .actions = 2, .seed = 11}));
   Rng data_rng(5);
   const Dataset d1 = sample_dataset(mdp, 6, data_rng);
   const Membership m = tabular_membership(mdp, d1);
@@ -164,7 +167,8 @@ TEST_CASE("the finite-N_rep replay term concentrates on the exact one", "[re]") 
 
 TEST_CASE("the MM LP is certified and beats the expert and random policies", "[lp]") {
   for (std::uint64_t seed = 0; seed < 25; ++seed) {
-    const InstanceSpec spec = random_instance({.horizon = 6, .states = 4, .actions = 3, .seed = seed}, static_cast<int>(seed % 3));
+    const InstanceSpec spec = random_instance(
+        {.horizon = 6, .states = 4, .actions = 3, .seed = seed}, static_cast<int>(seed % 3));
     const TabularMDP mdp = build_mdp(spec);
     Rng rng(seed + 100);
     const Dataset data = sample_dataset(mdp, 8, rng);

@@ -13,12 +13,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../support/run.hpp"
 #include "ilgap/estimators.hpp"
 #include "ilgap/expected_gap.hpp"
 #include "ilgap/instances.hpp"
 #include "ilgap/occupancy.hpp"
 #include "ilgap/rng.hpp"
-#include "../support/run.hpp"
 
 namespace {
 
@@ -41,7 +41,8 @@ ilgap::TabularMDP build(const Case& c) {
 }
 
 ilgap::ExpectedGap exact(const Case& c, const ilgap::TabularMDP& mdp) {
-  ilgap::ExpectedGapQuery q{c.instance, c.estimator, c.n, c.horizon, mdp.states(), mdp.actions(), {}};
+  ilgap::ExpectedGapQuery q{c.instance,   c.estimator,   c.n, c.horizon,
+                            mdp.states(), mdp.actions(), {}};
   const auto e = ilgap::expected_gap(q);
   REQUIRE(e.has_value());
   return *e;
@@ -127,10 +128,10 @@ struct Moments {
 TEST_CASE("Exact expected gaps equal the expectation over every dataset of a tiny instance",
           "[bounds][expected-gap]") {
   const std::vector<Case> cases = {
-      {"mm-lower-bound", Algorithm::mm, 5, 4},  {"mm-lower-bound", Algorithm::mm, 6, 4},
-      {"mm-lower-bound", Algorithm::bc, 4, 4},  {"bc-lower-bound", Algorithm::bc, 3, 3, 3, 2},
+      {"mm-lower-bound", Algorithm::mm, 5, 4},       {"mm-lower-bound", Algorithm::mm, 6, 4},
+      {"mm-lower-bound", Algorithm::bc, 4, 4},       {"bc-lower-bound", Algorithm::bc, 3, 3, 3, 2},
       {"bc-lower-bound", Algorithm::bc, 2, 4, 3, 3}, {"bc-lower-bound", Algorithm::bc, 2, 3, 4, 2},
-      {"re-lower-bound", Algorithm::bc, 4, 4},  {"re-lower-bound", Algorithm::bc, 3, 3, 5},
+      {"re-lower-bound", Algorithm::bc, 4, 4},       {"re-lower-bound", Algorithm::bc, 3, 3, 5},
   };
   for (const auto& c : cases) {
     const auto mdp = build(c);
@@ -142,8 +143,8 @@ TEST_CASE("Exact expected gaps equal the expectation over every dataset of a tin
       expected += probability * ilgap::estimate(c.estimator, mdp, expert, data, {}, lp).gap;
     });
     const auto e = exact(c, mdp);
-    INFO(c.instance << " " << ilgap::to_string(c.estimator) << " N = " << c.n << " H = " << c.horizon
-                    << " S = " << mdp.states() << " A = " << mdp.actions());
+    INFO(c.instance << " " << ilgap::to_string(c.estimator) << " N = " << c.n
+                    << " H = " << c.horizon << " S = " << mdp.states() << " A = " << mdp.actions());
     REQUIRE(total == Approx(1.0).margin(1e-12));
     CHECK(e.unique);
     CHECK(expected > 0.0);
@@ -196,9 +197,9 @@ void check_against_sampling(const std::vector<Case>& cases) {
       gap.add(ilgap::estimate(c.estimator, mdp, expert, data, {}, lp).gap);
       tv.add(last_step_tv(mdp, expert.occupancy, data));
     }
-    INFO(c.instance << " " << ilgap::to_string(c.estimator) << " N = " << c.n << " H = " << c.horizon
-                    << ": mean " << gap.mean() << " ± " << gap.standard_error() << ", exact ["
-                    << e.lower << ", " << e.upper << "]");
+    INFO(c.instance << " " << ilgap::to_string(c.estimator) << " N = " << c.n
+                    << " H = " << c.horizon << ": mean " << gap.mean() << " ± "
+                    << gap.standard_error() << ", exact [" << e.lower << ", " << e.upper << "]");
     CHECK(gap.standard_error() > 0.0);
     CHECK(gap.mean() >= e.lower - 4.0 * gap.standard_error());
     CHECK(gap.mean() <= e.upper + 4.0 * gap.standard_error());
@@ -233,8 +234,9 @@ namespace {
 
 // A dataset rebuilt from `data` by `rewrite(trajectory, states, actions)`,
 // which may change one trajectory's states and actions in place.
-ilgap::Dataset rewritten(const ilgap::Dataset& data,
-                         const std::function<void(int, std::vector<int>&, std::vector<int>&)>& rewrite) {
+ilgap::Dataset rewritten(
+    const ilgap::Dataset& data,
+    const std::function<void(int, std::vector<int>&, std::vector<int>&)>& rewrite) {
   std::vector<int> states, actions;
   for (int i = 0; i < data.size(); ++i) {
     std::vector<int> s, a;
@@ -313,18 +315,20 @@ TEST_CASE("Datasets with equal sufficient counts give the estimator the same gap
   CHECK(informative >= 10);
 }
 
-TEST_CASE("ilgap bounds expected-gap prints the exact value at N = 10^6 and rejects pairs without one",
-          "[bounds][expected-gap][cli]") {
+TEST_CASE(
+    "ilgap bounds expected-gap prints the exact value at N = 10^6 and rejects pairs without one",
+    "[bounds][expected-gap][cli]") {
   // E[min(1/√N, (1 − 2Y/N)^+)] by a direct sum of lgamma pmfs over every Y < N/2.
   const int n = 1000000, horizon = 1000;
   double sum = 0.0;
   for (int y = 0; 2 * y < n; ++y) {
-    const double log_pmf = std::lgamma(n + 1.0) - std::lgamma(y + 1.0) - std::lgamma(n - y + 1.0) -
-                           n * std::log(2.0);
+    const double log_pmf =
+        std::lgamma(n + 1.0) - std::lgamma(y + 1.0) - std::lgamma(n - y + 1.0) - n * std::log(2.0);
     sum += std::min(1.0 / std::sqrt(n), 1.0 - 2.0 * y / n) * std::exp(log_pmf);
   }
-  const auto run = ilgap::test::run_ilgap("bounds expected-gap --instance mm-lower-bound --estimator mm "
-                                          "--n 1000000 -H 1000 --json");
+  const auto run = ilgap::test::run_ilgap(
+      "bounds expected-gap --instance mm-lower-bound --estimator mm "
+      "--n 1000000 -H 1000 --json");
   REQUIRE(run.exit_code == 0);
   const auto out = nlohmann::json::parse(run.out);
   CHECK(out["unique"].get<bool>());
@@ -332,10 +336,12 @@ TEST_CASE("ilgap bounds expected-gap prints the exact value at N = 10^6 and reje
   // The limit ½ E[min(1, Z^+)] = 0.157813 (docs/bounds.md), to 4 digits.
   CHECK(out["lower"].get<double>() * std::sqrt(n) / horizon == Approx(0.15766).margin(5e-5));
 
-  const auto none = ilgap::test::run_ilgap("bounds expected-gap -i re-lower-bound -e re --n 100 -H 8");
+  const auto none =
+      ilgap::test::run_ilgap("bounds expected-gap -i re-lower-bound -e re --n 100 -H 8");
   CHECK(none.exit_code == 2);
   CHECK_THAT(none.err, Catch::Matchers::Contains("no exact expectation"));
-  const auto bad = ilgap::test::run_ilgap("bounds expected-gap -i mm-lower-bound -e mm --n 100 -H 3");
+  const auto bad =
+      ilgap::test::run_ilgap("bounds expected-gap -i mm-lower-bound -e mm --n 100 -H 3");
   CHECK(bad.exit_code == 2);
   CHECK_THAT(bad.err, Catch::Matchers::Contains("horizon"));
 }

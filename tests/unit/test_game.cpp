@@ -96,14 +96,16 @@ TEST_CASE("the discriminator's best response is (mu_pi - mu^) / |mu_pi - mu^|", 
   CHECK(project_to_ball(outside).isApprox(Eigen::Vector2d(0.6, 0.8), 1e-15));
 }
 
-TEST_CASE("optimistic gradient play converges on min_x max_y x.y where plain play cycles", "[game]") {
+TEST_CASE("optimistic gradient play converges on min_x max_y x.y where plain play cycles",
+          "[game]") {
   // Both players on the unit ball of R^2, simultaneous updates, step 0.1,
   // start (x, y) = ((0.5, 0), (0, 0.5)). The
   // unique equilibrium is (0, 0). Plain projected gradient play rotates and
   // expands (|(x, y)| grows by sqrt(1 + eta^2) per step) until the ball stops
   // it: it never approaches the equilibrium. Optimistic play contracts to it.
   const auto run = [](bool optimistic, int steps) {
-    BallAscent x(Eigen::Vector2d(0.5, 0.0), 0.1, optimistic), y(Eigen::Vector2d(0.0, 0.5), 0.1, optimistic);
+    BallAscent x(Eigen::Vector2d(0.5, 0.0), 0.1, optimistic),
+        y(Eigen::Vector2d(0.0, 0.5), 0.1, optimistic);
     double late = 0;  // the largest distance from equilibrium over the last 100 steps
     for (int t = 0; t < steps; ++t) {
       const Eigen::VectorXd gx = -y.play();  // x minimises x.y: ascent on -x.y
@@ -120,16 +122,20 @@ TEST_CASE("optimistic gradient play converges on min_x max_y x.y where plain pla
   CHECK(run(false, 2000) <= std::sqrt(2.0) + 1e-12);  // held by the ball, not divergent
 }
 
-TEST_CASE("ObservationMap and RewardMap keep the dynamics and change only what they map", "[game]") {
+TEST_CASE("ObservationMap and RewardMap keep the dynamics and change only what they map",
+          "[game]") {
   CompassOptions options;
   options.max_steps = 30;
   options.action_noise_sigma = 0.3;
   const CompassWalker walker(default_model(), options);
-  const ObservationMap doubled(walker, [](const Eigen::VectorXd& s) { return Eigen::VectorXd(2 * s); }, 4);
+  const ObservationMap doubled(
+      walker, [](const Eigen::VectorXd& s) { return Eigen::VectorXd(2 * s); }, 4);
   const RewardMap unit(doubled, [](const Eigen::VectorXd&, const Eigen::VectorXd&) { return 1.0; });
   const ContinuousPolicy expert =
       make_tracking_expert(default_model(), TrackingGains{}, options.torque_limit).as_policy();
-  const ContinuousPolicy halved = [&](const Eigen::VectorXd& s) { return expert(Eigen::VectorXd(s / 2)); };
+  const ContinuousPolicy halved = [&](const Eigen::VectorXd& s) {
+    return expert(Eigen::VectorXd(s / 2));
+  };
   const auto plain = rollout_batch(walker, expert, 3, 8, 1);
   const auto mapped = rollout_batch(unit, halved, 3, 8, 1);
   for (std::size_t i = 0; i < plain.size(); ++i) {
@@ -157,7 +163,8 @@ TEST_CASE("a small MM game on the compass walker is bit-identical for 1 and 2 th
   CHECK(one.last.coef != game.bc.coef);
   // Round 0 is BC, against no discriminator; later rounds play |w| <= 1.
   CHECK(one.curve[0].discriminator_norm == 0);
-  for (std::size_t i = 1; i < one.curve.size(); ++i) CHECK(one.curve[i].discriminator_norm <= 1 + 1e-12);
+  for (std::size_t i = 1; i < one.curve.size(); ++i)
+    CHECK(one.curve[i].discriminator_norm <= 1 + 1e-12);
 }
 
 TEST_CASE("MM from BC does not make the policy's IPM to the demonstrations worse", "[game]") {
@@ -174,12 +181,14 @@ TEST_CASE("MM from BC does not make the policy's IPM to the demonstrations worse
   const GameResult r = play_moment_game(*game.walker, game.bc, target, config);
   REQUIRE(r.curve.size() == 9);
   CHECK(r.curve.back().moment_distance < 0.9 * r.curve.front().moment_distance);
-  CHECK(r.curve[static_cast<std::size_t>(r.policy_round)].moment_distance <= r.curve.back().moment_distance);
+  CHECK(r.curve[static_cast<std::size_t>(r.policy_round)].moment_distance <=
+        r.curve.back().moment_distance);
   const MomentFeatures features = MomentFeatures::fit(target, config.n_features, 0, 99);
   const Eigen::VectorXd mu_hat = feature_moments(features, target);
   const auto moment_distance = [&](const RidgeRegressor& policy) {
     const auto episodes = rollout_batch(*game.walker, policy.as_policy(), 20, 1234, 2);
-    return (feature_moments(features, empirical_sample(episodes, game.options.max_steps)) - mu_hat).norm();
+    return (feature_moments(features, empirical_sample(episodes, game.options.max_steps)) - mu_hat)
+        .norm();
   };
   CHECK(moment_distance(r.policy) <= moment_distance(game.bc));
 }

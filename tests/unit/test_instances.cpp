@@ -103,8 +103,9 @@ TEST_CASE("every instance passes build_mdp over a range of parameters", "[instan
             CHECK_NOTHROW(ilgap::build_mdp(ilgap::fig3(p)));
             if (horizon >= 4)
               CHECK_NOTHROW(ilgap::build_mdp(ilgap::mixture(params(n, horizon, states, 2, seed))));
-                }
-  for (const int horizon : {1, 2, 9}) CHECK_NOTHROW(ilgap::build_mdp(ilgap::fig2(params(5, horizon))));
+          }
+  for (const int horizon : {1, 2, 9})
+    CHECK_NOTHROW(ilgap::build_mdp(ilgap::fig2(params(5, horizon))));
   for (const int states : {1, 2, 4, 9})
     for (const int actions : {1, 3})
       for (const int horizon : {1, 2, 6})
@@ -244,7 +245,8 @@ TEST_CASE("bc-lower-bound: expert value H; uniform play survives each step w.p. 
       // Uniform play: reward 1/A at step t while still good, P(good at t) = A^{-t},
       // so J = Σ_{t<H} A^{-(t+1)} = (1 − A^{-H}) / (A − 1).
       const double closed = (1.0 - std::pow(actions, -horizon)) / (actions - 1.0);
-      CHECK(ilgap::value(mdp, ilgap::Policy::uniform(mdp.horizon(), mdp.states(), mdp.actions())) == Approx(closed).margin(1e-12));
+      CHECK(ilgap::value(mdp, ilgap::Policy::uniform(mdp.horizon(), mdp.states(), mdp.actions())) ==
+            Approx(closed).margin(1e-12));
     }
 }
 
@@ -263,7 +265,8 @@ TEST_CASE("bc-lower-bound seeds: same seed same spec, different seed different g
   // Both actions occur as good actions (all-equal has probability 2^-99).
   bool saw[2] = {false, false};
   for (int t = 0; t < 20; ++t)
-    for (int s = 0; s < 5; ++s) saw[a.expert[static_cast<std::size_t>(t)][static_cast<std::size_t>(s)]] = true;
+    for (int s = 0; s < 5; ++s)
+      saw[a.expert[static_cast<std::size_t>(t)][static_cast<std::size_t>(s)]] = true;
   CHECK((saw[0] && saw[1]));
 }
 
@@ -402,10 +405,11 @@ TEST_CASE("random instances: rows sum to 1 within 1e-12, fan-out, seeding", "[in
           CHECK(mdp.reward(t).minCoeff() >= 0.0);
           CHECK(mdp.reward(t).maxCoeff() < 1.0);
         }
-        CHECK(same_spec(spec, ilgap::random_instance(params(1, horizon, states, actions, seed),
-                                                     successors)));
-        CHECK_FALSE(same_spec(spec, ilgap::random_instance(
-                                        params(1, horizon, states, actions, seed + 1), successors)));
+        CHECK(same_spec(
+            spec, ilgap::random_instance(params(1, horizon, states, actions, seed), successors)));
+        CHECK_FALSE(same_spec(
+            spec,
+            ilgap::random_instance(params(1, horizon, states, actions, seed + 1), successors)));
       }
   // Non-stationary: with 4 states, dense rows, the kernels of two steps differ
   // (they coincide with probability 0).
@@ -460,9 +464,9 @@ TEST_CASE("make_instance dispatches to the builders", "[instances]") {
   CHECK(same_spec(ilgap::make_instance("mm-lower-bound", q), ilgap::mm_lower_bound(q)));
   CHECK(same_spec(ilgap::make_instance("fig2", q), ilgap::fig2(q)));
   CHECK(same_spec(ilgap::make_instance("re-lower-bound", q), ilgap::re_lower_bound(q)));
-  CHECK(ilgap::instance_names() ==
-        std::vector<std::string>{"mm-lower-bound", "bc-lower-bound", "re-lower-bound", "mixture",
-                                 "fig2", "fig3", "random"});
+  CHECK(ilgap::instance_names() == std::vector<std::string>{"mm-lower-bound", "bc-lower-bound",
+                                                            "re-lower-bound", "mixture", "fig2",
+                                                            "fig3", "random"});
 }
 
 TEST_CASE("every claim names a known instance, and the most specific claim wins") {
@@ -477,7 +481,8 @@ TEST_CASE("every claim names a known instance, and the most specific claim wins"
   CHECK(bc->statement == "Theorem bclb");
   // re-lower-bound's own claim precedes the RE upper bound that holds everywhere.
   CHECK(claim_for("re-lower-bound", Algorithm::re, ClaimMetric::gap)->kind == ClaimKind::exponents);
-  CHECK(claim_for("mm-lower-bound", Algorithm::re, ClaimMetric::gap)->kind == ClaimKind::upper_bound);
+  CHECK(claim_for("mm-lower-bound", Algorithm::re, ClaimMetric::gap)->kind ==
+        ClaimKind::upper_bound);
   CHECK_FALSE(claim_for("mm-lower-bound", Algorithm::bc, ClaimMetric::gap));
   CHECK_FALSE(claim_for("mixture", Algorithm::mm, ClaimMetric::estimation_error));
 }

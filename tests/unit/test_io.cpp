@@ -532,8 +532,7 @@ TEST_CASE("write_file_atomically replaces the target or leaves it untouched", "[
     std::string message;
     {
       const FileSizeLimit limit(4096);
-      message =
-          io_error([&] { ilgap::write_file_atomically(target, std::string(1 << 16, 'x')); });
+      message = io_error([&] { ilgap::write_file_atomically(target, std::string(1 << 16, 'x')); });
     }
     CHECK_THAT(message, Contains(target.string() + ": cannot write"));
     CHECK(ilgap::read_text_file(target) == "old content");

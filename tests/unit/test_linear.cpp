@@ -8,13 +8,13 @@
 
 #include <catch2/catch.hpp>
 
+#include "../support/run.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/fit.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/linear_estimators.hpp"
 #include "ilgap/linear_instances.hpp"
 #include "ilgap/linear_theory.hpp"
-#include "../support/run.hpp"
 
 using namespace ilgap;
 
@@ -46,7 +46,8 @@ Policy random_policy(int horizon, int states, int actions, Rng& rng) {
 
 double max_difference(const StepMatrices& p, const StepMatrices& q) {
   double worst = 0.0;
-  for (int t = 0; t < p.horizon(); ++t) worst = std::max(worst, (p.at(t) - q.at(t)).cwiseAbs().maxCoeff());
+  for (int t = 0; t < p.horizon(); ++t)
+    worst = std::max(worst, (p.at(t) - q.at(t)).cwiseAbs().maxCoeff());
   return worst;
 }
 
@@ -57,9 +58,9 @@ TEST_CASE("linear forward passes equal the tabular core's on the exported MDP", 
     LinearDynamics dynamics;
     double expert_failure;
   };
-  for (const auto& [dynamics, failure] : {Shape{LinearDynamics::redraw, 0.0},
-                                         Shape{LinearDynamics::absorbing, 0.0},
-                                         Shape{LinearDynamics::absorbing, 0.3}})
+  for (const auto& [dynamics, failure] :
+       {Shape{LinearDynamics::redraw, 0.0}, Shape{LinearDynamics::absorbing, 0.0},
+        Shape{LinearDynamics::absorbing, 0.3}})
     for (const bool shared : {false, true})
       for (std::uint64_t seed = 0; seed < 4; ++seed) {
         INFO(to_string(dynamics) << ", expert_failure " << failure);
@@ -106,8 +107,9 @@ TEST_CASE("linear instances are validated and described", "[linear]") {
   CHECK_FALSE(bounded_density(p).holds);
   CHECK_THROWS_WITH(parse_linear_instance(nlohmann::json::parse(R"({"dimensoin": 3})"), "x.json"),
                     Catch::Contains("dimensoin"));
-  CHECK_THROWS_WITH(parse_linear_instance(nlohmann::json::parse(R"({"dynamics": "stay"})"), "x.json"),
-                    Catch::Contains("dynamics"));
+  CHECK_THROWS_WITH(
+      parse_linear_instance(nlohmann::json::parse(R"({"dynamics": "stay"})"), "x.json"),
+      Catch::Contains("dynamics"));
   // The subspace family's directions lie in the first k = 2 coordinates.
   const LinearMDP sub = build_linear_mdp(linear_instance(p));
   CHECK(sub.features(0).rightCols(2).cwiseAbs().maxCoeff() == 0.0);
@@ -241,7 +243,8 @@ TEST_CASE("with expert failure the demonstrations die at rate q and the LP keeps
 
 TEST_CASE("weak-margin and covering quantities match closed forms", "[linear]") {
   // d = 3: ⟨θ, U⟩ is uniform on [−1, 1] (Archimedes), so Pr(|⟨θ,U⟩| < η) = η.
-  for (const double eta : {0.01, 0.3, 0.9}) CHECK(sphere_margin_cdf(3, eta) == Approx(eta).epsilon(1e-12));
+  for (const double eta : {0.01, 0.3, 0.9})
+    CHECK(sphere_margin_cdf(3, eta) == Approx(eta).epsilon(1e-12));
   // d = 2: ⟨θ, U⟩ = cos of a uniform angle: Pr(|cos| < η) = 1 − (2/π) acos(η).
   CHECK(sphere_margin_cdf(2, 0.5) == Approx(1.0 - 2.0 / std::numbers::pi * std::acos(0.5)));
   // For d = 3 F(η)/η = 1 exactly, so μ = 1 (below the lemma's 2√3).
@@ -292,7 +295,7 @@ TEST_CASE("ilgap linear run, instance and sweep", "[linear][cli]") {
   write_file_atomically(instance, R"({"family": "sphere", "states": 60, "dimension": 3,
                                       "horizon": 4, "seed": 2})");
   const test::Run described = test::run_ilgap("linear instance " + quoted(instance) +
-                                               " --tabular " + quoted(dir / "tabular.json"));
+                                              " --tabular " + quoted(dir / "tabular.json"));
   REQUIRE(described.exit_code == 0);
   const auto info = nlohmann::json::parse(described.out);
   CHECK(info["bounded_density"]["holds"] == true);

@@ -7,11 +7,11 @@
 
 #include <catch2/catch.hpp>
 
+#include "../support/run.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/linear_estimators.hpp"
 #include "ilgap/linear_instances.hpp"
-#include "../support/run.hpp"
 
 using namespace ilgap;
 
@@ -62,7 +62,8 @@ TEST_CASE("the logistic loss's analytic gradient matches central finite differen
   // Labels of every kind, not only the expert's: the loss is defined for any.
   std::vector<LabelledState> examples;
   for (int i = 0; i < 40; ++i)
-    examples.push_back({i % 2, static_cast<int>(uniform01(rng) * 5), static_cast<int>(uniform01(rng) * 3)});
+    examples.push_back(
+        {i % 2, static_cast<int>(uniform01(rng) * 5), static_cast<int>(uniform01(rng) * 3)});
   const LogisticLoss loss(mdp, examples, 0.7);
   // At θ = 0 every action has probability 1/3: f = log 3 exactly.
   CHECK(loss(Eigen::VectorXd::Zero(4), nullptr) == Approx(std::log(3.0)).epsilon(1e-15));

@@ -20,7 +20,8 @@ struct Case {
 // A random instance and the empirical occupancy of a few expert trajectories:
 // the target lies outside the occupancy polytope, so the optimum is positive.
 Case random_case(std::uint64_t seed) {
-  TabularMDP mdp = build_mdp(random_instance({.horizon = 6, .states = 4, .actions = 3, .seed = seed}));
+  TabularMDP mdp =
+      build_mdp(random_instance({.horizon = 6, .states = 4, .actions = 3, .seed = seed}));
   Rng rng(seed + 1000);
   const Dataset data = sample_dataset(mdp, 5, rng);
   Occupancy target = empirical_occupancy(mdp, data);
@@ -35,7 +36,8 @@ TEST_CASE("no-regret bounds bracket the LP optimum and the policy reproduces the
   for (std::uint64_t seed = 0; seed < 10; ++seed) {
     const Case c = random_case(seed);
     const double optimum = TvMatchingLp(c.mdp).solve(c.target, c.fallback).lp_objective;
-    const auto solution = solve_tv_matching_no_regret(c.mdp, c.target, c.fallback, {.iterations = 300});
+    const auto solution =
+        solve_tv_matching_no_regret(c.mdp, c.target, c.fallback, {.iterations = 300});
     INFO("seed " << seed << ": lower " << solution.lower_bound << ", LP " << optimum << ", upper "
                  << solution.objective);
     // Weak duality and feasibility: both are exact statements, up to rounding.
@@ -59,8 +61,8 @@ TEST_CASE("the no-regret duality gap shrinks with iterations", "[no-regret]") {
     REQUIRE(run.history.size() >= 40);
     const auto gap = [](const NoRegretPoint& p) { return p.upper - p.lower; };
     const double early = gap(run.history.front()), late = gap(run.history.back());
-    INFO("seed " << seed << ": gap " << early << " at " << run.history.front().iteration
-                 << ", " << late << " at " << run.history.back().iteration);
+    INFO("seed " << seed << ": gap " << early << " at " << run.history.front().iteration << ", "
+                 << late << " at " << run.history.back().iteration);
     CHECK(run.history.front().iteration == 100);
     CHECK(late <= 0.25 * early);
     // The bounds are monotone where they should be: the best dual value so far never drops.
@@ -72,7 +74,8 @@ TEST_CASE("the no-regret duality gap shrinks with iterations", "[no-regret]") {
 TEST_CASE("no-regret reaches a target inside the polytope", "[no-regret]") {
   // τ = the expert's own occupancy: the optimum is 0 and the lower bound can
   // never exceed it; 2000 rounds bring the upper bound to 0.002 here.
-  const TabularMDP mdp = build_mdp(random_instance({.horizon = 5, .states = 3, .actions = 2, .seed = 4}));
+  const TabularMDP mdp =
+      build_mdp(random_instance({.horizon = 5, .states = 3, .actions = 2, .seed = 4}));
   const Policy expert = expert_policy(mdp);
   const Occupancy target = occupancy(mdp, expert);
   const auto solution = solve_tv_matching_no_regret(mdp, target, expert, {.iterations = 2000});

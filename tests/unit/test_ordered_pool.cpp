@@ -57,11 +57,13 @@ TEST_CASE("the ordered pool names its workers, no more of them than tasks", "[po
   // One thread: everything on the calling thread, worker 0.
   const auto caller = std::this_thread::get_id();
   run_in_order(
-      0, 4, 1, [&](std::size_t, int worker) { return std::this_thread::get_id() == caller && worker == 0; },
+      0, 4, 1,
+      [&](std::size_t, int worker) { return std::this_thread::get_id() == caller && worker == 0; },
       [](std::size_t, bool same) { CHECK(same); });
 }
 
-TEST_CASE("the ordered pool delivers the results before the first failure, then rethrows it", "[pool]") {
+TEST_CASE("the ordered pool delivers the results before the first failure, then rethrows it",
+          "[pool]") {
   for (const int threads : {1, 2, 4}) {
     INFO("threads " << threads);
     std::vector<std::size_t> delivered;

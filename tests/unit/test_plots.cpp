@@ -2,10 +2,10 @@
 // every expected figure is a PNG of the expected size with its caption, and a
 // malformed results file or a missing gnuplot exits with code 2, one line
 // naming the problem, and no image.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstdlib>
-#include <algorithm>
 #include <fstream>
 #include <optional>
 
@@ -32,7 +32,8 @@ PngSize read_png_size(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::array<unsigned char, 24> head{};
   if (!in.read(reinterpret_cast<char*>(head.data()), head.size())) return {};
-  static constexpr std::array<unsigned char, 8> kSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  static constexpr std::array<unsigned char, 8> kSignature = {0x89, 'P',  'N',  'G',
+                                                              '\r', '\n', 0x1a, '\n'};
   if (!std::equal(kSignature.begin(), kSignature.end(), head.begin())) return {};
   if (std::string(head.begin() + 12, head.begin() + 16) != "IHDR") return {};
   auto be32 = [&](std::size_t at) {
@@ -58,8 +59,10 @@ class ScopedEnv {
     ::setenv(name, value.c_str(), 1);
   }
   ~ScopedEnv() {
-    if (previous_) ::setenv(name_, previous_->c_str(), 1);
-    else ::unsetenv(name_);
+    if (previous_)
+      ::setenv(name_, previous_->c_str(), 1);
+    else
+      ::unsetenv(name_);
   }
 
  private:
@@ -86,14 +89,21 @@ TEST_CASE("ilgap plot writes every figure of a quick sweep as a PNG with its cap
 
   // The figures the quick preset must give (mm-lower-bound S=2, bc-lower-bound
   // S=6, mixture S=8; BC has no estimation error; the mixture has one H).
-  const std::vector<std::string> expected = {
-      "rate-mm-lower-bound-S2-mm-gap-vs-n", "rate-mm-lower-bound-S2-mm-gap-vs-h",
-      "rate-bc-lower-bound-S6-bc-gap-vs-n", "rate-bc-lower-bound-S6-bc-gap-vs-h",
-      "rate-bc-lower-bound-S6-re-estimation-error-vs-n", "rate-bc-lower-bound-S6-re-estimation-error-vs-h",
-      "rate-mixture-S8-re-gap-vs-n", "constant-mm-lower-bound-S2-mm-gap",
-      "constant-bc-lower-bound-S6-bc-gap", "constant-bc-lower-bound-S6-re-estimation-error",
-      "samp-mixture-S8-H20", "estimation-error-bc-lower-bound-S6", "estimation-error-mixture-S8",
-      "lemma7", "missing-mass"};
+  const std::vector<std::string> expected = {"rate-mm-lower-bound-S2-mm-gap-vs-n",
+                                             "rate-mm-lower-bound-S2-mm-gap-vs-h",
+                                             "rate-bc-lower-bound-S6-bc-gap-vs-n",
+                                             "rate-bc-lower-bound-S6-bc-gap-vs-h",
+                                             "rate-bc-lower-bound-S6-re-estimation-error-vs-n",
+                                             "rate-bc-lower-bound-S6-re-estimation-error-vs-h",
+                                             "rate-mixture-S8-re-gap-vs-n",
+                                             "constant-mm-lower-bound-S2-mm-gap",
+                                             "constant-bc-lower-bound-S6-bc-gap",
+                                             "constant-bc-lower-bound-S6-re-estimation-error",
+                                             "samp-mixture-S8-H20",
+                                             "estimation-error-bc-lower-bound-S6",
+                                             "estimation-error-mixture-S8",
+                                             "lemma7",
+                                             "missing-mass"};
   for (const auto& name : expected) {
     INFO(name);
     const auto png = figures / (name + ".png");
@@ -132,7 +142,8 @@ TEST_CASE("ilgap plot writes every figure of a quick sweep as a PNG with its cap
   CHECK_THAT(index, Contains("rate-mm-lower-bound-S2-re-gap-vs-n: the metric is 0 in every cell"));
 }
 
-TEST_CASE("ilgap plot without a results directory draws the theory figures; --format svg", "[plots]") {
+TEST_CASE("ilgap plot without a results directory draws the theory figures; --format svg",
+          "[plots]") {
   TempDir dir("plots-theory");
   const auto run = run_ilgap("plot --out " + quoted(dir / "f") + " --format svg");
   INFO(run.err);
@@ -145,7 +156,9 @@ TEST_CASE("ilgap plot without a results directory draws the theory figures; --fo
   CHECK(count_images(dir / "f") == 0);
 }
 
-TEST_CASE("ilgap plot rejects bad results and a missing gnuplot with exit code 2, a failing one with 4", "[plots]") {
+TEST_CASE(
+    "ilgap plot rejects bad results and a missing gnuplot with exit code 2, a failing one with 4",
+    "[plots]") {
   TempDir dir("plots-bad");
   const auto results = quick_results(dir);
   const auto figures = dir / "figures";
@@ -172,7 +185,9 @@ TEST_CASE("ilgap plot rejects bad results and a missing gnuplot with exit code 2
     ScopedEnv gnuplot("ILGAP_GNUPLOT", "false");
     expect_error(plot, "gnuplot (", 4);  // the system failed, not the input
   }
-  SECTION("missing directory") { expect_error("plot " + quoted(dir / "nowhere") + " --out " + quoted(figures), "nowhere"); }
+  SECTION("missing directory") {
+    expect_error("plot " + quoted(dir / "nowhere") + " --out " + quoted(figures), "nowhere");
+  }
   SECTION("missing summary.json") {
     fs::remove(results / "summary.json");
     expect_error(plot, "summary.json");

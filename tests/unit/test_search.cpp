@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../support/run.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/families.hpp"
 #include "ilgap/instances.hpp"
@@ -18,7 +19,6 @@
 #include "ilgap/search.hpp"
 #include "ilgap/sweep_config.hpp"
 #include "ilgap/trials_file.hpp"
-#include "../support/run.hpp"
 
 namespace {
 
@@ -56,23 +56,24 @@ TEST_CASE("each family is its named instance at the reference point", "[search]"
       CHECK(body(ilgap::build_family_instance(two_state, ilgap::reference_point(two_state), n,
                                               horizon)) ==
             body(ilgap::mm_lower_bound(params(n, horizon))));
-      CHECK(body(ilgap::build_family_instance(leaver, ilgap::reference_point(leaver), n,
-                                              horizon)) ==
-            body(ilgap::re_lower_bound(params(n, horizon))));
+      CHECK(
+          body(ilgap::build_family_instance(leaver, ilgap::reference_point(leaver), n, horizon)) ==
+          body(ilgap::re_lower_bound(params(n, horizon))));
     }
   // rare-state is bc-lower-bound (S = 4) with every good action 0: the same
   // initial distribution, expert occupancy of the states and value, and the
   // same value for the uniform learner (the good action's name is invisible to it).
   const auto& rare = ilgap::find_family("rare-state");
-  const auto ours = ilgap::build_mdp(
-      ilgap::build_family_instance(rare, ilgap::reference_point(rare), 30, 7));
+  const auto ours =
+      ilgap::build_mdp(ilgap::build_family_instance(rare, ilgap::reference_point(rare), 30, 7));
   auto bc_params = params(30, 7, 4);
   bc_params.seed = 5;
   const auto theirs = ilgap::build_mdp(ilgap::bc_lower_bound(bc_params));
   CHECK((ours.initial() - theirs.initial()).norm() < 1e-15);
   const auto d_ours = ilgap::occupancy(ours, ilgap::expert_policy(ours));
   const auto d_theirs = ilgap::occupancy(theirs, ilgap::expert_policy(theirs));
-  for (int t = 0; t < 7; ++t) CHECK((d_ours.state_marginal(t) - d_theirs.state_marginal(t)).norm() < 1e-12);
+  for (int t = 0; t < 7; ++t)
+    CHECK((d_ours.state_marginal(t) - d_theirs.state_marginal(t)).norm() < 1e-12);
   CHECK(ilgap::expected_reward(ours, d_ours) == Approx(7.0).epsilon(1e-12));
   ilgap::Policy uniform(7, 4, 2);
   for (int t = 0; t < 7; ++t) uniform.at(t).setConstant(0.5);
@@ -86,7 +87,8 @@ TEST_CASE("families build valid instances over their whole box", "[search]") {
     for (std::size_t corner = 0; corner < (std::size_t{1} << d); ++corner) {
       std::vector<double> theta;
       for (std::size_t i = 0; i < d; ++i)
-        theta.push_back((corner >> i) & 1 ? family.parameters[i].upper : family.parameters[i].lower);
+        theta.push_back((corner >> i) & 1 ? family.parameters[i].upper
+                                          : family.parameters[i].lower);
       for (const int n : {2, 1000})
         for (const int horizon : {family.min_horizon, 12}) {
           INFO(family.name << " corner " << corner << " N=" << n << " H=" << horizon);
@@ -100,8 +102,7 @@ TEST_CASE("families build valid instances over their whole box", "[search]") {
   }
 }
 
-TEST_CASE("family points name the parameter that is missing, unknown or out of range",
-          "[search]") {
+TEST_CASE("family points name the parameter that is missing, unknown or out of range", "[search]") {
   const auto& family = ilgap::find_family("two-state");
   auto values = ilgap::named_point(family, ilgap::reference_point(family));
   CHECK(ilgap::family_point(family, values) == ilgap::reference_point(family));
@@ -111,7 +112,8 @@ TEST_CASE("family points name the parameter that is missing, unknown or out of r
                     Contains("persist = 0.2 is not in [0.5, 1]"));
   auto unknown = values;
   unknown["gama"] = 0.5;
-  CHECK_THROWS_WITH(ilgap::family_point(family, unknown), Contains("gama = 0.5 is not a parameter"));
+  CHECK_THROWS_WITH(ilgap::family_point(family, unknown),
+                    Contains("gama = 0.5 is not a parameter"));
   values.erase("mix");
   CHECK_THROWS_WITH(ilgap::family_point(family, values), Contains("parameter mix is missing"));
   CHECK_THROWS_WITH(ilgap::find_family("three-state"), Contains("known families: two-state"));
@@ -154,13 +156,12 @@ TEST_CASE("the search recovers mm-lower-bound's normalised MM gap", "[search]") 
   settings.evaluations = 60;
   int calls = 0;
   const auto result = ilgap::search_worst_case(
-      problem, settings, [&](int k, const ilgap::PointValue&, const ilgap::PointValue&) {
-        CHECK(k == ++calls);
-      });
+      problem, settings,
+      [&](int k, const ilgap::PointValue&, const ilgap::PointValue&) { CHECK(k == ++calls); });
   CHECK(calls == static_cast<int>(result.history.size()));
   CHECK(calls <= settings.evaluations);
-  INFO("reference " << result.reference.normalised_gap << ", start "
-                    << result.start.normalised_gap << ", best " << result.best.normalised_gap);
+  INFO("reference " << result.reference.normalised_gap << ", start " << result.start.normalised_gap
+                    << ", best " << result.best.normalised_gap);
   REQUIRE(result.reference.normalised_gap > 0.0);
   CHECK(result.start.normalised_gap < 0.8 * result.reference.normalised_gap);
   CHECK(result.best.normalised_gap >= 0.8 * result.reference.normalised_gap);
@@ -173,8 +174,10 @@ TEST_CASE("ilgap search writes a loadable instance and a sweep that repeats its 
           "[search][cli]") {
   TempDir dir("search");
   const auto out = dir / "found";
-  const auto run = run_ilgap("search two-state --estimator mm --n 40 -H 6 --trials 6 "
-                             "--evaluations 12 --seed 9 -q --out " + quoted(out));
+  const auto run = run_ilgap(
+      "search two-state --estimator mm --n 40 -H 6 --trials 6 "
+      "--evaluations 12 --seed 9 -q --out " +
+      quoted(out));
   REQUIRE(run.exit_code == 0);
   CHECK_THAT(run.out, Contains("mm-lower-bound: gap/rate"));
   const auto mdp = ilgap::read_instance(out / "instance.json");
@@ -246,7 +249,10 @@ TEST_CASE("sweep grids name family points by parameter", "[search][sweep]") {
   const auto& family = ilgap::find_family("leaver");
   const json theta = ilgap::named_point(family, ilgap::reference_point(family));
   auto config = [&](json grid) {
-    return json{{"name", "families"}, {"seed", 1}, {"trials", 2}, {"estimators", {"re"}},
+    return json{{"name", "families"},
+                {"seed", 1},
+                {"trials", 2},
+                {"estimators", {"re"}},
                 {"grids", json::array({grid})}};
   };
   const json grid = {{"family", "leaver"}, {"theta", theta}, {"horizons", {5}}, {"n", {20, 40}}};

@@ -20,8 +20,8 @@ struct Problem {
 };
 
 Problem random_problem(int horizon, int states, int n, std::uint64_t seed) {
-  TabularMDP mdp = build_mdp(random_instance(
-      {.horizon = horizon, .states = states, .actions = 4, .seed = seed}, 5));
+  TabularMDP mdp = build_mdp(
+      random_instance({.horizon = horizon, .states = states, .actions = 4, .seed = seed}, 5));
   Rng rng(seed + 1);
   const Dataset data = sample_dataset(mdp, n, rng);
   Occupancy target = empirical_occupancy(mdp, data);

@@ -45,8 +45,8 @@ TEST_CASE("the exponent fitter recovers known exponents with covering intervals"
   };
   for (const auto truth : {Truth{-1.0, 2.0, 11}, Truth{-0.5, 1.0, 12}}) {
     INFO("alpha = " << truth.alpha << ", beta = " << truth.beta << ", seed " << truth.seed);
-    const auto cells = synthetic_cells(3.0, truth.alpha, truth.beta, {5, 10, 20, 40}, 20,
-                                       truth.seed);
+    const auto cells =
+        synthetic_cells(3.0, truth.alpha, truth.beta, {5, 10, 20, 40}, 20, truth.seed);
     const ExponentFit fit = fit_exponents(cells, 400, 99).fit.value();
     CHECK(fit.cells_used == 24);
     CHECK(fit.bootstrap_replicates == 400);
@@ -92,8 +92,8 @@ TEST_CASE("with one H the fit has no beta; unusable cells are left out", "[stats
   std::vector<CellSamples> zero_mean{{100.0, 10.0, {1.0}}, {200.0, 10.0, {0.0, 0.0}}};
   CHECK_THAT(fit_exponents(zero_mean, 10, 1).no_fit_reason, Contains("1 of 2 cells"));
   // log N and log H collinear: α and β are not identifiable.
-  std::vector<CellSamples> collinear{{10.0, 10.0, {1.0}}, {100.0, 100.0, {2.0}},
-                                     {1000.0, 1000.0, {3.0}}};
+  std::vector<CellSamples> collinear{
+      {10.0, 10.0, {1.0}}, {100.0, 100.0, {2.0}}, {1000.0, 1000.0, {3.0}}};
   const FitOutcome unidentified = fit_exponents(collinear, 10, 1);
   CHECK_FALSE(unidentified.fit);
   CHECK_THAT(unidentified.no_fit_reason, Contains("collinear"));
@@ -132,7 +132,8 @@ TEST_CASE("mean_with_ci is mean ± z sd/√n", "[stats]") {
   CHECK_THROWS_AS(mean_with_ci({}), std::invalid_argument);
 }
 
-TEST_CASE("pearson_correlation: ±1 on lines, 0 for a constant list, hand-computed between", "[stats]") {
+TEST_CASE("pearson_correlation: ±1 on lines, 0 for a constant list, hand-computed between",
+          "[stats]") {
   CHECK(pearson_correlation({1, 2, 3, 4}, {3, 5, 7, 9}) == Approx(1.0).epsilon(1e-15));
   CHECK(pearson_correlation({1, 2, 3, 4}, {8, 6, 4, 2}) == Approx(-1.0).epsilon(1e-15));
   CHECK(pearson_correlation({1, 2, 3}, {5, 5, 5}) == 0.0);

@@ -28,10 +28,13 @@ namespace {
 // A sweep big enough to be interrupted mid-run (a few seconds on one thread).
 void write_config(const std::filesystem::path& path, int trials) {
   const nlohmann::json config = {
-      {"name", "resume-test"}, {"seed", 5}, {"trials", trials},
+      {"name", "resume-test"},
+      {"seed", 5},
+      {"trials", trials},
       {"estimators", {"bc", "mm", "re"}},
-      {"grids", {{{"instance", "bc-lower-bound"}, {"horizons", {10, 30}}, {"n", {50, 400}}},
-                 {{"instance", "mm-lower-bound"}, {"horizons", {8}}, {"n", {25, 400}}}}}};
+      {"grids",
+       {{{"instance", "bc-lower-bound"}, {"horizons", {10, 30}}, {"n", {50, 400}}},
+        {{"instance", "mm-lower-bound"}, {"horizons", {8}}, {"n", {25, 400}}}}}};
   std::ofstream(path) << config.dump(2);
 }
 
@@ -65,13 +68,16 @@ TEST_CASE("a sweep killed with SIGKILL and resumed ends with the same trials.csv
   TempDir dir("kill");
   const auto config = dir / "config.json";
   write_config(config, 40);
-  REQUIRE(run_ilgap("sweep " + quoted(config) + " -q --threads 2 --out " + quoted(dir / "full")).exit_code == 0);
+  REQUIRE(run_ilgap("sweep " + quoted(config) + " -q --threads 2 --out " + quoted(dir / "full"))
+              .exit_code == 0);
   const std::string full = slurp(dir / "full" / "trials.csv");
   for (const double delay : {0.05, 0.3, 0.8}) {
     INFO("killed after " << delay << " s");
     const auto out = dir / ("killed" + std::to_string(delay));
-    ilgap::test::run_ilgap_killed_after(delay, "sweep " + quoted(config) + " -q --threads 2 --out " + quoted(out));
-    const auto resumed = run_ilgap("sweep " + quoted(config) + " -q --resume --threads 1 --out " + quoted(out));
+    ilgap::test::run_ilgap_killed_after(
+        delay, "sweep " + quoted(config) + " -q --threads 2 --out " + quoted(out));
+    const auto resumed =
+        run_ilgap("sweep " + quoted(config) + " -q --resume --threads 1 --out " + quoted(out));
     REQUIRE(resumed.exit_code == 0);
     CHECK(slurp(out / "trials.csv") == full);
   }
@@ -85,7 +91,8 @@ TEST_CASE("sweep refuses to overwrite, mix configurations or read bad configs", 
   CHECK_THAT(again.err, Contains("--resume"));
   const auto config = dir / "other.json";
   write_config(config, 2);
-  const auto mixed = run_ilgap("sweep " + quoted(config) + " -q --resume --out " + quoted(dir / "a"));
+  const auto mixed =
+      run_ilgap("sweep " + quoted(config) + " -q --resume --out " + quoted(dir / "a"));
   CHECK(mixed.exit_code == 2);
   CHECK_THAT(mixed.err, Contains("different sweep configuration"));
   const auto unknown = run_ilgap("sweep no-such-preset --out " + quoted(dir / "b"));
@@ -97,8 +104,12 @@ TEST_CASE("sweep refuses to overwrite, mix configurations or read bad configs", 
     nlohmann::json config;
     std::string expected;
   };
-  const nlohmann::json base = {{"name", "x"}, {"seed", 1}, {"trials", 2}, {"estimators", {"bc"}},
-                               {"grids", {{{"instance", "mm-lower-bound"}, {"horizons", {8}}, {"n", {25}}}}}};
+  const nlohmann::json base = {
+      {"name", "x"},
+      {"seed", 1},
+      {"trials", 2},
+      {"estimators", {"bc"}},
+      {"grids", {{{"instance", "mm-lower-bound"}, {"horizons", {8}}, {"n", {25}}}}}};
   std::vector<Case> cases;
   auto with = [&](const nlohmann::json::json_pointer& where, const nlohmann::json& value) {
     nlohmann::json c = base;
@@ -130,10 +141,13 @@ namespace {
 // About 1-2 s on one thread in Release: big enough to be killed mid-run.
 void write_kill_config(const std::filesystem::path& path) {
   const nlohmann::json config = {
-      {"name", "kill-test"}, {"seed", 11}, {"trials", 40},
+      {"name", "kill-test"},
+      {"seed", 11},
+      {"trials", 40},
       {"estimators", {"bc", "mm", "re"}},
-      {"grids", {{{"instance", "bc-lower-bound"}, {"horizons", {10, 30}}, {"n", {50, 400}}},
-                 {{"instance", "mm-lower-bound"}, {"horizons", {8}}, {"n", {25, 400}}}}}};
+      {"grids",
+       {{{"instance", "bc-lower-bound"}, {"horizons", {10, 30}}, {"n", {50, 400}}},
+        {{"instance", "mm-lower-bound"}, {"horizons", {8}}, {"n", {25, 400}}}}}};
   std::ofstream(path) << config.dump(2);
 }
 
@@ -189,7 +203,8 @@ TEST_CASE("a sweep killed at 24 random moments and resumed each time ends byte-i
     const int threads = 1 + kill % 2;
     INFO("kill " << kill << " after " << seconds << " s, " << threads << " threads");
     ilgap::test::run_ilgap_killed_after(
-        seconds, fmt::format("sweep {} -q --resume --threads {} --out {}", quoted(config), threads, quoted(out)));
+        seconds, fmt::format("sweep {} -q --resume --threads {} --out {}", quoted(config), threads,
+                             quoted(out)));
     if (!std::filesystem::exists(out / "trials.csv")) continue;
     const std::string partial = slurp(out / "trials.csv");
     CHECK(is_prefix(partial, full));  // torn last line included
@@ -208,16 +223,16 @@ TEST_CASE("a sweep on a full disk stops with a clear error and resumes to the sa
   TempDir dir("fulldisk");
   const auto config = dir / "config.json";
   write_kill_config(config);
-  REQUIRE(run_ilgap("sweep " + quoted(config) + " -q --out " + quoted(dir / "full")).exit_code == 0);
+  REQUIRE(run_ilgap("sweep " + quoted(config) + " -q --out " + quoted(dir / "full")).exit_code ==
+          0);
   const std::string full = slurp(dir / "full" / "trials.csv");
   REQUIRE(full.size() > 16 * 1024);
   const auto out = dir / "limited";
   // 16 KiB per file (bash counts 1024-byte blocks); SIGXFSZ ignored, so write(2)
   // fails with EFBIG instead of the process dying.
-  const std::string command = "bash -c \"trap '' XFSZ; ulimit -f 16; exec " +
-                              std::string(ILGAP_BINARY) + " sweep " + config.string() +
-                              " -q --threads 2 --out " + out.string() + "\" 2>" +
-                              (dir / "err").string();
+  const std::string command =
+      "bash -c \"trap '' XFSZ; ulimit -f 16; exec " + std::string(ILGAP_BINARY) + " sweep " +
+      config.string() + " -q --threads 2 --out " + out.string() + "\" 2>" + (dir / "err").string();
   const int status = std::system(command.c_str());
   CHECK(WIFEXITED(status));
   // A failing write is the system's failure, not the input's: exit 4.
@@ -240,8 +255,10 @@ TEST_CASE("the same configuration run twice gives the same summary.json", "[swee
   TempDir dir("twice");
   const auto config = dir / "config.json";
   write_kill_config(config);
-  REQUIRE(run_ilgap("sweep " + quoted(config) + " -q --threads 2 --out " + quoted(dir / "a")).exit_code == 0);
-  REQUIRE(run_ilgap("sweep " + quoted(config) + " -q --threads 1 --out " + quoted(dir / "b")).exit_code == 0);
+  REQUIRE(run_ilgap("sweep " + quoted(config) + " -q --threads 2 --out " + quoted(dir / "a"))
+              .exit_code == 0);
+  REQUIRE(run_ilgap("sweep " + quoted(config) + " -q --threads 1 --out " + quoted(dir / "b"))
+              .exit_code == 0);
   const std::string summary = slurp(dir / "a" / "summary.json");
   CHECK(summary.size() > 1000);
   CHECK(summary == slurp(dir / "b" / "summary.json"));
@@ -254,10 +271,13 @@ TEST_CASE("a failed LP is recorded in failures.csv and the sweep goes on, resuma
   TempDir dir("fault");
   const auto config = dir / "config.json";
   write_kill_config(config);
-  REQUIRE(run_ilgap("sweep " + quoted(config) + " -q --out " + quoted(dir / "clean")).exit_code == 0);
+  REQUIRE(run_ilgap("sweep " + quoted(config) + " -q --out " + quoted(dir / "clean")).exit_code ==
+          0);
   const std::string clean = slurp(dir / "clean" / "trials.csv");
-  const ScopedEnv fault("ILGAP_TEST_SOLVER_FAULT", "30:50:3");  // bc-lower-bound, H 30, N 50, trial 3
-  const auto run = run_ilgap("sweep " + quoted(config) + " -q --threads 2 --out " + quoted(dir / "faulty"));
+  const ScopedEnv fault("ILGAP_TEST_SOLVER_FAULT",
+                        "30:50:3");  // bc-lower-bound, H 30, N 50, trial 3
+  const auto run =
+      run_ilgap("sweep " + quoted(config) + " -q --threads 2 --out " + quoted(dir / "faulty"));
   CHECK(run.exit_code == 3);
   CHECK(count_lines(run.err) == 1);
   CHECK_THAT(run.err, Contains("ilgap: solver error: 1 of 240 trials failed"));

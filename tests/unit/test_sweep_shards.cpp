@@ -39,10 +39,13 @@ bool is_prefix(const std::string& prefix, const std::string& full) {
 // A shard takes about a second on one thread in Release: long enough to be killed mid-run.
 void write_kill_config(const fs::path& path) {
   const nlohmann::json config = {
-      {"name", "shard-kill-test"}, {"seed", 13}, {"trials", 200},
+      {"name", "shard-kill-test"},
+      {"seed", 13},
+      {"trials", 200},
       {"estimators", {"bc", "mm", "re"}},
-      {"grids", {{{"instance", "bc-lower-bound"}, {"horizons", {10, 30}}, {"n", {50, 400}}},
-                 {{"instance", "mm-lower-bound"}, {"horizons", {8}}, {"n", {25, 400}}}}}};
+      {"grids",
+       {{{"instance", "bc-lower-bound"}, {"horizons", {10, 30}}, {"n", {50, 400}}},
+        {{"instance", "mm-lower-bound"}, {"horizons", {8}}, {"n", {25, 400}}}}}};
   std::ofstream(path) << config.dump(2);
 }
 
@@ -57,7 +60,8 @@ std::string shard_arguments(const std::string& config, int index, int count, con
 
 }  // namespace
 
-TEST_CASE("three shards merged give the single-process trials.csv and summaries", "[sweep][shards]") {
+TEST_CASE("three shards merged give the single-process trials.csv and summaries",
+          "[sweep][shards]") {
   TempDir dir("shards");
   REQUIRE(run_ilgap("sweep quick -q --threads 2 --out " + quoted(dir / "whole")).exit_code == 0);
   std::string shards;
@@ -108,8 +112,8 @@ TEST_CASE("a shard killed with SIGKILL and resumed merges to the single-process 
   const auto killed = dir / "s1";
   bool mid_run = false;
   for (const double fraction : {0.15, 0.3, 0.5, 0.7, 0.85}) {
-    ilgap::test::run_ilgap_killed_after(fraction * shard_seconds,
-                                        shard_arguments(quoted(config), 1, 2, killed) + " --resume");
+    ilgap::test::run_ilgap_killed_after(
+        fraction * shard_seconds, shard_arguments(quoted(config), 1, 2, killed) + " --resume");
     if (!fs::exists(killed / "trials.csv")) continue;
     const std::string partial = slurp(killed / "trials.csv");
     CHECK(is_prefix(partial, clean));
@@ -136,8 +140,9 @@ TEST_CASE("failed trials of the shards merge into the single-process failures.cs
   TempDir dir("shardfault");
   // The test seam of the sweep's failure path: that trial's LPs fail.
   const auto faulty = [&](const std::string& arguments) {
-    const std::string command = fmt::format("ILGAP_TEST_SOLVER_FAULT=16:100:2 {} {} >/dev/null 2>{}",
-                                            ILGAP_BINARY, arguments, quoted(dir / "err"));
+    const std::string command =
+        fmt::format("ILGAP_TEST_SOLVER_FAULT=16:100:2 {} {} >/dev/null 2>{}", ILGAP_BINARY,
+                    arguments, quoted(dir / "err"));
     const int status = std::system(command.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   };
@@ -161,7 +166,8 @@ TEST_CASE("failed trials of the shards merge into the single-process failures.cs
   // LP times differ from run to run; which rows they time does not.
   const auto timed_rows = [](const std::string& timings) {
     std::string keys;
-    for (std::size_t begin = 0, end; (end = timings.find('\n', begin)) != std::string::npos; begin = end + 1)
+    for (std::size_t begin = 0, end; (end = timings.find('\n', begin)) != std::string::npos;
+         begin = end + 1)
       keys += timings.substr(begin, timings.rfind(',', end) - begin) + "\n";
     return keys;
   };
@@ -179,16 +185,17 @@ TEST_CASE("merge refuses incomplete, overlapping and mismatched shards", "[sweep
   // A shard cut inside a trial, as a killed one is left.
   fs::copy(dir / "s1", dir / "cut");
   const std::string full = slurp(dir / "s1" / "trials.csv");
-  std::ofstream(dir / "cut" / "trials.csv", std::ios::binary) << full.substr(0, full.size() / 2 + 7);
+  std::ofstream(dir / "cut" / "trials.csv", std::ios::binary)
+      << full.substr(0, full.size() / 2 + 7);
   const std::string s0 = quoted(dir / "s0"), s1 = quoted(dir / "s1");
 
   struct Case {
     std::string shards, expected;
   };
   const std::vector<Case> cases = {
-      {s0 + " " + quoted(dir / "cut"), "holds"},                     // incomplete
-      {s0, "shard 1/2 ("},                                           // a shard missing
-      {s0 + " " + s0 + " " + s1, "are both shard 0/2"},              // overlapping
+      {s0 + " " + quoted(dir / "cut"), "holds"},         // incomplete
+      {s0, "shard 1/2 ("},                               // a shard missing
+      {s0 + " " + s0 + " " + s1, "are both shard 0/2"},  // overlapping
       {s0 + " " + quoted(dir / "other"), "different sweep configuration"},
       {s0 + " " + quoted(dir / "third"), "different partitions"},
       {s0 + " " + quoted(dir / "whole"), "not a shard"},
@@ -204,7 +211,8 @@ TEST_CASE("merge refuses incomplete, overlapping and mismatched shards", "[sweep
     CHECK_FALSE(fs::exists(out / "trials.csv"));
   }
   // The incomplete shard's message names the first missing trial.
-  const auto cut = run_ilgap("merge " + s0 + " " + quoted(dir / "cut") + " --out " + quoted(dir / "o"));
+  const auto cut =
+      run_ilgap("merge " + s0 + " " + quoted(dir / "cut") + " --out " + quoted(dir / "o"));
   CHECK_THAT(cut.err, Contains("trials missing"));
   CHECK_THAT(cut.err, Contains(", trial "));
   // --out may not be a shard: merging would overwrite it.
@@ -220,8 +228,8 @@ TEST_CASE("merge refuses incomplete, overlapping and mismatched shards", "[sweep
   CHECK_THAT(as_whole.err, Contains("not the whole sweep"));
   for (const char* bad : {"2/2", "1", "-1/2", "a/b", "0/0"}) {
     INFO(bad);
-    const auto run = run_ilgap(fmt::format("sweep quick -q --shard {} --out {}", bad,
-                                           quoted(dir / "badshard")));
+    const auto run =
+        run_ilgap(fmt::format("sweep quick -q --shard {} --out {}", bad, quoted(dir / "badshard")));
     CHECK(run.exit_code == 2);
     CHECK_THAT(run.err, Contains("--shard"));
   }
@@ -239,10 +247,13 @@ TEST_CASE("the partition is deterministic, complete and balanced by predicted co
     cost.push_back(ilgap::predicted_trial_cost(paper, spec.states, spec.actions, spec.horizon,
                                                cell.parameters.n));
   }
-  CHECK(*std::max_element(cost.begin(), cost.end()) > 20 * *std::min_element(cost.begin(), cost.end()));
+  CHECK(*std::max_element(cost.begin(), cost.end()) >
+        20 * *std::min_element(cost.begin(), cost.end()));
   // More steps or a longer horizon never cost less.
-  CHECK(ilgap::predicted_trial_cost(paper, 6, 2, 80, 100) > ilgap::predicted_trial_cost(paper, 6, 2, 40, 100));
-  CHECK(ilgap::predicted_trial_cost(paper, 6, 2, 40, 800) > ilgap::predicted_trial_cost(paper, 6, 2, 40, 100));
+  CHECK(ilgap::predicted_trial_cost(paper, 6, 2, 80, 100) >
+        ilgap::predicted_trial_cost(paper, 6, 2, 40, 100));
+  CHECK(ilgap::predicted_trial_cost(paper, 6, 2, 40, 800) >
+        ilgap::predicted_trial_cost(paper, 6, 2, 40, 100));
 
   for (const int shards : {1, 2, 3, 7}) {
     INFO(shards << " shards");
@@ -281,19 +292,19 @@ TEST_CASE("the SLURM job-array script runs shards and merges them as one process
   const std::string env = fmt::format("ILGAP={} ", ILGAP_BINARY);
   const auto out = dir / "array";
   for (int task = 0; task < 2; ++task) {
-    const std::string command = fmt::format("SLURM_ARRAY_TASK_ID={} {}bash {} quick {} 2 2>/dev/null",
-                                            task, env, script, quoted(out));
+    const std::string command = fmt::format(
+        "SLURM_ARRAY_TASK_ID={} {}bash {} quick {} 2 2>/dev/null", task, env, script, quoted(out));
     REQUIRE(std::system(command.c_str()) == 0);
   }
   CHECK(fs::exists(out / "shards" / "shard-1-of-2" / "shard.json"));
-  const std::string merge = fmt::format("ILGAP_SLURM_STEP=merge {}bash {} quick {} 2 >/dev/null 2>&1",
-                                        env, script, quoted(out));
+  const std::string merge = fmt::format(
+      "ILGAP_SLURM_STEP=merge {}bash {} quick {} 2 >/dev/null 2>&1", env, script, quoted(out));
   REQUIRE(std::system(merge.c_str()) == 0);
   CHECK(slurp(out / "trials.csv") == slurp(dir / "whole" / "trials.csv"));
   // Submission: a stand-in sbatch records what would be queued.
   fs::create_directories(dir / "bin");
-  std::ofstream(dir / "bin" / "sbatch") << "#!/bin/sh\necho \"$@\" >>" << quoted(dir / "sbatch.log")
-                                        << "\necho 4242\n";
+  std::ofstream(dir / "bin" / "sbatch")
+      << "#!/bin/sh\necho \"$@\" >>" << quoted(dir / "sbatch.log") << "\necho 4242\n";
   fs::permissions(dir / "bin" / "sbatch", fs::perms::owner_all);
   const std::string submit = fmt::format("PATH={}:$PATH bash {} quick {} 3 --seeds 2 >/dev/null",
                                          quoted(dir / "bin"), script, quoted(dir / "queued"));
@@ -322,11 +333,12 @@ TEST_CASE("mpirun -np 2 gives the single-process trials.csv and summaries", "[sw
   TempDir dir("mpi");
   REQUIRE(run_ilgap("sweep quick -q --threads 2 --out " + quoted(dir / "whole")).exit_code == 0);
   const auto out = dir / "ranks";
-  const std::string command = mpirun(2, fmt::format("{} sweep quick -q --out {}", ILGAP_BINARY,
-                                                    quoted(out))) +
-                              " >" + quoted(dir / "stdout") + " 2>" + quoted(dir / "stderr");
+  const std::string command =
+      mpirun(2, fmt::format("{} sweep quick -q --out {}", ILGAP_BINARY, quoted(out))) + " >" +
+      quoted(dir / "stdout") + " 2>" + quoted(dir / "stderr");
   REQUIRE(std::system(command.c_str()) == 0);
-  for (const char* file : {"trials.csv", "failures.csv", "summary.json", "summary.md", "sweep.json"}) {
+  for (const char* file :
+       {"trials.csv", "failures.csv", "summary.json", "summary.md", "sweep.json"}) {
     INFO(file);
     CHECK(slurp(out / file) == slurp(dir / "whole" / file));
   }
@@ -353,13 +365,15 @@ TEST_CASE("an MPI rank killed mid-run and then resumed ends identical", "[sweep]
   const std::string clean = slurp(dir / "clean" / "trials.csv");
   // MPI's start-up: rank 1 is killed after it, inside its shard.
   const auto mpi_started = std::chrono::steady_clock::now();
-  REQUIRE(std::system((mpirun(2, std::string(ILGAP_BINARY) + " --version") + " >/dev/null 2>&1").c_str()) == 0);
+  REQUIRE(std::system(
+              (mpirun(2, std::string(ILGAP_BINARY) + " --version") + " >/dev/null 2>&1").c_str()) ==
+          0);
   const double startup_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - mpi_started).count();
   const auto out = dir / "ranks";
   const auto shard1 = out / "shards" / "shard-1-of-2" / "trials.csv";
-  const std::string sweep = fmt::format("{} sweep {} -q --threads 1 --resume --out {}", ILGAP_BINARY,
-                                        quoted(config), quoted(out));
+  const std::string sweep = fmt::format("{} sweep {} -q --threads 1 --resume --out {}",
+                                        ILGAP_BINARY, quoted(config), quoted(out));
   // Rank 1 is killed after a share of its shard's time (plus MPI's start-up);
   // mpirun then ends the job.
   bool mid_run = false;

@@ -24,7 +24,6 @@ Occupancy target_of(const TabularMDP& mdp, std::uint64_t seed, int n = 4) {
   return empirical_occupancy(mdp, sample_dataset(mdp, n, rng));
 }
 
-
 }  // namespace
 
 TEST_CASE("the capped split reaches the cover rows' optimum, cold and warm (dual and primal)",
@@ -73,8 +72,8 @@ TEST_CASE("barrier solves the capped split to the certified optimum", "[tv-match
   const Occupancy target = target_of(mdp, 12, 6);
   const Policy fallback = Policy::uniform(mdp.horizon(), mdp.states(), mdp.actions());
   const auto reference = TvMatchingLp(mdp).solve(target, fallback);
-  const auto barrier = TvMatchingLp(mdp, LpAlgorithm::barrier, TvMatchingForm::capped_split)
-                           .solve(target, fallback);
+  const auto barrier =
+      TvMatchingLp(mdp, LpAlgorithm::barrier, TvMatchingForm::capped_split).solve(target, fallback);
   CHECK(barrier.lp_objective == Approx(reference.lp_objective).margin(1e-9));
   CHECK(certificate_holds(barrier));
 }

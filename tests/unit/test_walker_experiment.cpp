@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "../support/cut_sweep.hpp"
-#include "ilgap/csv.hpp"
 #include "../support/run.hpp"
+#include "ilgap/csv.hpp"
 
 using Catch::Matchers::Contains;
 using ilgap::test::cut_positions;
@@ -26,10 +26,13 @@ namespace {
 // The quick preset (Hopper, H = 40, one game round) with 3 seeds x 2 N: a
 // second or two on one thread.
 std::string quick(const std::filesystem::path& out, const std::string& flags) {
-  return "walker experiment quick --seeds 3 --ns 4,6 --no-plot --quiet " + flags + " --out " + quoted(out);
+  return "walker experiment quick --seeds 3 --ns 4,6 --no-plot --quiet " + flags + " --out " +
+         quoted(out);
 }
 
-std::size_t lines(const std::string& text) { return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')); }
+std::size_t lines(const std::string& text) {
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
 
 // The column `name` of a CSV text.
 std::vector<std::string> column(const std::string& csv, const std::string& name) {
@@ -42,12 +45,14 @@ std::vector<std::string> column(const std::string& csv, const std::string& name)
 
 }  // namespace
 
-TEST_CASE("the walker experiment's quick preset: same files for 1 and 2 threads, a summary of its trials",
-          "[walkers][cli]") {
+TEST_CASE(
+    "the walker experiment's quick preset: same files for 1 and 2 threads, a summary of its trials",
+    "[walkers][cli]") {
   TempDir dir("walker-experiment");
   REQUIRE(run_ilgap(quick(dir / "one", "--threads 1")).exit_code == 0);
   REQUIRE(run_ilgap(quick(dir / "two", "--threads 2")).exit_code == 0);
-  const std::string trials = slurp(dir / "one" / "trials.csv"), curves = slurp(dir / "one" / "curves.csv");
+  const std::string trials = slurp(dir / "one" / "trials.csv"),
+                    curves = slurp(dir / "one" / "curves.csv");
   CHECK(lines(trials) == 1 + 3 * 2);          // header + seeds x N
   CHECK(lines(curves) == 1 + 3 * 2 * 5 * 2);  // ... x 5 games x (1 round + BC's)
   CHECK(lines(slurp(dir / "one" / "timings.csv")) == 1 + 3 * 2);
@@ -105,10 +110,12 @@ TEST_CASE("the walker experiment's quick preset: same files for 1 and 2 threads,
   CHECK(slurp(dir / "rollouts" / "curves.csv") != curves);
 }
 
-TEST_CASE("a walker experiment cut or killed and resumed ends with the same files", "[walkers][cli]") {
+TEST_CASE("a walker experiment cut or killed and resumed ends with the same files",
+          "[walkers][cli]") {
   TempDir dir("walker-resume");
   REQUIRE(run_ilgap(quick(dir / "full", "--threads 2")).exit_code == 0);
-  const std::string full = slurp(dir / "full" / "trials.csv"), curves = slurp(dir / "full" / "curves.csv");
+  const std::string full = slurp(dir / "full" / "trials.csv"),
+                    curves = slurp(dir / "full" / "curves.csv");
   const std::string summary = slurp(dir / "full" / "summary.json");
   for (const std::size_t cut : cut_positions(full)) {
     INFO("trials.csv cut at byte " << cut);
@@ -138,7 +145,8 @@ TEST_CASE("ilgap walker experiment refuses bad input, overwriting, and another c
   const auto preset = run_ilgap("walker experiment huge --no-plot --out " + quoted(dir / "x"));
   CHECK(preset.exit_code == 2);
   CHECK_THAT(preset.err, Contains("huge"));
-  const auto variant = run_ilgap("walker experiment quick --variants sideways --no-plot --out " + quoted(dir / "x"));
+  const auto variant =
+      run_ilgap("walker experiment quick --variants sideways --no-plot --out " + quoted(dir / "x"));
   CHECK(variant.exit_code == 2);
   CHECK_THAT(variant.err, Contains("sideways"));
   const auto n = run_ilgap("walker experiment quick --ns 1 --no-plot --out " + quoted(dir / "x"));
@@ -166,10 +174,13 @@ TEST_CASE("ilgap walker experiment refuses bad input, overwriting, and another c
   CHECK(slurp(dir / "a" / "trials.csv") == swapped);
 }
 
-TEST_CASE("walker experiment presets are JSON files: a copy given by path runs the same, bad fields are named",
-          "[walkers][cli]") {
+TEST_CASE(
+    "walker experiment presets are JSON files: a copy given by path runs the same, bad fields are "
+    "named",
+    "[walkers][cli]") {
   TempDir dir("walker-presets");
-  const std::filesystem::path source = std::filesystem::path(ILGAP_SOURCE_DIR) / "benches/sweeps/walkers/quick.json";
+  const std::filesystem::path source =
+      std::filesystem::path(ILGAP_SOURCE_DIR) / "benches/sweeps/walkers/quick.json";
   nlohmann::json preset = nlohmann::json::parse(slurp(source));
   std::ofstream(dir / "copy.json") << preset.dump(1);
   REQUIRE(run_ilgap(quick(dir / "named", "")).exit_code == 0);
@@ -180,14 +191,15 @@ TEST_CASE("walker experiment presets are JSON files: a copy given by path runs t
   // The file's values are used: another horizon gives other trials.
   preset["horizon"] = 30;
   std::ofstream(dir / "short.json") << preset.dump(1);
-  REQUIRE(run_ilgap("walker experiment " + quoted(dir / "short.json") + " --seeds 3 --ns 4,6 --no-plot --quiet --out " +
-                    quoted(dir / "short")).exit_code == 0);
+  REQUIRE(run_ilgap("walker experiment " + quoted(dir / "short.json") +
+                    " --seeds 3 --ns 4,6 --no-plot --quiet --out " + quoted(dir / "short"))
+              .exit_code == 0);
   CHECK(slurp(dir / "short" / "trials.csv") != slurp(dir / "named" / "trials.csv"));
 
   const auto refused = [&](const std::string& name, const nlohmann::json& document) {
     std::ofstream(dir / (name + ".json")) << document.dump(1);
-    return run_ilgap("walker experiment " + quoted(dir / (name + ".json")) + " --no-plot --quiet --out " +
-                     quoted(dir / name));
+    return run_ilgap("walker experiment " + quoted(dir / (name + ".json")) +
+                     " --no-plot --quiet --out " + quoted(dir / name));
   };
   nlohmann::json typo = nlohmann::json::parse(slurp(source));
   typo["horizion"] = 40;

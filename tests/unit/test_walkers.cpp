@@ -12,8 +12,8 @@
 #include "ilgap/errors.hpp"
 #include "ilgap/walkers/ars.hpp"
 #include "ilgap/walkers/bc.hpp"
-#include "ilgap/walkers/mujoco_env.hpp"
 #include "ilgap/walkers/linear_policy.hpp"
+#include "ilgap/walkers/mujoco_env.hpp"
 #include "ilgap/walkers/oracles.hpp"
 #include "ilgap/walkers/replay.hpp"
 #include "ilgap/walkers/rollout.hpp"
@@ -123,8 +123,8 @@ TEST_CASE("reward and observation formulas", "[walkers]") {
   a << 2.0, -0.5, 0.25;
   const StepResult r = env.step(a, rng);
   const std::vector<double> applied{1.0, -0.5, 0.25};
-  CHECK(r.reward == Approx(step_reward(x_before, env.qpos()[0], env.dt(), applied, options))
-                        .epsilon(1e-12));
+  CHECK(r.reward ==
+        Approx(step_reward(x_before, env.qpos()[0], env.dt(), applied, options)).epsilon(1e-12));
   CHECK_FALSE(r.terminated);
 
   // A hand-set fallen state terminates after one step.
@@ -297,9 +297,9 @@ TEST_CASE("prefix weights: product and running average on a hand sequence", "[wa
   CHECK(product[1] == Approx(s1 * 0.5));
   CHECK(product[2] == Approx(s1 * 0.5 * (1.0 - s1)));
   const Eigen::VectorXd average = soft_prefix_weights(d, params, PrefixRule::running_average);
-  CHECK(average[0] == Approx(s1));                                // mean 0
-  CHECK(average[1] == Approx(1.0 / (1.0 + std::exp(-0.5))));      // mean 1/2
-  CHECK(average[2] == Approx(0.5));                               // mean 1
+  CHECK(average[0] == Approx(s1));                            // mean 0
+  CHECK(average[1] == Approx(1.0 / (1.0 + std::exp(-0.5))));  // mean 1/2
+  CHECK(average[2] == Approx(0.5));                           // mean 1
 }
 
 TEST_CASE("calibration maps an oracle's quantiles onto M_EXP's", "[walkers]") {
@@ -348,13 +348,16 @@ TEST_CASE("replay estimate weights D_rep by P and D2 by 1 - P", "[walkers]") {
   CHECK(empirical_sample(d2, 4).total_weight() == Approx(1.0));
 }
 
-TEST_CASE("ilgap walker replay: the written sample is the study's, the histograms count every BC step",
-          "[walkers][cli]") {
+TEST_CASE(
+    "ilgap walker replay: the written sample is the study's, the histograms count every BC step",
+    "[walkers][cli]") {
   using ilgap::test::quoted;
   ilgap::test::TempDir dir("walker-replay");
   const auto run = ilgap::test::run_ilgap(
-      "walker replay --n 4 --n-rep 3 --k 2 --truth-episodes 2 --n-fourier 16 --rule product --oracle var "
-      "--out-dir " + quoted(dir / "out"));
+      "walker replay --n 4 --n-rep 3 --k 2 --truth-episodes 2 --n-fourier 16 --rule product "
+      "--oracle var "
+      "--out-dir " +
+      quoted(dir / "out"));
   REQUIRE(run.exit_code == 0);
   const auto study = nlohmann::json::parse(ilgap::test::slurp(dir / "out" / "replay.json"));
   CHECK(study["n1"] == 2);  // Table datasplit: N - 2
@@ -365,11 +368,13 @@ TEST_CASE("ilgap walker replay: the written sample is the study's, the histogram
   double total = 0;
   int replay_rows = 0;
   while (std::getline(csv, line)) {
-    const auto first = line.find(','), second = line.find(',', first + 1), third = line.find(',', second + 1);
+    const auto first = line.find(','), second = line.find(',', first + 1),
+               third = line.find(',', second + 1);
     total += std::stod(line.substr(second + 1, third - second - 1));
     replay_rows += line.compare(0, first, "replay") == 0;
   }
-  CHECK(total == Approx(study["replay_total_weight"]["product"]["var"].get<double>()).epsilon(1e-12));
+  CHECK(total ==
+        Approx(study["replay_total_weight"]["product"]["var"].get<double>()).epsilon(1e-12));
   for (const auto* rule : {"product", "average"})
     for (const auto* oracle : {"exp", "rnd", "var", "max"}) {
       int counted = 0;
@@ -377,5 +382,6 @@ TEST_CASE("ilgap walker replay: the written sample is the study's, the histogram
       CHECK(counted == replay_rows);
     }
   // M_EXP's prefix weights correlate perfectly with themselves.
-  CHECK(study["prefix_weights"]["average"]["exp"]["correlation_with_exp"].get<double>() == Approx(1.0));
+  CHECK(study["prefix_weights"]["average"]["exp"]["correlation_with_exp"].get<double>() ==
+        Approx(1.0));
 }

@@ -41,15 +41,19 @@ std::vector<Metric> metrics(const LinearSweepConfig& config) {
   };
   std::vector<Metric> list;
   if (absorbing)
-    list.push_back({"bc_gap", field(&LinearOutcome::bc_gap), Kind::rate, -1.0,
-                    shared ? 1.0 : 2.0, 1.0,
-                    shared ? "d·H/N (one θ*, N·H pooled examples)" : "d·H²/N"});
+    list.push_back({"bc_gap", field(&LinearOutcome::bc_gap), Kind::rate, -1.0, shared ? 1.0 : 2.0,
+                    1.0, shared ? "d·H/N (one θ*, N·H pooled examples)" : "d·H²/N"});
   else
-    list.push_back({"bc_gap", field(&LinearOutcome::bc_gap), Kind::none, {}, {}, {},
+    list.push_back({"bc_gap",
+                    field(&LinearOutcome::bc_gap),
+                    Kind::none,
+                    {},
+                    {},
+                    {},
                     "no compounding under redraw dynamics"});
   if (absorbing)
-    list.push_back({"bc_worst_case_gap", field(&LinearOutcome::bc_worst_case_gap), Kind::rate,
-                    -1.0, shared ? 1.0 : 2.0, 1.0,
+    list.push_back({"bc_worst_case_gap", field(&LinearOutcome::bc_worst_case_gap), Kind::rate, -1.0,
+                    shared ? 1.0 : 2.0, 1.0,
                     shared ? "sup over ‖ω‖∞ ≤ 1: d·H/N" : "sup over ‖ω‖∞ ≤ 1: d·H²/N"});
   list.push_back({"bc_disagreement", field(&LinearOutcome::bc_disagreement), Kind::rate, -1.0,
                   shared ? -1.0 : 0.0, 1.0, shared ? "d/(N·H)" : "d/N (eq. generr)"});
@@ -68,15 +72,34 @@ std::vector<Metric> metrics(const LinearSweepConfig& config) {
   list.push_back({"re_worst_case_gap",
                   [](const LinearTrialRow& r) { return r.outcome.re_worst_case_gap; }, Kind::bound,
                   -1.0, 1.5, 1.25, "sup over ‖ω‖∞ ≤ 1; Theorem linear: H^{3/2}·d^{5/4}/N"});
-  list.push_back({"mm_estimation_error", field(&LinearOutcome::mm_estimation_error), Kind::rate,
-                  -0.5, 1.0, {}, "H/√N per moment"});
-  list.push_back({"mm_estimation_error_l2", field(&LinearOutcome::mm_estimation_error_l2),
-                  Kind::rate, -0.5, 1.0, {}, "H/√N"});
-  list.push_back({"mm_gap", [](const LinearTrialRow& r) { return r.outcome.mm_gap; }, Kind::bound,
-                  -0.5, 1.0, {}, "H/√N (Theorem folklore)"});
+  list.push_back({"mm_estimation_error",
+                  field(&LinearOutcome::mm_estimation_error),
+                  Kind::rate,
+                  -0.5,
+                  1.0,
+                  {},
+                  "H/√N per moment"});
+  list.push_back({"mm_estimation_error_l2",
+                  field(&LinearOutcome::mm_estimation_error_l2),
+                  Kind::rate,
+                  -0.5,
+                  1.0,
+                  {},
+                  "H/√N"});
+  list.push_back({"mm_gap",
+                  [](const LinearTrialRow& r) { return r.outcome.mm_gap; },
+                  Kind::bound,
+                  -0.5,
+                  1.0,
+                  {},
+                  "H/√N (Theorem folklore)"});
   list.push_back({"mm_worst_case_gap",
-                  [](const LinearTrialRow& r) { return r.outcome.mm_worst_case_gap; }, Kind::bound,
-                  -0.5, 1.0, {}, "sup over ‖ω‖∞ ≤ 1: H/√N (Theorem folklore)"});
+                  [](const LinearTrialRow& r) { return r.outcome.mm_worst_case_gap; },
+                  Kind::bound,
+                  -0.5,
+                  1.0,
+                  {},
+                  "sup over ‖ω‖∞ ≤ 1: H/√N (Theorem folklore)"});
   return list;
 }
 
@@ -92,18 +115,17 @@ std::string judge(Kind kind, double estimate, const Interval& ci, double theory)
                            : fmt::format("exceeds the bound ({:+.2f})", estimate - theory);
 }
 
-std::tuple<int, int, int> cell_key(const LinearTrialRow& r) { return {r.dimension, r.horizon, r.n}; }
+std::tuple<int, int, int> cell_key(const LinearTrialRow& r) {
+  return {r.dimension, r.horizon, r.n};
+}
 
 }  // namespace
 
 json summarise_linear_sweep(const LinearSweepConfig& config,
                             const std::vector<LinearTrialRow>& rows) {
-  json summary = {{"name", config.name},
-                  {"version", ILGAP_VERSION},
-                  {"seed", config.seed},
-                  {"configuration", config.document},
-                  {"fits", json::array()},
-                  {"weak_margin", json::array()}};
+  json summary = {{"name", config.name},   {"version", ILGAP_VERSION},
+                  {"seed", config.seed},   {"configuration", config.document},
+                  {"fits", json::array()}, {"weak_margin", json::array()}};
   std::map<std::tuple<int, int, int>, std::vector<const LinearTrialRow*>> cells;
   for (const auto& r : rows) cells[cell_key(r)].push_back(&r);
 
@@ -119,7 +141,8 @@ json summarise_linear_sweep(const LinearSweepConfig& config,
         if (const auto v = metric.value(*r)) c.values.push_back(*v);
       if (!c.values.empty()) samples.push_back(std::move(c));
     }
-    json entry = {{"metric", metric.name}, {"theory", metric.theory},
+    json entry = {{"metric", metric.name},
+                  {"theory", metric.theory},
                   {"kind", metric.kind == Kind::rate    ? "rate"
                            : metric.kind == Kind::bound ? "upper bound"
                                                         : "none"}};
@@ -133,11 +156,14 @@ json summarise_linear_sweep(const LinearSweepConfig& config,
       continue;
     }
     const std::uint64_t words[] = {fnv1a(metric.name), salt++};
-    if (const FitOutcome outcome = fit_exponents(samples, kReplicates, mix_seed(config.seed, words));
+    if (const FitOutcome outcome =
+            fit_exponents(samples, kReplicates, mix_seed(config.seed, words));
         outcome.fit) {
       const ExponentFit& fit = *outcome.fit;
-      json f = {{"alpha", fit.alpha},         {"alpha_ci", interval(fit.alpha_ci)},
-                {"constant", fit.constant},   {"cells_used", fit.cells_used},
+      json f = {{"alpha", fit.alpha},
+                {"alpha_ci", interval(fit.alpha_ci)},
+                {"constant", fit.constant},
+                {"cells_used", fit.cells_used},
                 {"bootstrap_replicates", fit.bootstrap_replicates}};
       f["beta"] = fit.beta ? json(*fit.beta) : json(nullptr);
       f["beta_ci"] = fit.beta_ci ? interval(*fit.beta_ci) : json(nullptr);
@@ -146,7 +172,8 @@ json summarise_linear_sweep(const LinearSweepConfig& config,
       entry["fit"] = f;
       json verdicts = json::object();
       if (metric.kind != Kind::none) {
-        if (metric.alpha) verdicts["alpha"] = judge(metric.kind, fit.alpha, fit.alpha_ci, *metric.alpha);
+        if (metric.alpha)
+          verdicts["alpha"] = judge(metric.kind, fit.alpha, fit.alpha_ci, *metric.alpha);
         if (metric.beta && fit.beta)
           verdicts["beta"] = judge(metric.kind, *fit.beta, *fit.beta_ci, *metric.beta);
         if (metric.gamma && fit.gamma)
@@ -169,9 +196,11 @@ json summarise_linear_sweep(const LinearSweepConfig& config,
   const BoundedDensity density = bounded_density(config.instance);
   for (const auto& [d, values] : mu_by_d) {
     const MeanEstimate m = mean_with_ci(values);
-    json entry = {{"dimension", d}, {"mean", m.mean}, {"ci", interval(m.ci)},
-                  {"lemma", density.holds ? json(weak_margin_lemma_mu(d, density.c_max))
-                                          : json(nullptr)}};
+    json entry = {
+        {"dimension", d},
+        {"mean", m.mean},
+        {"ci", interval(m.ci)},
+        {"lemma", density.holds ? json(weak_margin_lemma_mu(d, density.c_max)) : json(nullptr)}};
     entry["sphere_population"] =
         sphere ? json(sphere_weak_margin(d, config.margin_floor)) : json(nullptr);
     summary["weak_margin"].push_back(entry);
@@ -180,9 +209,8 @@ json summarise_linear_sweep(const LinearSweepConfig& config,
   summary["weak_margin_floor"] = config.margin_floor;
   if (const FitOutcome outcome = fit_exponents(mu_cells, kReplicates, config.seed ^ 0x6d75);
       outcome.fit)
-    summary["weak_margin_exponent"] = {{"estimate", outcome.fit->alpha},
-                                       {"ci", interval(outcome.fit->alpha_ci)},
-                                       {"lemma", 0.5}};
+    summary["weak_margin_exponent"] = {
+        {"estimate", outcome.fit->alpha}, {"ci", interval(outcome.fit->alpha_ci)}, {"lemma", 0.5}};
   return summary;
 }
 
@@ -196,10 +224,9 @@ std::string linear_summary_markdown(const json& summary) {
   const auto theory = [](const json& t, const char* key) -> std::string {
     return t[key].is_null() ? "–" : fmt::format("{:g}", t[key].get<double>());
   };
-  std::string out = fmt::format("# Linear sweep `{}`\n\nilgap {}, seed {}.\n\n",
-                                summary["name"].get<std::string>(),
-                                summary["version"].get<std::string>(),
-                                summary["seed"].get<std::uint64_t>());
+  std::string out = fmt::format(
+      "# Linear sweep `{}`\n\nilgap {}, seed {}.\n\n", summary["name"].get<std::string>(),
+      summary["version"].get<std::string>(), summary["seed"].get<std::uint64_t>());
   out += "| metric | theory | α (N) | β (H) | γ (d) | theory (α, β, γ) | verdicts |\n";
   out += "|---|---|---|---|---|---|---|\n";
   for (const auto& e : summary["fits"]) {
@@ -212,11 +239,13 @@ std::string linear_summary_markdown(const json& summary) {
     out += fmt::format("| {} | {} ({}) | {} | {} | {} | ({}, {}, {}) | {} |\n",
                        e["metric"].get<std::string>(), e["theory"].get<std::string>(),
                        e["kind"].get<std::string>(), exponent(e["fit"], "alpha"),
-                       exponent(e["fit"], "beta"), exponent(e["fit"], "gamma"),
-                       theory(t, "alpha"), theory(t, "beta"), theory(t, "gamma"), verdicts);
+                       exponent(e["fit"], "beta"), exponent(e["fit"], "gamma"), theory(t, "alpha"),
+                       theory(t, "beta"), theory(t, "gamma"), verdicts);
   }
-  out += fmt::format("\n## Weak margin μ (η ≥ {:g})\n\n| d | measured μ [95% CI] | sphere population | lemma 2·c_max·√d |\n|---|---|---|---|\n",
-                     summary["weak_margin_floor"].get<double>());
+  out += fmt::format(
+      "\n## Weak margin μ (η ≥ {:g})\n\n| d | measured μ [95% CI] | sphere population | lemma "
+      "2·c_max·√d |\n|---|---|---|---|\n",
+      summary["weak_margin_floor"].get<double>());
   const auto number = [](const json& v) {
     return v.is_null() ? std::string("–") : fmt::format("{:.3f}", v.get<double>());
   };

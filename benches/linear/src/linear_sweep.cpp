@@ -12,10 +12,10 @@
 #include "ilgap/json_fields.hpp"
 #include "ilgap/linear_theory.hpp"
 #include "ilgap/ordered_pool.hpp"
-#include "ilgap/stop_signal.hpp"
 #include "ilgap/progress.hpp"
 #include "ilgap/results_directory.hpp"
 #include "ilgap/rng.hpp"
+#include "ilgap/stop_signal.hpp"
 
 namespace ilgap {
 namespace {
@@ -70,10 +70,10 @@ LinearSweepConfig parse_linear_sweep_config(const nlohmann::json& document,
                                             const std::string& source) {
   const JsonLocation root{source, ""};
   json_object(document, root);
-  json_reject_unknown(document,
-                      {"name", "description", "seed", "trials", "instance", "estimators",
-                       "margin_floor", "grids"},
-                      root);
+  json_reject_unknown(
+      document,
+      {"name", "description", "seed", "trials", "instance", "estimators", "margin_floor", "grids"},
+      root);
   LinearSweepConfig c;
   c.document = document;
   static_cast<SweepHeader&>(c) = read_sweep_header(document, root);
@@ -100,18 +100,21 @@ LinearSweepConfig parse_linear_sweep_config(const nlohmann::json& document,
       const std::string name = json_string(e["bc"], at.member("bc"));
       const auto learner = bc_learner_named(name);
       if (!learner)
-        at.member("bc").fail(fmt::format("expected \"max-margin\" or \"logistic\", got \"{}\"", name));
+        at.member("bc").fail(
+            fmt::format("expected \"max-margin\" or \"logistic\", got \"{}\"", name));
       c.options.bc = *learner;
     }
     if (e.contains("epsilon")) c.options.oracle = parse_epsilon(e["epsilon"], at.member("epsilon"));
     if (e.contains("solve_lp")) {
-      if (!e["solve_lp"].is_boolean()) json_expected(at.member("solve_lp"), "a boolean", e["solve_lp"]);
+      if (!e["solve_lp"].is_boolean())
+        json_expected(at.member("solve_lp"), "a boolean", e["solve_lp"]);
       c.options.solve_lp = e["solve_lp"].get<bool>();
     }
     if (e.contains("re_second_term")) {
       const std::string term = json_string(e["re_second_term"], at.member("re_second_term"));
       if (term != "d2" && term != "all")
-        at.member("re_second_term").fail(fmt::format("expected \"d2\" or \"all\", got \"{}\"", term));
+        at.member("re_second_term")
+            .fail(fmt::format("expected \"d2\" or \"all\", got \"{}\"", term));
       c.options.second_term = term == "all" ? SecondTerm::all : SecondTerm::d2;
     }
   }
@@ -254,24 +257,26 @@ SweepReport run_linear_sweep(const LinearSweepConfig& config, const SweepRunOpti
   AppendFile trials_file(trials_path), timings_file(timings_path);
   PeriodicSync sync({&trials_file, &timings_file});
   Progress progress("linear " + config.name, tasks.size(), done, options.progress);
-  report.busy_seconds = run_in_order(
-      done, tasks.size(), options.threads,
-      [&](std::size_t i) {
-        stop_if_signalled();
-        const auto trial_start = std::chrono::steady_clock::now();
-        LinearTrialRow row = run_linear_trial(config, cells[tasks[i].cell], tasks[i]);
-        return Timed{std::move(row), std::chrono::duration<double>(
-                                         std::chrono::steady_clock::now() - trial_start)
-                                         .count()};
-      },
-      [&](std::size_t i, Timed& result) {
-        const auto& r = result.row;
-        trials_file.append(format_linear_trial_row(r));
-        timings_file.append(
-            fmt::format("{},{},{},{},{:.3f}\n", r.dimension, r.horizon, r.n, r.trial, result.seconds));
-        sync.sync_if_due();
-        progress.update(i + 1);
-      }).busy_seconds;
+  report.busy_seconds =
+      run_in_order(
+          done, tasks.size(), options.threads,
+          [&](std::size_t i) {
+            stop_if_signalled();
+            const auto trial_start = std::chrono::steady_clock::now();
+            LinearTrialRow row = run_linear_trial(config, cells[tasks[i].cell], tasks[i]);
+            return Timed{std::move(row), std::chrono::duration<double>(
+                                             std::chrono::steady_clock::now() - trial_start)
+                                             .count()};
+          },
+          [&](std::size_t i, Timed& result) {
+            const auto& r = result.row;
+            trials_file.append(format_linear_trial_row(r));
+            timings_file.append(fmt::format("{},{},{},{},{:.3f}\n", r.dimension, r.horizon, r.n,
+                                            r.trial, result.seconds));
+            sync.sync_if_due();
+            progress.update(i + 1);
+          })
+          .busy_seconds;
   sync.sync();
   progress.finish(tasks.size());
 

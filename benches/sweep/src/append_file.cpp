@@ -20,8 +20,8 @@ namespace fs = std::filesystem;
 AppendFile::AppendFile(fs::path path) : path_(std::move(path)) {
   fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
   if (fd_ < 0)
-    throw IoError(fmt::format("{}: cannot open for appending: {}", path_.string(),
-                              std::strerror(errno)));
+    throw IoError(
+        fmt::format("{}: cannot open for appending: {}", path_.string(), std::strerror(errno)));
 }
 
 AppendFile::~AppendFile() { ::close(fd_); }
@@ -31,9 +31,10 @@ void AppendFile::append(std::string_view text) {
     const auto written = ::write(fd_, text.data(), text.size());
     if (written < 0 && errno == EINTR) continue;
     if (written <= 0)
-      throw IoError(fmt::format("{}: write failed: {} (the file keeps the trials written "
-                                "before; --resume continues it)",
-                                path_.string(), std::strerror(errno)));
+      throw IoError(
+          fmt::format("{}: write failed: {} (the file keeps the trials written "
+                      "before; --resume continues it)",
+                      path_.string(), std::strerror(errno)));
     text.remove_prefix(static_cast<std::size_t>(written));
   }
 }
@@ -75,9 +76,10 @@ ResumePrefix scan_resume_prefix(std::string_view text, const fs::path& path,
     return row_key(text.substr(offset, newline - offset), line_number);
   };
   const auto misplaced = [&] {
-    return InputError(fmt::format("{}: line {}: row does not belong to this run at this "
-                                  "position; use a new --out directory",
-                                  path.string(), line_number));
+    return InputError(
+        fmt::format("{}: line {}: row does not belong to this run at this "
+                    "position; use a new --out directory",
+                    path.string(), line_number));
   };
   for (const TaskRows& task : tasks) {
     std::size_t end = prefix.bytes, rows = 0;  // after the task's rows found so far

@@ -45,9 +45,10 @@ std::vector<ShardDirectory> read_shard_stamps(const std::vector<fs::path>& dirs)
     json stamp = read_stamp(dir);
     const auto shard = stamp_shard(stamp, dir);
     if (!shard)
-      throw InputError(fmt::format("{}: not a shard (sweep.json names no shard); a whole sweep "
-                                   "needs no merge",
-                                   (dir / "sweep.json").string()));
+      throw InputError(
+          fmt::format("{}: not a shard (sweep.json names no shard); a whole sweep "
+                      "needs no merge",
+                      (dir / "sweep.json").string()));
     shards.push_back({dir, std::move(stamp), *shard});
   }
   const auto& first = shards.front();
@@ -55,21 +56,23 @@ std::vector<ShardDirectory> read_shard_stamps(const std::vector<fs::path>& dirs)
   for (const auto& s : shards) {
     const auto stamp_path = (s.dir / "sweep.json").string();
     if (s.stamp.value("ilgap_version", json()) != first.stamp.value("ilgap_version", json()))
-      throw InputError(fmt::format("{}: written by ilgap {}, but {} by ilgap {}; shards of "
-                                   "different versions do not merge",
-                                   stamp_path, s.stamp.value("ilgap_version", json()).dump(),
-                                   first_stamp, first.stamp.value("ilgap_version", json()).dump()));
+      throw InputError(
+          fmt::format("{}: written by ilgap {}, but {} by ilgap {}; shards of "
+                      "different versions do not merge",
+                      stamp_path, s.stamp.value("ilgap_version", json()).dump(), first_stamp,
+                      first.stamp.value("ilgap_version", json()).dump()));
     if (s.stamp.value("config", json()) != first.stamp.value("config", json()))
-      throw InputError(fmt::format("{}: a different sweep configuration than {} ({}); shards of "
-                                   "different sweeps do not merge",
-                                   stamp_path, first_stamp,
-                                   configuration_difference(s.stamp.value("config", json()),
-                                                            first.stamp.value("config", json()))));
+      throw InputError(
+          fmt::format("{}: a different sweep configuration than {} ({}); shards of "
+                      "different sweeps do not merge",
+                      stamp_path, first_stamp,
+                      configuration_difference(s.stamp.value("config", json()),
+                                               first.stamp.value("config", json()))));
     if (s.shard.count != first.shard.count)
-      throw InputError(fmt::format("{}: shard {}, but {} is shard {}; shards of different "
-                                   "partitions do not merge",
-                                   stamp_path, to_string(s.shard), first_stamp,
-                                   to_string(first.shard)));
+      throw InputError(
+          fmt::format("{}: shard {}, but {} is shard {}; shards of different "
+                      "partitions do not merge",
+                      stamp_path, to_string(s.shard), first_stamp, to_string(first.shard)));
   }
   return shards;
 }
@@ -93,7 +96,7 @@ void read_balance(ShardBalance& balance) {
 struct ShardContent {
   std::vector<std::string> blocks, timings;  // per task of the shard; empty for a failed trial
   std::map<detail::TrialKey, std::string> failures;
-  std::size_t complete = 0;                  // tasks covered
+  std::size_t complete = 0;  // tasks covered
 };
 
 // max / mean − 1 of one measurement over the shards, if every shard has it.
@@ -129,7 +132,8 @@ ShardContent read_shard(const ShardDirectory& s, const SweepConfig& config,
   content.complete = prefix.tasks;
   if (prefix.tasks == tasks.size() && prefix.bytes < text.size())
     throw InputError(fmt::format("{}: line {}: rows after the shard's last trial",
-                                 trials_path.string(), count_lines(text.substr(0, prefix.bytes)) + 1));
+                                 trials_path.string(),
+                                 count_lines(text.substr(0, prefix.bytes)) + 1));
   // timings.csv holds the LP times of the last rows of trials.csv (a resume
   // that cannot align it starts it over), so it is aligned from the end.
   std::vector<std::string> timing_lines;
@@ -144,7 +148,8 @@ ShardContent read_shard(const ShardDirectory& s, const SweepConfig& config,
     }
   }
   const std::size_t header = std::string(kTrialsHeader).size() + 1;
-  const std::size_t rows = prefix.tasks == 0 ? 0 : count_lines(text.substr(header, prefix.bytes - header));
+  const std::size_t rows =
+      prefix.tasks == 0 ? 0 : count_lines(text.substr(header, prefix.bytes - header));
   timing_lines.resize(std::min(timing_lines.size(), rows));
   const std::size_t untimed = rows - timing_lines.size();
   std::size_t row = 0, begin = header;
@@ -168,9 +173,10 @@ MergeReport merge_shards(const std::vector<fs::path>& shard_dirs, const fs::path
   for (const auto& s : shards) {
     auto& slot = by_index[static_cast<std::size_t>(s.shard.index)];
     if (slot != nullptr)
-      throw InputError(fmt::format("{} and {} are both shard {}: their trials overlap; give each "
-                                   "shard once",
-                                   slot->dir.string(), s.dir.string(), to_string(s.shard)));
+      throw InputError(
+          fmt::format("{} and {} are both shard {}: their trials overlap; give each "
+                      "shard once",
+                      slot->dir.string(), s.dir.string(), to_string(s.shard)));
     slot = &s;
   }
   MergeReport report;
@@ -178,7 +184,8 @@ MergeReport merge_shards(const std::vector<fs::path>& shard_dirs, const fs::path
                                      (shards.front().dir / "sweep.json").string());
   const SweepConfig& config = report.config;
   std::vector<detail::CellContext> cells;
-  for (const auto& cell : sweep_cells(config)) cells.push_back(detail::make_cell_context(config, cell));
+  for (const auto& cell : sweep_cells(config))
+    cells.push_back(detail::make_cell_context(config, cell));
   const SweepPartition partition = partition_sweep(config, count);
   report.trials = partition.owner.size();
   report.predicted_imbalance = partition.predicted_imbalance();
@@ -195,11 +202,13 @@ MergeReport merge_shards(const std::vector<fs::path>& shard_dirs, const fs::path
     const auto& shard_tasks = tasks.back();
     if (by_index[static_cast<std::size_t>(k)] == nullptr) {
       missing += shard_tasks.size();
-      incomplete.push_back(fmt::format("shard {} ({} trials, the first {}) is in none of the "
-                                       "directories given",
-                                       to_string(shard), shard_tasks.size(),
-                                       shard_tasks.empty() ? std::string("-")
-                                           : detail::describe_trial(detail::task_key(cells, shard_tasks.front()))));
+      incomplete.push_back(
+          fmt::format("shard {} ({} trials, the first {}) is in none of the "
+                      "directories given",
+                      to_string(shard), shard_tasks.size(),
+                      shard_tasks.empty()
+                          ? std::string("-")
+                          : detail::describe_trial(detail::task_key(cells, shard_tasks.front()))));
       contents.emplace_back();
       continue;
     }
@@ -215,11 +224,16 @@ MergeReport merge_shards(const std::vector<fs::path>& shard_dirs, const fs::path
           detail::describe_trial(detail::task_key(cells, shard_tasks[complete])), to_string(shard),
           s.dir.string()));
     }
-    ShardBalance balance{shard, s.dir, shard_tasks.size(),
-                         total_cost == 0 ? 0.0
-                                         : static_cast<double>(partition.load[static_cast<std::size_t>(k)]) /
-                                               static_cast<double>(total_cost),
-                         {}, {}, 0};
+    ShardBalance balance{shard,
+                         s.dir,
+                         shard_tasks.size(),
+                         total_cost == 0
+                             ? 0.0
+                             : static_cast<double>(partition.load[static_cast<std::size_t>(k)]) /
+                                   static_cast<double>(total_cost),
+                         {},
+                         {},
+                         0};
     read_balance(balance);
     report.shards.push_back(balance);
   }
@@ -240,8 +254,8 @@ MergeReport merge_shards(const std::vector<fs::path>& shard_dirs, const fs::path
               failures = std::string(detail::kFailuresHeader) + "\n";
   std::size_t failed = 0;
   for (const auto& task : detail::canonical_tasks(cells.size(), config.trials)) {
-    const auto index = task.cell * static_cast<std::size_t>(config.trials) +
-                       static_cast<std::size_t>(task.trial);
+    const auto index =
+        task.cell * static_cast<std::size_t>(config.trials) + static_cast<std::size_t>(task.trial);
     const auto k = static_cast<std::size_t>(partition.owner[index]);
     const auto& content = contents[k];
     const std::size_t p = position[k]++;
@@ -256,11 +270,11 @@ MergeReport merge_shards(const std::vector<fs::path>& shard_dirs, const fs::path
   std::error_code error;
   fs::create_directories(out, error);
   if (error || !fs::is_directory(out))
-    throw InputError(fmt::format("{}: cannot create the output directory: {}", out.string(),
-                                 error.message()));
+    throw InputError(
+        fmt::format("{}: cannot create the output directory: {}", out.string(), error.message()));
   if (fs::exists(out / "sweep.json") && stamp_shard(read_stamp(out), out))
-    throw InputError(fmt::format("merge: --out {} holds a shard; choose another directory",
-                                 out.string()));
+    throw InputError(
+        fmt::format("merge: --out {} holds a shard; choose another directory", out.string()));
   stamp_or_check(out, config.document, std::nullopt);
   write_file_atomically(out / "trials.csv", trials);
   write_file_atomically(out / "timings.csv", timings);
@@ -270,7 +284,8 @@ MergeReport merge_shards(const std::vector<fs::path>& shard_dirs, const fs::path
   report.measured_imbalance = imbalance(report.shards, &ShardBalance::busy_seconds);
   report.measured_cpu_imbalance = imbalance(report.shards, &ShardBalance::cpu_seconds);
   if (failed > 0)
-    throw SolverError(detail::failed_trials_message(failed, report.trials, out / "failures.csv", ""));
+    throw SolverError(
+        detail::failed_trials_message(failed, report.trials, out / "failures.csv", ""));
   return report;
 }
 
@@ -280,18 +295,20 @@ std::string format_balance(const MergeReport& report) {
     return value ? fmt::format("{:8.2f}", *value) : std::string("       -");
   };
   for (const auto& b : report.shards)
-    text += fmt::format("{:<7} {:>6}  {:>14.1f}%  {} {} {}  {:>7}\n", to_string(b.shard),
-                        b.trials, 100.0 * b.predicted_share, seconds(b.busy_seconds),
-                        seconds(b.cpu_seconds), seconds(b.seconds), b.trials_resumed);
-  const bool reported = std::all_of(report.shards.begin(), report.shards.end(),
-                                    [](const ShardBalance& b) { return b.busy_seconds.has_value(); });
+    text += fmt::format("{:<7} {:>6}  {:>14.1f}%  {} {} {}  {:>7}\n", to_string(b.shard), b.trials,
+                        100.0 * b.predicted_share, seconds(b.busy_seconds), seconds(b.cpu_seconds),
+                        seconds(b.seconds), b.trials_resumed);
+  const bool reported =
+      std::all_of(report.shards.begin(), report.shards.end(),
+                  [](const ShardBalance& b) { return b.busy_seconds.has_value(); });
   const auto resumed = std::count_if(report.shards.begin(), report.shards.end(),
                                      [](const ShardBalance& b) { return b.trials_resumed > 0; });
   std::string measured = !reported ? "- (a shard.json is missing)"
-                         : !report.measured_imbalance ? "- (the shards' last runs computed no trials)"
-                                                      : fmt::format("{:.1f}% (busy time), {:.1f}% (CPU time)",
-                                                                    100.0 * *report.measured_imbalance,
-                                                                    100.0 * report.measured_cpu_imbalance.value_or(0.0));
+                         : !report.measured_imbalance
+                             ? "- (the shards' last runs computed no trials)"
+                             : fmt::format("{:.1f}% (busy time), {:.1f}% (CPU time)",
+                                           100.0 * *report.measured_imbalance,
+                                           100.0 * report.measured_cpu_imbalance.value_or(0.0));
   if (report.measured_imbalance && resumed > 0)
     measured += fmt::format(", of the last runs: {} shards were resumed", resumed);
   text += fmt::format("imbalance (max / mean - 1): predicted {:.1f}%, measured {}\n",

@@ -47,9 +47,9 @@ void Progress::print(std::size_t done, bool final) {
   const double rate = elapsed > 0 ? static_cast<double>(done - start_done_) / elapsed : 0.0;
   const std::string eta =
       rate > 0 && done < total_ ? duration_text(static_cast<double>(total_ - done) / rate) : "-";
-  const auto line = fmt::format("{}: {}/{} trials, {:.1f} trials/s, {} {}", label_, done, total_,
-                                rate, final ? "elapsed" : "ETA",
-                                final ? duration_text(elapsed) : eta);
+  const auto line =
+      fmt::format("{}: {}/{} trials, {:.1f} trials/s, {} {}", label_, done, total_, rate,
+                  final ? "elapsed" : "ETA", final ? duration_text(elapsed) : eta);
   if (terminal_)
     std::fprintf(stderr, "\r\033[K%s%s", line.c_str(), final ? "\n" : "");
   else

@@ -14,15 +14,16 @@ void open_sweep_directory(const fs::path& dir, bool resume) {
   std::error_code error;
   fs::create_directories(dir, error);
   if (error || !fs::is_directory(dir))
-    throw InputError(fmt::format("{}: cannot create the output directory: {}", dir.string(),
-                                 error.message()));
+    throw InputError(
+        fmt::format("{}: cannot create the output directory: {}", dir.string(), error.message()));
   const auto trials_path = dir / "trials.csv";
   if (fs::exists(trials_path) && !resume)
-    throw InputError(fmt::format("{}: exists; pass --resume to continue it, or choose another --out",
-                                 trials_path.string()));
+    throw InputError(fmt::format(
+        "{}: exists; pass --resume to continue it, or choose another --out", trials_path.string()));
 }
 
-nlohmann::json sweep_stamp(const nlohmann::json& config_document, const std::optional<Shard>& shard) {
+nlohmann::json sweep_stamp(const nlohmann::json& config_document,
+                           const std::optional<Shard>& shard) {
   nlohmann::json stamp = {{"ilgap_version", ILGAP_VERSION}, {"config", config_document}};
   if (shard) stamp["shard"] = {{"index", shard->index}, {"count", shard->count}};
   return stamp;
@@ -52,17 +53,19 @@ void stamp_or_check(const fs::path& dir, const nlohmann::json& config_document,
     return write_file_atomically(path, sweep_stamp(config_document, shard).dump(2) + "\n");
   const nlohmann::json previous = read_stamp(dir);
   if (previous.value("config", nlohmann::json()) != config_document)
-    throw InputError(fmt::format("{}: this directory holds a different sweep configuration; "
-                                 "use a new --out directory",
-                                 path.string()));
+    throw InputError(
+        fmt::format("{}: this directory holds a different sweep configuration; "
+                    "use a new --out directory",
+                    path.string()));
   const auto previous_shard = stamp_shard(previous, dir);
   if (previous_shard != shard) {
     const auto name = [](const std::optional<Shard>& s) {
       return s ? "shard " + to_string(*s) : std::string("the whole sweep");
     };
-    throw InputError(fmt::format("{}: this directory holds {} of this configuration, not {}; "
-                                 "use a new --out directory",
-                                 path.string(), name(previous_shard), name(shard)));
+    throw InputError(
+        fmt::format("{}: this directory holds {} of this configuration, not {}; "
+                    "use a new --out directory",
+                    path.string(), name(previous_shard), name(shard)));
   }
 }
 

@@ -17,9 +17,9 @@
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/ordered_pool.hpp"
-#include "ilgap/stop_signal.hpp"
 #include "ilgap/progress.hpp"
 #include "ilgap/results_directory.hpp"
+#include "ilgap/stop_signal.hpp"
 #include "ilgap/summary.hpp"
 #include "ilgap/sweep.hpp"
 #include "ilgap/sweep_partition.hpp"
@@ -72,7 +72,8 @@ void write_shard_report(const fs::path& dir, const Shard& shard, const SweepPart
       {"trials_resumed", report.trials_resumed},
       {"trials_failed", failed},
       {"predicted_cost", load},
-      {"predicted_share", total == 0 ? 0.0 : static_cast<double>(load) / static_cast<double>(total)},
+      {"predicted_share",
+       total == 0 ? 0.0 : static_cast<double>(load) / static_cast<double>(total)},
       {"predicted_imbalance", partition.predicted_imbalance()},
       {"threads", threads},
       {"seconds", report.seconds},
@@ -103,7 +104,8 @@ SweepReport run_sweep(const SweepConfig& config, const SweepRunOptions& options)
   stamp_or_check(options.out, config.document, options.shard);
 
   std::vector<detail::CellContext> cells;
-  for (const auto& cell : sweep_cells(config)) cells.push_back(detail::make_cell_context(config, cell));
+  for (const auto& cell : sweep_cells(config))
+    cells.push_back(detail::make_cell_context(config, cell));
   const auto tasks = partition ? detail::shard_tasks(*partition, *options.shard, config.trials)
                                : detail::canonical_tasks(cells.size(), config.trials);
 
@@ -137,8 +139,9 @@ SweepReport run_sweep(const SweepConfig& config, const SweepRunOptions& options)
 
   AppendFile trials_file(trials_path), timings_file(timings_path), failures_file(failures_path);
   PeriodicSync sync({&trials_file, &failures_file, &timings_file});
-  Progress progress(options.shard ? config.name + " shard " + to_string(*options.shard) : config.name,
-                    tasks.size(), done, options.progress);
+  Progress progress(
+      options.shard ? config.name + " shard " + to_string(*options.shard) : config.name,
+      tasks.size(), done, options.progress);
   const PoolLoad load = run_in_order(
       done, tasks.size(), options.threads,
       [&](std::size_t i) {
@@ -165,12 +168,14 @@ SweepReport run_sweep(const SweepConfig& config, const SweepRunOptions& options)
   report.busy_seconds = load.busy_seconds;
   report.cpu_seconds = load.cpu_seconds;
   if (options.shard) {
-    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    report.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     write_shard_report(options.out, *options.shard, *partition, report, failed,
                        std::max(1, options.threads));
   } else {
     write_summaries(config, options.out, read_trials(trials_path));
-    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    report.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   if (failed > 0)
     throw SolverError(

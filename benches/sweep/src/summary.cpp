@@ -27,18 +27,24 @@ constexpr Metric kMetrics[] = {Metric::gap, Metric::worst_case_gap, Metric::esti
 
 std::string metric_name(Metric m) {
   switch (m) {
-    case Metric::gap: return "gap";
-    case Metric::worst_case_gap: return "worst_case_gap";
-    case Metric::estimation_error: return "estimation_error";
+    case Metric::gap:
+      return "gap";
+    case Metric::worst_case_gap:
+      return "worst_case_gap";
+    case Metric::estimation_error:
+      return "estimation_error";
   }
   return "?";
 }
 
 std::optional<double> metric_value(const TrialRow& r, Metric m) {
   switch (m) {
-    case Metric::gap: return r.gap;
-    case Metric::worst_case_gap: return r.worst_case_gap;
-    case Metric::estimation_error: return r.estimation_error;
+    case Metric::gap:
+      return r.gap;
+    case Metric::worst_case_gap:
+      return r.worst_case_gap;
+    case Metric::estimation_error:
+      return r.estimation_error;
   }
   return std::nullopt;
 }
@@ -53,8 +59,9 @@ struct Claim {
 Claim claim_for(const std::string& instance, Algorithm estimator, Metric metric) {
   const Claim unclaimed{estimator_rate(estimator), Claim::none};
   if (metric == Metric::worst_case_gap) return unclaimed;
-  const auto claim = ilgap::claim_for(
-      instance, estimator, metric == Metric::gap ? ClaimMetric::gap : ClaimMetric::estimation_error);
+  const auto claim =
+      ilgap::claim_for(instance, estimator,
+                       metric == Metric::gap ? ClaimMetric::gap : ClaimMetric::estimation_error);
   if (!claim) return unclaimed;
   const Rate rate = claim->metric == ClaimMetric::estimation_error ? Rate::re_estimation
                                                                    : estimator_rate(estimator);
@@ -70,7 +77,8 @@ struct Family {
 using CellKey = std::pair<int, int>;  // (horizon, n)
 
 // rows grouped by family, estimator, cell; values in trial order.
-using Grouped = std::map<Family, std::map<Algorithm, std::map<CellKey, std::vector<const TrialRow*>>>>;
+using Grouped =
+    std::map<Family, std::map<Algorithm, std::map<CellKey, std::vector<const TrialRow*>>>>;
 
 Grouped group(const std::vector<TrialRow>& rows) {
   Grouped grouped;
@@ -98,8 +106,10 @@ std::string exponent_verdict(const ExponentFit& fit, double alpha, double beta) 
 }
 
 json fit_json(const ExponentFit& fit) {
-  json out = {{"alpha", fit.alpha}, {"alpha_ci", interval_json(fit.alpha_ci)},
-              {"constant", fit.constant}, {"cells_used", fit.cells_used},
+  json out = {{"alpha", fit.alpha},
+              {"alpha_ci", interval_json(fit.alpha_ci)},
+              {"constant", fit.constant},
+              {"cells_used", fit.cells_used},
               {"bootstrap_replicates", fit.bootstrap_replicates}};
   out["beta"] = fit.beta ? json(*fit.beta) : json(nullptr);
   out["beta_ci"] = fit.beta_ci ? interval_json(*fit.beta_ci) : json(nullptr);
@@ -115,8 +125,8 @@ std::uint64_t fit_seed(std::uint64_t base, const Family& f, Algorithm e, Metric 
 json fit_entry(const SweepConfig& config, const Family& family, Algorithm estimator, Metric metric,
                const std::map<CellKey, std::vector<const TrialRow*>>& cells) {
   const Claim claim = claim_for(family.instance, estimator, metric);
-  json entry = {{"instance", family.instance}, {"states", family.states},
-                {"actions", family.actions}, {"estimator", to_string(estimator)},
+  json entry = {{"instance", family.instance},   {"states", family.states},
+                {"actions", family.actions},     {"estimator", to_string(estimator)},
                 {"metric", metric_name(metric)}, {"rate", rate_label(claim.rate)}};
   std::vector<CellSamples> samples, ratios;
   std::vector<json> excluded;
@@ -167,10 +177,10 @@ json fit_entry(const SweepConfig& config, const Family& family, Algorithm estima
       entry["measured_constant"] = worst;
       const bool grows = ratio.alpha_ci.lower > kExponentTolerance ||
                          (ratio.beta_ci && ratio.beta_ci->lower > kExponentTolerance);
-      entry["verdict"] = grows ? fmt::format("inconsistent: gap / rate grows (α {:+.3f}{})",
-                                             ratio.alpha,
-                                             ratio.beta ? fmt::format(", β {:+.3f}", *ratio.beta) : "")
-                               : fmt::format("consistent: gap ≤ {:.3g} · rate", worst);
+      entry["verdict"] =
+          grows ? fmt::format("inconsistent: gap / rate grows (α {:+.3f}{})", ratio.alpha,
+                              ratio.beta ? fmt::format(", β {:+.3f}", *ratio.beta) : "")
+                : fmt::format("consistent: gap ≤ {:.3g} · rate", worst);
     }
   } else {
     entry["fit"] = nullptr;
@@ -181,11 +191,13 @@ json fit_entry(const SweepConfig& config, const Family& family, Algorithm estima
     if (claim.kind == Claim::upper_bound) {
       entry["measured_constant"] = worst;
       entry["verdict"] = all_zero ? std::string("consistent: the gap is 0 in every cell")
-                                  : fmt::format("consistent: gap ≤ {:.3g} · rate (no exponent fit: "
-                                                "the mean gap is 0 in {} of {} cells)",
-                                                worst, zero_cells, ratios.size());
+                                  : fmt::format(
+                                        "consistent: gap ≤ {:.3g} · rate (no exponent fit: "
+                                        "the mean gap is 0 in {} of {} cells)",
+                                        worst, zero_cells, ratios.size());
     } else if (claim.kind != Claim::none)
-      entry["verdict"] = all_zero ? "no fit: the metric is 0 in every cell" : "no fit: too few cells with a positive mean";
+      entry["verdict"] = all_zero ? "no fit: the metric is 0 in every cell"
+                                  : "no fit: too few cells with a positive mean";
     else
       entry["note"] = all_zero ? "0 in every cell" : "too few cells with a positive mean";
   }
@@ -200,13 +212,17 @@ json constants_entry(const Family& family, Algorithm estimator, Metric metric, R
     for (const auto* r : trial_rows) values.push_back(*metric_value(*r, metric));
     const MeanEstimate m = mean_with_ci(values);
     const double r = rate_value(rate, family.states, key.first, key.second);
-    table.push_back({{"horizon", key.first}, {"n", key.second}, {"mean", m.mean},
-                     {"ci", interval_json(m.ci)}, {"rate", r}, {"constant", m.mean / r},
+    table.push_back({{"horizon", key.first},
+                     {"n", key.second},
+                     {"mean", m.mean},
+                     {"ci", interval_json(m.ci)},
+                     {"rate", r},
+                     {"constant", m.mean / r},
                      {"saturated", rate_saturated(rate, family.states, key.first, key.second)}});
   }
-  return {{"instance", family.instance}, {"states", family.states},
+  return {{"instance", family.instance},       {"states", family.states},
           {"estimator", to_string(estimator)}, {"metric", metric_name(metric)},
-          {"rate", rate_label(rate)}, {"cells", table}};
+          {"rate", rate_label(rate)},          {"cells", table}};
 }
 
 // Remark bothbad / Figure samp: RE's mean gap against min(BC, MM) at every N.
@@ -231,7 +247,8 @@ json mixture_comparison(const Grouped& grouped) {
       std::string verdict = re.mean <= best.mean ? "RE ≤ min(BC, MM)" : "RE > min(BC, MM)";
       if (re.ci.upper < best.ci.lower) verdict += ", significant";
       if (re.ci.lower > best.ci.upper) verdict += ", significant";
-      out.push_back({{"horizon", key.first}, {"n", key.second},
+      out.push_back({{"horizon", key.first},
+                     {"n", key.second},
                      {"bc", {{"mean", bc.mean}, {"ci", interval_json(bc.ci)}}},
                      {"mm", {{"mean", mm.mean}, {"ci", interval_json(mm.ci)}}},
                      {"re", {{"mean", re.mean}, {"ci", interval_json(re.ci)}}},
@@ -254,7 +271,7 @@ json exact_comparison(const SweepConfig& config, const Grouped& grouped) {
       json table = json::array();
       bool unique = true;
       for (const auto& [key, trial_rows] : cells) {
-        const ExpectedGapQuery query{family.instance, estimator,      key.second,     key.first,
+        const ExpectedGapQuery query{family.instance, estimator,      key.second,    key.first,
                                      family.states,   family.actions, config.options};
         const auto exact = expected_gap(query);
         if (!exact) break;
@@ -270,16 +287,25 @@ json exact_comparison(const SweepConfig& config, const Grouped& grouped) {
                             : m.mean > exact->upper ? m.mean - exact->upper
                                                     : 0.0;
         const double z = se > 0.0 ? miss / se : 0.0;  // se = 0: mean = exact = 0
-        table.push_back({{"horizon", key.first}, {"n", key.second}, {"mean", m.mean},
-                         {"standard_error", se}, {"exact_lower", exact->lower},
-                         {"exact_upper", exact->upper}, {"dropped_mass", exact->dropped_mass},
-                         {"standard_error_from_bound", constant}, {"z", z},
+        table.push_back({{"horizon", key.first},
+                         {"n", key.second},
+                         {"mean", m.mean},
+                         {"standard_error", se},
+                         {"exact_lower", exact->lower},
+                         {"exact_upper", exact->upper},
+                         {"dropped_mass", exact->dropped_mass},
+                         {"standard_error_from_bound", constant},
+                         {"z", z},
                          {"flagged", std::abs(z) > kFlag}});
       }
       if (table.empty()) continue;
-      out.push_back({{"instance", family.instance}, {"states", family.states},
-                     {"actions", family.actions}, {"estimator", to_string(estimator)},
-                     {"metric", "gap"}, {"unique", unique}, {"cells", table}});
+      out.push_back({{"instance", family.instance},
+                     {"states", family.states},
+                     {"actions", family.actions},
+                     {"estimator", to_string(estimator)},
+                     {"metric", "gap"},
+                     {"unique", unique},
+                     {"cells", table}});
     }
   return out;
 }
@@ -292,21 +318,23 @@ std::string exact_markdown(const json& comparisons) {
       "the LP's optimal set, the distance to it (0 inside); where every trial has the same gap "
       "(sd = 0) the standard error is √(H E[gap]/k), from Var ≤ H E[gap]. Flagged: |z| > 4.\n";
   for (const auto& c : comparisons) {
-    md += fmt::format("\n{} (S={}, A={}), {} gap{}:\n\n| H | N | mean ± se | exact | z | |\n"
-                      "|---|---|---|---|---|---|\n",
-                      c["instance"].get<std::string>(), c["states"].get<int>(),
-                      c["actions"].get<int>(), c["estimator"].get<std::string>(),
-                      c["unique"].get<bool>() ? "" : " (exact range over the optimal set)");
+    md += fmt::format(
+        "\n{} (S={}, A={}), {} gap{}:\n\n| H | N | mean ± se | exact | z | |\n"
+        "|---|---|---|---|---|---|\n",
+        c["instance"].get<std::string>(), c["states"].get<int>(), c["actions"].get<int>(),
+        c["estimator"].get<std::string>(),
+        c["unique"].get<bool>() ? "" : " (exact range over the optimal set)");
     for (const auto& cell : c["cells"]) {
-      const double lower = cell["exact_lower"].get<double>(), upper = cell["exact_upper"].get<double>();
-      md += fmt::format("| {} | {} | {:.5g} ± {:.2g} | {} | {} | {} |\n", cell["horizon"].get<int>(),
-                        cell["n"].get<int>(), cell["mean"].get<double>(),
-                        cell["standard_error"].get<double>(),
-                        lower == upper ? fmt::format("{:.5g}", lower)
-                                       : fmt::format("[{:.5g}, {:.5g}]", lower, upper),
-                        fmt::format("{:+.2f}{}", cell["z"].get<double>(),
-                                    cell["standard_error_from_bound"].get<bool>() ? " (sd = 0)" : ""),
-                        cell["flagged"].get<bool>() ? "**flagged**" : "");
+      const double lower = cell["exact_lower"].get<double>(),
+                   upper = cell["exact_upper"].get<double>();
+      md += fmt::format(
+          "| {} | {} | {:.5g} ± {:.2g} | {} | {} | {} |\n", cell["horizon"].get<int>(),
+          cell["n"].get<int>(), cell["mean"].get<double>(), cell["standard_error"].get<double>(),
+          lower == upper ? fmt::format("{:.5g}", lower)
+                         : fmt::format("[{:.5g}, {:.5g}]", lower, upper),
+          fmt::format("{:+.2f}{}", cell["z"].get<double>(),
+                      cell["standard_error_from_bound"].get<bool>() ? " (sd = 0)" : ""),
+          cell["flagged"].get<bool>() ? "**flagged**" : "");
     }
   }
   return md;
@@ -330,9 +358,13 @@ json summarise(const SweepConfig& config, const std::vector<TrialRow>& rows) {
         if (claim.kind != Claim::none)
           constants.push_back(constants_entry(family, estimator, metric, claim.rate, cells));
       }
-  return {{"ilgap_version", ILGAP_VERSION}, {"config", config.document},
-          {"seed", config.seed}, {"trials_per_cell", config.trials},
-          {"rows", rows.size()}, {"fits", fits}, {"constants", constants},
+  return {{"ilgap_version", ILGAP_VERSION},
+          {"config", config.document},
+          {"seed", config.seed},
+          {"trials_per_cell", config.trials},
+          {"rows", rows.size()},
+          {"fits", fits},
+          {"constants", constants},
           {"mixture_comparison", mixture_comparison(grouped)},
           {"exact_expectations", exact_comparison(config, grouped)}};
 }
@@ -345,16 +377,20 @@ std::string summary_markdown(const json& s) {
       s["config"]["name"].get<std::string>(), s["ilgap_version"].get<std::string>(),
       s["seed"].get<std::uint64_t>(), s["trials_per_cell"].get<int>(), s["rows"].get<std::size_t>(),
       kBootstrapReplicates);
-  md += "| instance | estimator | metric | α [CI] | theory α | β [CI] | theory β | constant c | verdict |\n";
+  md +=
+      "| instance | estimator | metric | α [CI] | theory α | β [CI] | theory β | constant c | "
+      "verdict |\n";
   md += "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& f : s["fits"]) {
     const auto& fit = f["fit"];
     const bool has_fit = !fit.is_null();
     const std::string alpha =
-        has_fit ? fmt::format("{:.3f} {}", fit["alpha"].get<double>(), ci_text(fit["alpha_ci"])) : "-";
-    const std::string beta = has_fit && !fit["beta"].is_null()
-                                 ? fmt::format("{:.3f} {}", fit["beta"].get<double>(), ci_text(fit["beta_ci"]))
-                                 : "-";
+        has_fit ? fmt::format("{:.3f} {}", fit["alpha"].get<double>(), ci_text(fit["alpha_ci"]))
+                : "-";
+    const std::string beta =
+        has_fit && !fit["beta"].is_null()
+            ? fmt::format("{:.3f} {}", fit["beta"].get<double>(), ci_text(fit["beta_ci"]))
+            : "-";
     auto theory = [&](const char* key) {
       return f.contains(key) ? fmt::format("{:g}", f[key].get<double>()) : std::string("-");
     };
@@ -364,7 +400,8 @@ std::string summary_markdown(const json& s) {
                       theory("theory_alpha"), beta, theory("theory_beta"),
                       has_fit ? fmt::format("{:.3g}", fit["constant"].get<double>()) : "-",
                       f.contains("verdict") ? f["verdict"].get<std::string>()
-                                            : f.contains("note") ? fmt::format("({})", f["note"].get<std::string>()) : "-");
+                      : f.contains("note")  ? fmt::format("({})", f["note"].get<std::string>())
+                                            : "-");
   }
   md += "\nSaturated cells (left out of the fits):";
   bool any = false;
@@ -381,23 +418,26 @@ std::string summary_markdown(const json& s) {
 
   md += "\n## Constants: mean metric / theory rate per cell (flat means the rate holds)\n";
   for (const auto& c : s["constants"]) {
-    md += fmt::format("\n{} (S={}), {} {} / ({}):\n\n| H | N | mean [95% CI] | constant |\n|---|---|---|---|\n",
-                      c["instance"].get<std::string>(), c["states"].get<int>(),
-                      c["estimator"].get<std::string>(), c["metric"].get<std::string>(),
-                      c["rate"].get<std::string>());
+    md += fmt::format(
+        "\n{} (S={}), {} {} / ({}):\n\n| H | N | mean [95% CI] | constant |\n|---|---|---|---|\n",
+        c["instance"].get<std::string>(), c["states"].get<int>(), c["estimator"].get<std::string>(),
+        c["metric"].get<std::string>(), c["rate"].get<std::string>());
     for (const auto& cell : c["cells"])
       md += fmt::format("| {} | {} | {:.4g} {} | {:.4f}{} |\n", cell["horizon"].get<int>(),
                         cell["n"].get<int>(), cell["mean"].get<double>(), ci_text(cell["ci"]),
-                        cell["constant"].get<double>(), cell["saturated"].get<bool>() ? " (saturated)" : "");
+                        cell["constant"].get<double>(),
+                        cell["saturated"].get<bool>() ? " (saturated)" : "");
   }
   if (!s["mixture_comparison"].empty()) {
-    md += "\n## Mixture (Remark bothbad, Figure samp): mean gap [95% CI]\n\n| H | N | BC | MM | RE | verdict |\n|---|---|---|---|---|---|\n";
+    md +=
+        "\n## Mixture (Remark bothbad, Figure samp): mean gap [95% CI]\n\n| H | N | BC | MM | RE | "
+        "verdict |\n|---|---|---|---|---|---|\n";
     for (const auto& m : s["mixture_comparison"])
       md += fmt::format("| {} | {} | {:.4g} {} | {:.4g} {} | {:.4g} {} | {} |\n",
                         m["horizon"].get<int>(), m["n"].get<int>(), m["bc"]["mean"].get<double>(),
-                        ci_text(m["bc"]["ci"]), m["mm"]["mean"].get<double>(), ci_text(m["mm"]["ci"]),
-                        m["re"]["mean"].get<double>(), ci_text(m["re"]["ci"]),
-                        m["verdict"].get<std::string>());
+                        ci_text(m["bc"]["ci"]), m["mm"]["mean"].get<double>(),
+                        ci_text(m["mm"]["ci"]), m["re"]["mean"].get<double>(),
+                        ci_text(m["re"]["ci"]), m["verdict"].get<std::string>());
   }
   md += exact_markdown(s["exact_expectations"]);
   return md;

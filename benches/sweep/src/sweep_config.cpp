@@ -101,8 +101,8 @@ EstimatorOptions parse_options(const json& value, const JsonLocation& where) {
     const auto& replay = value["replay"];
     if (replay.is_string()) {
       if (replay.get<std::string>() != "exact")
-        where.member("replay").fail(fmt::format("expected \"exact\" or a number of rollouts, got {}",
-                                                quoted_json(replay)));
+        where.member("replay").fail(
+            fmt::format("expected \"exact\" or a number of rollouts, got {}", quoted_json(replay)));
     } else {
       options.replay_rollouts = json_int(replay, where.member("replay"));
       if (options.replay_rollouts < 1)
@@ -122,8 +122,8 @@ EstimatorOptions parse_options(const json& value, const JsonLocation& where) {
     const auto& fallback = value["bc_fallback"];
     if (fallback.is_string()) {
       if (fallback.get<std::string>() != "uniform")
-        where.member("bc_fallback").fail(fmt::format("expected \"uniform\" or an action, got {}",
-                                                     quoted_json(fallback)));
+        where.member("bc_fallback")
+            .fail(fmt::format("expected \"uniform\" or an action, got {}", quoted_json(fallback)));
     } else {
       options.fallback.fixed_action = json_int(fallback, where.member("bc_fallback"));
       if (options.fallback.fixed_action < 0)
@@ -150,16 +150,16 @@ SweepHeader read_sweep_header(const json& document, const JsonLocation& root) {
   if (seed < 0) root.member("seed").fail(fmt::format("{} must be non-negative", seed));
   header.seed = static_cast<std::uint64_t>(seed);
   header.trials = json_int(json_required(document, "trials", root), root.member("trials"));
-  if (header.trials < 1) root.member("trials").fail(fmt::format("{} must be at least 1", header.trials));
+  if (header.trials < 1)
+    root.member("trials").fail(fmt::format("{} must be at least 1", header.trials));
   return header;
 }
 
 SweepConfig parse_sweep_config(const json& document, const std::string& source) {
   const JsonLocation root{source, ""};
   if (!document.is_object()) json_expected(root, "an object", document);
-  json_reject_unknown(document,
-                      {"name", "description", "seed", "trials", "estimators", "options", "grids"},
-                      root);
+  json_reject_unknown(
+      document, {"name", "description", "seed", "trials", "estimators", "options", "grids"}, root);
   SweepConfig config;
   static_cast<SweepHeader&>(config) = read_sweep_header(document, root);
   const auto where_estimators = root.member("estimators");
@@ -187,8 +187,8 @@ SweepConfig parse_sweep_config(const json& document, const std::string& source) 
 
 std::filesystem::path resolve_preset(const std::string& preset_or_path,
                                      const std::filesystem::path& preset_dir) {
-  const bool is_file = preset_or_path.ends_with(".json") ||
-                       preset_or_path.find('/') != std::string::npos;
+  const bool is_file =
+      preset_or_path.ends_with(".json") || preset_or_path.find('/') != std::string::npos;
   const std::filesystem::path path =
       is_file ? std::filesystem::path(preset_or_path) : preset_dir / (preset_or_path + ".json");
   if (!is_file && !std::filesystem::exists(path)) {
@@ -221,7 +221,8 @@ std::vector<SweepCell> sweep_cells(const SweepConfig& config) {
     const auto& grid = config.grids[g];
     for (const int h : grid.horizons)
       for (const int n : grid.n)
-        cells.push_back({static_cast<int>(g), {n, h, grid.states, grid.actions, grid.instance_seed}});
+        cells.push_back(
+            {static_cast<int>(g), {n, h, grid.states, grid.actions, grid.instance_seed}});
   }
   return cells;
 }

@@ -29,8 +29,9 @@ std::vector<Task> shard_tasks(const SweepPartition& partition, const Shard& shar
 
 TrialKey task_key(const std::vector<CellContext>& cells, const Task& task) {
   const auto& mdp = cells[task.cell].mdp;
-  return {mdp.name(), mdp.states(), mdp.actions(), mdp.horizon(), cells[task.cell].cell.parameters.n,
-          task.trial};
+  return {
+      mdp.name(), mdp.states(), mdp.actions(), mdp.horizon(), cells[task.cell].cell.parameters.n,
+      task.trial};
 }
 
 std::string describe_trial(const TrialKey& key) {
@@ -50,7 +51,8 @@ std::vector<std::pair<TrialKey, std::string>> read_failures(const fs::path& path
   if (!fs::exists(path)) return failures;
   const std::string text = read_text_file(path);
   auto lines = csv_lines(text);
-  if (!text.empty() && text.back() != '\n') lines.pop_back();  // a torn last line: that trial runs again
+  if (!text.empty() && text.back() != '\n')
+    lines.pop_back();  // a torn last line: that trial runs again
   for (std::size_t i = 1; i < lines.size(); ++i) {
     const std::size_t line = i + 1;
     const auto cells = split_csv_record(lines[i], path.string(), line);
@@ -75,7 +77,8 @@ ResumePrefix scan_trials_prefix(const std::string& text, const fs::path& path,
                                 const std::vector<CellContext>& cells,
                                 const std::vector<Task>& tasks, const SweepConfig& config,
                                 const std::set<TrialKey>& failed) {
-  const auto key = [](std::string_view instance, int horizon, int n, int trial, Algorithm estimator) {
+  const auto key = [](std::string_view instance, int horizon, int n, int trial,
+                      Algorithm estimator) {
     return fmt::format("{},{},{},{},{}", instance, horizon, n, trial, to_string(estimator));
   };
   std::vector<TaskRows> rows;
@@ -84,14 +87,14 @@ ResumePrefix scan_trials_prefix(const std::string& text, const fs::path& path,
     if (failed.contains(task_key(cells, task))) continue;
     const auto& cell = cells[task.cell];
     for (const Algorithm estimator : config.estimators)
-      trial.keys.push_back(key(cell.mdp.name(), cell.mdp.horizon(), cell.cell.parameters.n,
-                               task.trial, estimator));
+      trial.keys.push_back(
+          key(cell.mdp.name(), cell.mdp.horizon(), cell.cell.parameters.n, task.trial, estimator));
   }
-  return scan_resume_prefix(text, path, kTrialsHeader, rows,
-                            [&](std::string_view line, std::size_t number) {
-                              const TrialRow row = parse_trial_row(line, path.string(), number);
-                              return key(row.instance, row.horizon, row.n, row.trial, row.estimator);
-                            });
+  return scan_resume_prefix(
+      text, path, kTrialsHeader, rows, [&](std::string_view line, std::size_t number) {
+        const TrialRow row = parse_trial_row(line, path.string(), number);
+        return key(row.instance, row.horizon, row.n, row.trial, row.estimator);
+      });
 }
 
 std::string failed_trials_message(std::size_t failed, std::size_t trials,

@@ -28,8 +28,8 @@ int parse_int(const std::string& text, const std::string& option, const std::str
   int value = 0;
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (text.empty() || error != std::errc() || end != text.data() + text.size())
-    throw InputError(fmt::format("{}: '{}' is not of the form i/K with integers 0 <= i < K",
-                                 option, whole));
+    throw InputError(
+        fmt::format("{}: '{}' is not of the form i/K with integers 0 <= i < K", option, whole));
   return value;
 }
 
@@ -38,13 +38,13 @@ int parse_int(const std::string& text, const std::string& option, const std::str
 Shard parse_shard(const std::string& text, const std::string& option) {
   const auto slash = text.find('/');
   if (slash == std::string::npos)
-    throw InputError(fmt::format("{}: '{}' is not of the form i/K with integers 0 <= i < K",
-                                 option, text));
+    throw InputError(
+        fmt::format("{}: '{}' is not of the form i/K with integers 0 <= i < K", option, text));
   const Shard shard{parse_int(text.substr(0, slash), option, text),
                     parse_int(text.substr(slash + 1), option, text)};
   if (shard.count < 1 || shard.index < 0 || shard.index >= shard.count)
-    throw InputError(fmt::format("{}: '{}' needs 0 <= i < K (shards are numbered from 0)", option,
-                                 text));
+    throw InputError(
+        fmt::format("{}: '{}' needs 0 <= i < K (shards are numbered from 0)", option, text));
   return shard;
 }
 
@@ -60,8 +60,8 @@ std::uint64_t predicted_trial_cost(const SweepConfig& config, int states, int ac
              h = static_cast<std::uint64_t>(horizon), steps = static_cast<std::uint64_t>(n) * h;
   const std::uint64_t variables = s * a * h, pass = s * s * a * h;
   const auto estimators = static_cast<std::uint64_t>(config.estimators.size());
-  std::uint64_t cost = kTrialOverhead + kPerStep * steps * (1 + estimators) +
-                       kPerPassEntry * pass * 2 * estimators;
+  std::uint64_t cost =
+      kTrialOverhead + kPerStep * steps * (1 + estimators) + kPerPassEntry * pass * 2 * estimators;
   for (const auto algorithm : config.estimators) {
     if (algorithm == Algorithm::bc) continue;
     cost += kLpSetup + kLpPerVariable * variables + kLpPerVariableSquared * variables * variables;
@@ -74,7 +74,8 @@ std::uint64_t predicted_trial_cost(const SweepConfig& config, int states, int ac
 
 double SweepPartition::predicted_imbalance() const {
   if (load.empty()) return 0.0;
-  const double total = static_cast<double>(std::accumulate(load.begin(), load.end(), std::uint64_t{0}));
+  const double total =
+      static_cast<double>(std::accumulate(load.begin(), load.end(), std::uint64_t{0}));
   if (total == 0.0) return 0.0;
   const double largest = static_cast<double>(*std::max_element(load.begin(), load.end()));
   return largest / (total / static_cast<double>(load.size())) - 1.0;

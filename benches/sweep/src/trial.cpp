@@ -69,15 +69,16 @@ TrialOutput run_trial(const SweepConfig& config, const CellContext& context, int
       e = estimate(algorithm, mdp, context.expert, data, options, lp);
     } catch (const SolverError& error) {
       // The sweep goes on without this trial; the failure names it.
-      return {{}, {}, TrialFailure{algorithm, fmt::format("{}, H = {}, N = {}, trial {}, {}: {}",
-                                                          context.key, horizon, n, trial,
-                                                          to_string(algorithm), error.what())}};
+      return {{},
+              {},
+              TrialFailure{algorithm,
+                           fmt::format("{}, H = {}, N = {}, trial {}, {}: {}", context.key, horizon,
+                                       n, trial, to_string(algorithm), error.what())}};
     }
     const Rate rate = estimator_rate(algorithm);
     output.rows.push_back({mdp.name(), mdp.states(), mdp.actions(), horizon, n, trial, algorithm,
                            e.gap, e.worst_case_gap, e.estimation_error, e.objective,
-                           e.certificate_residual,
-                           rate_value(rate, mdp.states(), horizon, n),
+                           e.certificate_residual, rate_value(rate, mdp.states(), horizon, n),
                            trial_gap_bound(mdp, context.expert, e)});
     output.lp_seconds.push_back(e.lp_seconds.value_or(0.0));
   }

@@ -29,8 +29,8 @@ struct TrialFailure {
 };
 
 struct TrialOutput {
-  std::vector<TrialRow> rows;        // one per estimator, in configuration order
-  std::vector<double> lp_seconds;    // 0 for BC
+  std::vector<TrialRow> rows;           // one per estimator, in configuration order
+  std::vector<double> lp_seconds;       // 0 for BC
   std::optional<TrialFailure> failure;  // set: rows and lp_seconds are empty
 };
 

@@ -71,8 +71,9 @@ TrialRow trial_row(const std::vector<std::string>& cells, const std::string& sou
 std::string format_trial_row(const TrialRow& r) {
   return fmt::format("{},{},{},{},{},{},{},{:.17g},{:.17g},{},{},{},{:.17g},{:.17g}\n", r.instance,
                      r.states, r.actions, r.horizon, r.n, r.trial, to_string(r.estimator), r.gap,
-                     r.worst_case_gap, optional_cell(r.estimation_error), optional_cell(r.objective),
-                     optional_cell(r.certificate_residual), r.theory_rate, r.bound);
+                     r.worst_case_gap, optional_cell(r.estimation_error),
+                     optional_cell(r.objective), optional_cell(r.certificate_residual),
+                     r.theory_rate, r.bound);
 }
 
 TrialRow parse_trial_row(std::string_view line, const std::string& source,

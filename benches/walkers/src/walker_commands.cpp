@@ -38,16 +38,22 @@ std::string state_action_columns(Eigen::Index obs_dim, Eigen::Index act_dim) {
   return h;
 }
 
-void append_state_action(std::string& row, const Eigen::MatrixXd& observations, const Eigen::MatrixXd& actions,
-                         Eigen::Index column) {
-  for (Eigen::Index i = 0; i < observations.rows(); ++i) row += fmt::format(",{:.17g}", observations(i, column));
-  for (Eigen::Index i = 0; i < actions.rows(); ++i) row += fmt::format(",{:.17g}", actions(i, column));
+void append_state_action(std::string& row, const Eigen::MatrixXd& observations,
+                         const Eigen::MatrixXd& actions, Eigen::Index column) {
+  for (Eigen::Index i = 0; i < observations.rows(); ++i)
+    row += fmt::format(",{:.17g}", observations(i, column));
+  for (Eigen::Index i = 0; i < actions.rows(); ++i)
+    row += fmt::format(",{:.17g}", actions(i, column));
 }
 
 }  // namespace
 
 json return_stats_json(const w::ReturnStats& s) {
-  return {{"mean", s.mean}, {"std", s.stddev}, {"min", s.min}, {"max", s.max}, {"mean_length", s.mean_length}};
+  return {{"mean", s.mean},
+          {"std", s.stddev},
+          {"min", s.min},
+          {"max", s.max},
+          {"mean_length", s.mean_length}};
 }
 
 ExpertTraining train_expert(w::Task task, const w::ArsConfig& config, int final_episodes,
@@ -58,13 +64,14 @@ ExpertTraining train_expert(w::Task task, const w::ArsConfig& config, int final_
   t.ars = w::train_ars(env, env, config, on_log);
   // The tag itself is the final episodes' base seed (the weight files record it).
   t.final_eval_seed = static_cast<std::uint64_t>(Stream::eval);
-  t.final_eval = w::return_stats(
-      w::rollout_batch(env, t.ars.best.as_policy(), final_episodes, t.final_eval_seed, config.threads, false));
+  t.final_eval = w::return_stats(w::rollout_batch(env, t.ars.best.as_policy(), final_episodes,
+                                                  t.final_eval_seed, config.threads, false));
   t.model = model.path().filename().string();
   return t;
 }
 
-json expert_metadata(const ExpertTraining& t, const w::ArsConfig& c, int final_episodes, const std::string& command) {
+json expert_metadata(const ExpertTraining& t, const w::ArsConfig& c, int final_episodes,
+                     const std::string& command) {
   json final_eval = return_stats_json(t.final_eval);
   final_eval["episodes"] = final_episodes;
   final_eval["base_seed"] = t.final_eval_seed;
@@ -72,9 +79,15 @@ json expert_metadata(const ExpertTraining& t, const w::ArsConfig& c, int final_e
           {"command", command},
           {"seed", c.seed},
           {"config",
-           {{"iterations", c.iterations}, {"directions", c.directions}, {"top", c.top}, {"step_size", c.step_size},
-            {"noise", c.noise}, {"shift", c.shift}, {"eval_every", c.eval_every},
-            {"eval_episodes", c.eval_episodes}, {"threads", c.threads}}},
+           {{"iterations", c.iterations},
+            {"directions", c.directions},
+            {"top", c.top},
+            {"step_size", c.step_size},
+            {"noise", c.noise},
+            {"shift", c.shift},
+            {"eval_every", c.eval_every},
+            {"eval_episodes", c.eval_episodes},
+            {"threads", c.threads}}},
           {"model", t.model},
           {"iterations_run", t.ars.iterations},
           {"env_steps", t.ars.env_steps},
@@ -85,7 +98,8 @@ json expert_metadata(const ExpertTraining& t, const w::ArsConfig& c, int final_e
           {"final_eval", final_eval}};
 }
 
-PolicyEvaluation evaluate_policy(const w::EnvironmentFactory& env, const w::ContinuousPolicy& policy, int episodes,
+PolicyEvaluation evaluate_policy(const w::EnvironmentFactory& env,
+                                 const w::ContinuousPolicy& policy, int episodes,
                                  std::uint64_t seed, int threads) {
   const auto eps = w::rollout_batch(env, policy, episodes, seed, threads, false);
   PolicyEvaluation e;
@@ -94,8 +108,10 @@ PolicyEvaluation evaluate_policy(const w::EnvironmentFactory& env, const w::Cont
   return e;
 }
 
-std::vector<w::Trajectory> expert_demonstrations(const MujocoVariant& setup, int n, std::uint64_t seed, int threads) {
-  return w::rollout_batch(*setup.expert_env, setup.expert, n, w::stream_seed(seed, Stream::demos), threads, true);
+std::vector<w::Trajectory> expert_demonstrations(const MujocoVariant& setup, int n,
+                                                 std::uint64_t seed, int threads) {
+  return w::rollout_batch(*setup.expert_env, setup.expert, n, w::stream_seed(seed, Stream::demos),
+                          threads, true);
 }
 
 std::string trajectories_csv(const std::vector<w::Trajectory>& eps) {
@@ -112,10 +128,11 @@ std::string trajectories_csv(const std::vector<w::Trajectory>& eps) {
 }
 
 std::string weighted_sample_csv(const w::WeightedSample& sample) {
-  std::string csv =
-      "source,t,weight" + state_action_columns(sample.observations.rows(), sample.actions.rows()) + "\n";
+  std::string csv = "source,t,weight" +
+                    state_action_columns(sample.observations.rows(), sample.actions.rows()) + "\n";
   for (Eigen::Index j = 0; j < sample.weights.size(); ++j) {
-    csv += fmt::format("{},{},{:.17g}", sample.source[j] == 0 ? "replay" : "d2", sample.steps[j], sample.weights[j]);
+    csv += fmt::format("{},{},{:.17g}", sample.source[j] == 0 ? "replay" : "d2", sample.steps[j],
+                       sample.weights[j]);
     append_state_action(csv, sample.observations, sample.actions, j);
     csv += '\n';
   }
@@ -130,8 +147,10 @@ ReplayStudy run_replay_study(const MujocoVariant& setup, const ReplayStudyOption
   const auto demos = expert_demonstrations(setup, o.n, o.seed, o.threads);
   const std::vector<w::Trajectory> d1(demos.begin(), demos.begin() + study.n1);
   const std::vector<w::Trajectory> d2(demos.begin() + study.n1, demos.end());
-  const w::BcEnsemble ensemble = w::train_ensemble(d1, o.bc, o.k, w::stream_seed(o.seed, Stream::bc));
-  const w::RidgeRegressor rnd = w::train_rnd(ensemble, d1, o.bc, w::stream_seed(o.seed, Stream::rnd));
+  const w::BcEnsemble ensemble =
+      w::train_ensemble(d1, o.bc, o.k, w::stream_seed(o.seed, Stream::bc));
+  const w::RidgeRegressor rnd =
+      w::train_rnd(ensemble, d1, o.bc, w::stream_seed(o.seed, Stream::rnd));
   const w::OracleModels models{&ensemble, &rnd, &setup.expert};
   const auto replay = w::rollout_batch(*setup.learner_env, ensemble.bc().as_policy(), o.n_rep,
                                        w::stream_seed(o.seed, Stream::replay), o.threads, true);
@@ -141,14 +160,15 @@ ReplayStudy run_replay_study(const MujocoVariant& setup, const ReplayStudyOption
   std::array<std::vector<Eigen::VectorXd>, 4> dist;
   for (const auto kind : w::kAllOracles)
     for (const auto& tr : replay)
-      dist[static_cast<std::size_t>(kind)].push_back(w::oracle_distances(kind, models, tr.observations));
+      dist[static_cast<std::size_t>(kind)].push_back(
+          w::oracle_distances(kind, models, tr.observations));
   for (const auto kind : w::kAllOracles)
     study.params[static_cast<std::size_t>(kind)] = w::paper_oracle_params(task, kind);
   if (o.calibrate) {
     const Eigen::VectorXd exp = concatenate(dist[0]);
     for (const auto kind : {w::OracleKind::rnd, w::OracleKind::var, w::OracleKind::max})
-      study.params[static_cast<std::size_t>(kind)] =
-          w::calibrate_to_exp(concatenate(dist[static_cast<std::size_t>(kind)]), exp, study.params[0]);
+      study.params[static_cast<std::size_t>(kind)] = w::calibrate_to_exp(
+          concatenate(dist[static_cast<std::size_t>(kind)]), exp, study.params[0]);
   }
   const w::ReturnStats bc = w::return_stats(replay);
   study.bc_return = bc.mean;
@@ -173,16 +193,19 @@ ReplayStudy run_replay_study(const MujocoVariant& setup, const ReplayStudyOption
       }
       PrefixWeightSummary& s = summaries[ki];
       s.histogram.assign(20, 0);
-      for (const double p : weights[ki]) ++s.histogram[static_cast<std::size_t>(std::min(19, static_cast<int>(p * 20)))];
+      for (const double p : weights[ki])
+        ++s.histogram[static_cast<std::size_t>(std::min(19, static_cast<int>(p * 20)))];
       s.correlation_with_exp = pearson_correlation(weights[ki], weights[0]);
       s.mean = sample_mean(weights[ki]);
-      const w::WeightedSample sample = w::replay_estimate(replay, d2, models, {kind, study.params[ki], rule, horizon});
+      const w::WeightedSample sample =
+          w::replay_estimate(replay, d2, models, {kind, study.params[ki], rule, horizon});
       s.moment_error = moment_error(sample);
       s.total_weight = sample.total_weight();
     }
   }
   const auto si = static_cast<std::size_t>(o.sample_oracle);
-  study.sample = w::replay_estimate(replay, d2, models, {o.sample_oracle, study.params[si], o.sample_rule, horizon});
+  study.sample = w::replay_estimate(replay, d2, models,
+                                    {o.sample_oracle, study.params[si], o.sample_rule, horizon});
   return study;
 }
 
@@ -210,8 +233,9 @@ json replay_study_json(const ReplayStudy& study, const ReplayStudyOptions& o) {
     for (const auto kind : w::kAllOracles) {
       const std::string oname(w::oracle_name(kind));
       const PrefixWeightSummary& s = summaries[static_cast<std::size_t>(kind)];
-      out["prefix_weights"][rname][oname] = {
-          {"histogram_20_bins", s.histogram}, {"correlation_with_exp", s.correlation_with_exp}, {"mean", s.mean}};
+      out["prefix_weights"][rname][oname] = {{"histogram_20_bins", s.histogram},
+                                             {"correlation_with_exp", s.correlation_with_exp},
+                                             {"mean", s.mean}};
       out["moment_error"]["replay"][rname][oname] = s.moment_error;
       out["replay_total_weight"][rname][oname] = s.total_weight;
     }
@@ -219,12 +243,14 @@ json replay_study_json(const ReplayStudy& study, const ReplayStudyOptions& o) {
   return out;
 }
 
-std::vector<BcReturnRow> run_bc_returns(const BcReturnsOptions& o, const std::function<void(const BcReturnRow&)>& on_row) {
+std::vector<BcReturnRow> run_bc_returns(const BcReturnsOptions& o,
+                                        const std::function<void(const BcReturnRow&)>& on_row) {
   if (o.ns.empty()) throw InputError("bc-returns: no N values");
   const int max_n = *std::max_element(o.ns.begin(), o.ns.end());
   std::vector<BcReturnRow> rows;
   for (const auto& name : o.variants) {
-    const MujocoVariant setup = make_mujoco_variant(o.task, {name, o.shift_sigma}, 1000, o.expert_file);
+    const MujocoVariant setup =
+        make_mujoco_variant(o.task, {name, o.shift_sigma}, 1000, o.expert_file);
     for (int s = 0; s < o.seeds; ++s) {
       const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(s);
       const auto demos = expert_demonstrations(setup, max_n, seed, o.threads);
@@ -232,8 +258,9 @@ std::vector<BcReturnRow> run_bc_returns(const BcReturnsOptions& o, const std::fu
         const int n1 = default_d1(n, o.task, name);
         const std::vector<w::Trajectory> d1(demos.begin(), demos.begin() + n1);
         // The seed of member 0 of `walker replay`'s ensemble: the same BC.
-        const auto bc = w::RidgeRegressor::fit(w::stack_observations(d1), w::stack_actions(d1), o.bc,
-                                               w::ensemble_member_seed(w::stream_seed(seed, Stream::bc), 0));
+        const auto bc =
+            w::RidgeRegressor::fit(w::stack_observations(d1), w::stack_actions(d1), o.bc,
+                                   w::ensemble_member_seed(w::stream_seed(seed, Stream::bc), 0));
         const auto eps = w::rollout_batch(*setup.learner_env, bc.as_policy(), o.episodes,
                                           w::stream_seed(seed, Stream::replay), o.threads, false);
         rows.push_back({name, n, n1, seed, w::return_stats(eps)});
@@ -244,7 +271,8 @@ std::vector<BcReturnRow> run_bc_returns(const BcReturnsOptions& o, const std::fu
   return rows;
 }
 
-WalkerBench bench_walker(const MujocoVariant& setup, int episodes, std::uint64_t seed, int threads) {
+WalkerBench bench_walker(const MujocoVariant& setup, int episodes, std::uint64_t seed,
+                         int threads) {
   using clock = std::chrono::steady_clock;
   WalkerBench b;
   // (a) env.step against the bare mj_step x frame skip on the same trajectories.
@@ -261,8 +289,8 @@ WalkerBench bench_walker(const MujocoVariant& setup, int episodes, std::uint64_t
   return b;
 }
 
-WalkerGridSetup make_walker_grid(const WalkerPreset& p, const std::string& preset_name, double shift_sigma,
-                                 std::uint64_t seed) {
+WalkerGridSetup make_walker_grid(const WalkerPreset& p, const std::string& preset_name,
+                                 double shift_sigma, std::uint64_t seed) {
   WalkerGridSetup g;
   for (const auto& env : p.envs) {
     const w::Task task = w::parse_task(env);
@@ -274,7 +302,8 @@ WalkerGridSetup make_walker_grid(const WalkerPreset& p, const std::string& prese
       e.expert_env = v.expert_env.get();
       e.learner_env = v.learner_env.get();
       e.expert = v.expert;
-      for (const auto kind : w::kAllOracles) e.oracles[static_cast<std::size_t>(kind)] = w::paper_oracle_params(task, kind);
+      for (const auto kind : w::kAllOracles)
+        e.oracles[static_cast<std::size_t>(kind)] = w::paper_oracle_params(task, kind);
       e.bc = p.bc;
       e.ensemble = p.ensemble;
       e.n_rep = p.n_rep;
@@ -282,7 +311,8 @@ WalkerGridSetup make_walker_grid(const WalkerPreset& p, const std::string& prese
       e.truth_episodes = p.truth_episodes;
       e.ns = p.ns;
       for (const int n : p.ns) {
-        if (n < 2) throw InputError(fmt::format("--ns: N = {} (need N >= 2 to split D into D1 and D2)", n));
+        if (n < 2)
+          throw InputError(fmt::format("--ns: N = {} (need N >= 2 to split D into D1 and D2)", n));
         e.d1_sizes[n] = std::min(default_d1(n, task, name), n - 1);
       }
       e.seeds = p.seeds;
@@ -293,12 +323,14 @@ WalkerGridSetup make_walker_grid(const WalkerPreset& p, const std::string& prese
   }
   json d1 = json::object();
   for (const auto& cell : g.cells)
-    for (const auto& [n, n1] : cell.experiment.d1_sizes) d1[cell.env + "/" + cell.variant][std::to_string(n)] = n1;
+    for (const auto& [n, n1] : cell.experiment.d1_sizes)
+      d1[cell.env + "/" + cell.variant][std::to_string(n)] = n1;
   json oracles = json::object();
   for (const auto& cell : g.cells)
     for (const auto kind : w::kAllOracles) {
       const auto& params = cell.experiment.oracles[static_cast<std::size_t>(kind)];
-      oracles[cell.env][std::string(w::oracle_name(kind))] = {{"mu", params.mu}, {"beta", params.beta}};
+      oracles[cell.env][std::string(w::oracle_name(kind))] = {{"mu", params.mu},
+                                                              {"beta", params.beta}};
     }
   g.config = {{"kind", "walker-experiment"},
               {"preset", preset_name},
@@ -315,7 +347,10 @@ WalkerGridSetup make_walker_grid(const WalkerPreset& p, const std::string& prese
               {"eval_episodes", p.eval_episodes},
               {"truth_episodes", p.truth_episodes},
               {"rule", "average"},
-              {"bc", {{"features", bc_features_name(p.bc.features)}, {"n_fourier", p.bc.n_fourier}, {"ridge", p.bc.ridge}}},
+              {"bc",
+               {{"features", bc_features_name(p.bc.features)},
+                {"n_fourier", p.bc.n_fourier},
+                {"ridge", p.bc.ridge}}},
               {"oracles", oracles},
               {"game", game_config_json(p.game)}};
   return g;
@@ -323,9 +358,13 @@ WalkerGridSetup make_walker_grid(const WalkerPreset& p, const std::string& prese
 
 json limit_cycle_json(const w::LimitCycle& c) {
   json eig = json::array();
-  for (const auto& l : c.eigenvalues) eig.push_back({{"re", l.real()}, {"im", l.imag()}, {"abs", std::abs(l)}});
-  return {{"fixed_point", {{"theta_st", c.fixed_point[0]}, {"theta_sw", c.fixed_point[1]},
-                           {"omega_st", c.fixed_point[2]}, {"omega_sw", c.fixed_point[3]}}},
+  for (const auto& l : c.eigenvalues)
+    eig.push_back({{"re", l.real()}, {"im", l.imag()}, {"abs", std::abs(l)}});
+  return {{"fixed_point",
+           {{"theta_st", c.fixed_point[0]},
+            {"theta_sw", c.fixed_point[1]},
+            {"omega_st", c.fixed_point[2]},
+            {"omega_sw", c.fixed_point[3]}}},
           {"period", c.period},
           {"step_length", c.step_length},
           {"speed", c.step_length / c.period},
@@ -358,26 +397,31 @@ CompassExperimentReport run_compass_experiment(const CompassExperimentOptions& o
   CompassExperimentReport report;
   report.phase_n = o.phase_n > 0 ? o.phase_n : e.ns[std::min<std::size_t>(1, e.ns.size() - 1)];
   const auto result = run_walker_experiment(e);
-  json config = {{"command", o.command},
-                 {"preset", o.preset_name},
-                 {"instance", o.instance.empty() ? w::default_compass_path().string() : o.instance.string()},
-                 {"variant", p.variant},
-                 {"seed", o.seed},
-                 {"threads", o.threads},
-                 {"ns", e.ns},
-                 {"seeds", e.seeds},
-                 {"split", e.split},
-                 {"ensemble", e.ensemble},
-                 {"n_rep", e.n_rep},
-                 {"eval_episodes", e.eval_episodes},
-                 {"truth_episodes", e.truth_episodes},
-                 {"rule", w::prefix_rule_name(e.rule)},
-                 {"bc", {{"features", bc_features_name(e.bc.features)}, {"n_fourier", e.bc.n_fourier}, {"ridge", e.bc.ridge}}},
-                 {"limit_cycle", limit_cycle_json(s.model->limit_cycle())}};
+  json config = {
+      {"command", o.command},
+      {"preset", o.preset_name},
+      {"instance", o.instance.empty() ? w::default_compass_path().string() : o.instance.string()},
+      {"variant", p.variant},
+      {"seed", o.seed},
+      {"threads", o.threads},
+      {"ns", e.ns},
+      {"seeds", e.seeds},
+      {"split", e.split},
+      {"ensemble", e.ensemble},
+      {"n_rep", e.n_rep},
+      {"eval_episodes", e.eval_episodes},
+      {"truth_episodes", e.truth_episodes},
+      {"rule", w::prefix_rule_name(e.rule)},
+      {"bc",
+       {{"features", bc_features_name(e.bc.features)},
+        {"n_fourier", e.bc.n_fourier},
+        {"ridge", e.bc.ridge}}},
+      {"limit_cycle", limit_cycle_json(s.model->limit_cycle())}};
   if (e.game) config["game"] = game_config_json(*e.game);
   for (const auto kind : w::kAllOracles)
-    config["oracles"][std::string(w::oracle_name(kind))] = {{"mu", e.oracles[static_cast<std::size_t>(kind)].mu},
-                                                            {"beta", e.oracles[static_cast<std::size_t>(kind)].beta}};
+    config["oracles"][std::string(w::oracle_name(kind))] = {
+        {"mu", e.oracles[static_cast<std::size_t>(kind)].mu},
+        {"beta", e.oracles[static_cast<std::size_t>(kind)].beta}};
   write_walker_results(e, result, config, o.out_dir);
   write_phase_csv(phase_data(e, report.phase_n, 0, o.phase_oracle), o.out_dir / "phase.csv");
   report.seconds = result.seconds;

@@ -37,18 +37,23 @@ double mean_return(const std::vector<w::Trajectory>& episodes) {
 }
 
 void check(const WalkerExperiment& e) {
-  if (!e.expert_env || !e.learner_env || !e.expert) throw InputError("walker experiment: no environment or expert");
-  if (e.ns.empty() || e.seeds < 1) throw InputError("walker experiment: needs N values and seeds >= 1");
+  if (!e.expert_env || !e.learner_env || !e.expert)
+    throw InputError("walker experiment: no environment or expert");
+  if (e.ns.empty() || e.seeds < 1)
+    throw InputError("walker experiment: needs N values and seeds >= 1");
   for (const int n : e.ns)
     if (n < 2) throw InputError(fmt::format("walker experiment: N = {} (need N >= 2 to split)", n));
   for (const auto& [n, n1] : e.d1_sizes)
-    if (n1 < 1 || n1 >= n) throw InputError(fmt::format("walker experiment: |D1| = {} for N = {} (need 1 <= |D1| < N)", n1, n));
+    if (n1 < 1 || n1 >= n)
+      throw InputError(
+          fmt::format("walker experiment: |D1| = {} for N = {} (need 1 <= |D1| < N)", n1, n));
   if (e.ensemble < 2 || e.n_rep < 1 || e.eval_episodes < 1 || e.truth_episodes < 2)
     throw InputError("walker experiment: needs ensemble >= 2, n_rep, eval and truth episodes >= 1");
 }
 
 // BC on all of D: the BC row of the results and every game's start.
-w::RidgeRegressor fit_bc(const WalkerExperiment& e, const std::vector<w::Trajectory>& d, int seed, int n) {
+w::RidgeRegressor fit_bc(const WalkerExperiment& e, const std::vector<w::Trajectory>& d, int seed,
+                         int n) {
   return w::RidgeRegressor::fit(w::stack_observations(d), w::stack_actions(d), e.bc,
                                 stream(e, Stream::bc, seed, n));
 }
@@ -91,8 +96,10 @@ WalkerTrial run_walker_trial(const WalkerExperiment& e, int seed, int n) {
   trial.n = n;
   trial.seed = seed;
   trial.n1 = d1_size(e, n);
-  const auto d = w::rollout_batch(*e.expert_env, e.expert, n, stream(e, Stream::demos, seed), 1, true);
-  const std::vector<w::Trajectory> d1(d.begin(), d.begin() + trial.n1), d2(d.begin() + trial.n1, d.end());
+  const auto d =
+      w::rollout_batch(*e.expert_env, e.expert, n, stream(e, Stream::demos, seed), 1, true);
+  const std::vector<w::Trajectory> d1(d.begin(), d.begin() + trial.n1),
+      d2(d.begin() + trial.n1, d.end());
   const w::RidgeRegressor bc = fit_bc(e, d, seed, n);
   const auto evaluate = [&](const w::RidgeRegressor& policy) {
     return mean_return(w::rollout_batch(*e.learner_env, policy.as_policy(), e.eval_episodes,
@@ -123,7 +130,8 @@ WalkerTrial run_walker_trial(const WalkerExperiment& e, int seed, int n) {
     for (std::size_t g = 0; g < kGameCount; ++g) {
       const w::GameResult r = play_game(e, bc, targets[g], seed, n);
       trial.game_return[g] = evaluate(r.policy);
-      trial.game_moment_distance[g] = r.curve[static_cast<std::size_t>(r.policy_round)].moment_distance;
+      trial.game_moment_distance[g] =
+          r.curve[static_cast<std::size_t>(r.policy_round)].moment_distance;
       trial.bc_moment_distance[g] = r.curve.front().moment_distance;
       trial.curves[g] = r.curve;
     }
@@ -150,7 +158,8 @@ WalkerExperimentResult run_walker_experiment(const WalkerExperiment& e) {
 PhaseData phase_data(const WalkerExperiment& e, int n, int seed, w::OracleKind oracle) {
   check(e);
   PhaseData p;
-  const auto demos = w::rollout_batch(*e.expert_env, e.expert, n, stream(e, Stream::demos, seed), 1, true);
+  const auto demos =
+      w::rollout_batch(*e.expert_env, e.expert, n, stream(e, Stream::demos, seed), 1, true);
   const int n1 = d1_size(e, n);
   const std::vector<w::Trajectory> d1(demos.begin(), demos.begin() + n1);
   p.demos = demos;
@@ -161,11 +170,11 @@ PhaseData phase_data(const WalkerExperiment& e, int n, int seed, w::OracleKind o
                                    stream(e, Stream::replay, seed, n), 1, true);
   const auto i = static_cast<std::size_t>(oracle);
   for (const auto& tr : p.bc_rollouts)
-    p.bc_prefix.push_back(w::soft_prefix_weights(w::oracle_distances(oracle, models, tr.observations),
-                                            e.oracles[i], e.rule));
+    p.bc_prefix.push_back(w::soft_prefix_weights(
+        w::oracle_distances(oracle, models, tr.observations), e.oracles[i], e.rule));
   for (const auto& tr : p.d2)
-    p.d2_prefix.push_back(w::soft_prefix_weights(w::oracle_distances(oracle, models, tr.observations),
-                                            e.oracles[i], e.rule));
+    p.d2_prefix.push_back(w::soft_prefix_weights(
+        w::oracle_distances(oracle, models, tr.observations), e.oracles[i], e.rule));
   if (e.game) {
     const int horizon = e.learner_env->max_steps();
     const w::WeightedSample target =
@@ -178,7 +187,8 @@ PhaseData phase_data(const WalkerExperiment& e, int n, int seed, w::OracleKind o
 }
 
 std::string game_name(int game) {
-  return game == 0 ? "mm" : fmt::format("re_{}", w::oracle_name(static_cast<w::OracleKind>(game - 1)));
+  return game == 0 ? "mm"
+                   : fmt::format("re_{}", w::oracle_name(static_cast<w::OracleKind>(game - 1)));
 }
 
 namespace {
@@ -200,9 +210,10 @@ std::vector<Metric> metrics(const WalkerExperiment& e, double expert_return) {
        [=](const WalkerTrial& t) { return std::abs(t.value_d2 - expert_return); }}};
   for (const w::OracleKind kind : w::kAllOracles) {
     const auto i = static_cast<std::size_t>(kind);
-    m.push_back({fmt::format("value_error_re_{}", w::oracle_name(kind)),
-                 fmt::format("|replay estimate (M_{}) of the return - J(pi^E)|", w::oracle_name(kind)),
-                 [=](const WalkerTrial& t) { return std::abs(t.value_re[i] - expert_return); }});
+    m.push_back(
+        {fmt::format("value_error_re_{}", w::oracle_name(kind)),
+         fmt::format("|replay estimate (M_{}) of the return - J(pi^E)|", w::oracle_name(kind)),
+         [=](const WalkerTrial& t) { return std::abs(t.value_re[i] - expert_return); }});
   }
   if (e.game)
     for (int g = 0; g < kGameCount; ++g) {
@@ -221,18 +232,20 @@ std::string walker_trials_header(const WalkerExperiment& e) {
   for (const auto kind : w::kAllOracles) h += fmt::format(",value_re_{}", w::oracle_name(kind));
   for (const auto kind : w::kAllOracles) h += fmt::format(",prefix_mean_{}", w::oracle_name(kind));
   if (e.game)
-    for (int g = 0; g < kGameCount; ++g) h += fmt::format(",{0}_return,{0}_ipm,{0}_bc_ipm", game_name(g));
+    for (int g = 0; g < kGameCount; ++g)
+      h += fmt::format(",{0}_return,{0}_ipm,{0}_bc_ipm", game_name(g));
   return h;
 }
 
 std::string walker_trial_fields(const WalkerExperiment& e, const WalkerTrial& t) {
-  std::string row = fmt::format("{},{},{},{:.17g},{:.17g},{:.17g},{:.17g}", t.n, t.n1, t.seed, t.bc_return,
-                                t.bc_d1_return, t.value_d, t.value_d2);
+  std::string row = fmt::format("{},{},{},{:.17g},{:.17g},{:.17g},{:.17g}", t.n, t.n1, t.seed,
+                                t.bc_return, t.bc_d1_return, t.value_d, t.value_d2);
   for (const double v : t.value_re) row += fmt::format(",{:.17g}", v);
   for (const double v : t.prefix_mean) row += fmt::format(",{:.17g}", v);
   if (e.game)
     for (std::size_t g = 0; g < kGameCount; ++g)
-      row += fmt::format(",{:.17g},{:.17g},{:.17g}", t.game_return[g], t.game_moment_distance[g], t.bc_moment_distance[g]);
+      row += fmt::format(",{:.17g},{:.17g},{:.17g}", t.game_return[g], t.game_moment_distance[g],
+                         t.bc_moment_distance[g]);
   return row;
 }
 
@@ -240,8 +253,8 @@ std::string walker_curve_rows(const WalkerTrial& t, const std::string& prefix) {
   std::string rows;
   for (int g = 0; g < kGameCount; ++g)
     for (const w::GameRound& c : t.curves[static_cast<std::size_t>(g)])
-      rows += fmt::format("{}{},{},{},{},{},{:.17g},{:.17g}\n", prefix, t.n, t.seed, game_name(g), c.round,
-                          c.env_steps, c.moment_distance, c.true_return);
+      rows += fmt::format("{}{},{},{},{},{},{:.17g},{:.17g}\n", prefix, t.n, t.seed, game_name(g),
+                          c.round, c.env_steps, c.moment_distance, c.true_return);
   return rows;
 }
 
@@ -259,7 +272,8 @@ json write_walker_results(const WalkerExperiment& e, const WalkerExperimentResul
 
   json summary = {{"config", config},
                   {"expert_return",
-                   {{"mean", r.expert_return}, {"std", r.expert_return_std},
+                   {{"mean", r.expert_return},
+                    {"std", r.expert_return_std},
                     {"ci95", {r.expert_return_ci95.lower, r.expert_return_ci95.upper}},
                     {"episodes", e.truth_episodes}}},
                   {"horizon", e.learner_env->max_steps()},
@@ -267,9 +281,10 @@ json write_walker_results(const WalkerExperiment& e, const WalkerExperimentResul
                   {"metrics", json::object()}};
   std::ostringstream md;
   md << "# Walker experiment\n\n"
-     << fmt::format("Expert return J(pi^E) = {:.4f} (std {:.4f}, {} episodes). {} seeds per N; "
-                    "95% CIs (normal for means, percentile bootstrap for exponents).\n\n",
-                    r.expert_return, r.expert_return_std, e.truth_episodes, e.seeds)
+     << fmt::format(
+            "Expert return J(pi^E) = {:.4f} (std {:.4f}, {} episodes). {} seeds per N; "
+            "95% CIs (normal for means, percentile bootstrap for exponents).\n\n",
+            r.expert_return, r.expert_return_std, e.truth_episodes, e.seeds)
      << "| metric | N | mean | 95% CI |\n|---|---|---|---|\n";
   std::ostringstream fits;
   fits << "\n| metric | fitted exponent of N | 95% CI | cells used |\n|---|---|---|---|\n";
@@ -282,12 +297,15 @@ json write_walker_results(const WalkerExperiment& e, const WalkerExperimentResul
       for (const auto& t : r.trials)
         if (t.n == n) cell.values.push_back(m.value(t));
       const MeanEstimate est = mean_with_ci(cell.values);
-      entry["by_n"].push_back({{"n", n}, {"mean", est.mean}, {"ci95", {est.ci.lower, est.ci.upper}}});
-      md << fmt::format("| {} | {} | {:.4g} | [{:.4g}, {:.4g}] |\n", m.name, n, est.mean, est.ci.lower,
-                        est.ci.upper);
+      entry["by_n"].push_back(
+          {{"n", n}, {"mean", est.mean}, {"ci95", {est.ci.lower, est.ci.upper}}});
+      md << fmt::format("| {} | {} | {:.4g} | [{:.4g}, {:.4g}] |\n", m.name, n, est.mean,
+                        est.ci.lower, est.ci.upper);
       cells.push_back(std::move(cell));
     }
-    if (const FitOutcome outcome = fit_exponents(cells, e.bootstrap, w::xor_stream(e.base_seed, Stream::exponent_fit)); outcome.fit) {
+    if (const FitOutcome outcome =
+            fit_exponents(cells, e.bootstrap, w::xor_stream(e.base_seed, Stream::exponent_fit));
+        outcome.fit) {
       const ExponentFit& fit = *outcome.fit;
       entry["fit"] = {{"alpha", fit.alpha},
                       {"alpha_ci95", {fit.alpha_ci.lower, fit.alpha_ci.upper}},
@@ -322,7 +340,8 @@ void write_phase_csv(const PhaseData& data, const std::filesystem::path& path) {
         if (weights) weight = (*weights)[k][t];
         if (complement) weight = 1 - weight;
         csv << fmt::format("{},{},{},{:.6g}", panel, k, t, weight);
-        for (Eigen::Index i = 0; i < dim; ++i) csv << fmt::format(",{:.9g}", eps[k].observations(i, t));
+        for (Eigen::Index i = 0; i < dim; ++i)
+          csv << fmt::format(",{:.9g}", eps[k].observations(i, t));
         csv << '\n';
       }
   };

@@ -2,8 +2,8 @@
 
 #include <fmt/format.h>
 
-#include <chrono>
 #include <cctype>
+#include <chrono>
 #include <map>
 
 #include "ilgap/append_file.hpp"
@@ -12,9 +12,9 @@
 #include "ilgap/io.hpp"
 #include "ilgap/mean.hpp"
 #include "ilgap/ordered_pool.hpp"
-#include "ilgap/stop_signal.hpp"
 #include "ilgap/progress.hpp"
 #include "ilgap/results_directory.hpp"
+#include "ilgap/stop_signal.hpp"
 
 namespace ilgap {
 
@@ -64,21 +64,27 @@ RowKey row_key(const fs::path& path, const std::string& header, std::size_t n_co
 
 // summary.json from trials.csv (so that a resumed run summarises every trial,
 // not only its own) and the experts' returns.
-json summarise(const std::vector<WalkerGridCell>& cells, const std::vector<walkers::ReturnStats>& experts,
-               const fs::path& trials_path, const json& config) {
+json summarise(const std::vector<WalkerGridCell>& cells,
+               const std::vector<walkers::ReturnStats>& experts, const fs::path& trials_path,
+               const json& config) {
   const CsvTable trials = parse_csv(read_text_file(trials_path), trials_path.string());
   const std::string source = trials_path.string();
   // (env, variant) -> estimator -> n -> final returns over seeds
-  std::map<std::pair<std::string, std::string>, std::map<std::string, std::map<int, std::vector<double>>>> returns;
+  std::map<std::pair<std::string, std::string>,
+           std::map<std::string, std::map<int, std::vector<double>>>>
+      returns;
   const bool games = cells.front().experiment.game.has_value();
-  const std::vector<std::string> estimators = games ? walker_grid_estimators() : std::vector<std::string>{"bc"};
+  const std::vector<std::string> estimators =
+      games ? walker_grid_estimators() : std::vector<std::string>{"bc"};
   for (const CsvRecord& record : trials.records) {
     const auto& f = record.fields;
     for (const auto& est : estimators)
       returns[{f[0], f[1]}][est][std::stoi(f[trials.column("n", source)])].push_back(
           std::stod(f[trials.column(est + "_return", source)]));
   }
-  json summary = {{"kind", "walker-experiment"}, {"config", config}, {"estimators", estimators},
+  json summary = {{"kind", "walker-experiment"},
+                  {"config", config},
+                  {"estimators", estimators},
                   {"cells", json::array()}};
   for (std::size_t c = 0; c < cells.size(); ++c) {
     const auto& cell = cells[c];
@@ -87,7 +93,8 @@ json summarise(const std::vector<WalkerGridCell>& cells, const std::vector<walke
                   {"variant", cell.variant},
                   {"horizon", e.learner_env->max_steps()},
                   {"expert_return",
-                   {{"mean", experts[c].mean}, {"std", experts[c].stddev},
+                   {{"mean", experts[c].mean},
+                    {"std", experts[c].stddev},
                     {"ci95", {experts[c].ci95.lower, experts[c].ci95.upper}},
                     {"episodes", e.truth_episodes}}},
                   {"returns", json::object()}};
@@ -97,8 +104,11 @@ json summarise(const std::vector<WalkerGridCell>& cells, const std::vector<walke
         const auto& values = returns[{cell.env, cell.variant}][est][n];
         if (values.empty()) continue;
         const MeanEstimate m = mean_with_ci(values);
-        by_n.push_back({{"n", n}, {"mean", m.mean}, {"std", m.sd},
-                        {"ci95", {m.ci.lower, m.ci.upper}}, {"seeds", values.size()}});
+        by_n.push_back({{"n", n},
+                        {"mean", m.mean},
+                        {"std", m.sd},
+                        {"ci95", {m.ci.lower, m.ci.upper}},
+                        {"seeds", values.size()}});
       }
       entry["returns"][est] = by_n;
     }
@@ -116,9 +126,10 @@ std::string estimator_text(const std::string& est) {
 }
 
 std::string summary_markdown(const json& summary, const WalkerGridReport& report) {
-  std::string md = "# Walker experiment\n\nFinal return of each estimator's policy, mean ± std over seeds "
-                   "(eval episodes per policy as configured); J(π^E) is the expert's return in the "
-                   "learner's environment.\n\n| env | variant | N | J(π^E) |";
+  std::string md =
+      "# Walker experiment\n\nFinal return of each estimator's policy, mean ± std over seeds "
+      "(eval episodes per policy as configured); J(π^E) is the expert's return in the "
+      "learner's environment.\n\n| env | variant | N | J(π^E) |";
   const auto estimators = summary["estimators"].get<std::vector<std::string>>();
   for (const auto& est : estimators) md += fmt::format(" {} |", estimator_text(est));
   md += "\n|---|---|---|---|";
@@ -129,7 +140,8 @@ std::string summary_markdown(const json& summary, const WalkerGridReport& report
     for (std::size_t k = 0; k < first.size(); ++k) {
       md += fmt::format("| {} | {} | {} | {:.0f} ± {:.0f} |", cell["env"].get<std::string>(),
                         cell["variant"].get<std::string>(), first[k]["n"].get<int>(),
-                        cell["expert_return"]["mean"].get<double>(), cell["expert_return"]["std"].get<double>());
+                        cell["expert_return"]["mean"].get<double>(),
+                        cell["expert_return"]["std"].get<double>());
       for (const auto& est : estimators) {
         const auto& r = cell["returns"][est][k];
         md += fmt::format(" {:.0f} ± {:.0f} |", r["mean"].get<double>(), r["std"].get<double>());
@@ -137,8 +149,9 @@ std::string summary_markdown(const json& summary, const WalkerGridReport& report
       md += "\n";
     }
   }
-  md += fmt::format("\n{} trials ({} found complete on disk); this run: {:.1f} s wall, {:.1f} s CPU in trials.\n",
-                    report.trials, report.resumed, report.seconds, report.cpu_seconds);
+  md += fmt::format(
+      "\n{} trials ({} found complete on disk); this run: {:.1f} s wall, {:.1f} s CPU in trials.\n",
+      report.trials, report.resumed, report.seconds, report.cpu_seconds);
   return md;
 }
 
@@ -168,7 +181,8 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
   for (const Task& t : tasks)
     rows.push_back({{task_key(cells[t.cell].env, cells[t.cell].variant, t.n, t.seed)}});
   const bool games = cells.front().experiment.game.has_value();
-  const std::string header = grid_header(cells.front()), curves_header = walker_grid_curves_header();
+  const std::string header = grid_header(cells.front()),
+                    curves_header = walker_grid_curves_header();
 
   const auto trials_path = options.out / "trials.csv", curves_path = options.out / "curves.csv",
              timings_path = options.out / "timings.csv";
@@ -184,8 +198,9 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
       if (!fs::exists(curves_path)) write_file_atomically(curves_path, curves_header + "\n");
       // Several rows per task, written before the task's trials row: the file
       // may hold rows of task `done`, which runs again (they are cut).
-      std::vector<TaskRows> curve_rows(rows.begin(),
-                                       rows.begin() + static_cast<std::ptrdiff_t>(std::min(done + 1, rows.size())));
+      std::vector<TaskRows> curve_rows(
+          rows.begin(),
+          rows.begin() + static_cast<std::ptrdiff_t>(std::min(done + 1, rows.size())));
       for (auto& task : curve_rows) task.repeated = true;
       const ResumePrefix curves =
           scan_resume_prefix(read_text_file(curves_path), curves_path, curves_header, curve_rows,
@@ -219,10 +234,12 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
         stop_if_signalled();
         const auto trial_start = std::chrono::steady_clock::now();
         const double cpu_start = thread_cpu_seconds();
-        WalkerTrial trial = run_walker_trial(cells[tasks[i].cell].experiment, tasks[i].seed, tasks[i].n);
-        return Timed{std::move(trial),
-                     std::chrono::duration<double>(std::chrono::steady_clock::now() - trial_start).count(),
-                     thread_cpu_seconds() - cpu_start};
+        WalkerTrial trial =
+            run_walker_trial(cells[tasks[i].cell].experiment, tasks[i].seed, tasks[i].n);
+        return Timed{
+            std::move(trial),
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - trial_start).count(),
+            thread_cpu_seconds() - cpu_start};
       },
       [&](std::size_t i, Timed& result) {
         const WalkerGridCell& cell = cells[tasks[i].cell];
@@ -230,8 +247,8 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
         // Curves first: a trial counts as done once its trials row is written.
         if (curves_file) curves_file->append(walker_curve_rows(result.trial, prefix));
         trials_file.append(prefix + walker_trial_fields(cell.experiment, result.trial) + "\n");
-        timings_file.append(fmt::format("{}{},{},{:.3f},{:.3f}\n", prefix, tasks[i].n, tasks[i].seed,
-                                        result.seconds, result.cpu_seconds));
+        timings_file.append(fmt::format("{}{},{},{:.3f},{:.3f}\n", prefix, tasks[i].n,
+                                        tasks[i].seed, result.seconds, result.cpu_seconds));
         sync.sync_if_due();
         progress.update(i + 1);
       });

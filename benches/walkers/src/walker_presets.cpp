@@ -28,10 +28,12 @@ double positive(const json& object, std::string_view key, const JsonLocation& wh
 }
 
 // Optional members keep `value` when absent.
-void optional_int(const json& object, std::string_view key, const JsonLocation& where, int minimum, int& value) {
+void optional_int(const json& object, std::string_view key, const JsonLocation& where, int minimum,
+                  int& value) {
   if (object.contains(key)) value = at_least(object, key, where, minimum);
 }
-void optional_positive(const json& object, std::string_view key, const JsonLocation& where, double& value) {
+void optional_positive(const json& object, std::string_view key, const JsonLocation& where,
+                       double& value) {
   if (object.contains(key)) value = positive(object, key, where);
 }
 
@@ -50,8 +52,8 @@ std::vector<int> ns_of(const json& object, const JsonLocation& where) {
 
 // A list of names, each checked by `check` (which throws InputError).
 template <typename Check>
-std::vector<std::string> names_of(const json& object, std::string_view key, const JsonLocation& where,
-                                  Check check) {
+std::vector<std::string> names_of(const json& object, std::string_view key,
+                                  const JsonLocation& where, Check check) {
   const auto here = where.member(key);
   const auto& values = json_array(json_required(object, key, where), here, "a list of names");
   if (values.empty()) here.fail("expected at least one name");
@@ -72,7 +74,8 @@ w::BcConfig parse_bc(const json& value, const JsonLocation& where) {
   json_reject_unknown(value, {"features", "n_fourier", "ridge"}, where);
   w::BcConfig bc;
   try {
-    bc.features = parse_bc_features(json_string(json_required(value, "features", where), where.member("features")));
+    bc.features = parse_bc_features(
+        json_string(json_required(value, "features", where), where.member("features")));
   } catch (const InputError& e) {
     where.member("features").fail(e.what());
   }
@@ -84,32 +87,37 @@ w::BcConfig parse_bc(const json& value, const JsonLocation& where) {
 // Every member optional: absent ones keep GameConfig's defaults.
 w::GameConfig parse_game(const json& value, const JsonLocation& where) {
   json_object(value, where);
-  json_reject_unknown(value, {"rounds", "ars_iterations", "directions", "top", "step_size", "noise",
-                              "discriminator_step", "optimistic", "n_features", "lengthscale", "rollouts"},
+  json_reject_unknown(value,
+                      {"rounds", "ars_iterations", "directions", "top", "step_size", "noise",
+                       "discriminator_step", "optimistic", "n_features", "lengthscale", "rollouts"},
                       where);
   w::GameConfig g;
   optional_int(value, "rounds", where, 0, g.rounds);
   optional_int(value, "ars_iterations", where, 1, g.ars_iterations);
   optional_int(value, "directions", where, 1, g.directions);
   optional_int(value, "top", where, 1, g.top);
-  if (g.top > g.directions) where.member("top").fail(fmt::format("{} exceeds directions = {}", g.top, g.directions));
+  if (g.top > g.directions)
+    where.member("top").fail(fmt::format("{} exceeds directions = {}", g.top, g.directions));
   optional_positive(value, "step_size", where, g.step_size);
   optional_positive(value, "noise", where, g.noise);
   optional_positive(value, "discriminator_step", where, g.discriminator_step);
   if (value.contains("optimistic")) {
-    if (!value["optimistic"].is_boolean()) json_expected(where.member("optimistic"), "true or false", value["optimistic"]);
+    if (!value["optimistic"].is_boolean())
+      json_expected(where.member("optimistic"), "true or false", value["optimistic"]);
     g.optimistic = value["optimistic"].get<bool>();
   }
   optional_int(value, "n_features", where, 1, g.n_features);
   if (value.contains("lengthscale")) {
     g.lengthscale = json_number(value["lengthscale"], where.member("lengthscale"));
-    if (g.lengthscale < 0) where.member("lengthscale").fail("must be non-negative (0: the default)");
+    if (g.lengthscale < 0)
+      where.member("lengthscale").fail("must be non-negative (0: the default)");
   }
   optional_int(value, "rollouts", where, 1, g.rollouts);
   return g;
 }
 
-json read_preset(const std::string& preset_or_path, const std::filesystem::path& preset_dir, std::string& source) {
+json read_preset(const std::string& preset_or_path, const std::filesystem::path& preset_dir,
+                 std::string& source) {
   const std::filesystem::path path = resolve_preset(preset_or_path, preset_dir);
   source = path.string();
   return read_json_file(path);
@@ -120,12 +128,14 @@ json read_preset(const std::string& preset_or_path, const std::filesystem::path&
 WalkerPreset parse_walker_preset(const json& document, const std::string& source) {
   const JsonLocation root{source, ""};
   json_object(document, root);
-  json_reject_unknown(document, {"name", "description", "envs", "variants", "ns", "seeds", "horizon", "ensemble",
-                                 "n_rep", "eval_episodes", "truth_episodes", "bc", "game"},
+  json_reject_unknown(document,
+                      {"name", "description", "envs", "variants", "ns", "seeds", "horizon",
+                       "ensemble", "n_rep", "eval_episodes", "truth_episodes", "bc", "game"},
                       root);
   WalkerPreset p;
   p.envs = names_of(document, "envs", root, [](const std::string& name) { w::parse_task(name); });
-  p.variants = names_of(document, "variants", root, [](const std::string& name) { check_variant(name); });
+  p.variants =
+      names_of(document, "variants", root, [](const std::string& name) { check_variant(name); });
   p.ns = ns_of(document, root);
   p.seeds = at_least(document, "seeds", root, 1);
   p.horizon = at_least(document, "horizon", root, 1);
@@ -141,8 +151,9 @@ WalkerPreset parse_walker_preset(const json& document, const std::string& source
 CompassPreset parse_compass_preset(const json& document, const std::string& source) {
   const JsonLocation root{source, ""};
   json_object(document, root);
-  json_reject_unknown(document, {"name", "description", "ns", "seeds", "variant", "ensemble", "n_rep",
-                                 "eval_episodes", "truth_episodes", "bootstrap", "split", "bc", "game"},
+  json_reject_unknown(document,
+                      {"name", "description", "ns", "seeds", "variant", "ensemble", "n_rep",
+                       "eval_episodes", "truth_episodes", "bootstrap", "split", "bc", "game"},
                       root);
   CompassPreset p;
   p.ns = ns_of(document, root);
@@ -165,13 +176,15 @@ CompassPreset parse_compass_preset(const json& document, const std::string& sour
   return p;
 }
 
-WalkerPreset load_walker_preset(const std::string& preset_or_path, const std::filesystem::path& preset_dir) {
+WalkerPreset load_walker_preset(const std::string& preset_or_path,
+                                const std::filesystem::path& preset_dir) {
   std::string source;
   const json document = read_preset(preset_or_path, preset_dir, source);
   return parse_walker_preset(document, source);
 }
 
-CompassPreset load_compass_preset(const std::string& preset_or_path, const std::filesystem::path& preset_dir) {
+CompassPreset load_compass_preset(const std::string& preset_or_path,
+                                  const std::filesystem::path& preset_dir) {
   std::string source;
   const json document = read_preset(preset_or_path, preset_dir, source);
   return parse_compass_preset(document, source);
@@ -200,10 +213,16 @@ void apply_overrides(CompassPreset& p, const PresetOverrides& o) {
 }
 
 json game_config_json(const w::GameConfig& g) {
-  return {{"rounds", g.rounds}, {"ars_iterations", g.ars_iterations}, {"directions", g.directions},
-          {"top", g.top}, {"step_size", g.step_size}, {"noise", g.noise},
-          {"discriminator_step", g.discriminator_step}, {"optimistic", g.optimistic},
-          {"n_features", g.n_features}, {"rollouts", g.rollouts}};
+  return {{"rounds", g.rounds},
+          {"ars_iterations", g.ars_iterations},
+          {"directions", g.directions},
+          {"top", g.top},
+          {"step_size", g.step_size},
+          {"noise", g.noise},
+          {"discriminator_step", g.discriminator_step},
+          {"optimistic", g.optimistic},
+          {"n_features", g.n_features},
+          {"rollouts", g.rollouts}};
 }
 
 }  // namespace ilgap

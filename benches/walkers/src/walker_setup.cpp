@@ -55,19 +55,23 @@ MujocoVariant make_mujoco_variant(w::Task task, const Variant& variant, int max_
   MujocoVariant v;
   v.variant = variant;
   v.model = std::make_unique<const w::WalkerModel>(task);
-  w::EnvOptions expert_options = variant.expert_env(task), learner_options = variant.learner_env(task);
+  w::EnvOptions expert_options = variant.expert_env(task),
+                learner_options = variant.learner_env(task);
   expert_options.max_steps = learner_options.max_steps = max_steps;
   v.expert_env = std::make_unique<const w::MujocoWalker>(*v.model, expert_options);
   v.learner_env = std::make_unique<const w::MujocoWalker>(*v.model, learner_options);
-  v.expert = w::read_linear_policy(expert_file.empty() ? w::default_expert_path(task) : expert_file, task)
-                 .as_policy();
+  v.expert =
+      w::read_linear_policy(expert_file.empty() ? w::default_expert_path(task) : expert_file, task)
+          .as_policy();
   return v;
 }
 
-CompassVariant make_compass_variant(const std::filesystem::path& instance_file, std::string_view variant) {
+CompassVariant make_compass_variant(const std::filesystem::path& instance_file,
+                                    std::string_view variant) {
   check_variant(variant);
   CompassVariant v;
-  v.instance = w::read_compass_instance(instance_file.empty() ? w::default_compass_path() : instance_file);
+  v.instance =
+      w::read_compass_instance(instance_file.empty() ? w::default_compass_path() : instance_file);
   v.model = std::make_unique<const w::CompassModel>(v.instance.params, v.instance.integration);
   w::CompassOptions demo = v.instance.options;
   if (variant == "noisy") demo.action_noise_sigma = v.instance.noisy_sigma;

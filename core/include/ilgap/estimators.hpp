@@ -54,8 +54,7 @@ Occupancy replay_term_exact(const TabularMDP& mdp, const Policy& bc, const Membe
 Occupancy replay_term_sampled(const TabularMDP& mdp, const Policy& bc, const Membership& m,
                               int rollouts, Rng& rng);
 // (1/|data|) Σ_data 1{(s_t,a_t)=(s,a)} (1 − P_t).
-Occupancy empirical_residual_term(const TabularMDP& mdp, const Membership& m,
-                                  const Dataset& data);
+Occupancy empirical_residual_term(const TabularMDP& mdp, const Membership& m, const Dataset& data);
 // The same for any model with `states` x `actions` tables (e.g. a LinearMDP).
 Occupancy empirical_residual_term(int states, int actions, const Membership& m,
                                   const Dataset& data);
@@ -64,9 +63,9 @@ enum class SecondTerm { d2, all };
 
 struct EstimatorOptions {
   BcFallback fallback;
-  double split = 0.5;                 // |D1| = ⌊split·N⌋ clamped to [1, N−1]
-  int replay_rollouts = 0;            // 0: N_rep = ∞ (exact)
-  std::uint64_t replay_seed = 0;      // stream of the finite-N_rep rollouts
+  double split = 0.5;             // |D1| = ⌊split·N⌋ clamped to [1, N−1]
+  int replay_rollouts = 0;        // 0: N_rep = ∞ (exact)
+  std::uint64_t replay_seed = 0;  // stream of the finite-N_rep rollouts
   SecondTerm second_term = SecondTerm::d2;
 };
 
@@ -97,10 +96,10 @@ ExpertReference expert_reference(const TabularMDP& mdp);
 struct Estimate {
   Algorithm algorithm = Algorithm::bc;
   Policy policy;
-  Occupancy occupancy;                // exact occupancy of `policy`
-  std::optional<Occupancy> target;    // MM: d^D; RE: the replay estimate
-  double gap = 0.0;                   // J(π^E) − J(π̂)
-  double worst_case_gap = 0.0;        // Σ_t TV(d^E_t, d^π̂_t)
+  Occupancy occupancy;                     // exact occupancy of `policy`
+  std::optional<Occupancy> target;         // MM: d^D; RE: the replay estimate
+  double gap = 0.0;                        // J(π^E) − J(π̂)
+  double worst_case_gap = 0.0;             // Σ_t TV(d^E_t, d^π̂_t)
   std::optional<double> estimation_error;  // Σ_t TV(d^E_t, τ_t)
   std::optional<double> objective;         // Σ_t TV(d^π̂_t, τ_t), certified
   std::optional<double> lp_seconds;

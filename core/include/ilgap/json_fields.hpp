@@ -34,7 +34,7 @@ const nlohmann::json& json_object(const nlohmann::json& value, const JsonLocatio
 const nlohmann::json& json_required(const nlohmann::json& object, std::string_view key,
                                     const JsonLocation& where);
 // Rejects members not in `known` (catches typos such as "horizion").
-void json_reject_unknown(const nlohmann::json& object, std::initializer_list<std::string_view> known,
-                         const JsonLocation& where);
+void json_reject_unknown(const nlohmann::json& object,
+                         std::initializer_list<std::string_view> known, const JsonLocation& where);
 
 }  // namespace ilgap

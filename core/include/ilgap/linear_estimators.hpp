@@ -151,7 +151,7 @@ class LinearMatchingLp {
 };
 
 struct LinearEstimatorOptions {
-  double split = 0.5;  // |D1| as in the tabular RE (split_size)
+  double split = 0.5;                    // |D1| as in the tabular RE (split_size)
   BcLearner bc = BcLearner::max_margin;  // BC on D and RE's BC on D1
   MarginOracleOptions oracle;
   bool solve_lp = true;  // false: targets and estimation errors only, no MM/RE policy
@@ -171,9 +171,9 @@ struct LinearOutcome {
   // RE.
   double re_estimation_error = 0;  // Σ_t ‖Ψᵀ(d^E_t − τ_t)‖₁ (the class ‖ω‖∞ ≤ 1)
   double re_estimation_error_l2 = 0;  // Σ_t ‖Ψᵀ(d^E_t − τ_t)‖₂ (Definition linreward's ‖ω‖₂ ≤ 1)
-  double re_unmasked = 0;          // Σ_t E_{π^E}[1 − M(s_t, t)] / H
-  double re_epsilon = 0;           // mean ε_t
-  double re_parameter_error = 0;   // mean ‖θ̂_t − θ*_t‖₂ of BC on D1
+  double re_unmasked = 0;              // Σ_t E_{π^E}[1 − M(s_t, t)] / H
+  double re_epsilon = 0;               // mean ε_t
+  double re_parameter_error = 0;       // mean ‖θ̂_t − θ*_t‖₂ of BC on D1
   double re_agreement_violations = 0;  // mass with M = 1 and π^BC ≠ π^E (0 under memdef's lemma)
   std::optional<double> re_gap, re_objective;
   // MM (target d^D).

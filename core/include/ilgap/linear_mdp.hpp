@@ -44,12 +44,12 @@ struct LinearSpec {
   std::string name;
   int horizon = 0, states = 0, actions = 0, dimension = 0;  // states: good states
   LinearDynamics dynamics = LinearDynamics::redraw;
-  double expert_failure = 0.0;                    // absorbing: q in [0, 1)
-  Eigen::VectorXd initial;                        // ρ over the good states
-  std::vector<Eigen::MatrixXd> features;          // (S·A) x d, row s·A + a
-  std::vector<Eigen::VectorXd> expert_parameters; // θ*_t ∈ R^d
-  std::vector<Eigen::VectorXd> reward_weights;    // ω*_t ∈ R^{d+1} over ψ = (φ, 1)
-  std::map<std::string, double> parameters;       // provenance: family, seed, ...
+  double expert_failure = 0.0;                     // absorbing: q in [0, 1)
+  Eigen::VectorXd initial;                         // ρ over the good states
+  std::vector<Eigen::MatrixXd> features;           // (S·A) x d, row s·A + a
+  std::vector<Eigen::VectorXd> expert_parameters;  // θ*_t ∈ R^d
+  std::vector<Eigen::VectorXd> reward_weights;     // ω*_t ∈ R^{d+1} over ψ = (φ, 1)
+  std::map<std::string, double> parameters;        // provenance: family, seed, ...
 };
 
 class LinearMDP {
@@ -76,9 +76,7 @@ class LinearMDP {
   const Eigen::VectorXd& reward_weights(int t) const { return pick(spec_.reward_weights, t); }
   bool shared_expert() const { return spec_.expert_parameters.size() == 1; }
   bool shared_features() const { return spec_.features.size() == 1; }
-  int expert_action(int t, int s) const {
-    return pick(experts_, t)[static_cast<std::size_t>(s)];
-  }
+  int expert_action(int t, int s) const { return pick(experts_, t)[static_cast<std::size_t>(s)]; }
   // r_t as an S x A matrix over all states.
   const Eigen::MatrixXd& reward(int t) const { return pick(rewards_, t); }
   // L = max_{t,s,a} ‖φ_t(s,a)‖₂: f_θ(s,a) = ⟨θ, φ⟩ is L-Lipschitz in θ.

@@ -67,8 +67,7 @@ template <class Table>
 class StepTables {
  public:
   StepTables() = default;
-  StepTables(std::vector<Table> tables, int steps)
-      : tables_(std::move(tables)), steps_(steps) {}
+  StepTables(std::vector<Table> tables, int steps) : tables_(std::move(tables)), steps_(steps) {}
   const Table& at(int t) const { return tables_.size() == 1 ? tables_[0] : tables_[t]; }
   bool shared() const { return tables_.size() == 1; }
   int steps() const { return steps_; }

@@ -36,8 +36,8 @@ struct NoRegretPoint {
 };
 
 struct NoRegretSolution {
-  Policy policy;            // read off the averaged occupancy (fallback where it is 0)
-  double objective = 0.0;   // Σ_t TV(d_t^policy, τ_t), re-evaluated by a forward pass
+  Policy policy;           // read off the averaged occupancy (fallback where it is 0)
+  double objective = 0.0;  // Σ_t TV(d_t^policy, τ_t), re-evaluated by a forward pass
   double lower_bound = 0.0;
   std::vector<NoRegretPoint> history;
 };

@@ -72,9 +72,8 @@ PoolLoad run_in_order(std::size_t first, std::size_t count, int threads, Compute
     return result;
   };
   if (first >= count) return load;
-  const auto workers =
-      static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(std::max(1, threads)),
-                                             count - first));
+  const auto workers = static_cast<int>(
+      std::min<std::size_t>(static_cast<std::size_t>(std::max(1, threads)), count - first));
   if (workers == 1) {
     for (std::size_t i = first; i < count; ++i) {
       Result result = timed(i, 0);

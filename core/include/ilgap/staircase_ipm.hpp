@@ -43,8 +43,8 @@ struct StaircaseIpmSolution {
   // primal objective as lp_objective, iterations and seconds; its
   // certificate_residual is relative_gap.
   TvMatchingSolution solution;
-  double lower_bound = 0.0;   // ½(min_π ⟨f, d^π⟩ − ⟨f, τ⟩), exact
-  double relative_gap = 0.0;  // (objective − lower_bound) / max(1, objective)
+  double lower_bound = 0.0;    // ½(min_π ⟨f, d^π⟩ − ⟨f, τ⟩), exact
+  double relative_gap = 0.0;   // (objective − lower_bound) / max(1, objective)
   int regularised_blocks = 0;  // Cholesky blocks that needed a diagonal shift
   std::string kernels;         // the dense kernels' ISA: baseline, avx2 or avx512
 };

@@ -25,10 +25,10 @@ enum class TvMatchingForm { cover_rows, capped_split };
 std::string to_string(TvMatchingForm form);
 
 struct TvMatchingSolution {
-  Policy policy;            // read off the optimal occupancy
-  Occupancy occupancy;      // the exact occupancy of `policy`
-  double lp_objective = 0;  // the LP optimum, Σ_t TV convention
-  double objective = 0;     // Σ_t TV(occupancy_t, τ_t), re-evaluated exactly
+  Policy policy;                    // read off the optimal occupancy
+  Occupancy occupancy;              // the exact occupancy of `policy`
+  double lp_objective = 0;          // the LP optimum, Σ_t TV convention
+  double objective = 0;             // Σ_t TV(occupancy_t, τ_t), re-evaluated exactly
   double certificate_residual = 0;  // |objective − lp_objective| / max(1, lp_objective)
   double lp_seconds = 0;
   int lp_iterations = 0;

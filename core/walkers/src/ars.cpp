@@ -19,7 +19,8 @@ namespace {
 struct RunningStats {
   double count = 0;
   Eigen::VectorXd mean, m2;
-  explicit RunningStats(int dim) : mean(Eigen::VectorXd::Zero(dim)), m2(Eigen::VectorXd::Zero(dim)) {}
+  explicit RunningStats(int dim)
+      : mean(Eigen::VectorXd::Zero(dim)), m2(Eigen::VectorXd::Zero(dim)) {}
   void add_columns(const Eigen::MatrixXd& x) {
     for (Eigen::Index t = 0; t < x.cols(); ++t) {
       count += 1;
@@ -80,7 +81,9 @@ ArsResult train_ars(const EnvironmentFactory& training, const EnvironmentFactory
       LinearPolicy perturbed = current;
       const double sign = e % 2 == 0 ? 1.0 : -1.0;
       perturbed.weights += sign * config.noise * deltas[static_cast<std::size_t>(e / 2)];
-      const ContinuousPolicy policy = [&perturbed](const Eigen::VectorXd& obs) { return perturbed.act(obs); };
+      const ContinuousPolicy policy = [&perturbed](const Eigen::VectorXd& obs) {
+        return perturbed.act(obs);
+      };
       episodes[static_cast<std::size_t>(e)] =
           rollout(*envs[static_cast<std::size_t>(worker)], policy,
                   episode_seed(iteration_seed, static_cast<std::uint64_t>(e / 2)), true);
@@ -128,9 +131,9 @@ ArsResult train_ars(const EnvironmentFactory& training, const EnvironmentFactory
 
     const bool last = iteration == config.iterations || elapsed() > config.max_seconds;
     if (config.eval_episodes > 0 && (iteration % config.eval_every == 0 || last)) {
-      const auto evals = rollout_batch(evaluation, current.as_policy(), config.eval_episodes,
-                                       stream_seed(config.seed, Stream::ars_eval, iteration),
-                                       threads, false);
+      const auto evals =
+          rollout_batch(evaluation, current.as_policy(), config.eval_episodes,
+                        stream_seed(config.seed, Stream::ars_eval, iteration), threads, false);
       const ReturnStats s = return_stats(evals);
       ArsLogEntry entry{iteration, result.env_steps, elapsed(), s.mean, s.stddev};
       result.log.push_back(entry);

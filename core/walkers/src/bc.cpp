@@ -40,9 +40,12 @@ FeatureMap FeatureMap::fit(FeatureKind kind, const Eigen::MatrixXd& states, int 
 
 int FeatureMap::dim() const {
   switch (kind) {
-    case FeatureKind::linear: return static_cast<int>(mean.size() + 1);
-    case FeatureKind::fourier: return static_cast<int>(mean.size() + 1 + phase.size());
-    case FeatureKind::bounded_fourier: return static_cast<int>(1 + phase.size());
+    case FeatureKind::linear:
+      return static_cast<int>(mean.size() + 1);
+    case FeatureKind::fourier:
+      return static_cast<int>(mean.size() + 1 + phase.size());
+    case FeatureKind::bounded_fourier:
+      return static_cast<int>(1 + phase.size());
   }
   return 0;
 }
@@ -125,7 +128,8 @@ BcEnsemble train_ensemble(std::span<const Trajectory> d1, const BcConfig& config
     } else {
       Rng rng(xor_stream(member_seed, Stream::bootstrap));
       for (std::size_t j = 0; j < d1.size(); ++j)
-        sample.push_back(d1[static_cast<std::size_t>(uniform01(rng) * static_cast<double>(d1.size()))]);
+        sample.push_back(
+            d1[static_cast<std::size_t>(uniform01(rng) * static_cast<double>(d1.size()))]);
     }
     ensemble.members.push_back(RidgeRegressor::fit(stack_observations(sample),
                                                    stack_actions(sample), config, member_seed));

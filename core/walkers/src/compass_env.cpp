@@ -84,8 +84,8 @@ StepResult CompassEnv::step(const Eigen::VectorXd& action, Rng& rng) {
                                             a * options_.torque_limit, options_.control_period);
   state_ = swing.state;
   strikes_ += swing.strikes;
-  since_strike_ = swing.strikes > 0 ? swing.elapsed - swing.last_strike_time
-                                    : since_strike_ + swing.elapsed;
+  since_strike_ =
+      swing.strikes > 0 ? swing.elapsed - swing.last_strike_time : since_strike_ + swing.elapsed;
   distance_ += swing.progress;
   ++steps_;
   StepResult result;

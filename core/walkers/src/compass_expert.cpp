@@ -61,8 +61,8 @@ LimitCycleTracker make_tracking_expert(const CompassModel& model, const Tracking
   t.stance_max = stance.back();
   t.gains = gains;
   t.torque_limit = torque_limit;
-  t.curve = std::make_shared<const detail::ConstraintCurve>(detail::ConstraintCurve{
-      boost::math::interpolators::cubic_hermite<std::vector<double>>(
+  t.curve = std::make_shared<const detail::ConstraintCurve>(
+      detail::ConstraintCurve{boost::math::interpolators::cubic_hermite<std::vector<double>>(
           std::move(stance), std::move(swing), std::move(slope))});
   return t;
 }

@@ -57,8 +57,8 @@ double mechanical_energy(const CompassParams& p, const CompassState& x) {
   const Eigen::Vector2d qdot(x[2], x[3]);
   const double l = p.length(), m = p.leg_mass;
   const double kinetic = 0.5 * qdot.dot(mass_matrix(p, x) * qdot);
-  const double potential = p.gravity * ((p.hip_mass * l + m * p.a + m * l) * std::cos(x[0]) -
-                                        m * p.b * std::cos(x[1]));
+  const double potential =
+      p.gravity * ((p.hip_mass * l + m * p.a + m * l) * std::cos(x[0]) - m * p.b * std::cos(x[1]));
   return kinetic + potential;
 }
 

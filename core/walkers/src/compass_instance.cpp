@@ -30,8 +30,9 @@ const json& section(const json& root, const char* key, const JsonLocation& where
 CompassInstance compass_instance_from_json(const json& j, const std::string& source) {
   const JsonLocation root{source, ""};
   json_object(j, root);
-  json_reject_unknown(j, {"format", "name", "description", "walker", "integration", "control",
-                          "variants", "expert", "oracles"},
+  json_reject_unknown(j,
+                      {"format", "name", "description", "walker", "integration", "control",
+                       "variants", "expert", "oracles"},
                       root);
   if (json_string(json_required(j, "format", root), root.member("format")) != "ilgap-compass-1")
     root.member("format").fail("expected \"ilgap-compass-1\"");
@@ -46,14 +47,15 @@ CompassInstance compass_instance_from_json(const json& j, const std::string& sou
     read(w, "b", where, c.params.b);
     read(w, "gravity", where, c.params.gravity);
     if (w.contains("slope_degrees"))
-      c.params.slope =
-          json_number(w.at("slope_degrees"), where.member("slope_degrees")) * std::numbers::pi / 180;
+      c.params.slope = json_number(w.at("slope_degrees"), where.member("slope_degrees")) *
+                       std::numbers::pi / 180;
   }
   {
     const auto where = root.member("integration");
     const json& s = section(j, "integration", root);
-    json_reject_unknown(s, {"absolute_tolerance", "relative_tolerance", "strike_time_tolerance",
-                            "min_interleg", "initial_step"},
+    json_reject_unknown(s,
+                        {"absolute_tolerance", "relative_tolerance", "strike_time_tolerance",
+                         "min_interleg", "initial_step"},
                         where);
     read(s, "absolute_tolerance", where, c.integration.absolute_tolerance);
     read(s, "relative_tolerance", where, c.integration.relative_tolerance);
@@ -68,8 +70,9 @@ CompassInstance compass_instance_from_json(const json& j, const std::string& sou
   {
     const auto where = root.member("control");
     const json& s = section(j, "control", root);
-    json_reject_unknown(s, {"control_period", "max_steps", "torque_limit", "ctrl_cost_weight",
-                            "reset_noise", "min_hip_height", "max_step_time"},
+    json_reject_unknown(s,
+                        {"control_period", "max_steps", "torque_limit", "ctrl_cost_weight",
+                         "reset_noise", "min_hip_height", "max_step_time"},
                         where);
     read(s, "control_period", where, c.options.control_period);
     read(s, "max_steps", where, c.options.max_steps);

@@ -15,7 +15,8 @@ Eigen::VectorXd concat(const Eigen::VectorXd& obs, const Eigen::VectorXd& action
 MomentFeatures MomentFeatures::fit(const WeightedSample& sample, int n_features, double lengthscale,
                                    std::uint64_t seed) {
   if (n_features < 1) throw InputError("the discriminator needs at least one Fourier feature");
-  Eigen::MatrixXd pairs(sample.observations.rows() + sample.actions.rows(), sample.observations.cols());
+  Eigen::MatrixXd pairs(sample.observations.rows() + sample.actions.rows(),
+                        sample.observations.cols());
   pairs << sample.observations, sample.actions;
   return {FeatureMap::fit(FeatureKind::bounded_fourier, pairs, n_features, lengthscale, seed)};
 }
@@ -43,8 +44,11 @@ Eigen::VectorXd best_response(const Eigen::VectorXd& gap) {
 }
 
 BallAscent::BallAscent(const Eigen::VectorXd& start, double step, bool optimistic, double radius)
-    : secondary_(project_to_ball(start, radius)), played_(secondary_), step_(step),
-      radius_(radius), optimistic_(optimistic) {}
+    : secondary_(project_to_ball(start, radius)),
+      played_(secondary_),
+      step_(step),
+      radius_(radius),
+      optimistic_(optimistic) {}
 
 void BallAscent::update(const Eigen::VectorXd& gradient) {
   if (optimistic_) {

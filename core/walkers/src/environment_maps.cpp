@@ -9,7 +9,9 @@ class MappedObservations : public Environment {
   MappedObservations(std::unique_ptr<Environment> inner, const ObservationFeatures& map)
       : inner_(std::move(inner)), map_(&map) {}
   Eigen::VectorXd reset(Rng& rng) override { return (*map_)(inner_->reset(rng)); }
-  StepResult step(const Eigen::VectorXd& action, Rng& rng) override { return inner_->step(action, rng); }
+  StepResult step(const Eigen::VectorXd& action, Rng& rng) override {
+    return inner_->step(action, rng);
+  }
   Eigen::VectorXd observation() const override { return (*map_)(inner_->observation()); }
 
  private:

@@ -25,18 +25,20 @@ GameResult play_moment_game(const EnvironmentFactory& env, const RidgeRegressor&
     throw InputError("moment game: needs rounds >= 0, ars_iterations >= 1, rollouts >= 1");
   if (target.weights.size() == 0) throw InputError("moment game: empty target");
   const int horizon = env.max_steps();
-  const MomentFeatures features = MomentFeatures::fit(
-      target, config.n_features, config.lengthscale, stream_seed(config.seed, Stream::game_features, 0));
+  const MomentFeatures features =
+      MomentFeatures::fit(target, config.n_features, config.lengthscale,
+                          stream_seed(config.seed, Stream::game_features, 0));
   const Eigen::VectorXd target_moments = feature_moments(features, target);
 
   // The current policy's rollouts (the same seeds every round: common random
   // numbers make the rounds' IPM values comparable).
   const auto measure = [&](const RidgeRegressor& policy) {
-    const auto episodes = rollout_batch(env, policy.as_policy(), config.rollouts,
-                                        stream_seed(config.seed, Stream::game_rollouts, 0),
-                                        config.threads, true);
-    return Measurement{feature_moments(features, empirical_sample(episodes, horizon)) - target_moments,
-                       return_stats(episodes).mean};
+    const auto episodes =
+        rollout_batch(env, policy.as_policy(), config.rollouts,
+                      stream_seed(config.seed, Stream::game_rollouts, 0), config.threads, true);
+    return Measurement{
+        feature_moments(features, empirical_sample(episodes, horizon)) - target_moments,
+        return_stats(episodes).mean};
   };
 
   GameResult result;
@@ -54,9 +56,10 @@ GameResult play_moment_game(const EnvironmentFactory& env, const RidgeRegressor&
     const Eigen::VectorXd w = discriminator.play();
     if (round > 0) {
       // The policy player: ARS on -w . phi from the current iterate, in BC's class.
-      const RewardMap game_env(env, [&features, w](const Eigen::VectorXd& s, const Eigen::VectorXd& a) {
-        return -w.dot(features(s, a));
-      });
+      const RewardMap game_env(env,
+                               [&features, w](const Eigen::VectorXd& s, const Eigen::VectorXd& a) {
+                                 return -w.dot(features(s, a));
+                               });
       const ObservationMap player_env(game_env, player_features, p);
       ArsConfig ars;
       ars.iterations = config.ars_iterations;

@@ -29,13 +29,14 @@ nlohmann::json to_json(const LinearPolicy& policy, Task task, const nlohmann::js
       row[static_cast<std::size_t>(c)] = policy.weights(r, c);
     weights.push_back(row);
   }
-  return {{"format", "ilgap-linear-policy-1"},
-          {"task", task_name(task)},
-          {"mean", std::vector<double>(policy.mean.data(), policy.mean.data() + policy.mean.size())},
-          {"std", std::vector<double>(policy.stddev.data(),
-                                      policy.stddev.data() + policy.stddev.size())},
-          {"weights", weights},
-          {"metadata", metadata}};
+  return {
+      {"format", "ilgap-linear-policy-1"},
+      {"task", task_name(task)},
+      {"mean", std::vector<double>(policy.mean.data(), policy.mean.data() + policy.mean.size())},
+      {"std",
+       std::vector<double>(policy.stddev.data(), policy.stddev.data() + policy.stddev.size())},
+      {"weights", weights},
+      {"metadata", metadata}};
 }
 
 LinearPolicy linear_policy_from_json(const nlohmann::json& j, Task task) {
@@ -48,7 +49,8 @@ LinearPolicy linear_policy_from_json(const nlohmann::json& j, Task task) {
   const auto stddev = j.at("std").get<std::vector<double>>();
   const auto rows = j.at("weights").get<std::vector<std::vector<double>>>();
   const auto n = static_cast<std::size_t>(spec.obs_dim);
-  if (mean.size() != n || stddev.size() != n || rows.size() != static_cast<std::size_t>(spec.act_dim))
+  if (mean.size() != n || stddev.size() != n ||
+      rows.size() != static_cast<std::size_t>(spec.act_dim))
     throw InputError("policy dimensions do not match the task");
   LinearPolicy p = LinearPolicy::zeros(spec.obs_dim, spec.act_dim);
   for (std::size_t i = 0; i < n; ++i) {

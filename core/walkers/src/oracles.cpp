@@ -10,10 +10,14 @@ namespace ilgap::walkers {
 
 std::string_view oracle_name(OracleKind kind) {
   switch (kind) {
-    case OracleKind::exp: return "exp";
-    case OracleKind::rnd: return "rnd";
-    case OracleKind::var: return "var";
-    case OracleKind::max: return "max";
+    case OracleKind::exp:
+      return "exp";
+    case OracleKind::rnd:
+      return "rnd";
+    case OracleKind::var:
+      return "var";
+    case OracleKind::max:
+      return "max";
   }
   return "?";
 }
@@ -28,17 +32,25 @@ OracleParams paper_oracle_params(Task task, OracleKind kind) {
   // Table betamuparams: (beta, mu) per oracle.
   if (task == Task::walker2d) {
     switch (kind) {
-      case OracleKind::exp: return {0.33, 0.1};
-      case OracleKind::rnd: return {0.22, 0.1};
-      case OracleKind::var: return {0.015, 0.01};
-      case OracleKind::max: return {0.35, 0.1};
+      case OracleKind::exp:
+        return {0.33, 0.1};
+      case OracleKind::rnd:
+        return {0.22, 0.1};
+      case OracleKind::var:
+        return {0.015, 0.01};
+      case OracleKind::max:
+        return {0.35, 0.1};
     }
   }
   switch (kind) {
-    case OracleKind::exp: return {0.68, 0.8};
-    case OracleKind::rnd: return {0.4, 0.25};
-    case OracleKind::var: return {0.05, 0.08};
-    case OracleKind::max: return {0.25, 0.1};
+    case OracleKind::exp:
+      return {0.68, 0.8};
+    case OracleKind::rnd:
+      return {0.4, 0.25};
+    case OracleKind::var:
+      return {0.05, 0.08};
+    case OracleKind::max:
+      return {0.25, 0.1};
   }
   return {};
 }
@@ -86,7 +98,8 @@ double oracle_distance(OracleKind kind, const OracleModels& models, const Eigen:
       }
       double largest = 0;
       for (std::size_t i = 0; i < a.size(); ++i)
-        for (std::size_t j = i + 1; j < a.size(); ++j) largest = std::max(largest, (a[i] - a[j]).norm());
+        for (std::size_t j = i + 1; j < a.size(); ++j)
+          largest = std::max(largest, (a[i] - a[j]).norm());
       return largest;
     }
   }
@@ -112,7 +125,7 @@ PrefixRule parse_prefix_rule(std::string_view name) {
 }
 
 Eigen::VectorXd soft_prefix_weights(const Eigen::VectorXd& distances, OracleParams params,
-                               PrefixRule rule) {
+                                    PrefixRule rule) {
   Eigen::VectorXd p(distances.size());
   double product = 1.0, sum = 0.0;
   for (Eigen::Index t = 0; t < distances.size(); ++t) {

@@ -51,15 +51,13 @@ WeightedSample replay_estimate(std::span<const Trajectory> replay, std::span<con
   const double h = config.horizon;
   Builder b;
   for (const auto& tr : replay) {
-    const Eigen::VectorXd p =
-        soft_prefix_weights(oracle_distances(config.oracle, models, tr.observations), config.params,
-                       config.rule);
+    const Eigen::VectorXd p = soft_prefix_weights(
+        oracle_distances(config.oracle, models, tr.observations), config.params, config.rule);
     b.add(tr, p / (static_cast<double>(replay.size()) * h), 0);
   }
   for (const auto& tr : d2) {
-    const Eigen::VectorXd p =
-        soft_prefix_weights(oracle_distances(config.oracle, models, tr.observations), config.params,
-                       config.rule);
+    const Eigen::VectorXd p = soft_prefix_weights(
+        oracle_distances(config.oracle, models, tr.observations), config.params, config.rule);
     b.add(tr, (1.0 - p.array()).matrix() / (static_cast<double>(d2.size()) * h), 1);
   }
   return b.finish();

@@ -16,7 +16,8 @@ std::uint64_t episode_seed(std::uint64_t base, std::uint64_t index) {
   return stream_seed(base, Stream::episode, index);
 }
 
-Trajectory rollout(Environment& env, const ContinuousPolicy& policy, std::uint64_t seed, bool record) {
+Trajectory rollout(Environment& env, const ContinuousPolicy& policy, std::uint64_t seed,
+                   bool record) {
   Rng rng(seed);
   std::vector<double> observations, actions, rewards;
   Trajectory out;
@@ -62,7 +63,8 @@ void parallel_for(int n, int threads, const std::function<void(int, int)>& body)
       [](std::size_t, bool) {});
 }
 
-std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const ContinuousPolicy& policy,
+std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory,
+                                      const ContinuousPolicy& policy,
                                       std::span<const std::uint64_t> seeds, int threads,
                                       bool record) {
   std::vector<Trajectory> out(seeds.size());
@@ -80,8 +82,9 @@ std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const C
   return out;
 }
 
-std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const ContinuousPolicy& policy,
-                                      int n, std::uint64_t base, int threads, bool record) {
+std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory,
+                                      const ContinuousPolicy& policy, int n, std::uint64_t base,
+                                      int threads, bool record) {
   std::vector<std::uint64_t> seeds(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i)
     seeds[static_cast<std::size_t>(i)] = episode_seed(base, static_cast<std::uint64_t>(i));

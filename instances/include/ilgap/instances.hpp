@@ -11,10 +11,10 @@
 namespace ilgap {
 
 struct InstanceParameters {
-  int n = 100;           // number of expert trajectories the instance is tuned to
+  int n = 100;  // number of expert trajectories the instance is tuned to
   int horizon = 20;
-  int states = 0;        // 0: the instance's default
-  int actions = 0;       // 0: the instance's default
+  int states = 0;   // 0: the instance's default
+  int actions = 0;  // 0: the instance's default
   std::uint64_t seed = 0;
 };
 

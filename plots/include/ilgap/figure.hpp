@@ -24,8 +24,15 @@ struct Series {
   // dashed; reference_line: a theory slope, dotted; open_points: a large open
   // circle around marked cells (e.g. saturated ones); dots: small filled
   // points without error bars (scatter plots, phase portraits).
-  enum class Style { points_with_ci, markers_with_ci, line, fit_line, reference_line, open_points,
-                     dots };
+  enum class Style {
+    points_with_ci,
+    markers_with_ci,
+    line,
+    fit_line,
+    reference_line,
+    open_points,
+    dots
+  };
   std::string label;   // gnuplot enhanced text; empty: not in the key
   std::string colour;  // "#rrggbb"
   Style style = Style::points_with_ci;
@@ -47,8 +54,8 @@ struct Figure {
   std::string subtitle;  // one smaller line under the title
   std::vector<Panel> panels;
   int rows = 1, columns = 1;
-  bool key = true;       // one key below the panels (taken from the first panel)
-  std::string caption;   // what the figure shows (written to FIG.txt with the provenance)
+  bool key = true;         // one key below the panels (taken from the first panel)
+  std::string caption;     // what the figure shows (written to FIG.txt with the provenance)
   std::string provenance;  // where the data came from: config name, seed, files
 };
 

@@ -54,15 +54,15 @@ SearchMethod parse_search_method(const std::string& name);  // throws InputError
 
 struct SearchSettings {
   SearchMethod method = SearchMethod::local;
-  int evaluations = 200;          // objective evaluations in all
-  std::vector<double> start;      // empty: the centre of the box
-  double tolerance = 1e-4;        // relative tolerance on θ (the local optimiser's stop)
+  int evaluations = 200;      // objective evaluations in all
+  std::vector<double> start;  // empty: the centre of the box
+  double tolerance = 1e-4;    // relative tolerance on θ (the local optimiser's stop)
 };
 
 struct SearchResult {
   PointValue start, best;
-  PointValue reference;              // the family's named instance, same streams
-  std::vector<PointValue> history;   // every evaluation, in order
+  PointValue reference;             // the family's named instance, same streams
+  std::vector<PointValue> history;  // every evaluation, in order
 };
 
 // Called after every evaluation with its 1-based index.

@@ -19,14 +19,14 @@ struct CellSamples {
 };
 
 struct ExponentFit {
-  double alpha = 0;                 // exponent of N
-  std::optional<double> beta;       // exponent of H; absent if the cells share one H
-  double constant = 0;              // e^c
+  double alpha = 0;            // exponent of N
+  std::optional<double> beta;  // exponent of H; absent if the cells share one H
+  double constant = 0;         // e^c
   Interval alpha_ci;
   std::optional<Interval> beta_ci;
-  std::optional<double> gamma;      // exponent of d; absent unless two distinct d are given
+  std::optional<double> gamma;  // exponent of d; absent unless two distinct d are given
   std::optional<Interval> gamma_ci;
-  int cells_used = 0;               // cells with a positive mean
+  int cells_used = 0;  // cells with a positive mean
   int bootstrap_replicates = 0;
 };
 

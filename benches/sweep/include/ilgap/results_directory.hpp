@@ -18,7 +18,8 @@ namespace ilgap {
 void open_sweep_directory(const std::filesystem::path& dir, bool resume);
 
 // sweep.json: the version, the configuration document and, for a shard, which one.
-nlohmann::json sweep_stamp(const nlohmann::json& config_document, const std::optional<Shard>& shard);
+nlohmann::json sweep_stamp(const nlohmann::json& config_document,
+                           const std::optional<Shard>& shard);
 // Reads DIR/sweep.json; throws InputError if it is missing or malformed.
 nlohmann::json read_stamp(const std::filesystem::path& dir);
 // The shard a stamp names (none for a whole sweep); InputError if malformed.

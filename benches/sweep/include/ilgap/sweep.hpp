@@ -23,11 +23,11 @@ struct SweepRunOptions {
 };
 
 struct SweepReport {
-  std::size_t trials = 0;           // in the configuration (or the shard)
-  std::size_t trials_resumed = 0;   // found complete in an existing trials.csv
-  double seconds = 0.0;             // wall time of this run
-  double busy_seconds = 0.0;        // time spent in trials, summed over the threads
-  double cpu_seconds = 0.0;         // CPU time of those threads in trials (load-independent)
+  std::size_t trials = 0;          // in the configuration (or the shard)
+  std::size_t trials_resumed = 0;  // found complete in an existing trials.csv
+  double seconds = 0.0;            // wall time of this run
+  double busy_seconds = 0.0;       // time spent in trials, summed over the threads
+  double cpu_seconds = 0.0;        // CPU time of those threads in trials (load-independent)
 };
 
 // Runs (or resumes) the sweep, then writes summary.json and summary.md (a

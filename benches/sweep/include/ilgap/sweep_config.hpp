@@ -17,7 +17,7 @@ namespace ilgap {
 
 // One grid: an instance family over horizons × numbers of trajectories.
 struct SweepGrid {
-  std::string instance;  // a named instance, or with `theta` a family (ilgap/families.hpp)
+  std::string instance;         // a named instance, or with `theta` a family (ilgap/families.hpp)
   int states = 0, actions = 0;  // 0: the instance's default
   std::uint64_t instance_seed = 0;
   std::vector<double> theta;  // the family point; empty for a named instance

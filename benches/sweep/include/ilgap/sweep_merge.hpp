@@ -18,10 +18,10 @@ struct ShardBalance {
   Shard shard;
   std::filesystem::path dir;
   std::size_t trials = 0;
-  double predicted_share = 0.0;                  // of the sweep's predicted cost
+  double predicted_share = 0.0;  // of the sweep's predicted cost
   // Of the run that finished it: wall time, wall and CPU time in trials.
   std::optional<double> seconds, busy_seconds, cpu_seconds;
-  std::size_t trials_resumed = 0;                // found done by that run
+  std::size_t trials_resumed = 0;  // found done by that run
 };
 
 struct MergeReport {

@@ -29,12 +29,12 @@ std::string shard_directory_name(const Shard& shard);
 // per estimator, one occupancy-polytope LP of S·A·H variables per MM or RE
 // (CLP's time a + b·x + c·x² in its x variables), and the exact forward
 // passes (S²·A·H) of evaluation, bounds and the replay target.
-std::uint64_t predicted_trial_cost(const SweepConfig& config, int states, int actions,
-                                   int horizon, int n);
+std::uint64_t predicted_trial_cost(const SweepConfig& config, int states, int actions, int horizon,
+                                   int n);
 
 struct SweepPartition {
-  std::vector<int> owner;            // shard of each task, in canonical order (cell, trial)
-  std::vector<std::uint64_t> load;   // predicted cost of each shard
+  std::vector<int> owner;           // shard of each task, in canonical order (cell, trial)
+  std::vector<std::uint64_t> load;  // predicted cost of each shard
   // max(load) / mean(load) − 1: 0 when the shards are predicted to finish together.
   double predicted_imbalance() const;
 };

@@ -37,7 +37,8 @@ struct ExpertTraining {
   std::uint64_t final_eval_seed = 0;  // the final episodes' base seed
   std::string model;                  // the MJCF file's name
 };
-ExpertTraining train_expert(walkers::Task task, const walkers::ArsConfig& config, int final_episodes,
+ExpertTraining train_expert(walkers::Task task, const walkers::ArsConfig& config,
+                            int final_episodes,
                             const std::function<void(const walkers::ArsLogEntry&)>& on_log = {});
 // The weight file's metadata: the trainer, its configuration, steps, time and the final evaluation.
 nlohmann::json expert_metadata(const ExpertTraining& training, const walkers::ArsConfig& config,
@@ -48,12 +49,13 @@ struct PolicyEvaluation {
   walkers::ReturnStats stats;
   int falls = 0;
 };
-PolicyEvaluation evaluate_policy(const walkers::EnvironmentFactory& env, const walkers::ContinuousPolicy& policy,
-                                 int episodes, std::uint64_t seed, int threads);
+PolicyEvaluation evaluate_policy(const walkers::EnvironmentFactory& env,
+                                 const walkers::ContinuousPolicy& policy, int episodes,
+                                 std::uint64_t seed, int threads);
 
 // The expert's first n demonstrations of a seed (in the variant's expert environment).
-std::vector<walkers::Trajectory> expert_demonstrations(const MujocoVariant& setup, int n, std::uint64_t seed,
-                                                       int threads);
+std::vector<walkers::Trajectory> expert_demonstrations(const MujocoVariant& setup, int n,
+                                                       std::uint64_t seed, int threads);
 // episode,t,obs_*,act_*,reward: one row per step.
 std::string trajectories_csv(const std::vector<walkers::Trajectory>& episodes);
 // source,t,weight,obs_*,act_*: one row per (s, a) of the sample (source replay or d2).
@@ -78,8 +80,8 @@ struct ReplayStudyOptions {
 struct PrefixWeightSummary {
   std::vector<int> histogram;  // 20 bins on [0, 1]
   double mean = 0, correlation_with_exp = 0;
-  double moment_error = 0;     // |moments of the replay estimate - the expert's|_2
-  double total_weight = 0;     // of the replay estimate
+  double moment_error = 0;  // |moments of the replay estimate - the expert's|_2
+  double total_weight = 0;  // of the replay estimate
 };
 struct ReplayStudy {
   int n1 = 0;
@@ -130,8 +132,8 @@ struct WalkerGridSetup {
   std::vector<WalkerGridCell> cells;
   nlohmann::json config;
 };
-WalkerGridSetup make_walker_grid(const WalkerPreset& preset, const std::string& preset_name, double shift_sigma,
-                                 std::uint64_t seed);
+WalkerGridSetup make_walker_grid(const WalkerPreset& preset, const std::string& preset_name,
+                                 double shift_sigma, std::uint64_t seed);
 
 // The limit cycle as `walker compass cycle` prints it.
 nlohmann::json limit_cycle_json(const walkers::LimitCycle& cycle);

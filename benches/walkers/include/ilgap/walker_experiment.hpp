@@ -34,17 +34,17 @@ struct WalkerExperiment {
   std::array<walkers::OracleParams, 4> oracles{};  // indexed by OracleKind
   walkers::PrefixRule rule = walkers::PrefixRule::running_average;
   walkers::BcConfig bc;
-  int ensemble = 5;           // k
-  int n_rep = 50;             // BC rollouts in the replay estimate
-  int eval_episodes = 20;     // episodes per BC policy evaluation
-  int truth_episodes = 2000;  // expert episodes for J(pi^E)
-  double split = 0.5;         // |D1| = floor(split N) clamped to [1, N - 1] ...
+  int ensemble = 5;             // k
+  int n_rep = 50;               // BC rollouts in the replay estimate
+  int eval_episodes = 20;       // episodes per BC policy evaluation
+  int truth_episodes = 2000;    // expert episodes for J(pi^E)
+  double split = 0.5;           // |D1| = floor(split N) clamped to [1, N - 1] ...
   std::map<int, int> d1_sizes;  // ... unless this gives |D1| for N (the paper's Table datasplit)
   std::vector<int> ns{4, 8, 16, 32};
   int seeds = 200;
   std::uint64_t base_seed = 0;
   int threads = 1;
-  int bootstrap = 2000;       // replicates of the exponent fits
+  int bootstrap = 2000;  // replicates of the exponent fits
   // MM and RE games, all started from BC on D (the game's seed and threads are
   // set per trial); none: BC and the value estimates only.
   std::optional<walkers::GameConfig> game;
@@ -71,7 +71,7 @@ struct WalkerTrial {
 
 struct WalkerExperimentResult {
   double expert_return = 0, expert_return_std = 0;  // over truth_episodes in learner_env
-  Interval expert_return_ci95;                        // mean.hpp's mean_with_ci
+  Interval expert_return_ci95;                      // mean.hpp's mean_with_ci
   std::vector<WalkerTrial> trials;                  // seed-major, then N in order
   double seconds = 0;
 };
@@ -90,7 +90,8 @@ WalkerTrial run_walker_trial(const WalkerExperiment& experiment, int seed, int n
 // (each line starting with `prefix`: the columns a driver puts first).
 std::string walker_trials_header(const WalkerExperiment& experiment);
 std::string walker_trial_fields(const WalkerExperiment& experiment, const WalkerTrial& trial);
-inline constexpr const char* kWalkerCurvesHeader = "n,seed,estimator,round,env_steps,ipm,true_return";
+inline constexpr const char* kWalkerCurvesHeader =
+    "n,seed,estimator,round,env_steps,ipm,true_return";
 std::string walker_curve_rows(const WalkerTrial& trial, const std::string& prefix);
 
 // One seed's data for the phase portrait: the demonstrations, BC's rollouts

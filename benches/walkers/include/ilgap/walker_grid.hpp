@@ -54,7 +54,7 @@ std::vector<std::string> walker_grid_estimators();
 // `config` is stamped into sweep.json and summary.json. InputError for an
 // existing directory without `resume`, another configuration, or a row that
 // does not belong at its position.
-WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const nlohmann::json& config,
-                                 const WalkerGridOptions& options);
+WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells,
+                                 const nlohmann::json& config, const WalkerGridOptions& options);
 
 }  // namespace ilgap

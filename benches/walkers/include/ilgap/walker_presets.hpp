@@ -23,7 +23,7 @@ struct WalkerPreset {
   std::vector<std::string> envs, variants;
   std::vector<int> ns;
   int seeds = 5;
-  int horizon = 1000;          // the environments' step limit
+  int horizon = 1000;  // the environments' step limit
   int ensemble = 5, n_rep = 20, eval_episodes = 10, truth_episodes = 50;
   walkers::BcConfig bc;
   walkers::GameConfig game;
@@ -41,8 +41,10 @@ struct CompassPreset {
 };
 
 // A preset's name in `preset_dir`, or a path to a .json file.
-WalkerPreset load_walker_preset(const std::string& preset_or_path, const std::filesystem::path& preset_dir);
-CompassPreset load_compass_preset(const std::string& preset_or_path, const std::filesystem::path& preset_dir);
+WalkerPreset load_walker_preset(const std::string& preset_or_path,
+                                const std::filesystem::path& preset_dir);
+CompassPreset load_compass_preset(const std::string& preset_or_path,
+                                  const std::filesystem::path& preset_dir);
 // `source` names the document in errors.
 WalkerPreset parse_walker_preset(const nlohmann::json& document, const std::string& source);
 CompassPreset parse_compass_preset(const nlohmann::json& document, const std::string& source);

@@ -17,13 +17,13 @@ namespace ilgap::walkers {
 
 struct ArsConfig {
   int iterations = 1000;
-  int directions = 8;       // N
-  int top = 4;              // b <= N
-  double step_size = 0.02;  // alpha
-  double noise = 0.03;      // nu
-  double shift = 1.0;       // subtracted from each training reward
-  int eval_every = 10;      // iterations between evaluations (in the evaluation factory)
-  int eval_episodes = 10;   // 0: no evaluation (best stays the initial policy)
+  int directions = 8;               // N
+  int top = 4;                      // b <= N
+  double step_size = 0.02;          // alpha
+  double noise = 0.03;              // nu
+  double shift = 1.0;               // subtracted from each training reward
+  int eval_every = 10;              // iterations between evaluations (in the evaluation factory)
+  int eval_episodes = 10;           // 0: no evaluation (best stays the initial policy)
   double target_return = HUGE_VAL;  // stop once an evaluation reaches it
   double max_seconds = HUGE_VAL;    // wall-clock budget
   int threads = 1;
@@ -44,8 +44,8 @@ struct ArsLogEntry {
 };
 
 struct ArsResult {
-  LinearPolicy best;    // the best evaluated policy (with its normalisation)
-  LinearPolicy last;    // the last iterate
+  LinearPolicy best;  // the best evaluated policy (with its normalisation)
+  LinearPolicy last;  // the last iterate
   double best_return = 0;
   int best_iteration = 0;
   long long best_env_steps = 0;

@@ -12,8 +12,8 @@
 namespace ilgap::walkers {
 
 enum class FeatureKind {
-  linear,   // (z, 1) with z = (s - mean) / std
-  fourier,  // (z, 1, sqrt(2/D) cos(Omega z + b)): linear plus D random Fourier features
+  linear,           // (z, 1) with z = (s - mean) / std
+  fourier,          // (z, 1, sqrt(2/D) cos(Omega z + b)): linear plus D random Fourier features
   bounded_fourier,  // (1, sqrt(2/D) cos(Omega z + b)): |phi|^2 <= 3 (the game's discriminator)
 };
 

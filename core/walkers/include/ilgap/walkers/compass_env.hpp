@@ -14,15 +14,15 @@
 namespace ilgap::walkers {
 
 struct CompassOptions {
-  double control_period = 0.05;     // s a torque is held (one control step)
-  int max_steps = 200;              // horizon H in control steps
-  double torque_limit = 5.0;        // N m at |action| = 1
-  double ctrl_cost_weight = 1e-3;   // reward -= weight * a^2 (a the applied action)
-  double reset_noise = 0.01;        // U(-c, c) on each coordinate of the fixed point
-  double action_noise_sigma = 0.0;  // i.i.d. N(0, sigma^2) added to the action
-  double init_velocity_sigma = 0.0; // extra N(0, sigma^2) on both velocities at reset
-  double min_hip_height = 0.7;      // fraction of l: a lower hip has fallen
-  double max_step_time = 2.0;       // s without a heel strike: the step failed
+  double control_period = 0.05;      // s a torque is held (one control step)
+  int max_steps = 200;               // horizon H in control steps
+  double torque_limit = 5.0;         // N m at |action| = 1
+  double ctrl_cost_weight = 1e-3;    // reward -= weight * a^2 (a the applied action)
+  double reset_noise = 0.01;         // U(-c, c) on each coordinate of the fixed point
+  double action_noise_sigma = 0.0;   // i.i.d. N(0, sigma^2) added to the action
+  double init_velocity_sigma = 0.0;  // extra N(0, sigma^2) on both velocities at reset
+  double min_hip_height = 0.7;       // fraction of l: a lower hip has fallen
+  double max_step_time = 2.0;        // s without a heel strike: the step failed
 };
 // Throws InputError naming the field if an option is out of range.
 void validate(const CompassOptions& options);
@@ -51,7 +51,7 @@ class CompassEnv : public Environment {
 
   void set_state(const CompassState& x);  // tests, diagnostics
   const CompassState& state() const { return state_; }
-  int strikes() const { return strikes_; }  // heel strikes since reset
+  int strikes() const { return strikes_; }       // heel strikes since reset
   double distance() const { return distance_; }  // hip progress since reset (m)
 
  private:

@@ -17,10 +17,10 @@
 namespace ilgap::walkers {
 
 struct CompassParams {
-  double hip_mass = 10.0;  // m_H (kg)
-  double leg_mass = 5.0;   // m (kg)
-  double a = 0.5;          // foot to leg mass (m)
-  double b = 0.5;          // leg mass to hip (m)
+  double hip_mass = 10.0;                // m_H (kg)
+  double leg_mass = 5.0;                 // m (kg)
+  double a = 0.5;                        // foot to leg mass (m)
+  double b = 0.5;                        // leg mass to hip (m)
   double slope = 0.0523598775598298873;  // gamma = 3 degrees (rad)
   double gravity = 9.81;
   double length() const { return a + b; }

@@ -19,9 +19,9 @@ namespace ilgap::walkers {
 struct CompassInstance {
   CompassParams params;
   CompassIntegration integration;
-  CompassOptions options;          // the standard variant
-  double noisy_sigma = 0.5;        // action noise of the noisy variant
-  double shift_sigma = 0.1;        // initial-velocity shift of the shifted variant (rad/s)
+  CompassOptions options;    // the standard variant
+  double noisy_sigma = 0.5;  // action noise of the noisy variant
+  double shift_sigma = 0.1;  // initial-velocity shift of the shifted variant (rad/s)
   TrackingGains gains;
   std::array<OracleParams, 4> oracles{{{0.1, 0.05}, {0.1, 0.05}, {0.01, 0.005}, {0.1, 0.05}}};
 };

@@ -25,12 +25,12 @@ struct CompassIntegration {
 };
 
 struct SwingOutcome {
-  CompassState state{};   // at the end (after the impact map, if a strike ended it)
-  double elapsed = 0;     // s integrated
-  int strikes = 0;        // heel strikes (impact maps applied)
-  double progress = 0;    // displacement of the hip along the slope (m)
+  CompassState state{};          // at the end (after the impact map, if a strike ended it)
+  double elapsed = 0;            // s integrated
+  int strikes = 0;               // heel strikes (impact maps applied)
+  double progress = 0;           // displacement of the hip along the slope (m)
   double last_strike_time = -1;  // s from the start, -1 if none
-  bool scuffed = false;   // the step failed: foot below the slope when the gate opened
+  bool scuffed = false;          // the step failed: foot below the slope when the gate opened
 };
 
 // Integrates from x under constant hip torque for `duration` seconds, applying

@@ -32,15 +32,14 @@ struct LimitCycle {
   Eigen::Matrix3d jacobian;    // of the step map at the fixed point (central differences)
   std::vector<std::complex<double>> eigenvalues;  // of the jacobian, by decreasing modulus
   int newton_iterations = 0;
-  double residual = 0;         // |P(z*) - z*|
+  double residual = 0;  // |P(z*) - z*|
 };
 
 // Newton's method on P(z) - z from `guess` (a post-impact state); the
 // Jacobian is by central differences of step h. Throws SolverError if it
 // does not converge to `tolerance`.
 LimitCycle find_limit_cycle(const CompassParams& params, const CompassIntegration& integration,
-                            const CompassState& guess, double tolerance = 1e-10,
-                            double h = 1e-6);
+                            const CompassState& guess, double tolerance = 1e-10, double h = 1e-6);
 
 // Integration settings for the limit cycle (tighter than a rollout's).
 CompassIntegration limit_cycle_integration();

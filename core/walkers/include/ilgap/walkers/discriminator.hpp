@@ -46,7 +46,8 @@ Eigen::VectorXd best_response(const Eigen::VectorXd& gap);
 // plays w_t; plain: w_{t+1} = P(w_t + eta g_t). Both sequences start at `start`.
 class BallAscent {
  public:
-  BallAscent(const Eigen::VectorXd& start, double step, bool optimistic = true, double radius = 1.0);
+  BallAscent(const Eigen::VectorXd& start, double step, bool optimistic = true,
+             double radius = 1.0);
   const Eigen::VectorXd& play() const { return played_; }
   void update(const Eigen::VectorXd& gradient);
   void set_step(double step) { step_ = step; }

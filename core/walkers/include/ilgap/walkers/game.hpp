@@ -25,33 +25,33 @@
 namespace ilgap::walkers {
 
 struct GameConfig {
-  int rounds = 20;             // discriminator updates after the one at BC
-  int ars_iterations = 2;      // ARS iterations of the policy player per round
-  int directions = 8, top = 4; // ARS's N and b
+  int rounds = 20;              // discriminator updates after the one at BC
+  int ars_iterations = 2;       // ARS iterations of the policy player per round
+  int directions = 8, top = 4;  // ARS's N and b
   // ARS's alpha and nu, in units of BC's coefficients: the player starts at
   // BC, near the equilibrium, and larger steps overshoot (docs/walkers.md).
   double step_size = 0.002, noise = 0.01;
   double discriminator_step = 1.0;  // eta |mu_BC - mu^| (the step in units of the gap at BC)
   bool optimistic = true;
-  int n_features = 64;         // D of the discriminator's Fourier features
-  double lengthscale = 0;      // 0: sqrt(obs_dim + act_dim) in normalised units
-  int rollouts = 10;           // episodes of the current policy per round: mu_pi, moment distance, J
+  int n_features = 64;     // D of the discriminator's Fourier features
+  double lengthscale = 0;  // 0: sqrt(obs_dim + act_dim) in normalised units
+  int rollouts = 10;       // episodes of the current policy per round: mu_pi, moment distance, J
   int threads = 1;
   std::uint64_t seed = 0;
 };
 
 struct GameRound {
-  int round = 0;              // 0: BC
-  long long env_steps = 0;    // the player's ARS steps so far
-  double moment_distance = 0; // the IPM |mu_pi - mu^|_2 from this round's rollouts
-  double true_return = 0;     // mean task return of the same rollouts
+  int round = 0;                  // 0: BC
+  long long env_steps = 0;        // the player's ARS steps so far
+  double moment_distance = 0;     // the IPM |mu_pi - mu^|_2 from this round's rollouts
+  double true_return = 0;         // mean task return of the same rollouts
   double discriminator_norm = 0;  // |w| played against this round's policy player
 };
 
 struct GameResult {
-  RidgeRegressor policy;      // the iterate with the smallest measured moment distance
+  RidgeRegressor policy;  // the iterate with the smallest measured moment distance
   int policy_round = 0;
-  RidgeRegressor last;        // the last iterate
+  RidgeRegressor last;  // the last iterate
   std::vector<GameRound> curve;
 };
 

@@ -61,7 +61,7 @@ PrefixRule parse_prefix_rule(std::string_view name);  // "product", "average"
 // product or the running average of the soft oracle values (the tabular
 // ilgap::prefix_weights multiplies hard memberships).
 Eigen::VectorXd soft_prefix_weights(const Eigen::VectorXd& distances, OracleParams params,
-                               PrefixRule rule);
+                                    PrefixRule rule);
 
 // Calibration against M_EXP (uses expert queries, so a tuning aid rather than
 // a deployable rule): matches the median and interquartile range of the

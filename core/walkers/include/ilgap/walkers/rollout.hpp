@@ -34,16 +34,19 @@ struct Trajectory {
 std::uint64_t episode_seed(std::uint64_t base, std::uint64_t index);
 
 // Runs one episode in env; record = false keeps only the return and length.
-Trajectory rollout(Environment& env, const ContinuousPolicy& policy, std::uint64_t seed, bool record = true);
+Trajectory rollout(Environment& env, const ContinuousPolicy& policy, std::uint64_t seed,
+                   bool record = true);
 
 // Episodes seeds[i] -> result[i], in parallel on `threads` threads
 // (ordered_pool.hpp), each with its own Environment from the factory.
-std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const ContinuousPolicy& policy,
+std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory,
+                                      const ContinuousPolicy& policy,
                                       std::span<const std::uint64_t> seeds, int threads,
                                       bool record = true);
 // n episodes with seeds episode_seed(base, 0..n-1).
-std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory, const ContinuousPolicy& policy,
-                                      int n, std::uint64_t base, int threads, bool record = true);
+std::vector<Trajectory> rollout_batch(const EnvironmentFactory& factory,
+                                      const ContinuousPolicy& policy, int n, std::uint64_t base,
+                                      int threads, bool record = true);
 
 // Runs body(i, worker) for i in [0, n) on `threads` threads of the ordered
 // pool (ordered_pool.hpp); worker in [0, threads) identifies the calling

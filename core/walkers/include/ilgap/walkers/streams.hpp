@@ -12,22 +12,22 @@ namespace ilgap::walkers {
 
 enum class Stream : std::uint64_t {
   episode = 0x77616c6b6572,  // "walker": episode i of a rollout batch
-  demos = 0xde305,        // the expert's demonstrations D
-  bc = 0xbc,              // BC on all of D; the ensemble of `walker replay`
-  bc_member = 0x6263,     // "bc": member i of a BC ensemble
-  ensemble = 0xe25,       // the BC ensemble on D1 (the experiments)
-  rnd = 0x2d,             // the RND regressor of M_RND
-  replay = 0x4e9,         // BC's rollouts in the replay estimate
-  truth = 0x7a7,          // expert episodes for J(pi^E)
-  eval = 0xe7a1,          // evaluation episodes of a learned policy
-  game = 0x9a3e,          // one moment game of a trial
-  game_features = 0x9f,   // the game's discriminator features
-  game_ars = 0xa25,       // the policy player's ARS in one round
-  game_rollouts = 0x2011, // the game's measurement rollouts
-  ars = 0x617273,         // "ars": one ARS iteration's directions
-  ars_eval = 0x6576616c,  // "eval": one ARS evaluation
-  bootstrap = 0xb007,     // a BC member's bootstrap resample (xor with its seed)
-  exponent_fit = 0xf17,   // the bootstrap of the exponent fits (xor with the base seed)
+  demos = 0xde305,           // the expert's demonstrations D
+  bc = 0xbc,                 // BC on all of D; the ensemble of `walker replay`
+  bc_member = 0x6263,        // "bc": member i of a BC ensemble
+  ensemble = 0xe25,          // the BC ensemble on D1 (the experiments)
+  rnd = 0x2d,                // the RND regressor of M_RND
+  replay = 0x4e9,            // BC's rollouts in the replay estimate
+  truth = 0x7a7,             // expert episodes for J(pi^E)
+  eval = 0xe7a1,             // evaluation episodes of a learned policy
+  game = 0x9a3e,             // one moment game of a trial
+  game_features = 0x9f,      // the game's discriminator features
+  game_ars = 0xa25,          // the policy player's ARS in one round
+  game_rollouts = 0x2011,    // the game's measurement rollouts
+  ars = 0x617273,            // "ars": one ARS iteration's directions
+  ars_eval = 0x6576616c,     // "eval": one ARS evaluation
+  bootstrap = 0xb007,        // a BC member's bootstrap resample (xor with its seed)
+  exponent_fit = 0xf17,      // the bootstrap of the exponent fits (xor with the base seed)
 };
 
 // mix_seed(seed, {tag, indices...}).
