@@ -26,9 +26,13 @@ using ilgap::test::TempDir;
 TEST_CASE("instance, sample and solve round trip through files", "[cli]") {
   TempDir dir("cli");
   const auto instance = dir / "mm.json", data = dir / "mm.csv";
-  REQUIRE(run_ilgap("instance mm-lower-bound --n 100 --horizon 8 --out " + quoted(instance)).exit_code == 0);
-  REQUIRE(run_ilgap("sample --instance " + quoted(instance) + " --n 100 --seed 3 --out " + quoted(data)).exit_code == 0);
-  const auto run = run_ilgap("solve --instance " + quoted(instance) + " --data " + quoted(data) + " --json");
+  REQUIRE(run_ilgap("instance mm-lower-bound --n 100 --horizon 8 --out " + quoted(instance))
+              .exit_code == 0);
+  REQUIRE(
+      run_ilgap("sample --instance " + quoted(instance) + " --n 100 --seed 3 --out " + quoted(data))
+          .exit_code == 0);
+  const auto run =
+      run_ilgap("solve --instance " + quoted(instance) + " --data " + quoted(data) + " --json");
   REQUIRE(run.exit_code == 0);
   const auto json = nlohmann::json::parse(run.out);
   for (const char* algo : {"bc", "mm", "re"}) {
@@ -44,18 +48,24 @@ TEST_CASE("instance, sample and solve round trip through files", "[cli]") {
   CHECK(json["re"]["lp_seconds"].get<double>() >= 0.0);
   // Same seed, same dataset, bit for bit.
   const auto again = dir / "again.csv";
-  REQUIRE(run_ilgap("sample --instance " + quoted(instance) + " --n 100 --seed 3 --out " + quoted(again)).exit_code == 0);
+  REQUIRE(run_ilgap("sample --instance " + quoted(instance) + " --n 100 --seed 3 --out " +
+                    quoted(again))
+              .exit_code == 0);
   CHECK(ilgap::test::slurp(again) == ilgap::test::slurp(data));
 }
 
-TEST_CASE("solve --lp-solver staircase-ipm reaches CLP's MM and RE objectives", "[cli][staircase]") {
+TEST_CASE("solve --lp-solver staircase-ipm reaches CLP's MM and RE objectives",
+          "[cli][staircase]") {
   TempDir dir("staircase");
   const auto instance = dir / "random.json", data = dir / "random.csv";
   REQUIRE(run_ilgap("instance random --horizon 12 -S 6 -A 3 --successors 3 --seed 5 --out " +
-                    quoted(instance)).exit_code == 0);
-  REQUIRE(run_ilgap("sample --instance " + quoted(instance) + " --n 40 --seed 2 --out " + quoted(data)).exit_code == 0);
-  const std::string common = "solve --instance " + quoted(instance) + " --data " + quoted(data) +
-                             " --algos mm,re --json";
+                    quoted(instance))
+              .exit_code == 0);
+  REQUIRE(
+      run_ilgap("sample --instance " + quoted(instance) + " --n 40 --seed 2 --out " + quoted(data))
+          .exit_code == 0);
+  const std::string common =
+      "solve --instance " + quoted(instance) + " --data " + quoted(data) + " --algos mm,re --json";
   const auto clp = run_ilgap(common);
   const auto ipm = run_ilgap(common + " --lp-solver staircase-ipm");
   REQUIRE(clp.exit_code == 0);
@@ -65,7 +75,8 @@ TEST_CASE("solve --lp-solver staircase-ipm reaches CLP's MM and RE objectives", 
     INFO(algo);
     // Both are certified to a relative 1e-9 of the same optimum.
     const double objective = a[algo]["objective"].get<double>();
-    CHECK(b[algo]["objective"].get<double>() == Approx(objective).margin(3e-9 * std::max(1.0, objective)));
+    CHECK(b[algo]["objective"].get<double>() ==
+          Approx(objective).margin(3e-9 * std::max(1.0, objective)));
     CHECK(b[algo]["certificate_residual"].get<double>() <= 1e-9);
     CHECK(objective > 0.0);
   }
@@ -77,18 +88,22 @@ TEST_CASE("solve --lp-solver staircase-ipm reaches CLP's MM and RE objectives", 
 TEST_CASE("bad input exits with code 2, one line naming the problem, and no output", "[cli]") {
   TempDir dir("bad");
   const auto instance = dir / "mm.json", data = dir / "mm.csv", out = dir / "out.csv";
-  REQUIRE(run_ilgap("instance mm-lower-bound --n 100 --horizon 6 --out " + quoted(instance)).exit_code == 0);
-  REQUIRE(run_ilgap("sample --instance " + quoted(instance) + " --n 10 --out " + quoted(data)).exit_code == 0);
+  REQUIRE(run_ilgap("instance mm-lower-bound --n 100 --horizon 6 --out " + quoted(instance))
+              .exit_code == 0);
+  REQUIRE(run_ilgap("sample --instance " + quoted(instance) + " --n 10 --out " + quoted(data))
+              .exit_code == 0);
 
   struct Case {
     std::string arguments, expected;
   };
   const std::vector<Case> cases = {
-      {"sample --instance " + quoted(dir / "missing.json") + " --n 5 --out " + quoted(out), "missing.json"},
+      {"sample --instance " + quoted(dir / "missing.json") + " --n 5 --out " + quoted(out),
+       "missing.json"},
       {"instance no-such-instance --out " + quoted(out), "no-such-instance"},
       {"instance mm-lower-bound --horizon 3 --out " + quoted(out), "horizon"},
       {"solve --instance " + quoted(instance) + " --data " + quoted(data) + " --algos bc,xx", "xx"},
-      {"solve --instance " + quoted(instance) + " --data " + quoted(data) + " --re-second-term d3", "d3"},
+      {"solve --instance " + quoted(instance) + " --data " + quoted(data) + " --re-second-term d3",
+       "d3"},
       {"solve --instance " + quoted(instance) + " --data " + quoted(dir / "none.csv"), "none.csv"},
       // An --out in a missing directory is an I/O failure (exit 4, test_errors.cpp).
   };
@@ -105,9 +120,13 @@ TEST_CASE("bad input exits with code 2, one line naming the problem, and no outp
 TEST_CASE("a dataset that does not fit the instance is rejected", "[cli]") {
   TempDir dir("fit");
   const auto mm = dir / "mm.json", bc = dir / "bc.json", data = dir / "bc.csv";
-  REQUIRE(run_ilgap("instance mm-lower-bound --n 100 --horizon 6 --out " + quoted(mm)).exit_code == 0);
-  REQUIRE(run_ilgap("instance bc-lower-bound --n 100 --horizon 6 --out " + quoted(bc)).exit_code == 0);
-  REQUIRE(run_ilgap("sample --instance " + quoted(bc) + " --n 10 --out " + quoted(data)).exit_code == 0);
+  REQUIRE(run_ilgap("instance mm-lower-bound --n 100 --horizon 6 --out " + quoted(mm)).exit_code ==
+          0);
+  REQUIRE(run_ilgap("instance bc-lower-bound --n 100 --horizon 6 --out " + quoted(bc)).exit_code ==
+          0);
+  REQUIRE(
+      run_ilgap("sample --instance " + quoted(bc) + " --n 10 --out " + quoted(data)).exit_code ==
+      0);
   const auto run = run_ilgap("solve --instance " + quoted(mm) + " --data " + quoted(data));
   CHECK(run.exit_code == 2);
   CHECK_THAT(run.err, Contains("bc.csv"));
@@ -142,17 +161,25 @@ std::size_t line_count(const std::filesystem::path& path) {
 
 }  // namespace
 
-TEST_CASE("SIGINT and SIGTERM stop a sweep between trials; --resume completes it", "[cli][signals]") {
+TEST_CASE("SIGINT and SIGTERM stop a sweep between trials; --resume completes it",
+          "[cli][signals]") {
   TempDir dir("signals");
   const auto config = dir / "signals.json";
   // 3 estimators x 6 cells x 30 trials: long enough to be interrupted midway.
   std::ofstream(config) << nlohmann::json{
-      {"name", "signals"}, {"seed", 4}, {"trials", 30}, {"estimators", {"bc", "mm", "re"}},
-      {"grids", {{{"instance", "bc-lower-bound"}, {"horizons", {12, 40}}, {"n", {60, 500}}},
-                 {{"instance", "mm-lower-bound"}, {"horizons", {10}}, {"n", {30, 500}}}}}}
-                            .dump();
+      {"name", "signals"},
+      {"seed", 4},
+      {"trials", 30},
+      {"estimators", {"bc", "mm", "re"}},
+      {"grids",
+       {{{"instance", "bc-lower-bound"}, {"horizons", {12, 40}}, {"n", {60, 500}}},
+        {{"instance", "mm-lower-bound"},
+         {"horizons", {10}},
+         {"n", {30, 500}}}}}}.dump();
   const auto full = dir / "full";
-  REQUIRE(run_ilgap("sweep " + quoted(config) + " -q --threads 2 --out " + quoted(full)).exit_code == 0);
+  REQUIRE(
+      run_ilgap("sweep " + quoted(config) + " -q --threads 2 --out " + quoted(full)).exit_code ==
+      0);
   const std::string full_trials = ilgap::test::slurp(full / "trials.csv");
   const std::size_t full_lines = line_count(full / "trials.csv");
 
@@ -193,10 +220,12 @@ TEST_CASE("SIGINT and SIGTERM stop a sweep between trials; --resume completes it
 TEST_CASE("SIGINT stops a linear sweep between trials too", "[cli][signals][linear]") {
   TempDir dir("signals-linear");
   const auto full = dir / "full", out = dir / "interrupted";
-  REQUIRE(run_ilgap("linear sweep linear-quick -q --threads 2 --out " + quoted(full)).exit_code == 0);
+  REQUIRE(run_ilgap("linear sweep linear-quick -q --threads 2 --out " + quoted(full)).exit_code ==
+          0);
   const std::string full_trials = ilgap::test::slurp(full / "trials.csv");
   const pid_t pid = spawn_ilgap(
-      {"linear", "sweep", "linear-quick", "-q", "--threads", "2", "--out", out.string()}, dir / "err");
+      {"linear", "sweep", "linear-quick", "-q", "--threads", "2", "--out", out.string()},
+      dir / "err");
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
   while (line_count(out / "trials.csv") < 3 && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
@@ -212,4 +241,39 @@ TEST_CASE("SIGINT stops a linear sweep between trials too", "[cli][signals][line
   REQUIRE(run_ilgap("linear sweep linear-quick -q --threads 2 --resume --out " + quoted(out))
               .exit_code == 0);
   CHECK(ilgap::test::slurp(out / "trials.csv") == full_trials);
+}
+
+TEST_CASE("sample --seed S --trial K draws the dataset of trial K of a sweep with seed S",
+          "[cli]") {
+  TempDir dir("cli-trial");
+  const auto config = dir / "sweep.json", instance = dir / "mm.json";
+  std::ofstream(config) << R"({"name": "one-cell", "seed": 20221128, "trials": 3,
+    "estimators": ["mm"], "grids": [{"instance": "mm-lower-bound", "horizons": [8], "n": [25]}]})";
+  REQUIRE(run_ilgap("sweep " + quoted(config) + " -q --out " + quoted(dir / "out")).exit_code == 0);
+  REQUIRE(
+      run_ilgap("instance mm-lower-bound --n 25 --horizon 8 --out " + quoted(instance)).exit_code ==
+      0);
+  std::ifstream trials(dir / "out" / "trials.csv");
+  std::string line;
+  std::getline(trials, line);  // header; estimation_error is the 10th column
+  for (int trial = 0; trial < 3; ++trial) {
+    INFO("trial " << trial);
+    REQUIRE(std::getline(trials, line));
+    std::vector<std::string> cells;
+    for (std::size_t start = 0, comma; start <= line.size(); start = comma + 1) {
+      comma = std::min(line.find(',', start), line.size());
+      cells.push_back(line.substr(start, comma - start));
+    }
+    const auto data = dir / ("trial" + std::to_string(trial) + ".csv");
+    REQUIRE(run_ilgap("sample --instance " + quoted(instance) + " --n 25 --seed 20221128 --trial " +
+                      std::to_string(trial) + " --out " + quoted(data))
+                .exit_code == 0);
+    const auto solved = run_ilgap("solve --instance " + quoted(instance) + " --data " +
+                                  quoted(data) + " --algos mm --json");
+    REQUIRE(solved.exit_code == 0);
+    // The empirical target's error is a function of the dataset: another
+    // stream gives another value (the sweep's rows differ between trials).
+    CHECK(nlohmann::json::parse(solved.out)["mm"]["estimation_error"].get<double>() ==
+          std::stod(cells.at(9)));
+  }
 }
