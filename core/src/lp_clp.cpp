@@ -68,7 +68,9 @@ struct LinearProgram::Backend {
     // Tight tolerances: solutions are certified to 1e-9 afterwards.
     model.setPrimalTolerance(1e-10);
     model.setDualTolerance(1e-10);
-    model.setPerturbation(100);  // no perturbation: it can leave the optimum slightly off
+    // CLP's default, written out because the recorded vertices depend on it: 100
+    // perturbs the costs only if the simplex stalls (50 would always, 102 never).
+    model.setPerturbation(100);
     loaded = true;
   }
 };
