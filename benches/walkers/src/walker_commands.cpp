@@ -46,6 +46,19 @@ void append_state_action(std::string& row, const Eigen::MatrixXd& observations,
     row += fmt::format(",{:.17g}", actions(i, column));
 }
 
+// What a walker or compass preset sets in the experiment it describes: the grid
+// of N and seeds, the learners' sizes and budgets, and BC.
+template <class Preset>
+void copy_shared_fields(const Preset& p, WalkerExperiment& e) {
+  e.ns = p.ns;
+  e.seeds = p.seeds;
+  e.ensemble = p.ensemble;
+  e.n_rep = p.n_rep;
+  e.eval_episodes = p.eval_episodes;
+  e.truth_episodes = p.truth_episodes;
+  e.bc = p.bc;
+}
+
 }  // namespace
 
 json return_stats_json(const w::ReturnStats& s) {
@@ -304,18 +317,12 @@ WalkerGridSetup make_walker_grid(const WalkerPreset& p, const std::string& prese
       e.expert = v.expert;
       for (const auto kind : w::kAllOracles)
         e.oracles[static_cast<std::size_t>(kind)] = w::paper_oracle_params(task, kind);
-      e.bc = p.bc;
-      e.ensemble = p.ensemble;
-      e.n_rep = p.n_rep;
-      e.eval_episodes = p.eval_episodes;
-      e.truth_episodes = p.truth_episodes;
-      e.ns = p.ns;
+      copy_shared_fields(p, e);
       for (const int n : p.ns) {
         if (n < 2)
           throw InputError(fmt::format("--ns: N = {} (need N >= 2 to split D into D1 and D2)", n));
         e.d1_sizes[n] = std::min(default_d1(n, task, name), n - 1);
       }
-      e.seeds = p.seeds;
       e.base_seed = seed;
       e.game = p.game;
       g.cells.push_back(std::move(cell));
@@ -377,12 +384,7 @@ CompassExperimentReport run_compass_experiment(const CompassExperimentOptions& o
   const CompassPreset& p = o.preset;
   const CompassVariant s = make_compass_variant(o.instance, p.variant);
   WalkerExperiment e;
-  e.ns = p.ns;
-  e.seeds = p.seeds;
-  e.ensemble = p.ensemble;
-  e.n_rep = p.n_rep;
-  e.eval_episodes = p.eval_episodes;
-  e.truth_episodes = p.truth_episodes;
+  copy_shared_fields(p, e);
   e.bootstrap = p.bootstrap;
   e.split = p.split;
   if (o.games) e.game = p.game;
@@ -391,7 +393,6 @@ CompassExperimentReport run_compass_experiment(const CompassExperimentOptions& o
   e.expert = s.expert.as_policy();
   e.oracles = s.instance.oracles;
   e.rule = o.rule;
-  e.bc = p.bc;
   e.base_seed = o.seed;
   e.threads = o.threads;
   CompassExperimentReport report;

@@ -123,6 +123,20 @@ json read_preset(const std::string& preset_or_path, const std::filesystem::path&
   return read_json_file(path);
 }
 
+// The fields the walker and compass presets share: the grid of N and seeds,
+// the learners' sizes and budgets, BC and the game.
+template <class Preset>
+void parse_shared_fields(const json& document, const JsonLocation& root, Preset& p) {
+  p.ns = ns_of(document, root);
+  p.seeds = at_least(document, "seeds", root, 1);
+  p.ensemble = at_least(document, "ensemble", root, 2);
+  p.n_rep = at_least(document, "n_rep", root, 1);
+  p.eval_episodes = at_least(document, "eval_episodes", root, 1);
+  p.truth_episodes = at_least(document, "truth_episodes", root, 2);
+  p.bc = parse_bc(json_required(document, "bc", root), root.member("bc"));
+  p.game = parse_game(json_required(document, "game", root), root.member("game"));
+}
+
 }  // namespace
 
 WalkerPreset parse_walker_preset(const json& document, const std::string& source) {
@@ -136,15 +150,8 @@ WalkerPreset parse_walker_preset(const json& document, const std::string& source
   p.envs = names_of(document, "envs", root, [](const std::string& name) { w::parse_task(name); });
   p.variants =
       names_of(document, "variants", root, [](const std::string& name) { check_variant(name); });
-  p.ns = ns_of(document, root);
-  p.seeds = at_least(document, "seeds", root, 1);
   p.horizon = at_least(document, "horizon", root, 1);
-  p.ensemble = at_least(document, "ensemble", root, 2);
-  p.n_rep = at_least(document, "n_rep", root, 1);
-  p.eval_episodes = at_least(document, "eval_episodes", root, 1);
-  p.truth_episodes = at_least(document, "truth_episodes", root, 2);
-  p.bc = parse_bc(json_required(document, "bc", root), root.member("bc"));
-  p.game = parse_game(json_required(document, "game", root), root.member("game"));
+  parse_shared_fields(document, root, p);
   return p;
 }
 
@@ -156,23 +163,16 @@ CompassPreset parse_compass_preset(const json& document, const std::string& sour
                        "eval_episodes", "truth_episodes", "bootstrap", "split", "bc", "game"},
                       root);
   CompassPreset p;
-  p.ns = ns_of(document, root);
-  p.seeds = at_least(document, "seeds", root, 1);
   p.variant = json_string(json_required(document, "variant", root), root.member("variant"));
   try {
     check_variant(p.variant);
   } catch (const InputError& e) {
     root.member("variant").fail(e.what());
   }
-  p.ensemble = at_least(document, "ensemble", root, 2);
-  p.n_rep = at_least(document, "n_rep", root, 1);
-  p.eval_episodes = at_least(document, "eval_episodes", root, 1);
-  p.truth_episodes = at_least(document, "truth_episodes", root, 2);
   p.bootstrap = at_least(document, "bootstrap", root, 1);
   p.split = positive(document, "split", root);
   if (p.split >= 1) root.member("split").fail(fmt::format("{} must be below 1", p.split));
-  p.bc = parse_bc(json_required(document, "bc", root), root.member("bc"));
-  p.game = parse_game(json_required(document, "game", root), root.member("game"));
+  parse_shared_fields(document, root, p);
   return p;
 }
 
