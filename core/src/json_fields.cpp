@@ -77,6 +77,19 @@ const nlohmann::json& json_object(const nlohmann::json& value, const JsonLocatio
   return value;
 }
 
+std::vector<int> json_int_list(const nlohmann::json& value, const JsonLocation& where, int min,
+                               std::string_view why_min) {
+  json_array(value, where, "a list of integers");
+  if (value.empty()) where.fail("expected at least one value");
+  std::vector<int> out;
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    const int v = json_int(value[i], where[i]);
+    if (v < min) where[i].fail(fmt::format("{} must be at least {}{}", v, min, why_min));
+    out.push_back(v);
+  }
+  return out;
+}
+
 const nlohmann::json& json_required(const nlohmann::json& object, std::string_view key,
                                     const JsonLocation& where) {
   const auto it = object.find(key);

@@ -19,9 +19,7 @@
 #include "../support/run.hpp"
 
 using Catch::Matchers::Contains;
-using ilgap::test::quoted;
-using ilgap::test::run_ilgap;
-using ilgap::test::TempDir;
+using namespace ilgap::test;
 
 TEST_CASE("instance, sample and solve round trip through files", "[cli]") {
   TempDir dir("cli");

@@ -30,11 +30,7 @@
 
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
-using ilgap::test::quoted;
-using ilgap::test::Run;
-using ilgap::test::run_ilgap;
-using ilgap::test::slurp;
-using ilgap::test::TempDir;
+using namespace ilgap::test;
 
 namespace {
 

@@ -11,12 +11,7 @@
 #include "../support/run.hpp"
 
 using Catch::Matchers::Contains;
-using ilgap::test::cut_positions;
-using ilgap::test::quoted;
-using ilgap::test::run_ilgap;
-using ilgap::test::slurp;
-using ilgap::test::TempDir;
-using ilgap::test::write_cut_sweep;
+using namespace ilgap::test;
 
 namespace {
 

@@ -14,10 +14,7 @@
 #include "../support/run.hpp"
 
 using Catch::Matchers::Contains;
-using ilgap::test::quoted;
-using ilgap::test::run_ilgap;
-using ilgap::test::slurp;
-using ilgap::test::TempDir;
+using namespace ilgap::test;
 namespace fs = std::filesystem;
 
 namespace {

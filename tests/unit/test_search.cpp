@@ -23,9 +23,7 @@
 namespace {
 
 using Catch::Matchers::Contains;
-using ilgap::test::quoted;
-using ilgap::test::run_ilgap;
-using ilgap::test::TempDir;
+using namespace ilgap::test;
 using nlohmann::json;
 
 // The instance file without its name and provenance.

@@ -19,10 +19,7 @@
 #include "ilgap/sweep_partition.hpp"
 
 using Catch::Matchers::Contains;
-using ilgap::test::quoted;
-using ilgap::test::run_ilgap;
-using ilgap::test::slurp;
-using ilgap::test::TempDir;
+using namespace ilgap::test;
 
 namespace {
 

@@ -14,12 +14,7 @@
 #include "ilgap/csv.hpp"
 
 using Catch::Matchers::Contains;
-using ilgap::test::cut_positions;
-using ilgap::test::quoted;
-using ilgap::test::run_ilgap;
-using ilgap::test::slurp;
-using ilgap::test::TempDir;
-using ilgap::test::write_cut_sweep;
+using namespace ilgap::test;
 
 namespace {
 

@@ -14,18 +14,6 @@ namespace {
 
 using nlohmann::json;
 
-std::vector<int> positive_ints(const json& value, const JsonLocation& where) {
-  json_array(value, where, "a list of positive integers");
-  if (value.empty()) where.fail("expected at least one value");
-  std::vector<int> out;
-  for (std::size_t i = 0; i < value.size(); ++i) {
-    const int v = json_int(value[i], where[i]);
-    if (v < 1) where[i].fail(fmt::format("{} must be at least 1", v));
-    out.push_back(v);
-  }
-  return out;
-}
-
 // A family point: every parameter of the family, by name.
 std::vector<double> parse_theta(const json& value, const InstanceFamily& family,
                                 const JsonLocation& where) {
@@ -73,8 +61,9 @@ SweepGrid parse_grid(const json& value, const JsonLocation& where, std::uint64_t
       grid.instance_seed = static_cast<std::uint64_t>(
           json_int(value["instance_seed"], where.member("instance_seed")));
   }
-  grid.horizons = positive_ints(json_required(value, "horizons", where), where.member("horizons"));
-  grid.n = positive_ints(json_required(value, "n", where), where.member("n"));
+  grid.horizons =
+      json_int_list(json_required(value, "horizons", where), where.member("horizons"), 1);
+  grid.n = json_int_list(json_required(value, "n", where), where.member("n"), 1);
   // Build every cell's instance once now, so a bad parameter fails before any trial runs.
   for (const int h : grid.horizons)
     for (const int n : grid.n) {

@@ -37,19 +37,6 @@ void optional_positive(const json& object, std::string_view key, const JsonLocat
   if (object.contains(key)) value = positive(object, key, where);
 }
 
-std::vector<int> ns_of(const json& object, const JsonLocation& where) {
-  const auto here = where.member("ns");
-  const auto& values = json_array(json_required(object, "ns", where), here, "a list of N values");
-  if (values.empty()) here.fail("expected at least one N");
-  std::vector<int> ns;
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    const int n = json_int(values[i], here[i]);
-    if (n < 2) here[i].fail(fmt::format("N = {} (need N >= 2 to split D into D1 and D2)", n));
-    ns.push_back(n);
-  }
-  return ns;
-}
-
 // A list of names, each checked by `check` (which throws InputError).
 template <typename Check>
 std::vector<std::string> names_of(const json& object, std::string_view key,
@@ -127,7 +114,8 @@ json read_preset(const std::string& preset_or_path, const std::filesystem::path&
 // the learners' sizes and budgets, BC and the game.
 template <class Preset>
 void parse_shared_fields(const json& document, const JsonLocation& root, Preset& p) {
-  p.ns = ns_of(document, root);
+  p.ns = json_int_list(json_required(document, "ns", root), root.member("ns"), 2,
+                       " (need N >= 2 to split D into D1 and D2)");
   p.seeds = at_least(document, "seeds", root, 1);
   p.ensemble = at_least(document, "ensemble", root, 2);
   p.n_rep = at_least(document, "n_rep", root, 1);

@@ -5,6 +5,7 @@
 #include <initializer_list>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -30,6 +31,10 @@ std::string json_string(const nlohmann::json& value, const JsonLocation& where);
 const nlohmann::json& json_array(const nlohmann::json& value, const JsonLocation& where,
                                  std::string_view what);
 const nlohmann::json& json_object(const nlohmann::json& value, const JsonLocation& where);
+// A non-empty list of integers, each at least `min` (`why_min` follows the refusal, e.g.
+// " (need N >= 2 to split D into D1 and D2)").
+std::vector<int> json_int_list(const nlohmann::json& value, const JsonLocation& where, int min,
+                               std::string_view why_min = "");
 // The member `key` of an object, or an error naming it as missing.
 const nlohmann::json& json_required(const nlohmann::json& object, std::string_view key,
                                     const JsonLocation& where);
