@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "ilgap/enumerated_gap.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/estimators.hpp"
 #include "ilgap/expected_gap.hpp"
@@ -269,11 +270,12 @@ void run_theorem_main(const TheoremMainOptions& o) {
 struct ExpectedGapOptions {
   std::string instance, estimator;
   int n = 0, horizon = 0, states = 0, actions = 0;
-  bool json = false;
+  bool json = false, enumerate = false;
 };
 
 // The instance is built once so that it validates the parameters and resolves
-// its default S and A; bounds/ does the rest.
+// its default S and A; bounds/ does the rest: a closed-form reduction where
+// one exists, else (or with --enumerate) the sum over datasets up to order.
 void run_expected_gap(const ExpectedGapOptions& o) {
   InstanceParameters parameters;
   parameters.n = o.n;
@@ -283,12 +285,10 @@ void run_expected_gap(const ExpectedGapOptions& o) {
   const InstanceSpec spec = make_instance(o.instance, parameters);
   const ExpectedGapQuery query{
       o.instance, parse_algorithm(o.estimator), o.n, o.horizon, spec.states, spec.actions, {}};
-  const auto exact = expected_gap(query);
-  if (!exact)
-    throw InputError(
-        fmt::format("--estimator: {} on --instance {} has no exact expectation (known: bc, mm on "
-                    "mm-lower-bound; bc, mm on bc-lower-bound; bc on re-lower-bound)",
-                    o.estimator, o.instance));
+  auto exact = o.enumerate ? std::nullopt : expected_gap(query);
+  const bool enumerated = !exact;
+  if (enumerated)
+    exact = enumerated_expected_gap(build_mdp(spec), query.estimator, o.n, query.options);
   const nlohmann::json out = {{"instance", o.instance},
                               {"estimator", o.estimator},
                               {"n", o.n},
@@ -299,6 +299,7 @@ void run_expected_gap(const ExpectedGapOptions& o) {
                               {"upper", exact->upper},
                               {"unique", exact->unique},
                               {"dropped_mass", exact->dropped_mass},
+                              {"method", enumerated ? "enumeration" : "closed form"},
                               {"reduction", exact->reduction}};
   if (o.json) return print(out);
   std::cout << fmt::format("{} on {}, N = {}, H = {}, S = {}, A = {}\n", o.estimator, o.instance,
@@ -310,8 +311,10 @@ void run_expected_gap(const ExpectedGapOptions& o) {
         "E[gap] over the optimal set: [{:.12g}, {:.12g}] (E[min gap], E[max gap]; "
         "ilgap's LP vertex lies in between)\n",
         exact->lower, exact->upper);
-  std::cout << fmt::format("reduction: {}\ndropped mass: {:g}\n", exact->reduction,
-                           exact->dropped_mass);
+  std::cout << fmt::format(
+      "{}: {}\ndropped mass: {:g} (the gap is within H of 0, so the "
+      "dropped datasets move E[gap] by at most H times this)\n",
+      enumerated ? "enumeration" : "reduction", exact->reduction, exact->dropped_mass);
 }
 
 }  // namespace
@@ -425,7 +428,8 @@ void add_bounds_command(CLI::App& app) {
   auto* expected_command = bounds->add_subcommand(
       "expected-gap",
       "The exact E[gap] of an estimator on a lower-bound instance over the data "
-      "distribution, or its range over the LP's optimal set (docs/bounds.md)");
+      "distribution, or its range over the LP's optimal set: a closed-form reduction where one "
+      "exists, else a sum over the datasets up to order on small instances (docs/bounds.md)");
   expected_command->add_option("--instance,-i", expected->instance, "Instance name")->required();
   expected_command->add_option("--estimator,-e", expected->estimator, "bc, mm or re")->required();
   expected_command->add_option("--n", expected->n, "Number of expert trajectories N")
@@ -438,6 +442,8 @@ void add_bounds_command(CLI::App& app) {
                                "Number of states (0: the instance's default)");
   expected_command->add_option("--actions,-A", expected->actions,
                                "Number of actions (0: the instance's default)");
+  expected_command->add_flag("--enumerate", expected->enumerate,
+                             "Sum over the datasets even where a closed form exists (a check)");
   expected_command->add_flag("--json", expected->json, "Print one JSON object");
   expected_command->callback([expected] { run_expected_gap(*expected); });
 }

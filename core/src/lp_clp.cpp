@@ -114,6 +114,9 @@ int LinearProgram::add_row(std::span<const int> columns, std::span<const double>
   }
   b.row_lower.push_back(to_clp(lower));
   b.row_upper.push_back(to_clp(upper));
+  if (b.loaded)
+    b.model.addRow(static_cast<int>(columns.size()), columns.data(), coefficients.data(),
+                   to_clp(lower), to_clp(upper));
   return row;
 }
 
@@ -129,6 +132,12 @@ void LinearProgram::set_column_bounds(int column, double lower, double upper) {
   b.column_lower[static_cast<std::size_t>(column)] = to_clp(lower);
   b.column_upper[static_cast<std::size_t>(column)] = to_clp(upper);
   if (b.loaded) b.model.setColumnBounds(column, to_clp(lower), to_clp(upper));
+}
+
+void LinearProgram::set_column_cost(int column, double cost) {
+  auto& b = *backend_;
+  b.cost[static_cast<std::size_t>(column)] = cost;
+  if (b.loaded) b.model.setObjectiveCoefficient(column, cost);
 }
 
 void LinearProgram::set_algorithm(LpAlgorithm algorithm) { backend_->algorithm = algorithm; }

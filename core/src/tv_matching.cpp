@@ -1,5 +1,8 @@
 #include "ilgap/tv_matching.hpp"
 
+#include <algorithm>
+#include <stdexcept>
+
 #include <fmt/format.h>
 
 #include "ilgap/certificate.hpp"
@@ -153,6 +156,41 @@ TvMatchingSolution TvMatchingLp::solve(const Occupancy& target, const Policy& fa
   return solve_certified(
       lp_, [&](const LpSolution& lp) { return certify(lp, target, fallback, constant); },
       fmt::format("TV-matching LP on {}", mdp_->name()));
+}
+
+TvMatchingLp::ValueRange TvMatchingLp::optimal_value_range(const Occupancy& target,
+                                                           const Policy& fallback) {
+  if (form_ != TvMatchingForm::cover_rows)
+    throw std::logic_error("TvMatchingLp::optimal_value_range needs the cover-rows form");
+  ValueRange range{solve(target, fallback)};
+  const auto& mdp = *mdp_;
+  const int H = mdp.horizon(), S = mdp.states(), A = mdp.actions(), cells = H * S * A;
+  const double constant = set_target(target);  // unchanged: solve() set the same target
+  const double face = range.optimum.lp_objective - constant;
+  std::vector<int> slacks(static_cast<std::size_t>(cells));
+  for (int k = 0; k < cells; ++k) slacks[static_cast<std::size_t>(k)] = cells + k;
+  const std::vector<double> ones(slacks.size(), 1.0);
+  const int face_row = lp_.add_row(slacks, ones, -kInfinity, face + 1e-12 * std::max(1.0, face));
+  auto extreme_value = [&](double sign) {
+    for (int t = 0; t < H; ++t)
+      for (int s = 0; s < S; ++s)
+        for (int a = 0; a < A; ++a)
+          lp_.set_column_cost(occupancy_column(t, s, a, S, A), sign * mdp.reward(t)(s, a));
+    for (const int w : slacks) lp_.set_column_cost(w, 0.0);
+    const TvMatchingSolution end = solve_certified(
+        lp_,
+        [&](const LpSolution& lp) {
+          return certify(lp, target, fallback, range.optimum.lp_objective - lp.objective);
+        },
+        fmt::format("TV-matching LP on {}, the value's range over the optimal set", mdp.name()));
+    return expected_reward(mdp, end.occupancy);
+  };
+  range.lowest = extreme_value(1.0);
+  range.highest = extreme_value(-1.0);
+  for (int k = 0; k < cells; ++k) lp_.set_column_cost(k, 0.0);
+  for (const int w : slacks) lp_.set_column_cost(w, 1.0);
+  lp_.set_row_bounds(face_row, -kInfinity, kInfinity);
+  return range;
 }
 
 }  // namespace ilgap

@@ -1,6 +1,7 @@
-// Exact expected gaps (bounds/ilgap/expected_gap.hpp, docs/bounds.md): each
-// reduction against ilgap's own estimators, by enumerating every dataset of a
-// tiny instance with its probability, by 20,000 sampled datasets, and by
+// Exact expected gaps (bounds/ilgap/expected_gap.hpp, enumerated_gap.hpp,
+// docs/bounds.md): each reduction and the enumeration over datasets up to
+// order against ilgap's own estimators, by enumerating every ordered dataset of
+// a tiny instance with its probability, by 20,000 sampled datasets, and by
 // datasets that share the claimed sufficient counts.
 
 #include <catch2/catch.hpp>
@@ -14,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../support/run.hpp"
+#include "ilgap/enumerated_gap.hpp"
 #include "ilgap/estimators.hpp"
 #include "ilgap/expected_gap.hpp"
 #include "ilgap/instances.hpp"
@@ -48,31 +50,7 @@ ilgap::ExpectedGap exact(const Case& c, const ilgap::TabularMDP& mdp) {
   return *e;
 }
 
-// One expert trajectory: states and actions by t, and its probability.
-struct Trajectory {
-  std::vector<int> states, actions;
-  double probability = 1.0;
-};
-
-std::vector<Trajectory> expert_trajectories(const ilgap::TabularMDP& mdp) {
-  std::vector<Trajectory> done;
-  std::function<void(Trajectory)> extend = [&](Trajectory path) {
-    const int t = static_cast<int>(path.states.size()) - 1, s = path.states.back();
-    path.actions.push_back(mdp.expert_action(t, s));
-    if (t + 1 == mdp.horizon()) return done.push_back(std::move(path));
-    for (const auto& succ : mdp.transitions(t).successors(s, path.actions.back())) {
-      Trajectory next = path;
-      next.states.push_back(succ.state);
-      next.probability *= succ.probability;
-      extend(std::move(next));
-    }
-  };
-  for (int s = 0; s < mdp.states(); ++s)
-    if (mdp.initial()(s) > 0.0) extend({{s}, {}, mdp.initial()(s)});
-  return done;
-}
-
-ilgap::Dataset dataset_of(const std::vector<const Trajectory*>& chosen, int horizon) {
+ilgap::Dataset dataset_of(const std::vector<const ilgap::ExpertTrajectory*>& chosen, int horizon) {
   std::vector<int> states, actions;
   for (const auto* path : chosen) {
     states.insert(states.end(), path->states.begin(), path->states.end());
@@ -84,10 +62,10 @@ ilgap::Dataset dataset_of(const std::vector<const Trajectory*>& chosen, int hori
 // Calls visit(data, probability) for every ordered dataset of n trajectories.
 void for_each_dataset(const ilgap::TabularMDP& mdp, int n,
                       const std::function<void(const ilgap::Dataset&, double)>& visit) {
-  const auto paths = expert_trajectories(mdp);
+  const auto paths = ilgap::expert_trajectories(mdp, 4096);
   std::vector<std::size_t> index(static_cast<std::size_t>(n), 0);
   while (true) {
-    std::vector<const Trajectory*> chosen;
+    std::vector<const ilgap::ExpertTrajectory*> chosen;
     double probability = 1.0;
     for (const auto i : index) {
       chosen.push_back(&paths[i]);
@@ -150,6 +128,65 @@ TEST_CASE("Exact expected gaps equal the expectation over every dataset of a tin
     CHECK(expected > 0.0);
     CHECK(e.lower == Approx(expected).epsilon(1e-10).margin(1e-14));
   }
+}
+
+TEST_CASE("The enumeration over datasets up to order equals every ordered dataset's mean",
+          "[bounds][expected-gap][enumeration]") {
+  // The pairs without a closed form, on instances small enough to list every
+  // ordered dataset (at most 6^5 = 7776 of them): ilgap's gap (CLP's vertex)
+  // must lie in the enumeration's range over the optimal set.
+  const std::vector<Case> cases = {
+      {"re-lower-bound", Algorithm::re, 4, 3},       {"re-lower-bound", Algorithm::re, 5, 3},
+      {"re-lower-bound", Algorithm::mm, 4, 3},       {"re-lower-bound", Algorithm::re, 3, 4},
+      {"bc-lower-bound", Algorithm::re, 3, 3, 3, 2}, {"mm-lower-bound", Algorithm::re, 4, 4},
+  };
+  for (const auto& c : cases) {
+    const auto mdp = build(c);
+    const auto expert = ilgap::expert_reference(mdp);
+    ilgap::TvMatchingLp lp(mdp);
+    double expected = 0.0;
+    for_each_dataset(mdp, c.n, [&](const ilgap::Dataset& data, double probability) {
+      expected += probability * ilgap::estimate(c.estimator, mdp, expert, data, {}, lp).gap;
+    });
+    const auto e = ilgap::enumerated_expected_gap(mdp, c.estimator, c.n, {});
+    INFO(c.instance << " " << ilgap::to_string(c.estimator) << " N = " << c.n
+                    << " H = " << c.horizon << ": brute force " << expected << ", enumeration ["
+                    << e.lower << ", " << e.upper << "], dropped " << e.dropped_mass);
+    CHECK(e.dropped_mass < 1e-12);
+    CHECK(e.upper > 0.0);
+    CHECK(expected >= e.lower - 1e-10);
+    CHECK(expected <= e.upper + 1e-10);
+  }
+}
+
+TEST_CASE("The enumeration over datasets up to order reproduces the closed forms",
+          "[bounds][expected-gap][enumeration]") {
+  for (const Case& c :
+       {Case{"re-lower-bound", Algorithm::bc, 6, 5}, Case{"mm-lower-bound", Algorithm::mm, 9, 4},
+        Case{"mm-lower-bound", Algorithm::bc, 4, 5},
+        Case{"bc-lower-bound", Algorithm::bc, 4, 3, 3, 2},
+        Case{"bc-lower-bound", Algorithm::mm, 3, 3, 3, 2}}) {
+    const auto mdp = build(c);
+    const auto closed = exact(c, mdp);
+    const auto e = ilgap::enumerated_expected_gap(mdp, c.estimator, c.n, {});
+    INFO(c.instance << " " << ilgap::to_string(c.estimator) << " N = " << c.n
+                    << " H = " << c.horizon);
+    CHECK(e.unique == closed.unique);
+    CHECK(e.lower == Approx(closed.lower).epsilon(1e-9).margin(1e-12));
+    CHECK(e.upper == Approx(closed.upper).epsilon(1e-9).margin(1e-12));
+  }
+}
+
+TEST_CASE("The enumeration refuses instances and sizes it cannot list, naming the count",
+          "[bounds][expected-gap][enumeration]") {
+  const Case big{"re-lower-bound", Algorithm::re, 200, 16};
+  CHECK_THROWS_WITH(ilgap::enumerated_expected_gap(build(big), Algorithm::re, 200, {}),
+                    Catch::Matchers::Contains("the enumeration's limit"));
+  ilgap::EstimatorOptions sampled;
+  sampled.replay_rollouts = 10;
+  CHECK_THROWS_WITH(ilgap::enumerated_expected_gap(build({"re-lower-bound", Algorithm::re, 4, 3}),
+                                                   Algorithm::re, 4, sampled),
+                    Catch::Matchers::Contains("N_rep = inf"));
 }
 
 TEST_CASE("MM's gap on bc-lower-bound lies in the exact range over its optimal face",
@@ -228,6 +265,31 @@ TEST_CASE("Exact expected gaps of MM match 20,000 sampled datasets within 4 stan
                           {"mm-lower-bound", Algorithm::mm, 400, 8},
                           {"bc-lower-bound", Algorithm::mm, 50, 4},
                           {"bc-lower-bound", Algorithm::mm, 200, 3}});
+}
+
+// 40,000 RE solves on LPs of 24 and 32 cells: a few seconds.
+TEST_CASE(
+    "The enumerated expected gap of RE matches 20,000 sampled datasets within 4 standard "
+    "errors",
+    "[bounds][expected-gap][enumeration][slow]") {
+  for (const Case& c :
+       {Case{"re-lower-bound", Algorithm::re, 6, 3}, Case{"re-lower-bound", Algorithm::re, 6, 4}}) {
+    const auto mdp = build(c);
+    const auto expert = ilgap::expert_reference(mdp);
+    const auto e = ilgap::enumerated_expected_gap(mdp, c.estimator, c.n, {});
+    ilgap::TvMatchingLp lp(mdp);
+    ilgap::Rng rng(ilgap::trial_seed(20261217, c.instance, c.n, c.horizon, 1));
+    Moments gap;
+    for (int k = 0; k < 20000; ++k)
+      gap.add(
+          ilgap::estimate(c.estimator, mdp, expert, ilgap::sample_dataset(mdp, c.n, rng), {}, lp)
+              .gap);
+    INFO("H = " << c.horizon << ": mean " << gap.mean() << " ± " << gap.standard_error()
+                << ", exact [" << e.lower << ", " << e.upper << "]");
+    CHECK(gap.standard_error() > 0.0);
+    CHECK(gap.mean() >= e.lower - 4.0 * gap.standard_error());
+    CHECK(gap.mean() <= e.upper + 4.0 * gap.standard_error());
+  }
 }
 
 namespace {
@@ -311,12 +373,34 @@ TEST_CASE("Datasets with equal sufficient counts give the estimator the same gap
       informative += check_same_gap(c, mdp, data, other);
     }
   }
+  {  // RE on re-lower-bound: D1 as a set, D2 as counts; each half's order is reversed.
+    const Case c{"re-lower-bound", Algorithm::re, 8, 6};
+    const auto mdp = build(c);
+    const auto data = ilgap::sample_dataset(mdp, c.n, rng);
+    const int n1 = ilgap::split_size(c.n, 0.5);
+    const auto other = rewritten(data, [&](int i, std::vector<int>& s, std::vector<int>& a) {
+      const int source = i < n1 ? n1 - 1 - i : c.n - 1 - (i - n1);
+      for (int t = 0; t < c.horizon; ++t) {
+        s[t] = data.state(source, t);
+        a[t] = data.action(source, t);
+      }
+    });
+    auto range = [&](const ilgap::Dataset& d) {
+      auto re = ilgap::replay_estimate(mdp, d, {});
+      return ilgap::TvMatchingLp(mdp).optimal_value_range(re.target, re.bc);
+    };
+    const auto first = range(data), second = range(other);
+    CHECK(second.lowest == Approx(first.lowest).margin(1e-12));
+    CHECK(second.highest == Approx(first.highest).margin(1e-12));
+    informative += first.highest < ilgap::expert_reference(mdp).value - 1e-9 && !(data == other);
+  }
   // The rewrites are not vacuous: some of them change a dataset with a positive gap.
   CHECK(informative >= 10);
 }
 
 TEST_CASE(
-    "ilgap bounds expected-gap prints the exact value at N = 10^6 and rejects pairs without one",
+    "ilgap bounds expected-gap prints the exact value at N = 10^6, enumerates small instances "
+    "and refuses large ones",
     "[bounds][expected-gap][cli]") {
   // E[min(1/√N, (1 − 2Y/N)^+)] by a direct sum of lgamma pmfs over every Y < N/2.
   const int n = 1000000, horizon = 1000;
@@ -337,9 +421,13 @@ TEST_CASE(
   CHECK(out["lower"].get<double>() * std::sqrt(n) / horizon == Approx(0.15766).margin(5e-5));
 
   const auto none =
-      ilgap::test::run_ilgap("bounds expected-gap -i re-lower-bound -e re --n 100 -H 8");
+      ilgap::test::run_ilgap("bounds expected-gap -i re-lower-bound -e re --n 200 -H 16");
   CHECK(none.exit_code == 2);
-  CHECK_THAT(none.err, Catch::Matchers::Contains("no exact expectation"));
+  CHECK_THAT(none.err, Catch::Matchers::Contains("the enumeration's limit"));
+  const auto small =
+      ilgap::test::run_ilgap("bounds expected-gap -i re-lower-bound -e re --n 4 -H 3 --json");
+  REQUIRE(small.exit_code == 0);
+  CHECK(nlohmann::json::parse(small.out)["method"] == "enumeration");
   const auto bad =
       ilgap::test::run_ilgap("bounds expected-gap -i mm-lower-bound -e mm --n 100 -H 3");
   CHECK(bad.exit_code == 2);

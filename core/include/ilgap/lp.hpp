@@ -52,10 +52,12 @@ class LinearProgram {
   int add_column(double lower, double upper, double cost, std::span<const int> rows,
                  std::span<const double> coefficients);
   // Σ coefficients[k] x[columns[k]] in [lower, upper]. Returns the row index.
+  // After a solve it joins the kept model, which the next solve warm-starts.
   int add_row(std::span<const int> columns, std::span<const double> coefficients, double lower,
               double upper);
   void set_row_bounds(int row, double lower, double upper);
   void set_column_bounds(int column, double lower, double upper);
+  void set_column_cost(int column, double cost);
   void set_algorithm(LpAlgorithm algorithm);
   void set_warm_algorithm(WarmAlgorithm algorithm);
   int columns() const;

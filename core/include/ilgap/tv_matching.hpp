@@ -55,6 +55,18 @@ class TvMatchingLp {
   // SolverError on a non-optimal status or a failed certificate.
   TvMatchingSolution solve(const Occupancy& target, const Policy& fallback);
 
+  // The least and greatest value J(π) over the optimal set of `target`'s TV
+  // matching (an LP face, where optima are not unique): after solve(), two
+  // solves on the face Σ w ≤ optimum (1 + 10⁻¹²), within CLP's primal
+  // tolerance) with J as the objective, each end certified like an optimum.
+  // Cover-rows form only (throws std::logic_error otherwise); leaves the
+  // model's objective as it was, with one more row that no longer binds.
+  struct ValueRange {
+    TvMatchingSolution optimum;  // solve()'s
+    double lowest = 0.0, highest = 0.0;
+  };
+  ValueRange optimal_value_range(const Occupancy& target, const Policy& fallback);
+
  private:
   // Reads the policy off an LP solution and re-evaluates it exactly.
   TvMatchingSolution certify(const LpSolution& lp, const Occupancy& target, const Policy& fallback,
