@@ -298,6 +298,7 @@ void run_expected_gap(const ExpectedGapOptions& o) {
                               {"lower", exact->lower},
                               {"upper", exact->upper},
                               {"unique", exact->unique},
+                              {"bayes_risk", exact->bayes_risk},
                               {"dropped_mass", exact->dropped_mass},
                               {"method", enumerated ? "enumeration" : "closed form"},
                               {"reduction", exact->reduction}};
@@ -305,7 +306,10 @@ void run_expected_gap(const ExpectedGapOptions& o) {
   std::cout << fmt::format("{} on {}, N = {}, H = {}, S = {}, A = {}\n", o.estimator, o.instance,
                            o.n, o.horizon, spec.states, spec.actions);
   if (exact->unique)
-    std::cout << fmt::format("E[gap] = {:.12g}\n", exact->lower);
+    std::cout << fmt::format("E[gap] = {:.12g}{}\n", exact->lower,
+                             exact->bayes_risk ? " (also the Bayes risk of every offline learner "
+                                                 "under the instance's prior)"
+                                               : "");
   else
     std::cout << fmt::format(
         "E[gap] over the optimal set: [{:.12g}, {:.12g}] (E[min gap], E[max gap]; "

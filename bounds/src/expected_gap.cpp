@@ -85,9 +85,13 @@ ExpectedGap bc_on_bc_lower_bound(const ExpectedGapQuery& q) {
   const double log_survival = std::log1p(-(1.0 - 1.0 / q.actions) * mu);
   double gap = 0.0;
   for (int k = 1; k <= q.horizon; ++k) gap -= std::expm1(k * log_survival);
-  return {gap, gap, true, 0.0,
+  return {gap,
+          gap,
+          true,
+          0.0,
           "per step t the missing mass m_t of rho in the data (independent over t); "
-          "gap = H - sum_t prod_{u<=t} (1 - (1 - 1/A) m_u)"};
+          "gap = H - sum_t prod_{u<=t} (1 - (1 - 1/A) m_u)",
+          true};
 }
 
 // bc-lower-bound, MM: every optimum plays the expert before the last step; at

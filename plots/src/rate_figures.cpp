@@ -56,7 +56,9 @@ std::vector<Series> exact_curves(const nlohmann::json& entry, Axis axis, int lin
     }
     if (curve.points.size() < 2) continue;
     if (!labelled && curves.empty())
-      curve.label = unique ? "exact E[gap]" : "exact E[max gap] over the optimal set";
+      curve.label = !unique                            ? "exact E[max gap] over the optimal set"
+                    : entry.value("bayes_risk", false) ? "exact E[gap] = Bayes risk"
+                                                       : "exact E[gap]";
     curves.push_back(std::move(curve));
   }
   return curves;

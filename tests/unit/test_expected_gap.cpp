@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -432,4 +434,90 @@ TEST_CASE(
       ilgap::test::run_ilgap("bounds expected-gap -i mm-lower-bound -e mm --n 100 -H 3");
   CHECK(bad.exit_code == 2);
   CHECK_THAT(bad.err, Catch::Matchers::Contains("horizon"));
+}
+
+namespace {
+
+// bc-lower-bound with the good action of every (t, s) set to good[t][s]: the
+// seeded instance with actions 0 and 1 swapped wherever they differ (A = 2).
+ilgap::InstanceSpec with_good_actions(ilgap::InstanceSpec spec,
+                                      const std::vector<std::vector<int>>& good) {
+  for (int t = 0; t < spec.horizon; ++t)
+    for (int s = 0; s + 1 < spec.states; ++s) {
+      int& expert = spec.expert[static_cast<std::size_t>(t)][static_cast<std::size_t>(s)];
+      const int wanted = good[static_cast<std::size_t>(t)][static_cast<std::size_t>(s)];
+      if (expert == wanted) continue;
+      auto swap = [&](int& a) { a = a == expert ? wanted : a == wanted ? expert : a; };
+      if (t + 1 < spec.horizon)
+        for (auto& entry : spec.transitions[static_cast<std::size_t>(t)])
+          if (entry.state == s) swap(entry.action);
+      for (auto& entry : spec.rewards[static_cast<std::size_t>(t)])
+        if (entry.state == s) swap(entry.action);
+      expert = wanted;
+    }
+  return spec;
+}
+
+}  // namespace
+
+TEST_CASE("BC's exact expected gap on bc-lower-bound is the Bayes risk of every offline learner",
+          "[bounds][expected-gap][bayes]") {
+  // Theorem bclb's prior: the good action of each (t, s) uniform and
+  // independent. The Bayes-optimal learner, found by brute force over every
+  // deterministic policy for every dataset, must have exactly BC's closed-form
+  // expected gap; a learner that ignores the data must do worse.
+  for (const Case& c : {Case{"bc-lower-bound", Algorithm::bc, 2, 2, 3, 2},
+                        Case{"bc-lower-bound", Algorithm::bc, 1, 3, 3, 2},
+                        Case{"bc-lower-bound", Algorithm::bc, 2, 2, 4, 2}}) {
+    const auto base = ilgap::make_instance(c.instance, {c.n, c.horizon, c.states, c.actions, 7});
+    const int H = c.horizon, S = c.states, A = c.actions, good_cells = H * (S - 1);
+    const int assignments = 1 << good_cells, policies = 1 << (H * S);
+    auto table = [&](int bits, int columns) {
+      std::vector<std::vector<int>> out(static_cast<std::size_t>(H));
+      for (int t = 0; t < H; ++t)
+        for (int s = 0; s < columns; ++s) out[t].push_back((bits >> (t * columns + s)) & 1);
+      return out;
+    };
+    // Per dataset (its steps as a key), the joint weight of each assignment.
+    std::map<std::vector<int>, std::vector<double>> joint;
+    std::vector<std::vector<double>> gaps(static_cast<std::size_t>(assignments));
+    double uniform_learner = 0.0;
+    for (int g = 0; g < assignments; ++g) {
+      auto good = table(g, S - 1);
+      for (auto& row : good) row.push_back(0);  // the bad state
+      const auto mdp = ilgap::build_mdp(with_good_actions(base, good));
+      const double expert_value = ilgap::expert_reference(mdp).value;
+      for (int p = 0; p < policies; ++p)
+        gaps[g].push_back(expert_value -
+                          ilgap::value(mdp, ilgap::Policy::deterministic(H, S, A, table(p, S))));
+      uniform_learner +=
+          (expert_value - ilgap::value(mdp, ilgap::Policy::uniform(H, S, A))) / assignments;
+      for_each_dataset(mdp, c.n, [&](const ilgap::Dataset& data, double probability) {
+        std::vector<int> key;
+        for (int i = 0; i < data.size(); ++i)
+          for (int t = 0; t < H; ++t) {
+            key.push_back(data.state(i, t));
+            key.push_back(data.action(i, t));
+          }
+        auto& weights = joint[key];
+        weights.resize(static_cast<std::size_t>(assignments), 0.0);
+        weights[g] += probability / assignments;
+      });
+    }
+    double bayes_risk = 0.0;
+    for (const auto& [key, weights] : joint) {
+      double best = std::numeric_limits<double>::infinity();
+      for (int p = 0; p < policies; ++p) {
+        double risk = 0.0;
+        for (int g = 0; g < assignments; ++g) risk += weights[g] * gaps[g][p];
+        best = std::min(best, risk);
+      }
+      bayes_risk += best;
+    }
+    const auto e = exact(c, ilgap::build_mdp(base));
+    INFO("N = " << c.n << " H = " << H << " S = " << S << ": Bayes risk " << bayes_risk << ", BC "
+                << e.lower << ", data ignored " << uniform_learner);
+    CHECK(bayes_risk == Approx(e.lower).epsilon(1e-12));
+    CHECK(uniform_learner > bayes_risk + 0.01);
+  }
 }

@@ -269,13 +269,14 @@ json exact_comparison(const SweepConfig& config, const Grouped& grouped) {
   for (const auto& [family, by_estimator] : grouped)
     for (const auto& [estimator, cells] : by_estimator) {
       json table = json::array();
-      bool unique = true;
+      bool unique = true, bayes_risk = false;
       for (const auto& [key, trial_rows] : cells) {
         const ExpectedGapQuery query{family.instance, estimator,      key.second,    key.first,
                                      family.states,   family.actions, config.options};
         const auto exact = expected_gap(query);
         if (!exact) break;
         unique = exact->unique;
+        bayes_risk = exact->bayes_risk;
         std::vector<double> values;
         for (const auto* r : trial_rows) values.push_back(r->gap);
         const MeanEstimate m = mean_with_ci(values);
@@ -305,6 +306,7 @@ json exact_comparison(const SweepConfig& config, const Grouped& grouped) {
                      {"estimator", to_string(estimator)},
                      {"metric", "gap"},
                      {"unique", unique},
+                     {"bayes_risk", bayes_risk},
                      {"cells", table}});
     }
   return out;
@@ -319,11 +321,14 @@ std::string exact_markdown(const json& comparisons) {
       "(sd = 0) the standard error is √(H E[gap]/k), from Var ≤ H E[gap]. Flagged: |z| > 4.\n";
   for (const auto& c : comparisons) {
     md += fmt::format(
-        "\n{} (S={}, A={}), {} gap{}:\n\n| H | N | mean ± se | exact | z | |\n"
+        "\n{} (S={}, A={}), {} gap{}{}:\n\n| H | N | mean ± se | exact | z | |\n"
         "|---|---|---|---|---|---|\n",
         c["instance"].get<std::string>(), c["states"].get<int>(), c["actions"].get<int>(),
         c["estimator"].get<std::string>(),
-        c["unique"].get<bool>() ? "" : " (exact range over the optimal set)");
+        c["unique"].get<bool>() ? "" : " (exact range over the optimal set)",
+        c.value("bayes_risk", false) ? "; the exact value is also the Bayes risk of every offline "
+                                       "learner under the instance's prior"
+                                     : "");
     for (const auto& cell : c["cells"]) {
       const double lower = cell["exact_lower"].get<double>(),
                    upper = cell["exact_upper"].get<double>();

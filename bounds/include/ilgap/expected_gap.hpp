@@ -29,6 +29,9 @@ struct ExpectedGap {
   // gap is at most H, so the error is at most H · dropped_mass.
   double dropped_mass = 0.0;
   std::string reduction;  // the counts and their law, in one line
+  // Also the Bayes risk of every offline learner under the instance's prior
+  // (BC on bc-lower-bound: Theorem bclb's uniform good actions; docs/bounds.md).
+  bool bayes_risk = false;
 };
 
 // The exact expectation for (instance, estimator), or nullopt where ilgap has
