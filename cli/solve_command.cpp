@@ -99,18 +99,31 @@ void run(const SolveOptions& o) {
   const Dataset data = read_dataset(o.data, mdp);
   const EstimatorOptions options = estimator_options(o, mdp);
   const ExpertReference expert = expert_reference(mdp);
+  const LpSolverKind kind = o.lp_solver == "auto" ? choose_lp_solver(mdp)
+                            : o.lp_solver == "clp" ? LpSolverKind::clp
+                            : o.lp_solver == "staircase-ipm-sparse"
+                                ? LpSolverKind::staircase_sparse
+                                : LpSolverKind::staircase_dense_blocks;
   std::optional<TvMatchingLp> lp;  // built only for CLP: at large H·S the model is large
-  if (o.lp_solver == "clp") lp.emplace(mdp);
+  if (kind == LpSolverKind::clp) lp.emplace(mdp);
+  StaircaseIpmOptions ipm;
+  if (kind == LpSolverKind::staircase_sparse) ipm.normal_equations = NormalEquations::sparse;
   const TvMatchingSolver solve = [&](const Occupancy& target, const Policy& fallback) {
     if (lp) return lp->solve(target, fallback);
-    return solve_tv_matching_staircase(mdp, target, fallback).solution;
+    return solve_tv_matching_staircase(mdp, target, fallback, ipm).solution;
   };
   std::vector<Estimate> estimates;
   for (const auto algorithm : algorithms)
     estimates.push_back(estimate(algorithm, mdp, expert, data, options, solve));
-  if (!o.json) return print_table(mdp, data, expert, estimates);
+  if (!o.json) {
+    if (o.lp_solver == "auto") std::cout << fmt::format("LP solver (auto): {}\n", to_string(kind));
+    return print_table(mdp, data, expert, estimates);
+  }
   nlohmann::json out = nlohmann::json::object();
-  for (const auto& e : estimates) out[to_string(e.algorithm)] = to_json(e);
+  for (const auto& e : estimates) {
+    out[to_string(e.algorithm)] = to_json(e);
+    if (e.objective) out[to_string(e.algorithm)]["lp_solver"] = to_string(kind);
+  }
   std::cout << out.dump(2) << '\n';
 }
 
@@ -142,9 +155,12 @@ void add_solve_command(CLI::App& app) {
       ->default_val("uniform");
   command
       ->add_option("--lp-solver", o->lp_solver,
-                   "MM/RE: 'clp' (an exact vertex, CLP) or 'staircase-ipm' (interior point on "
-                   "the time staircase, certified by bounds; for large H and S)")
-      ->check(CLI::IsMember({"clp", "staircase-ipm"}))
+                   "MM/RE: 'clp' (an exact vertex, CLP), 'staircase-ipm' (interior point on "
+                   "the time staircase with dense S x S blocks, certified by bounds; for large H "
+                   "and S), 'staircase-ipm-sparse' (the same with sparse normal equations, "
+                   "CHOLMOD; for local transitions) or 'auto' (by size and fill, "
+                   "docs/performance.md)")
+      ->check(CLI::IsMember({"clp", "staircase-ipm", "staircase-ipm-sparse", "auto"}))
       ->default_val("clp");
   command->add_flag("--json", o->json, "Print one JSON object keyed by algorithm");
   command->callback([o] { run(*o); });

@@ -4,7 +4,7 @@ add_library(ilgap_core STATIC ${ILGAP_CORE_SOURCES})
 target_include_directories(ilgap_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ilgap_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Boost::headers fmt::fmt
-  PRIVATE PkgConfig::CLP PkgConfig::NLOPT Threads::Threads)
+  PRIVATE PkgConfig::CLP PkgConfig::NLOPT SuiteSparse::CHOLMOD Threads::Threads)
 # The staircase IPM's dense block kernels again for AVX2 + FMA and for
 # AVX-512; the copy is chosen at run time (src/staircase_kernels.hpp).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$")

@@ -16,6 +16,10 @@
 #include <chrono>
 #include <ctime>
 #include <iostream>
+#include <map>
+#include <tuple>
+
+#include <sys/resource.h>
 
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
@@ -56,19 +60,46 @@ TvMatchingForm parse_form(const std::string& name) {
 struct SolverChoice {
   std::string algorithm = "automatic", form = "cover-rows", kernels;
   int correctors = 0;
+  // staircase-ipm: dense or sparse normal equations, and the sparse path's
+  // ordering (amd, metis, nesdis) and factorisation (supernodal, simplicial).
+  std::string normal = "dense", ordering = "amd", factorisation = "supernodal";
 };
+
+StaircaseIpmOptions staircase_options(const SolverChoice& choice) {
+  StaircaseIpmOptions o{.correctors = choice.correctors, .kernels = choice.kernels};
+  if (choice.normal == "sparse")
+    o.normal_equations = NormalEquations::sparse;
+  else if (choice.normal != "dense")
+    throw InputError(fmt::format("unknown normal equations '{}' (dense, sparse)", choice.normal));
+  if (choice.ordering == "metis")
+    o.ordering = SparseOrdering::metis;
+  else if (choice.ordering == "nesdis")
+    o.ordering = SparseOrdering::nested_dissection;
+  else if (choice.ordering != "amd")
+    throw InputError(fmt::format("unknown ordering '{}' (amd, metis, nesdis)", choice.ordering));
+  if (choice.factorisation == "simplicial")
+    o.factorisation = SparseFactorisation::simplicial;
+  else if (choice.factorisation != "supernodal")
+    throw InputError(fmt::format("unknown factorisation '{}' (supernodal, simplicial)",
+                                 choice.factorisation));
+  return o;
+}
 
 // Solves on a fresh model; `extra` receives the IPM's bounds and kernels.
 TvMatchingSolution solve_cold(const TabularMDP& mdp, const Occupancy& target,
                               const Policy& fallback, const SolverChoice& choice,
                               nlohmann::json& extra) {
   if (choice.algorithm == "staircase-ipm") {
-    const StaircaseIpmSolution ipm = solve_tv_matching_staircase(
-        mdp, target, fallback, {.correctors = choice.correctors, .kernels = choice.kernels});
+    const StaircaseIpmSolution ipm =
+        solve_tv_matching_staircase(mdp, target, fallback, staircase_options(choice));
     extra = {{"lower_bound", ipm.lower_bound},
              {"relative_gap", ipm.relative_gap},
              {"regularised_blocks", ipm.regularised_blocks},
+             {"factor_nonzeros", ipm.factor_nonzeros},
+             {"normal", choice.normal},
              {"kernels", ipm.kernels}};
+    if (choice.normal == "sparse")
+      extra.update({{"ordering", choice.ordering}, {"factorisation", choice.factorisation}});
     return ipm.solution;
   }
   TvMatchingLp model(mdp, parse_lp_algorithm(choice.algorithm), parse_form(choice.form));
@@ -102,23 +133,52 @@ TabularMDP stationary_random(int horizon, int states, int actions, int successor
   return build_mdp(spec);
 }
 
+// A random instance (seed 8, `successors` per (s, a)); with window W > 0 each
+// successor s' is moved to s + (s' mod (2W + 1)) − W on the ring of S states
+// (merging those that meet), so that transitions are local, as in chains and
+// grids, instead of an expander.
+TabularMDP growth_instance(int horizon, int states, int actions, int successors, int window) {
+  InstanceParameters p;
+  p.horizon = horizon;
+  p.states = states;
+  p.actions = actions;
+  p.seed = 8;
+  InstanceSpec spec = random_instance(p, successors);
+  if (window > 0) {
+    spec.name = "ring-random";
+    for (auto& list : spec.transitions) {
+      std::map<std::tuple<int, int, int>, double> merged;
+      for (const auto& e : list)
+        merged[{e.state, e.action, (e.state + e.next_state % (2 * window + 1) - window + states) %
+                                       states}] += e.probability;
+      list.clear();
+      for (const auto& [key, probability] : merged)
+        list.push_back({std::get<0>(key), std::get<1>(key), std::get<2>(key), probability});
+    }
+    spec.parameters["window"] = window;
+  }
+  return build_mdp(spec);
+}
+
 // CPU seconds of this (single-threaded) process: the machine is shared, so
 // wall times measure the load more than the solver.
 double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
+// The process's peak resident set so far, in MB.
+double peak_rss_mb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
+
 // Solves `repeats` targets (independent datasets of `n`) per grid point on
 // fresh models; one CellSamples per point with n = S and horizon = H.
-nlohmann::json growth(const std::vector<std::pair<int, int>>& points, int actions, int n,
-                      int repeats, const SolverChoice& choice) {
+nlohmann::json growth(const std::vector<std::pair<int, int>>& points, int actions, int successors,
+                      int window, int n, int repeats, const SolverChoice& choice) {
   nlohmann::json rows = nlohmann::json::array();
   std::vector<CellSamples> cells;
   for (const auto& [horizon, states] : points) {
-    InstanceParameters p;
-    p.horizon = horizon;
-    p.states = states;
-    p.actions = actions;
-    p.seed = 8;
-    const TabularMDP mdp = build_mdp(random_instance(p, 5));
+    const TabularMDP mdp = growth_instance(horizon, states, actions, successors, window);
     CellSamples cell{static_cast<double>(states), static_cast<double>(horizon), {}};
     for (int k = 0; k < repeats; ++k) {
       Rng rng(trial_seed(8, mdp.name(), n, horizon, k));
@@ -137,13 +197,19 @@ nlohmann::json growth(const std::vector<std::pair<int, int>>& points, int action
                   {"cpu_seconds", cpu},
                   {"lp_seconds", s.lp_seconds},
                   {"lp_iterations", s.lp_iterations},
-                  {"certificate_residual", s.certificate_residual}});
+                  {"certificate_residual", s.certificate_residual},
+                  {"peak_rss_mb", peak_rss_mb()}});
       rows.push_back(std::move(row));
     }
     cells.push_back(std::move(cell));
   }
   const FitOutcome outcome = fit_exponents(cells, 1000, 8);
-  nlohmann::json out = {{"algorithm", choice.algorithm}, {"form", choice.form}, {"solves", rows}};
+  nlohmann::json out = {{"algorithm", choice.algorithm},
+                        {"form", choice.form},
+                        {"normal", choice.normal},
+                        {"successors", successors},
+                        {"window", window},
+                        {"solves", rows}};
   if (!outcome.fit) {
     out["exponent_S"] = nullptr;
     out["no_fit"] = outcome.no_fit_reason;
@@ -177,6 +243,10 @@ int main(int argc, char** argv) {
                   "staircase-ipm: baseline, avx2 or avx512 (default: the widest)");
     c->add_option("--correctors", choice.correctors,
                   "staircase-ipm: Gondzio correctors per iteration");
+    c->add_option("--normal", choice.normal, "staircase-ipm: dense or sparse normal equations");
+    c->add_option("--ordering", choice.ordering, "staircase-ipm sparse: amd, metis or nesdis");
+    c->add_option("--factorisation", choice.factorisation,
+                  "staircase-ipm sparse: supernodal or simplicial");
   };
   auto* lp = app.add_subcommand("lp", "One cold MM solve of an instance and dataset");
   lp->add_option("--instance,-i", instance)->required();
@@ -212,6 +282,9 @@ int main(int argc, char** argv) {
   gr->add_option("--fixed-S", fixed_states);
   gr->add_option("--fixed-H", fixed_horizon);
   gr->add_option("-A", actions);
+  gr->add_option("--successors", successors, "successors per (s, a); 0: all states");
+  int window = 0;
+  gr->add_option("--window", window, "successors within this distance on a ring of states (0: any)");
   gr->add_option("--n", n, "expert trajectories per target");
   gr->add_option("--repeats", repeats, "targets per grid point");
   add_solver_options(gr);
@@ -226,7 +299,7 @@ int main(int argc, char** argv) {
         if (s != fixed_states ||
             std::find(horizons.begin(), horizons.end(), fixed_horizon) == horizons.end())
           points.emplace_back(fixed_horizon, s);
-      out = growth(points, actions, n, repeats, choice);
+      out = growth(points, actions, successors, window, n, repeats, choice);
     } else if (lp->parsed()) {
       const auto start = std::chrono::steady_clock::now();
       const TabularMDP mdp = read_instance(instance);
@@ -250,7 +323,8 @@ int main(int argc, char** argv) {
              {"lp_iterations", s.lp_iterations},
              {"objective", s.objective},
              {"lp_objective", s.lp_objective},
-             {"certificate_residual", s.certificate_residual}};
+             {"certificate_residual", s.certificate_residual},
+             {"peak_rss_mb", peak_rss_mb()}};
       out.update(extra);
     } else {
       const auto start = std::chrono::steady_clock::now();

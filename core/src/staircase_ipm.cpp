@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "ilgap/certificate.hpp"
 #include "ilgap/errors.hpp"
 #include "staircase_kernels.hpp"
+#include "staircase_normal.hpp"
 
 namespace ilgap {
 namespace {
@@ -22,19 +24,11 @@ using Index = Eigen::Index;
 // The flow constraints A d = b of the occupancy polytope, with rows
 // r = t·S + s and columns c = r·A + a (a row's cells are contiguous; the
 // order of tv_matching_occupancy_column, which certify_tv_matching reads):
-//   (A d)_{t,s} = Σ_a d_t(s,a) − Σ_{s0,a0} P_{t−1}(s|s0,a0) d_{t−1}(s0,a0),
-// and the block-tridiagonal Cholesky factor of A diag(θ) Aᵀ.
+//   (A d)_{t,s} = Σ_a d_t(s,a) − Σ_{s0,a0} P_{t−1}(s|s0,a0) d_{t−1}(s0,a0).
 class Staircase {
  public:
-  Staircase(const TabularMDP& mdp, const staircase::BlockKernels& kernels)
-      : mdp_(mdp),
-        kernels_(kernels),
-        H_(mdp.horizon()),
-        S_(mdp.states()),
-        A_(mdp.actions()),
-        diagonal_(static_cast<std::size_t>(H_), MatrixXd(S_, S_)),
-        below_(static_cast<std::size_t>(H_), MatrixXd(S_, S_)),
-        scratch_(S_, S_) {}
+  explicit Staircase(const TabularMDP& mdp)
+      : mdp_(mdp), H_(mdp.horizon()), S_(mdp.states()), A_(mdp.actions()) {}
 
   void multiply(const VectorXd& d, VectorXd& out) const {
     out.setZero(static_cast<Index>(H_) * S_);
@@ -55,17 +49,69 @@ class Staircase {
       });
   }
 
+  // Visits step t's cells with their row, their successors under P_t (none at
+  // t = H − 1) and the first row of step t + 1.
+  template <typename Visit>
+  void for_each_cell(int t, Visit visit) const {
+    const Index next_row = static_cast<Index>(t + 1) * S_;
+    for (int s = 0; s < S_; ++s) {
+      const Index row = static_cast<Index>(t) * S_ + s;
+      for (int a = 0; a < A_; ++a)
+        visit(row, row * A_ + a,
+              t + 1 < H_ ? mdp_.transitions(t).successors(s, a) : std::span<const Successor>{},
+              next_row);
+    }
+  }
+
+ private:
+  const TabularMDP& mdp_;
+  int H_, S_, A_;
+};
+
+// The block-tridiagonal Cholesky factor of A diag(θ) Aᵀ: the flow rows of
+// step t touch only d_{t−1} and d_t.
+class DenseBlocks final : public staircase::NormalFactor {
+ public:
+  DenseBlocks(const TabularMDP& mdp, const staircase::BlockKernels& kernels)
+      : staircase_(mdp),
+        kernels_(kernels),
+        H_(mdp.horizon()),
+        S_(mdp.states()),
+        A_(mdp.actions()),
+        diagonal_(static_cast<std::size_t>(H_), MatrixXd(S_, S_)),
+        below_(static_cast<std::size_t>(H_), MatrixXd(S_, S_)),
+        scratch_(S_, S_) {
+    // Per cell with k successors the outer product costs k(k + 1)/2 scalar
+    // updates; the product Gᵀ G costs S·A·S(S + 1)/2 multiply-adds in the
+    // vectorised kernel, kGramSpeedup times faster each (measured,
+    // docs/performance.md). Dense transitions take the product.
+    constexpr double kGramSpeedup = 16.0;
+    const double product = static_cast<double>(S_) * A_ * S_ * (S_ + 1) / 2.0;
+    for (int t = 0; t + 1 < H_; ++t) {
+      const auto offsets = mdp.transitions(t).row_offsets();
+      double pairs = 0.0;
+      for (std::size_t r = 0; r + 1 < offsets.size(); ++r) {
+        const auto k = static_cast<double>(offsets[r + 1] - offsets[r]);
+        pairs += k * (k + 1.0) / 2.0;
+      }
+      gram_steps_.push_back(pairs * kGramSpeedup > product);
+    }
+    gram_steps_.push_back(false);
+    if (std::find(gram_steps_.begin(), gram_steps_.end(), true) != gram_steps_.end())
+      gram_.resize(static_cast<Index>(S_) * A_, S_);
+  }
+
   // Factors A diag(θ) Aᵀ = L Lᵀ step by step: block t of L is the lower
   // triangle of diagonal_[t], and below_[t] couples steps t and t − 1. Step
   // t's cells are added to the blocks of t + 1 right after block t is
   // factored, while they are in cache. A block whose Cholesky fails is
   // shifted; returns how many were.
-  int factor(const VectorXd& theta) {
+  int factor(const VectorXd& theta) override {
     int shifted = 0;
     diagonal_[0].setZero();
     for (int t = 0; t < H_; ++t) {
       MatrixXd& block = diagonal_[static_cast<std::size_t>(t)];
-      for_each_cell(t, [&](Index row, Index c, std::span<const Successor>, Index) {
+      staircase_.for_each_cell(t, [&](Index row, Index c, std::span<const Successor>, Index) {
         block(row % S_, row % S_) += theta[c];
       });
       // Shifts are relative to M_tt's own diagonal: the Schur complement's
@@ -82,21 +128,36 @@ class Staircase {
       MatrixXd& coupling = below_[static_cast<std::size_t>(t + 1)];
       next.setZero();
       coupling.setZero();
-      for_each_cell(t, [&](Index row, Index c, std::span<const Successor> succ, Index) {
-        const Index s = row % S_;
-        const double w = theta[c];
-        for (const auto& i : succ) {
-          coupling(i.state, s) -= w * i.probability;
-          for (const auto& j : succ)
-            if (i.state >= j.state) next(i.state, j.state) += w * i.probability * j.probability;
-        }
-      });
+      if (gram_steps_[static_cast<std::size_t>(t)]) {
+        // M_{t+1,t+1} += P_tᵀ Θ_t P_t as one product of G = Θ_t^{1/2} P_t.
+        gram_.setZero();
+        const Index first = static_cast<Index>(t) * S_ * A_;
+        staircase_.for_each_cell(t, [&](Index row, Index c, std::span<const Successor> succ,
+                                        Index) {
+          const double w = theta[c], root = std::sqrt(w);
+          for (const auto& i : succ) {
+            coupling(i.state, row % S_) -= w * i.probability;
+            gram_(c - first, i.state) = root * i.probability;
+          }
+        });
+        kernels_.gram_update(S_, S_ * A_, gram_.data(), next.data());
+      } else {
+        staircase_.for_each_cell(t, [&](Index row, Index c, std::span<const Successor> succ,
+                                        Index) {
+          const Index s = row % S_;
+          const double w = theta[c];
+          for (const auto& i : succ) {
+            coupling(i.state, s) -= w * i.probability;
+            for (const auto& j : succ)
+              if (i.state >= j.state) next(i.state, j.state) += w * i.probability * j.probability;
+          }
+        });
+      }
     }
     return shifted;
   }
 
-  // Overwrites rhs with (L Lᵀ)^{−1} rhs.
-  void solve(VectorXd& rhs) const {
+  void solve(VectorXd& rhs) override {
     const auto block = [&](int t) { return rhs.data() + static_cast<Index>(t) * S_; };
     for (int t = 0; t < H_; ++t)
       kernels_.forward(S_, diagonal_[static_cast<std::size_t>(t)].data(),
@@ -108,21 +169,13 @@ class Staircase {
                         t + 1 < H_ ? block(t + 1) : nullptr, block(t));
   }
 
- private:
-  // Visits step t's cells with their row, their successors under P_t (none at
-  // t = H − 1) and the first row of step t + 1.
-  template <typename Visit>
-  void for_each_cell(int t, Visit visit) const {
-    const Index next_row = static_cast<Index>(t + 1) * S_;
-    for (int s = 0; s < S_; ++s) {
-      const Index row = static_cast<Index>(t) * S_ + s;
-      for (int a = 0; a < A_; ++a)
-        visit(row, row * A_ + a,
-              t + 1 < H_ ? mdp_.transitions(t).successors(s, a) : std::span<const Successor>{},
-              next_row);
-    }
+  // The stored blocks: H lower triangles and H − 1 full couplings.
+  double factor_nonzeros() const override {
+    const double s = S_;
+    return H_ * s * (s + 1.0) / 2.0 + (H_ - 1) * s * s;
   }
 
+ private:
   // In-place Cholesky of a block's lower triangle; on failure it retries with
   // diagonal shifts growing from 1e-13·scale (a dual regularisation that the infeasible
   // iteration absorbs). Returns whether the block factored unshifted.
@@ -139,11 +192,13 @@ class Staircase {
     }
   }
 
-  const TabularMDP& mdp_;
+  Staircase staircase_;
   const staircase::BlockKernels& kernels_;
   int H_, S_, A_;
   std::vector<MatrixXd> diagonal_, below_;
   MatrixXd scratch_;
+  std::vector<bool> gram_steps_;  // per step: assemble M_{t+1,t+1} as a product
+  MatrixXd gram_;                 // G = Θ_t^{1/2} P_t (S·A x S), if a step uses it
 };
 
 // A Newton direction of the primal–dual system.
@@ -167,8 +222,10 @@ struct Measures {
 // slack v = τ − u and their duals su, wu (all four are 0 off the support).
 class InteriorPoint {
  public:
-  InteriorPoint(const TabularMDP& mdp, const VectorXd& cap, const staircase::BlockKernels& kernels)
-      : staircase_(mdp, kernels),
+  InteriorPoint(const TabularMDP& mdp, const VectorXd& cap,
+                std::unique_ptr<staircase::NormalFactor> normal)
+      : staircase_(mdp),
+        normal_(std::move(normal)),
         cap_(cap),
         n_(cap.size()),
         b_(VectorXd::Zero(static_cast<Index>(mdp.horizon()) * mdp.states())) {
@@ -226,7 +283,7 @@ class InteriorPoint {
       theta_u_[c] = cap_[c] > 0.0 ? 1.0 / (su_[c] / u_[c] + wu_[c] / v_[c]) : 0.0;
       work_[c] = theta_x_[c] + theta_u_[c];
     }
-    return staircase_.factor(work_);
+    return normal_->factor(work_);
   }
 
   // The complementarity right-hand sides μ − x·sx, μ − u·su, μ − v·wu, less
@@ -277,7 +334,7 @@ class InteriorPoint {
     }
     staircase_.multiply(work_, d.y);
     d.y += rb_;
-    staircase_.solve(d.y);
+    normal_->solve(d.y);
     staircase_.multiply_transposed(d.y, work_);  // Aᵀ Δy
     for (auto* z : {&d.x, &d.u, &d.sx, &d.su, &d.wu}) z->resize(n_);
     for (Index c = 0; c < n_; ++c) {
@@ -333,11 +390,13 @@ class InteriorPoint {
   }
 
   VectorXd occupancy_vector() const { return x_ + u_; }
+  double factor_nonzeros() const { return normal_->factor_nonzeros(); }
   // −Aᵀy of the last measure(): the duals' discriminator weights.
   double reduced_cost(Index c) const { return -aty_[c]; }
 
  private:
   Staircase staircase_;
+  std::unique_ptr<staircase::NormalFactor> normal_;
   const VectorXd& cap_;
   Index n_;
   VectorXd b_, x_, u_, v_, sx_, su_, wu_, y_;
@@ -420,10 +479,18 @@ StaircaseIpmSolution solve_tv_matching_staircase(const TabularMDP& mdp, const Oc
   for (Index c = 0; c < n; ++c)
     if (cap[c] < negligible) cap[c] = 0.0;
 
-  const staircase::BlockKernels& kernels = staircase::staircase_kernels(options.kernels);
-  InteriorPoint ipm(mdp, cap, kernels);
   StaircaseIpmSolution result;
-  result.kernels = kernels.isa;
+  std::unique_ptr<staircase::NormalFactor> normal;
+  if (options.normal_equations == NormalEquations::sparse) {
+    normal = std::make_unique<staircase::SparseNormalEquations>(mdp, options.ordering,
+                                                                options.factorisation);
+  } else {
+    const staircase::BlockKernels& kernels = staircase::staircase_kernels(options.kernels);
+    result.kernels = kernels.isa;
+    normal = std::make_unique<DenseBlocks>(mdp, kernels);
+  }
+  InteriorPoint ipm(mdp, cap, std::move(normal));
+  result.factor_nonzeros = ipm.factor_nonzeros();
   Direction affine, step, trial;
   Complementarity rhs, trial_rhs;
   for (int k = 0;; ++k) {
@@ -472,6 +539,27 @@ StaircaseIpmSolution solve_tv_matching_staircase(const TabularMDP& mdp, const Oc
   result.solution.lp_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+std::string to_string(LpSolverKind kind) {
+  switch (kind) {
+    case LpSolverKind::clp:
+      return "clp";
+    case LpSolverKind::staircase_dense_blocks:
+      return "staircase-ipm";
+    case LpSolverKind::staircase_sparse:
+      return "staircase-ipm-sparse";
+  }
+  return "?";
+}
+
+LpSolverKind choose_lp_solver(const TabularMDP& mdp) {
+  const double cells = static_cast<double>(mdp.horizon()) * mdp.states() * mdp.actions();
+  if (cells <= kClpCells) return LpSolverKind::clp;
+  // Three steps: the first block is diagonal, the second is where the fill
+  // of the transitions shows, the third where it settles.
+  return staircase::predicted_fill(mdp, 3) < kSparseFill ? LpSolverKind::staircase_sparse
+                                                         : LpSolverKind::staircase_dense_blocks;
 }
 
 }  // namespace ilgap

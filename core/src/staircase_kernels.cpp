@@ -31,6 +31,12 @@ void schur_update(int size, const double* previous, double* coupling, double* bl
   m.selfadjointView<Eigen::Lower>().rankUpdate(c, -1.0);
 }
 
+void gram_update(int size, int rows, const double* g, double* block) {
+  Block m(block, size, size);
+  const Eigen::Map<const Eigen::MatrixXd> factor(g, rows, size);
+  m.selfadjointView<Eigen::Lower>().rankUpdate(factor.transpose());
+}
+
 bool cholesky(int size, double* block) {
   Block m(block, size, size);
   Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(m);
@@ -58,9 +64,9 @@ void backward(int size, const double* lower, const double* coupling, const doubl
 }  // namespace
 
 #ifdef ILGAP_BASELINE_KERNELS
-const BlockKernels kernels{schur_update, cholesky, forward, backward, "baseline"};
+const BlockKernels kernels{schur_update, gram_update, cholesky, forward, backward, "baseline"};
 #else
-const BlockKernels kernels{schur_update, cholesky, forward, backward,
+const BlockKernels kernels{schur_update, gram_update, cholesky, forward, backward,
                            ILGAP_ISA_NAME(ILGAP_KERNEL_NAMESPACE)};
 #endif
 

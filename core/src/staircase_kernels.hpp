@@ -16,6 +16,10 @@ struct BlockKernels {
   // coupling ← coupling · L^{−T} for the lower-triangular L = `previous`,
   // then the lower triangle of block ← block − coupling · couplingᵀ.
   void (*schur_update)(int size, const double* previous, double* coupling, double* block);
+  // The lower triangle of block ← block + gᵀ g for the column-major
+  // rows x size matrix g (the next step's P_tᵀ Θ_t P_t, when P_t is dense
+  // enough that a product beats the per-cell outer products).
+  void (*gram_update)(int size, int rows, const double* g, double* block);
   // In-place Cholesky of block's lower triangle; false if it is not
   // numerically positive definite.
   bool (*cholesky)(int size, double* block);

@@ -5,6 +5,7 @@
 
 #include "checks.hpp"
 #include "generators.hpp"
+#include "ilgap/instances.hpp"
 #include "ilgap/staircase_ipm.hpp"
 #include "ilgap/tv_matching.hpp"
 
@@ -27,6 +28,18 @@ Occupancy pick_target(const TabularMDP& mdp) {
   return target;
 }
 
+// The corner cases of tabular_spec (S = A = 1, absorbing rows) or a seeded
+// random instance of up to 50 states, sparse or dense.
+TabularMDP pick_instance() {
+  if (*rc::gen::arbitrary<bool>()) return build_mdp(*tabular_spec());
+  const int states = *rc::gen::inRange(1, 51);
+  const InstanceParameters p{.horizon = *rc::gen::inRange(1, 7),
+                             .states = states,
+                             .actions = *rc::gen::inRange(1, 4),
+                             .seed = *rc::gen::inRange<std::uint64_t>(0, 1000)};
+  return build_mdp(random_instance(p, *rc::gen::inRange(0, std::min(states, 6) + 1)));
+}
+
 }  // namespace
 
 TEST_CASE("the staircase IPM's certified bounds bracket the exact LP optimum",
@@ -44,6 +57,33 @@ TEST_CASE("the staircase IPM's certified bounds bracket the exact LP optimum",
     // The reported objective is the extracted policy's, re-evaluated.
     ILGAP_RC_NEAR(ipm.solution.objective,
                   summed_total_variation(occupancy(mdp, ipm.solution.policy), target), 1e-12);
+  });
+}
+
+TEST_CASE("the sparse normal equations certify the dense blocks' bounds and bracket CLP's optimum",
+          "[property][mm][lp][staircase]") {
+  rc::prop("sparse: lower bound <= LP optimum <= objective, both bounds = the dense path's", [] {
+    const TabularMDP mdp = pick_instance();
+    const Occupancy target = pick_target(mdp);
+    const Policy fallback = Policy::uniform(mdp.horizon(), mdp.states(), mdp.actions());
+    const auto exact = TvMatchingLp(mdp).solve(target, fallback);
+    const auto ordering = *rc::gen::element(SparseOrdering::amd, SparseOrdering::metis,
+                                            SparseOrdering::nested_dissection);
+    const auto factorisation =
+        *rc::gen::element(SparseFactorisation::supernodal, SparseFactorisation::simplicial);
+    const StaircaseIpmSolution sparse = solve_tv_matching_staircase(
+        mdp, target, fallback,
+        {.normal_equations = NormalEquations::sparse, .ordering = ordering,
+         .factorisation = factorisation});
+    const StaircaseIpmSolution dense = solve_tv_matching_staircase(mdp, target, fallback);
+    const double scale = std::max(1.0, exact.objective);
+    ILGAP_RC_LE(sparse.lower_bound, exact.objective, kBoth * scale);
+    ILGAP_RC_LE(exact.objective, sparse.solution.objective, kBoth * scale);
+    ILGAP_RC_LE(sparse.relative_gap, kCertificateTolerance, 0.0);
+    ILGAP_RC_NEAR(sparse.solution.objective, dense.solution.objective, kBoth * scale);
+    ILGAP_RC_NEAR(sparse.lower_bound, dense.lower_bound, kBoth * scale);
+    ILGAP_RC_NEAR(sparse.solution.objective,
+                  summed_total_variation(occupancy(mdp, sparse.solution.policy), target), 1e-12);
   });
 }
 

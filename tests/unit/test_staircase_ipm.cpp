@@ -113,3 +113,59 @@ TEST_CASE("the staircase IPM refuses malformed targets and reports a failed cert
   CHECK_THROWS_AS(solve_tv_matching_staircase(p.mdp, p.target, p.fallback, {.max_iterations = 2}),
                   SolverError);
 }
+
+TEST_CASE("the sparse normal equations reach the dense blocks' certified optimum",
+          "[staircase][sparse]") {
+  const Problem p = random_problem(30, 16, 20, 5);
+  const StaircaseIpmSolution dense = solve_tv_matching_staircase(p.mdp, p.target, p.fallback);
+  const double tolerance = 3 * kCertificateTolerance * dense.solution.objective;
+  for (const auto ordering :
+       {SparseOrdering::amd, SparseOrdering::metis, SparseOrdering::nested_dissection})
+    for (const auto factorisation :
+         {SparseFactorisation::supernodal, SparseFactorisation::simplicial}) {
+      const StaircaseIpmSolution sparse = solve_tv_matching_staircase(
+          p.mdp, p.target, p.fallback,
+          {.normal_equations = NormalEquations::sparse, .ordering = ordering,
+           .factorisation = factorisation});
+      INFO("ordering " << static_cast<int>(ordering) << ", factorisation "
+                       << static_cast<int>(factorisation));
+      CHECK(sparse.solution.objective == Approx(dense.solution.objective).margin(tolerance));
+      CHECK(sparse.lower_bound == Approx(dense.lower_bound).margin(tolerance));
+      CHECK(sparse.relative_gap <= kCertificateTolerance);
+      // Random transitions fill the factor in: at least the S x S blocks
+      // after the first step, at most the dense blocks' storage plus the
+      // fill that a general ordering adds.
+      CHECK(sparse.factor_nonzeros > 0.5 * dense.factor_nonzeros);
+      CHECK(sparse.kernels.empty());
+    }
+  CHECK_THROWS_AS(solve_tv_matching_staircase(p.mdp, p.target, p.fallback,
+                                              {.max_iterations = 2,
+                                               .normal_equations = NormalEquations::sparse}),
+                  SolverError);
+}
+
+TEST_CASE("a singular sparse factorisation is shifted and the answer still certified",
+          "[staircase][sparse]") {
+  // One state, one action: the flow rows force d_t = 1, and where τ_t = 1
+  // the capped split's x_t → 0 and u_t → τ_t, so A Θ Aᵀ loses definiteness
+  // in floating point (the case the property tests found for the dense
+  // blocks). The shifted factorisation must end in CLP's optimum, certified.
+  InstanceSpec spec;
+  spec.name = "one-state";
+  spec.horizon = 20;
+  spec.states = spec.actions = 1;
+  spec.initial = {1.0};
+  spec.transitions.push_back({{0, 0, 0, 1.0}});
+  spec.rewards.push_back({{0, 0, 1.0}});
+  spec.expert.push_back({0});
+  const TabularMDP mdp = build_mdp(spec);
+  Occupancy target(20, 1, 1);
+  for (int t = 0; t < 20; ++t) target(t, 0, 0) = t % 3 ? 1.0 : 0.0;
+  const Policy fallback = Policy::uniform(20, 1, 1);
+  const auto exact = TvMatchingLp(mdp).solve(target, fallback);
+  const StaircaseIpmSolution sparse = solve_tv_matching_staircase(
+      mdp, target, fallback, {.normal_equations = NormalEquations::sparse});
+  CHECK(sparse.regularised_blocks >= 1);
+  CHECK(sparse.solution.objective == Approx(exact.objective).margin(3 * kCertificateTolerance));
+  CHECK(sparse.relative_gap <= kCertificateTolerance);
+}

@@ -5,6 +5,11 @@
 // tridiagonal in t with S x S blocks, and one dense Cholesky factorisation per
 // step (H·S³ work, H·S² memory) replaces a general sparse one.
 //
+// With NormalEquations::sparse the same normal equations are instead one
+// sparse matrix factored by CHOLMOD with a fill-reducing ordering (symbolic
+// analysis once per solve, numeric factorisation per iteration); the
+// iteration and the certificate are the same.
+//
 // Mehrotra's predictor–corrector on
 //   min −Σ u   s.t.  A (x + u) = b,  x ≥ 0,  0 ≤ u ≤ τ (on the support of τ).
 // The result is not a vertex, so it is certified by bounds rather than by a
@@ -22,6 +27,15 @@
 
 namespace ilgap {
 
+// How the normal equations A Θ Aᵀ are factored: as H dense S x S blocks
+// (H·S³ work, H·S² memory), or as one sparse matrix by CHOLMOD.
+enum class NormalEquations { dense_blocks, sparse };
+// CHOLMOD's fill-reducing orderings of A Aᵀ: approximate minimum degree, METIS
+// nested dissection, and CHOLMOD's own nested dissection (METIS bisection
+// with constrained minimum degree on the parts).
+enum class SparseOrdering { amd, metis, nested_dissection };
+enum class SparseFactorisation { supernodal, simplicial };
+
 struct StaircaseIpmOptions {
   int max_iterations = 200;
   // The certificate is tried once the primal and dual residuals are below
@@ -36,6 +50,11 @@ struct StaircaseIpmOptions {
   // "baseline", "avx2", "avx512" (the results agree to the certificate, not
   // bit for bit).
   std::string kernels = {};
+  NormalEquations normal_equations = NormalEquations::dense_blocks;
+  // The sparse path's ordering and factorisation (docs/performance.md
+  // compares them).
+  SparseOrdering ordering = SparseOrdering::amd;
+  SparseFactorisation factorisation = SparseFactorisation::supernodal;
 };
 
 struct StaircaseIpmSolution {
@@ -45,8 +64,13 @@ struct StaircaseIpmSolution {
   TvMatchingSolution solution;
   double lower_bound = 0.0;    // ½(min_π ⟨f, d^π⟩ − ⟨f, τ⟩), exact
   double relative_gap = 0.0;   // (objective − lower_bound) / max(1, objective)
-  int regularised_blocks = 0;  // Cholesky blocks that needed a diagonal shift
-  std::string kernels;         // the dense kernels' ISA: baseline, avx2 or avx512
+  // Dense blocks: Cholesky blocks that needed a diagonal shift; sparse: whole
+  // factorisations that did.
+  int regularised_blocks = 0;
+  std::string kernels;  // the dense kernels' ISA: baseline, avx2 or avx512 (dense path)
+  // nnz(L) of the normal equations' Cholesky factor: the stored blocks
+  // (H·S(S+1)/2 + (H−1)·S²) on the dense path, CHOLMOD's count on the sparse.
+  double factor_nonzeros = 0.0;
 };
 
 // Solves min_π Σ_t TV(d_t^π, τ_t) on `mdp`. `fallback` gives the policy's rows
@@ -56,5 +80,23 @@ struct StaircaseIpmSolution {
 StaircaseIpmSolution solve_tv_matching_staircase(const TabularMDP& mdp, const Occupancy& target,
                                                  const Policy& fallback,
                                                  const StaircaseIpmOptions& options = {});
+
+// The exact TV-matching solvers: CLP (an optimal vertex, tv_matching.hpp) or
+// the staircase IPM with either normal equations.
+enum class LpSolverKind { clp, staircase_dense_blocks, staircase_sparse };
+// "clp", "staircase-ipm", "staircase-ipm-sparse" (the names of ilgap solve's
+// --lp-solver).
+std::string to_string(LpSolverKind kind);
+
+// The size rule of `ilgap solve --lp-solver auto`, from the crossovers
+// measured in docs/performance.md: CLP while the LP has at most
+// kClpCells occupancy columns H·S·A; otherwise the staircase IPM, with the
+// sparse normal equations when CHOLMOD's symbolic analysis of the first
+// steps predicts a factor below kSparseFill of the dense blocks' (local
+// transitions), and with the dense blocks when the transitions fill them in
+// (random, expander-like transitions, whatever their number of successors).
+inline constexpr double kClpCells = 1000;
+inline constexpr double kSparseFill = 0;
+LpSolverKind choose_lp_solver(const TabularMDP& mdp);
 
 }  // namespace ilgap

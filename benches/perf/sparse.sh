@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# The staircase IPM's dense-block and sparse (CHOLMOD) normal equations side
+# by side, and SciPy-HiGHS (highs-ipm) where it finishes; raw JSON in $OUT
+# (default /tmp/ilgap-perf-sparse), one summary table on stdout. Not a test.
+#   bash benches/perf/sparse.sh            (about 35 min of CPU on one core)
+# Every solve is one process on one core; CPU seconds, iterations, peak RSS,
+# nnz(L) and the certificate's relative gap come from ilgap_perf_driver.
+set -euo pipefail
+ROOT=$(cd "$(dirname "$0")/../.." && pwd)
+BUILD=${BUILD:-$ROOT/build-perf}
+OUT=${OUT:-/tmp/ilgap-perf-sparse}
+PY=${PYTHON:-/usr/bin/python3}
+export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
+if [ -z "${NO_BUILD:-}" ]; then
+  cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build "$BUILD" -j2 --target ilgap ilgap_perf_driver >/dev/null
+fi
+ILGAP=$BUILD/ilgap; DRIVER=$BUILD/perf/ilgap_perf_driver
+mkdir -p "$OUT"
+# One grid point (H, S) of random instances, successors K, ring window W
+# (0: successors anywhere), by normal equations NE; extra options follow.
+point() {
+  local H=$1 S=$2 K=$3 W=$4 NE=$5; shift 5
+  local name="H$H-S$S-k$K-w$W-$NE${*:+-${*// /}}"
+  [ -s "$OUT/$name.json" ] && return 0
+  "$DRIVER" growth --horizons "$H" --fixed-S "$S" --states "$S" --fixed-H "$H" --repeats 1 \
+    --successors "$K" --window "$W" --algorithm staircase-ipm --normal "$NE" "$@" \
+    >"$OUT/$name.json.part" && mv "$OUT/$name.json.part" "$OUT/$name.json"
+}
+
+echo "== orderings and factorisations (H = 100, S = 100, 5 successors; random and ring)"
+for W in 0 2; do
+  for o in amd metis nesdis; do
+    for f in supernodal simplicial; do point 100 100 5 $W sparse --ordering $o --factorisation $f; done
+  done
+done
+echo "== random transitions: the grid (H = 100; S = 1000 and 2000 dense only, sparse fills in)"
+for K in 2 5 20; do
+  for S in 50 100 200 500; do point 100 $S $K 0 dense; done
+  for S in 50 100 200; do point 100 $S $K 0 sparse --ordering metis; done
+done
+point 100 1000 5 0 dense
+for S in 50 100 200; do point 1000 $S 5 0 dense; done
+point 1000 50 5 0 sparse --ordering metis
+echo "== local transitions (ring, window 2, 5 successors)"
+for S in 100 200 500 1000; do
+  point 100 $S 5 2 dense
+  point 100 $S 5 2 sparse --ordering metis
+done
+for H in 200 400 1000; do point $H 200 5 2 sparse --ordering metis; done
+echo "== growth exponents (2 targets per point)"
+[ -s "$OUT/growth-dense.json" ] || "$DRIVER" growth --horizons 100 200 400 800 --fixed-S 50 \
+  --states 50 100 200 400 --fixed-H 100 --repeats 2 --algorithm staircase-ipm >"$OUT/growth-dense.json"
+[ -s "$OUT/growth-sparse-ring.json" ] || "$DRIVER" growth --horizons 100 200 400 800 --fixed-S 100 \
+  --states 100 200 400 800 --fixed-H 100 --repeats 2 --window 2 --algorithm staircase-ipm \
+  --normal sparse --ordering metis >"$OUT/growth-sparse-ring.json"
+echo "== SciPy-HiGHS (highs-ipm) on the same files, 20 min wall limit"
+for S in 50 100; do
+  f="$OUT/highs-H100-S$S"
+  [ -s "$f.json" ] && continue
+  "$ILGAP" instance random -H 100 -S $S -A 4 --successors 5 --seed 8 -o "$f-instance.json"
+  "$ILGAP" sample -i "$f-instance.json" --n 100 -o "$f.csv"
+  /usr/bin/time -f "%U %S %M" -o "$f.time" timeout 1200 "$PY" "$ROOT/benches/perf/baseline.py" lp \
+    "$f-instance.json" "$f.csv" --solver ipm >"$f.json.part" 2>/dev/null && mv "$f.json.part" "$f.json"
+  for NE in dense sparse; do
+    "$DRIVER" lp -i "$f-instance.json" -d "$f.csv" --algorithm staircase-ipm --normal $NE \
+      --ordering metis >"$f-$NE.json"
+  done
+done
+"$PY" "$ROOT/benches/perf/sparse_table.py" "$OUT"
