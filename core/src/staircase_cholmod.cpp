@@ -113,7 +113,7 @@ SparseNormalEquations::SparseNormalEquations(const TabularMDP& mdp, SparseOrderi
   c.nonzeros = c.common.lnz;
 }
 
-double predicted_fill(const TabularMDP& mdp, int steps) {
+double predicted_flop_ratio(const TabularMDP& mdp, int steps) {
   SparseNormalEquations::Cholmod c;
   configure(c.common, SparseOrdering::metis, SparseFactorisation::supernodal);
   steps = std::min(steps, mdp.horizon());
@@ -121,8 +121,14 @@ double predicted_fill(const TabularMDP& mdp, int steps) {
   c.check(c.flow != nullptr, "allocation of A");
   c.factor = cholmod_l_analyze(c.flow, &c.common);
   c.check(c.factor != nullptr, "analysis of A Aᵀ");
-  const double s = mdp.states();
-  return c.common.lnz / (steps * s * (s + 1.0) / 2.0 + (steps - 1) * s * s);
+  // CHOLMOD's fl is Σ_j colcount_j² of L; for the dense blocks column i of
+  // block t has S − i + 1 + S entries (S − i + 1 in the last block).
+  double dense = 0.0;
+  for (int i = 1; i <= mdp.states(); ++i) {
+    const double column = mdp.states() - i + 1.0;
+    dense += (steps - 1) * (column + mdp.states()) * (column + mdp.states()) + column * column;
+  }
+  return c.common.fl / dense;
 }
 
 SparseNormalEquations::~SparseNormalEquations() = default;

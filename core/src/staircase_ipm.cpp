@@ -556,10 +556,9 @@ std::string to_string(LpSolverKind kind) {
 LpSolverKind choose_lp_solver(const TabularMDP& mdp) {
   const double cells = static_cast<double>(mdp.horizon()) * mdp.states() * mdp.actions();
   if (cells <= kClpCells) return LpSolverKind::clp;
-  // Three steps: the first block is diagonal, the second is where the fill
-  // of the transitions shows, the third where it settles.
-  return staircase::predicted_fill(mdp, 3) < kSparseFill ? LpSolverKind::staircase_sparse
-                                                         : LpSolverKind::staircase_dense_blocks;
+  return staircase::predicted_flop_ratio(mdp, kPredictionSteps) < kSparseFlopRatio
+             ? LpSolverKind::staircase_sparse
+             : LpSolverKind::staircase_dense_blocks;
 }
 
 }  // namespace ilgap

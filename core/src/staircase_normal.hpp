@@ -47,14 +47,14 @@ class SparseNormalEquations final : public NormalFactor {
   double factor_nonzeros() const override;
 
  private:
-  friend double predicted_fill(const TabularMDP& mdp, int steps);
+  friend double predicted_flop_ratio(const TabularMDP& mdp, int steps);
   struct Cholmod;
   std::unique_ptr<Cholmod> cholmod_;
 };
 
-// nnz(L) of the sparse path over that of the dense blocks on the first
-// `steps` steps of `mdp` (CHOLMOD's symbolic analysis with METIS, no
-// numeric work): how much of the S x S blocks the transitions fill in.
-double predicted_fill(const TabularMDP& mdp, int steps);
+// The flops of the sparse factorisation over those of the dense blocks on
+// the first `steps` steps of `mdp` (CHOLMOD's symbolic analysis with METIS,
+// no numeric work): how much of the S x S blocks the transitions fill in.
+double predicted_flop_ratio(const TabularMDP& mdp, int steps);
 
 }  // namespace ilgap::staircase

@@ -66,17 +66,28 @@ TEST_CASE("solve --lp-solver staircase-ipm reaches CLP's MM and RE objectives",
       "solve --instance " + quoted(instance) + " --data " + quoted(data) + " --algos mm,re --json";
   const auto clp = run_ilgap(common);
   const auto ipm = run_ilgap(common + " --lp-solver staircase-ipm");
+  const auto sparse = run_ilgap(common + " --lp-solver staircase-ipm-sparse");
+  const auto automatic = run_ilgap(common + " --lp-solver auto");
   REQUIRE(clp.exit_code == 0);
   REQUIRE(ipm.exit_code == 0);
+  REQUIRE(sparse.exit_code == 0);
+  REQUIRE(automatic.exit_code == 0);
   const auto a = nlohmann::json::parse(clp.out), b = nlohmann::json::parse(ipm.out);
+  const auto c = nlohmann::json::parse(sparse.out), d = nlohmann::json::parse(automatic.out);
   for (const char* algo : {"mm", "re"}) {
     INFO(algo);
-    // Both are certified to a relative 1e-9 of the same optimum.
+    // All are certified to a relative 1e-9 of the same optimum.
     const double objective = a[algo]["objective"].get<double>();
-    CHECK(b[algo]["objective"].get<double>() ==
-          Approx(objective).margin(3e-9 * std::max(1.0, objective)));
-    CHECK(b[algo]["certificate_residual"].get<double>() <= 1e-9);
+    for (const auto* ipm_out : {&b, &c}) {
+      CHECK((*ipm_out)[algo]["objective"].get<double>() ==
+            Approx(objective).margin(3e-9 * std::max(1.0, objective)));
+      CHECK((*ipm_out)[algo]["certificate_residual"].get<double>() <= 1e-9);
+    }
     CHECK(objective > 0.0);
+    CHECK(c[algo]["lp_solver"] == "staircase-ipm-sparse");
+    // 12 x 6 x 3 = 216 occupancy columns: small enough for CLP's exact vertex.
+    CHECK(d[algo]["lp_solver"] == "clp");
+    CHECK(d[algo]["objective"].get<double>() == objective);
   }
   const auto bad = run_ilgap(common + " --lp-solver simplex");
   CHECK(bad.exit_code == 2);

@@ -169,3 +169,39 @@ TEST_CASE("a singular sparse factorisation is shifted and the answer still certi
   CHECK(sparse.solution.objective == Approx(exact.objective).margin(3 * kCertificateTolerance));
   CHECK(sparse.relative_gap <= kCertificateTolerance);
 }
+
+TEST_CASE("--lp-solver auto's rule: CLP when small, sparse for local and dense for random transitions",
+          "[staircase][sparse]") {
+  CHECK(choose_lp_solver(random_problem(5, 5, 10, 1).mdp) == LpSolverKind::clp);
+  CHECK(choose_lp_solver(random_problem(40, 40, 10, 1).mdp) ==
+        LpSolverKind::staircase_dense_blocks);
+  // A chain: action 0 stays, action 1 moves to s + 1 (the last state stays).
+  InstanceSpec spec;
+  spec.name = "chain";
+  spec.horizon = 30;
+  spec.states = 300;
+  spec.actions = 2;
+  spec.initial.assign(300, 0.0);
+  spec.initial[0] = 1.0;
+  auto& list = spec.transitions.emplace_back();
+  for (int s = 0; s < 300; ++s) {
+    list.push_back({s, 0, s, 1.0});
+    list.push_back({s, 1, std::min(s + 1, 299), 1.0});
+  }
+  spec.rewards.push_back({{299, 0, 1.0}});
+  spec.expert.push_back(std::vector<int>(300, 1));
+  const TabularMDP chain = build_mdp(spec);
+  REQUIRE(choose_lp_solver(chain) == LpSolverKind::staircase_sparse);
+  Rng rng(4);
+  const Dataset data = sample_dataset(chain, 20, rng);
+  const Occupancy target = empirical_occupancy(chain, data);
+  const Policy fallback = behavioural_cloning(chain, data, {});
+  const StaircaseIpmSolution sparse = solve_tv_matching_staircase(
+      chain, target, fallback, {.normal_equations = NormalEquations::sparse});
+  const StaircaseIpmSolution dense = solve_tv_matching_staircase(chain, target, fallback);
+  CHECK(sparse.relative_gap <= kCertificateTolerance);
+  CHECK(sparse.solution.objective ==
+        Approx(dense.solution.objective).margin(3 * kCertificateTolerance * 30));
+  // Local transitions leave the blocks nearly empty.
+  CHECK(sparse.factor_nonzeros < 0.05 * dense.factor_nonzeros);
+}

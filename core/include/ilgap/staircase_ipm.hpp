@@ -89,14 +89,19 @@ enum class LpSolverKind { clp, staircase_dense_blocks, staircase_sparse };
 std::string to_string(LpSolverKind kind);
 
 // The size rule of `ilgap solve --lp-solver auto`, from the crossovers
-// measured in docs/performance.md: CLP while the LP has at most
-// kClpCells occupancy columns H·S·A; otherwise the staircase IPM, with the
-// sparse normal equations when CHOLMOD's symbolic analysis of the first
-// steps predicts a factor below kSparseFill of the dense blocks' (local
-// transitions), and with the dense blocks when the transitions fill them in
-// (random, expander-like transitions, whatever their number of successors).
+// measured in docs/performance.md: CLP (an exact vertex) while the LP has at
+// most kClpCells occupancy columns H·S·A, where its simplex takes < 0.1 s;
+// beyond, the staircase IPM (20–50× faster than CLP there). Its sparse
+// normal equations are chosen when CHOLMOD's symbolic analysis of the first
+// kPredictionSteps steps counts fewer than kSparseFlopRatio of the dense
+// blocks' Cholesky flops: the sparse factorisation runs about 10× fewer
+// flops per second than the dense blocks' vectorised kernels, so it pays
+// only where the transitions are local (chains, rings, grids). Random
+// transitions fill the blocks in whatever their number of successors, and
+// keep the dense blocks.
 inline constexpr double kClpCells = 1000;
-inline constexpr double kSparseFill = 0;
+inline constexpr int kPredictionSteps = 32;
+inline constexpr double kSparseFlopRatio = 0.1;
 LpSolverKind choose_lp_solver(const TabularMDP& mdp);
 
 }  // namespace ilgap
