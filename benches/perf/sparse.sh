@@ -2,7 +2,7 @@
 # The staircase IPM's dense-block and sparse (CHOLMOD) normal equations side
 # by side, and SciPy-HiGHS (highs-ipm) where it finishes; raw JSON in $OUT
 # (default /tmp/ilgap-perf-sparse), one summary table on stdout. Not a test.
-#   bash benches/perf/sparse.sh            (about 35 min of CPU on one core)
+#   bash benches/perf/sparse.sh            (about 25 min of CPU on one core)
 # Every solve is one process on one core; CPU seconds, iterations, peak RSS,
 # nnz(L) and the certificate's relative gap come from ilgap_perf_driver.
 set -euo pipefail
@@ -23,9 +23,15 @@ point() {
   local H=$1 S=$2 K=$3 W=$4 NE=$5; shift 5
   local name="H$H-S$S-k$K-w$W-$NE${*:+-${*// /}}"
   [ -s "$OUT/$name.json" ] && return 0
-  "$DRIVER" growth --horizons "$H" --fixed-S "$S" --states "$S" --fixed-H "$H" --repeats 1 \
+  [ -s "$OUT/$name.failed" ] && return 0
+  # A solve that ends in SolverError is recorded, not retried.
+  if "$DRIVER" growth --horizons "$H" --fixed-S "$S" --states "$S" --fixed-H "$H" --repeats 1 \
     --successors "$K" --window "$W" --algorithm staircase-ipm --normal "$NE" "$@" \
-    >"$OUT/$name.json.part" && mv "$OUT/$name.json.part" "$OUT/$name.json"
+    >"$OUT/$name.json.part" 2>"$OUT/$name.err"; then
+    mv "$OUT/$name.json.part" "$OUT/$name.json"
+  else
+    mv "$OUT/$name.err" "$OUT/$name.failed"
+  fi
 }
 
 echo "== orderings and factorisations (H = 100, S = 100, 5 successors; random and ring)"
@@ -34,28 +40,28 @@ for W in 0 2; do
     for f in supernodal simplicial; do point 100 100 5 $W sparse --ordering $o --factorisation $f; done
   done
 done
-echo "== random transitions: the grid (H = 100; S = 1000 and 2000 dense only, sparse fills in)"
-for K in 2 5 20; do
-  for S in 50 100 200 500; do point 100 $S $K 0 dense; done
-  for S in 50 100 200; do point 100 $S $K 0 sparse --ordering metis; done
-done
-point 100 1000 5 0 dense
-for S in 50 100 200; do point 1000 $S 5 0 dense; done
-point 1000 50 5 0 sparse --ordering metis
+echo "== random transitions (H = 100): dense blocks to S = 500, sparse to S = 200 (it fills in)"
+for K in 2 5 20; do point 100 50 $K 0 dense; point 100 100 $K 0 dense; done
+for K in 2 5 20; do point 100 50 $K 0 sparse; point 100 100 $K 0 sparse; done
+point 100 200 2 0 dense
+point 100 500 2 0 dense
+point 100 200 5 0 sparse
+point 1000 100 5 0 dense
 echo "== local transitions (ring, window 2, 5 successors)"
-for S in 100 200 500 1000; do
-  point 100 $S 5 2 dense
-  point 100 $S 5 2 sparse --ordering metis
-done
-for H in 200 400 1000; do point $H 200 5 2 sparse --ordering metis; done
+point 100 100 5 2 dense
+point 100 200 5 2 dense
+for S in 200 500 1000; do point 100 $S 5 2 sparse --ordering nesdis --factorisation simplicial; done
 echo "== growth exponents (2 targets per point)"
-[ -s "$OUT/growth-dense.json" ] || "$DRIVER" growth --horizons 100 200 400 800 --fixed-S 50 \
-  --states 50 100 200 400 --fixed-H 100 --repeats 2 --algorithm staircase-ipm >"$OUT/growth-dense.json"
-[ -s "$OUT/growth-sparse-ring.json" ] || "$DRIVER" growth --horizons 100 200 400 800 --fixed-S 100 \
-  --states 100 200 400 800 --fixed-H 100 --repeats 2 --window 2 --algorithm staircase-ipm \
-  --normal sparse --ordering metis >"$OUT/growth-sparse-ring.json"
+[ -s "$OUT/growth-dense.json" ] || "$DRIVER" growth --horizons 50 100 200 --fixed-S 50 \
+  --states 25 50 100 --fixed-H 50 --repeats 2 --algorithm staircase-ipm >"$OUT/growth-dense.json"
+[ -s "$OUT/growth-sparse.json" ] || "$DRIVER" growth --horizons 25 50 100 --fixed-S 25 \
+  --states 25 50 100 --fixed-H 25 --repeats 2 --algorithm staircase-ipm --normal sparse \
+  >"$OUT/growth-sparse.json"
+[ -s "$OUT/growth-sparse-ring.json" ] || "$DRIVER" growth --horizons 50 100 200 --fixed-S 100 \
+  --states 100 200 400 --fixed-H 50 --repeats 2 --window 2 --algorithm staircase-ipm \
+  --normal sparse --ordering nesdis --factorisation simplicial >"$OUT/growth-sparse-ring.json"
 echo "== SciPy-HiGHS (highs-ipm) on the same files, 20 min wall limit"
-for S in 50 100; do
+for S in 50; do
   f="$OUT/highs-H100-S$S"
   [ -s "$f.json" ] && continue
   "$ILGAP" instance random -H 100 -S $S -A 4 --successors 5 --seed 8 -o "$f-instance.json"
@@ -67,4 +73,6 @@ for S in 50 100; do
       --ordering metis >"$f-$NE.json"
   done
 done
+echo "== H = 1000, S = 1000 (4 M occupancy columns), local transitions"
+point 1000 1000 5 2 sparse --ordering nesdis --factorisation simplicial
 "$PY" "$ROOT/benches/perf/sparse_table.py" "$OUT"

@@ -22,7 +22,9 @@ def main(out):
                          r["factor_nonzeros"], r["relative_gap"]))
     for r in sorted(rows):
         print("| {} | {} | {} | {} | {} | {} | {:.2f} | {} | {:.0f} | {:.3g} | {:.1e} |".format(*r))
-    for name in ("growth-dense", "growth-sparse-ring"):
+    for path in sorted(glob.glob(os.path.join(out, "H*.failed"))):
+        print(f"{os.path.basename(path)[:-len('.failed')]}: {open(path).read().strip()}")
+    for name in ("growth-dense", "growth-sparse", "growth-sparse-ring"):
         path = os.path.join(out, name + ".json")
         if os.path.exists(path):
             doc = json.load(open(path))

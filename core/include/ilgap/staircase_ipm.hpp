@@ -94,14 +94,14 @@ std::string to_string(LpSolverKind kind);
 // beyond, the staircase IPM (20–50× faster than CLP there). Its sparse
 // normal equations are chosen when CHOLMOD's symbolic analysis of the first
 // kPredictionSteps steps counts fewer than kSparseFlopRatio of the dense
-// blocks' Cholesky flops: the sparse factorisation runs about 10× fewer
+// blocks' Cholesky flops: the sparse factorisation runs about 15× fewer
 // flops per second than the dense blocks' vectorised kernels, so it pays
 // only where the transitions are local (chains, rings, grids). Random
 // transitions fill the blocks in whatever their number of successors, and
 // keep the dense blocks.
 inline constexpr double kClpCells = 1000;
-inline constexpr int kPredictionSteps = 32;
-inline constexpr double kSparseFlopRatio = 0.1;
+inline constexpr int kPredictionSteps = 100;
+inline constexpr double kSparseFlopRatio = 0.07;
 LpSolverKind choose_lp_solver(const TabularMDP& mdp);
 
 }  // namespace ilgap
