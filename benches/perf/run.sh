@@ -100,4 +100,6 @@ $TIME "$DRIVER" large -H 10000 -S 1000 -A 4 --successors 5 --n 100 --iterations 
 # (H = 10^4, S = 100: 4·10^6 cells).
 $TIME "$DRIVER" large -H 10000 -S 100 -A 4 --successors 5 --n 100 --iterations 200 --every 50 \
   --lp --algorithm staircase-ipm >"$OUT/no-regret-large-exact.json" 2>"$OUT/no-regret-large-exact.time"
+echo "== 6. dense blocks against sparse normal equations (CHOLMOD) and SciPy-HiGHS"
+NO_BUILD=1 BUILD="$BUILD" OUT="$OUT/sparse" bash "$ROOT/benches/perf/sparse.sh"
 echo "results in $OUT"

@@ -2,7 +2,8 @@
 # The staircase IPM's dense-block and sparse (CHOLMOD) normal equations side
 # by side, and SciPy-HiGHS (highs-ipm) where it finishes; raw JSON in $OUT
 # (default /tmp/ilgap-perf-sparse), one summary table on stdout. Not a test.
-#   bash benches/perf/sparse.sh            (about 25 min of CPU on one core)
+#   bash benches/perf/sparse.sh            (about 20 min of CPU on one core)
+#   FULL=1 bash benches/perf/sparse.sh     (adds the ring at H = S = 1000: hours)
 # Every solve is one process on one core; CPU seconds, iterations, peak RSS,
 # nnz(L) and the certificate's relative gap come from ilgap_perf_driver.
 set -euo pipefail
@@ -73,6 +74,8 @@ for S in 50; do
       --ordering metis >"$f-$NE.json"
   done
 done
-echo "== H = 1000, S = 1000 (4 M occupancy columns), local transitions"
-point 1000 1000 5 2 sparse --ordering nesdis --factorisation simplicial
+if [ -n "${FULL:-}" ]; then
+  echo "== H = 1000, S = 1000 (4 M occupancy columns), local transitions"
+  point 1000 1000 5 2 sparse --ordering nesdis --factorisation simplicial
+fi
 "$PY" "$ROOT/benches/perf/sparse_table.py" "$OUT"

@@ -13,6 +13,8 @@ def main(out):
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     rows = []
     for path in glob.glob(os.path.join(out, "H*.json")):
+        if os.path.getsize(path) == 0:
+            continue
         doc = json.load(open(path))
         for r in doc["solves"]:
             rows.append((r["H"], r["S"], doc["successors"], doc["window"], r["normal"],
@@ -26,7 +28,7 @@ def main(out):
         print(f"{os.path.basename(path)[:-len('.failed')]}: {open(path).read().strip()}")
     for name in ("growth-dense", "growth-sparse", "growth-sparse-ring"):
         path = os.path.join(out, name + ".json")
-        if os.path.exists(path):
+        if os.path.exists(path) and os.path.getsize(path) > 0:
             doc = json.load(open(path))
             print(f"{name}: S^{doc['exponent_S']:.2f} {doc['exponent_S_ci']}, "
                   f"H^{doc.get('exponent_H', float('nan')):.2f} {doc.get('exponent_H_ci')}")
