@@ -1,5 +1,5 @@
 // Fuzz target: the instance JSON reader, as read_instance runs it
-// (json::parse, parse_instance_spec, build_mdp), then the writer round trip.
+// (parse_json, parse_instance_spec, build_mdp), then the writer round trip.
 #include <nlohmann/json.hpp>
 
 #include "fuzz_limits.hpp"
@@ -7,13 +7,10 @@
 #include "ilgap/io.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  nlohmann::json document;
   try {
-    document = nlohmann::json::parse(ilgap::fuzz::as_text(data, size));
-  } catch (const nlohmann::json::exception&) {
-    return 0;  // read_instance reports these as "invalid JSON" (InputError)
-  }
-  try {
+    // read_instance's parser, with its depth and size limits and its refusal
+    // of duplicate keys.
+    const nlohmann::json document = ilgap::parse_json(ilgap::fuzz::as_text(data, size), "fuzz.json");
     const auto spec = ilgap::parse_instance_spec(document, "fuzz.json");
     if (ilgap::step_matrices_bytes(spec.horizon, spec.states, spec.actions) >
         ilgap::fuzz::kMaxFuzzTableBytes)

@@ -4,6 +4,7 @@
 
 #include "fuzz_limits.hpp"
 #include "ilgap/errors.hpp"
+#include "ilgap/io.hpp"
 #include "ilgap/sweep_config.hpp"
 
 namespace {
@@ -29,18 +30,14 @@ bool exceeds_fuzz_horizon(const nlohmann::json& document) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  nlohmann::json document;
   try {
-    document = nlohmann::json::parse(ilgap::fuzz::as_text(data, size));
-  } catch (const nlohmann::json::exception&) {
-    return 0;  // load_sweep_config reports these as "malformed JSON" (InputError)
-  }
-  // Known finding (reported, fix pending in sweep_config.cpp / instances):
-  // parse_sweep_config builds every cell's instance before any size check,
-  // so a horizon of 10^5 takes seconds and 10^9 exhausts memory. Skip such
-  // configurations so the run explores the rest.
-  if (exceeds_fuzz_horizon(document)) return 0;
-  try {
+    // load_sweep_config's parser, with its depth and size limits and its
+    // refusal of duplicate keys.
+    const nlohmann::json document =
+        ilgap::parse_json(ilgap::fuzz::as_text(data, size), "fuzz-sweep.json");
+    // Cells within the size limits are legal but slow to build under ASan
+    // (docs/errors.md, "Fuzzing"): skip them so the run explores the rest.
+    if (exceeds_fuzz_horizon(document)) return 0;
     (void)ilgap::parse_sweep_config(document, "fuzz-sweep.json");
   } catch (const ilgap::InputError&) {
   }

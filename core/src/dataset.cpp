@@ -61,8 +61,14 @@ bool Dataset::operator==(const Dataset& other) const {
 
 // The expert is deterministic: one draw per step, for the successor (the same
 // stream as sample_rollouts with expert_policy(mdp)).
+void require_dataset_fits(std::string_view what, double n, double horizon) {
+  require_memory_fits(fmt::format("{} = {} trajectories x H = {} steps", what, n, horizon),
+                      2.0 * sizeof(int) * n * horizon);
+}
+
 Dataset sample_dataset(const TabularMDP& mdp, int n, Rng& rng) {
   const int H = mdp.horizon();
+  require_dataset_fits("N", n, H);
   std::vector<int> states(static_cast<std::size_t>(n) * static_cast<std::size_t>(H));
   std::vector<int> actions(states.size());
   std::size_t k = 0;
@@ -80,6 +86,7 @@ Dataset sample_dataset(const TabularMDP& mdp, int n, Rng& rng) {
 
 Dataset sample_rollouts(const TabularMDP& mdp, const Policy& policy, int n, Rng& rng) {
   const int H = mdp.horizon();
+  require_dataset_fits("rollouts", n, H);
   std::vector<int> states, actions;
   states.reserve(static_cast<std::size_t>(n) * static_cast<std::size_t>(H));
   actions.reserve(states.capacity());

@@ -15,6 +15,8 @@
 #include <initializer_list>
 #include <iterator>
 #include <map>
+#include <memory>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string_view>
@@ -346,6 +348,67 @@ void check_json_nesting(std::string_view text, const std::string& source) {
   }
 }
 
+// A parser callback that refuses an object naming a key twice (the parser
+// would keep the last value silently), with the key and the object's JSON
+// pointer. Frames follow the nesting the parser reports: an object's keys
+// seen so far and its current key, or an array's index.
+class DuplicateKeyCheck {
+ public:
+  explicit DuplicateKeyCheck(std::string source) : source_(std::move(source)) {}
+
+  bool operator()(int, json::parse_event_t event, json& parsed) {
+    using Event = json::parse_event_t;
+    switch (event) {
+      case Event::object_start:
+      case Event::array_start:
+        frames_->push_back({event == Event::object_start, {}, {}, 0});
+        break;
+      case Event::key: {
+        auto& frame = frames_->back();
+        frame.key = parsed.get<std::string>();
+        if (!frame.keys.insert(frame.key).second)
+          throw InputError(fmt::format("{}: invalid JSON: the object at \"{}\" names the key \"{}\" twice",
+                                       source_, pointer(), frame.key));
+        break;
+      }
+      case Event::object_end:
+      case Event::array_end:
+        frames_->pop_back();
+        element_done();
+        break;
+      case Event::value:
+        element_done();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool object;
+    std::set<std::string> keys;
+    std::string key;
+    std::size_t index;
+  };
+
+  void element_done() {
+    if (!frames_->empty() && !frames_->back().object) ++frames_->back().index;
+  }
+  // The pointer of the innermost open object.
+  std::string pointer() const {
+    std::string text;
+    for (std::size_t i = 0; i + 1 < frames_->size(); ++i) {
+      const auto& frame = (*frames_)[i];
+      text += '/' + (frame.object ? frame.key : std::to_string(frame.index));
+    }
+    return text.empty() ? "/" : text;
+  }
+
+  std::string source_;
+  // Shared: the parser copies its callback.
+  std::shared_ptr<std::vector<Frame>> frames_ = std::make_shared<std::vector<Frame>>();
+};
+
 std::string file_kind(mode_t mode) {
   if (S_ISDIR(mode)) return "a directory";
   if (S_ISCHR(mode)) return "a character device";
@@ -442,7 +505,7 @@ nlohmann::json parse_json(const std::string& text, const std::string& source) {
                                  text.size(), kMaxJsonBytes >> 30));
   check_json_nesting(text, source);
   try {
-    return json::parse(text);
+    return json::parse(text, DuplicateKeyCheck(source));
   } catch (const json::out_of_range& error) {
     throw InputError(number_overflow_message(text, source, error));
   } catch (const json::exception& error) {

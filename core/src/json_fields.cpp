@@ -87,6 +87,7 @@ std::vector<int> json_int_list(const nlohmann::json& value, const JsonLocation& 
     if (v < min) where[i].fail(fmt::format("{} must be at least {}{}", v, min, why_min));
     out.push_back(v);
   }
+  json_reject_duplicates(value, where);
   return out;
 }
 
@@ -105,6 +106,20 @@ void json_reject_unknown(const nlohmann::json& object,
       for (const auto k : known) list += (list.empty() ? "" : ", ") + std::string(k);
       where.member(item.key()).fail(fmt::format("unknown field (known: {})", list));
     }
+}
+
+std::uint64_t json_seed(const nlohmann::json& value, const JsonLocation& where) {
+  if (!value.is_number_integer() || (!value.is_number_unsigned() && value.get<std::int64_t>() < 0))
+    json_expected(where, "a seed, an integer in [0, 2^64 - 1]", value);
+  return value.get<std::uint64_t>();
+}
+
+void json_reject_duplicates(const nlohmann::json& array, const JsonLocation& where) {
+  for (std::size_t i = 1; i < array.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (array[i] == array[j])
+        where[i].fail(fmt::format("{} repeats {}; list each value once", quoted_json(array[i]),
+                                  where[j].path));
 }
 
 }  // namespace ilgap

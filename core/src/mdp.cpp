@@ -49,16 +49,19 @@ double step_matrices_bytes(int horizon, int states, int actions) {
          static_cast<double>(actions);
 }
 
+void require_memory_fits(std::string_view subject, double bytes, std::string_view per) {
+  if (!(bytes <= kMaxTableBytes))
+    fail(fmt::format("{} needs {:.3g} GiB{}, more than the {:.0f} GiB limit", subject,
+                     bytes / (1024.0 * 1024 * 1024), per, kMaxTableBytes / (1024.0 * 1024 * 1024)));
+}
+
 void require_tables_fit(int horizon, int states, int actions) {
   if (horizon < 1) fail(fmt::format("horizon: {} must be at least 1", horizon));
   if (states < 1) fail(fmt::format("states: {} must be at least 1", states));
   if (actions < 1) fail(fmt::format("actions: {} must be at least 1", actions));
-  if (const double bytes = step_matrices_bytes(horizon, states, actions); bytes > kMaxTableBytes)
-    fail(
-        fmt::format("horizon x states x actions: {} x {} x {} needs {:.3g} GiB per policy table, "
-                    "more than the {:.0f} GiB limit",
-                    horizon, states, actions, bytes / (1024.0 * 1024 * 1024),
-                    kMaxTableBytes / (1024.0 * 1024 * 1024)));
+  require_memory_fits(
+      fmt::format("horizon x states x actions: {} x {} x {}", horizon, states, actions),
+      step_matrices_bytes(horizon, states, actions), " per policy table");
 }
 
 TabularMDP build_mdp(const InstanceSpec& spec) {

@@ -8,6 +8,7 @@
 #include "ilgap/errors.hpp"
 #include "ilgap/json_fields.hpp"
 #include "ilgap/linear_instances.hpp"
+#include "ilgap/mdp.hpp"
 #include "ilgap/rng.hpp"
 
 namespace ilgap {
@@ -51,6 +52,12 @@ LinearSpec linear_instance(const LinearInstanceParameters& p) {
   if (p.horizon < 1) reject(f, "horizon", p.horizon, "must be at least 1");
   if (static_cast<double>(p.states) * p.dimension * (p.shared_features ? 1 : p.horizon) > 5e7)
     reject(f, "states", p.states, "gives more than 5e7 feature entries");
+  // The per-step tables every linear run keeps: an occupancy (two actions)
+  // and a feature row per state.
+  require_memory_fits(fmt::format("linear instance: horizon x states x (2 + dimension) = {} x {} x "
+                                  "{}",
+                                  p.horizon, p.states, 2 + p.dimension),
+                      8.0 * p.horizon * p.states * (2.0 + p.dimension), " of per-step tables");
   int k = p.dimension;
   if (f == "subspace") {
     if (p.dimension < 2) reject(f, "dimension", p.dimension, "must be at least 2 for a subspace");
@@ -148,9 +155,7 @@ LinearInstanceParameters parse_linear_instance(const nlohmann::json& document,
       at.fail("needs \"dynamics\": \"absorbing\"");
   }
   if (document.contains("seed")) {
-    const int seed = json_int(document["seed"], root.member("seed"));
-    if (seed < 0) root.member("seed").fail(fmt::format("{} is negative", seed));
-    p.seed = static_cast<std::uint64_t>(seed);
+    p.seed = json_seed(document["seed"], root.member("seed"));
   }
   linear_instance(p);  // validates the combination
   return p;

@@ -21,6 +21,11 @@ InstanceSpec random_instance(const InstanceParameters& p, int successors) {
                    fmt::format("must lie in [0, states = {}] (0: all states)", S));
   const int fan_out = successors == 0 ? S : successors;
   const int H = p.horizon;
+  require_memory_fits(
+      fmt::format("random: steps x states x actions x successors = {} x {} x {} x {} transition "
+                  "entries",
+                  detail::transition_steps(H), S, A, fan_out),
+      static_cast<double>(sizeof(TransitionEntry)) * detail::transition_steps(H) * S * A * fan_out);
 
   Rng rng(p.seed);
   InstanceSpec spec = detail::new_spec(kName, H, S, A);

@@ -28,7 +28,8 @@ std::vector<double> parse_theta(const json& value, const InstanceFamily& family,
   }
 }
 
-SweepGrid parse_grid(const json& value, const JsonLocation& where, std::uint64_t seed) {
+SweepGrid parse_grid(const json& value, const JsonLocation& where, std::uint64_t seed,
+                     const EstimatorOptions& options) {
   json_object(value, where);
   json_reject_unknown(
       value, {"instance", "family", "theta", "states", "actions", "instance_seed", "horizons", "n"},
@@ -58,8 +59,7 @@ SweepGrid parse_grid(const json& value, const JsonLocation& where, std::uint64_t
       grid.actions = json_int(value["actions"], where.member("actions"));
     grid.instance_seed = seed;
     if (value.contains("instance_seed"))
-      grid.instance_seed = static_cast<std::uint64_t>(
-          json_int(value["instance_seed"], where.member("instance_seed")));
+      grid.instance_seed = json_seed(value["instance_seed"], where.member("instance_seed"));
   }
   grid.horizons =
       json_int_list(json_required(value, "horizons", where), where.member("horizons"), 1);
@@ -69,6 +69,8 @@ SweepGrid parse_grid(const json& value, const JsonLocation& where, std::uint64_t
     for (const int n : grid.n) {
       try {
         build_mdp(grid_instance(grid, n, h));
+        require_dataset_fits("N", n, h);
+        if (options.replay_rollouts > 0) require_dataset_fits("replay", options.replay_rollouts, h);
       } catch (const InputError& e) {
         where.fail(fmt::format("cell H = {}, N = {}: {}", h, n, e.what()));
       }
@@ -99,8 +101,7 @@ EstimatorOptions parse_options(const json& value, const JsonLocation& where) {
     }
   }
   if (value.contains("replay_seed"))
-    options.replay_seed =
-        static_cast<std::uint64_t>(json_int(value["replay_seed"], where.member("replay_seed")));
+    options.replay_seed = json_seed(value["replay_seed"], where.member("replay_seed"));
   if (value.contains("re_second_term")) {
     const auto term = json_string(value["re_second_term"], where.member("re_second_term"));
     if (term != "d2" && term != "all")
@@ -135,9 +136,7 @@ SweepHeader read_sweep_header(const json& document, const JsonLocation& root) {
   header.name = json_string(json_required(document, "name", root), root.member("name"));
   if (document.contains("description"))
     header.description = json_string(document["description"], root.member("description"));
-  const int seed = json_int(json_required(document, "seed", root), root.member("seed"));
-  if (seed < 0) root.member("seed").fail(fmt::format("{} must be non-negative", seed));
-  header.seed = static_cast<std::uint64_t>(seed);
+  header.seed = json_seed(json_required(document, "seed", root), root.member("seed"));
   header.trials = json_int(json_required(document, "trials", root), root.member("trials"));
   if (header.trials < 1)
     root.member("trials").fail(fmt::format("{} must be at least 1", header.trials));
@@ -162,6 +161,7 @@ SweepConfig parse_sweep_config(const json& document, const std::string& source) 
       where_estimators[i].fail(e.what());
     }
   }
+  json_reject_duplicates(estimators, where_estimators);
   if (document.contains("options"))
     config.options = parse_options(document["options"], root.member("options"));
   const auto where_grids = root.member("grids");
@@ -169,7 +169,7 @@ SweepConfig parse_sweep_config(const json& document, const std::string& source) 
       json_array(json_required(document, "grids", root), where_grids, "a list of grids");
   if (grids.empty()) where_grids.fail("expected at least one grid");
   for (std::size_t i = 0; i < grids.size(); ++i)
-    config.grids.push_back(parse_grid(grids[i], where_grids[i], config.seed));
+    config.grids.push_back(parse_grid(grids[i], where_grids[i], config.seed, config.options));
   config.document = document;
   return config;
 }

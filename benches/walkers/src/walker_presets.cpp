@@ -53,6 +53,7 @@ std::vector<std::string> names_of(const json& object, std::string_view key,
       here[i].fail(e.what());
     }
   }
+  json_reject_duplicates(values, here);
   return names;
 }
 
@@ -178,7 +179,23 @@ CompassPreset load_compass_preset(const std::string& preset_or_path,
   return parse_compass_preset(document, source);
 }
 
+namespace {
+
+// The command-line lists obey the rules of the preset lists they replace.
+void check_override_lists(const PresetOverrides& o) {
+  for (std::size_t i = 0; i < o.ns.size(); ++i)
+    if (o.ns[i] < 2)
+      throw InputError(
+          fmt::format("--ns: N = {} (need N >= 2 to split D into D1 and D2)", o.ns[i]));
+  json_reject_duplicates(json(o.ns), {"--ns", ""});
+  json_reject_duplicates(json(o.envs), {"--envs", ""});
+  json_reject_duplicates(json(o.variants), {"--variants", ""});
+}
+
+}  // namespace
+
 void apply_overrides(WalkerPreset& p, const PresetOverrides& o) {
+  check_override_lists(o);
   if (!o.envs.empty()) p.envs = o.envs;
   if (!o.variants.empty()) p.variants = o.variants;
   if (!o.ns.empty()) p.ns = o.ns;
@@ -190,6 +207,7 @@ void apply_overrides(WalkerPreset& p, const PresetOverrides& o) {
 }
 
 void apply_overrides(CompassPreset& p, const PresetOverrides& o) {
+  check_override_lists(o);
   if (!o.ns.empty()) p.ns = o.ns;
   if (o.seeds) p.seeds = *o.seeds;
   if (o.rounds) p.game.rounds = *o.rounds;

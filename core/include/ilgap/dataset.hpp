@@ -3,6 +3,7 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "ilgap/mdp.hpp"
@@ -46,6 +47,9 @@ std::string stream_key(const TabularMDP& mdp);
 
 // N expert rollouts: s_0 ~ ρ, a_t = π^E_t(s_t), s_{t+1} ~ P_t(·|s_t,a_t).
 Dataset sample_dataset(const TabularMDP& mdp, int n, Rng& rng);
+// require_memory_fits for the N x H steps (a state and an action each) of a
+// dataset or of N rollouts; `what` names the count ("--n", "replay").
+void require_dataset_fits(std::string_view what, double n, double horizon);
 
 // Rollouts of a stochastic policy (used for the finite-N_rep replay estimate).
 Dataset sample_rollouts(const TabularMDP& mdp, const Policy& policy, int n, Rng& rng);

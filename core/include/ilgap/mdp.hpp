@@ -5,6 +5,7 @@
 #include <map>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -122,6 +123,13 @@ InstanceSpec describe(const TabularMDP& mdp);
 
 // Bytes a policy or occupancy table of this instance takes (H*S*A doubles).
 double step_matrices_bytes(int horizon, int states, int actions);
+
+// The one size check (docs/errors.md, "Bounded resources"): throws
+// InputError "<subject> needs X GiB<per>, more than the 8 GiB limit" when
+// `bytes`, the estimated memory of one table, dataset or set of buffers,
+// exceeds 8 GiB. Every count that sizes an allocation is checked with it
+// before the allocation (and a command checks before it creates an output).
+void require_memory_fits(std::string_view subject, double bytes, std::string_view per = "");
 
 // Throws InputError, with the size, when H, S or A is below 1 or one table of
 // step_matrices_bytes would exceed the 8 GiB limit. Instance generators call it
