@@ -17,12 +17,14 @@ inline std::vector<std::size_t> cut_positions(const std::string& csv) {
   return {5, header_end, header_end + 11, third_row, csv.size() / 2, csv.size() - 2};
 }
 
-// full_dir's sweep.json and the first `cut` bytes of its trials.csv (`trials`)
-// in `out`.
+// full_dir's sweep.json and trials.digest and the first `cut` bytes of its
+// trials.csv (`trials`) in `out`: what a run killed there leaves (its digests
+// may run ahead of its rows).
 inline void write_cut_sweep(const std::filesystem::path& full_dir, const std::string& trials,
                             std::size_t cut, const std::filesystem::path& out) {
   std::filesystem::create_directories(out);
   std::filesystem::copy_file(full_dir / "sweep.json", out / "sweep.json");
+  std::filesystem::copy_file(full_dir / "trials.digest", out / "trials.digest");
   std::ofstream(out / "trials.csv", std::ios::binary) << trials.substr(0, cut);
 }
 

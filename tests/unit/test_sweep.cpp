@@ -296,6 +296,7 @@ TEST_CASE("a failed LP is recorded in failures.csv and the sweep goes on, resuma
     const auto out = dir / ("cut" + std::to_string(cut));
     std::filesystem::create_directories(out);
     std::filesystem::copy_file(dir / "faulty" / "sweep.json", out / "sweep.json");
+    std::filesystem::copy_file(dir / "faulty" / "trials.digest", out / "trials.digest");
     std::ofstream(out / "trials.csv", std::ios::binary) << faulty.substr(0, cut);
     std::ofstream(out / "failures.csv", std::ios::binary)
         << (cut < faulty.size() / 2 ? failures_header : failures);

@@ -1,6 +1,7 @@
 // Linear sweeps: configuration, the trials and the run (linear_sweep.hpp).
 #include "ilgap/linear_sweep.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <optional>
 
@@ -31,6 +32,7 @@ std::vector<int> positive_list(const nlohmann::json& object, const char* key,
     if (v < minimum) at[i].fail(fmt::format("{} is below the minimum {}", v, minimum));
     values.push_back(v);
   }
+  json_reject_duplicates(array, at);
   return values;
 }
 
@@ -219,7 +221,9 @@ ResumePrefix scan_linear_prefix(const std::filesystem::path& path,
     const auto& mdp = cells[task.cell].mdp;
     rows.push_back({{key(mdp.dimension(), mdp.horizon(), task.n, task.trial)}});
   }
-  return scan_resume_prefix(read_text_file(path), path, linear_trials_header(), rows,
+  const std::string text = read_text_file(path);
+  check_rows(text, path);
+  return scan_resume_prefix(text, path, linear_trials_header(), rows,
                             [&](std::string_view line, std::size_t number) {
                               const LinearTrialRow row =
                                   parse_linear_trial_row(line, path.string(), number);
@@ -232,20 +236,27 @@ ResumePrefix scan_linear_prefix(const std::filesystem::path& path,
 SweepReport run_linear_sweep(const LinearSweepConfig& config, const SweepRunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   if (options.shard) throw InputError("linear sweeps run whole: --shard is not supported");
-  open_sweep_directory(options.out, options.resume);
-  stamp_or_check(options.out, config.document, std::nullopt);
   const std::vector<LinearCell> cells = linear_cells(config);
+  double rows = 0, largest_table = 0;
+  for (const auto& cell : cells) {
+    rows += static_cast<double>(cell.n.size()) * config.trials;
+    largest_table = std::max(largest_table, step_matrices_bytes(cell.mdp.horizon(),
+                                                                cell.mdp.states(), 2));
+  }
+  require_run_fits(rows, std::max(1, options.threads), 16.0 * largest_table);
+  const DirectoryLock lock = open_sweep_directory(options.out, options.resume);
+  stamp_or_check(options.out, config.document, std::nullopt);
   const std::vector<LinearTask> tasks = linear_tasks(cells, config.trials);
 
   const auto trials_path = options.out / "trials.csv", timings_path = options.out / "timings.csv";
   std::size_t done = 0;
   if (std::filesystem::exists(trials_path)) {
     const ResumePrefix prefix = scan_linear_prefix(trials_path, cells, tasks);
-    keep_file_prefix(trials_path, prefix.bytes, prefix.torn_header, linear_trials_header());
+    keep_checked_prefix(trials_path, prefix.bytes, prefix.torn_header, linear_trials_header());
     done = prefix.tasks;
     keep_rows(timings_path, done, kTimingsHeader);
   } else {
-    write_file_atomically(trials_path, linear_trials_header() + "\n");
+    start_checked_file(trials_path, linear_trials_header());
     write_file_atomically(timings_path, std::string(kTimingsHeader) + "\n");
   }
   SweepReport report{tasks.size(), done, 0.0, 0.0};
@@ -254,8 +265,11 @@ SweepReport run_linear_sweep(const LinearSweepConfig& config, const SweepRunOpti
     LinearTrialRow row;
     double seconds = 0;
   };
-  AppendFile trials_file(trials_path), timings_file(timings_path);
-  PeriodicSync sync({&trials_file, &timings_file});
+  CheckedAppendFile trials_file(trials_path, linear_trials_header());
+  AppendFile timings_file(timings_path);
+  std::vector<AppendFile*> synced = trials_file.files();
+  synced.push_back(&timings_file);
+  PeriodicSync sync(synced);
   Progress progress("linear " + config.name, tasks.size(), done, options.progress);
   report.busy_seconds =
       run_in_order(

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "ilgap/append_file.hpp"
 #include "ilgap/csv.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
@@ -144,7 +145,9 @@ LinearTrialRow parse_linear_trial_row(std::string_view line, const std::string& 
 }
 
 std::vector<LinearTrialRow> read_linear_trials(const std::filesystem::path& path) {
-  const CsvTable csv = parse_csv(read_text_file(path), path.string(), linear_trials_header());
+  const std::string text = read_text_file(path);
+  check_rows(text, path);
+  const CsvTable csv = parse_csv(text, path.string(), linear_trials_header());
   std::vector<LinearTrialRow> rows;
   for (const CsvRecord& record : csv.records)
     rows.push_back(linear_trial_row(record.fields, path.string(), record.line));

@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "ilgap/append_file.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/results_directory.hpp"
@@ -122,6 +123,7 @@ ShardContent read_shard(const ShardDirectory& s, const SweepConfig& config,
   const auto trials_path = s.dir / "trials.csv";
   if (!fs::exists(trials_path)) return {};
   const std::string text = read_text_file(trials_path);
+  check_rows(text, trials_path);
   ShardContent content;
   std::set<detail::TrialKey> failed;
   for (auto& [key, line] : detail::read_failures(s.dir / "failures.csv")) {
@@ -272,11 +274,12 @@ MergeReport merge_shards(const std::vector<fs::path>& shard_dirs, const fs::path
   if (error || !fs::is_directory(out))
     throw InputError(
         fmt::format("{}: cannot create the output directory: {}", out.string(), error.message()));
+  const DirectoryLock lock(out);
   if (fs::exists(out / "sweep.json") && stamp_shard(read_stamp(out), out))
     throw InputError(
         fmt::format("merge: --out {} holds a shard; choose another directory", out.string()));
   stamp_or_check(out, config.document, std::nullopt);
-  write_file_atomically(out / "trials.csv", trials);
+  write_checked_file(out / "trials.csv", trials);
   write_file_atomically(out / "timings.csv", timings);
   write_file_atomically(out / "failures.csv", failures);
   write_summaries(config, out, read_trials(out / "trials.csv"));

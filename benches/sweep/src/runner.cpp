@@ -8,6 +8,7 @@
 // most the last second of trials.
 #include <malloc.h>
 
+#include <algorithm>
 #include <optional>
 #include <set>
 
@@ -42,9 +43,10 @@ using detail::TrialKey;
 std::size_t recover_prefix(const fs::path& path, const std::vector<detail::CellContext>& cells,
                            const std::vector<Task>& tasks, const SweepConfig& config,
                            const std::set<TrialKey>& failed) {
-  const auto prefix =
-      detail::scan_trials_prefix(read_text_file(path), path, cells, tasks, config, failed);
-  keep_file_prefix(path, prefix.bytes, prefix.torn_header, kTrialsHeader);
+  const std::string text = read_text_file(path);
+  check_rows(text, path);
+  const auto prefix = detail::scan_trials_prefix(text, path, cells, tasks, config, failed);
+  keep_checked_prefix(path, prefix.bytes, prefix.torn_header, kTrialsHeader);
   return prefix.tasks;
 }
 
@@ -92,7 +94,18 @@ SweepReport run_sweep(const SweepConfig& config, const SweepRunOptions& options)
   // trial's time); keep them in the process instead.
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
-  open_sweep_directory(options.out, options.resume);
+  std::vector<detail::CellContext> cells;
+  double largest_table = 0;
+  for (const auto& cell : sweep_cells(config)) {
+    cells.push_back(detail::make_cell_context(config, cell));
+    const auto& mdp = cells.back().mdp;
+    largest_table =
+        std::max(largest_table, step_matrices_bytes(mdp.horizon(), mdp.states(), mdp.actions()));
+  }
+  require_run_fits(static_cast<double>(cells.size()) * config.trials *
+                       static_cast<double>(config.estimators.size()),
+                   std::max(1, options.threads), 16.0 * largest_table);
+  const DirectoryLock lock = open_sweep_directory(options.out, options.resume);
   const auto trials_path = options.out / "trials.csv", timings_path = options.out / "timings.csv";
   std::optional<SweepPartition> partition;
   if (options.shard) {
@@ -103,9 +116,6 @@ SweepReport run_sweep(const SweepConfig& config, const SweepRunOptions& options)
   }
   stamp_or_check(options.out, config.document, options.shard);
 
-  std::vector<detail::CellContext> cells;
-  for (const auto& cell : sweep_cells(config))
-    cells.push_back(detail::make_cell_context(config, cell));
   const auto tasks = partition ? detail::shard_tasks(*partition, *options.shard, config.trials)
                                : detail::canonical_tasks(cells.size(), config.trials);
 
@@ -131,14 +141,17 @@ SweepReport run_sweep(const SweepConfig& config, const SweepRunOptions& options)
     write_file_atomically(failures_path, kept_failures);
     keep_rows(timings_path, (done - rows) * config.estimators.size(), detail::kTimingsHeader);
   } else {
-    write_file_atomically(trials_path, std::string(kTrialsHeader) + "\n");
+    start_checked_file(trials_path, kTrialsHeader);
     write_file_atomically(timings_path, std::string(detail::kTimingsHeader) + "\n");
     write_file_atomically(failures_path, std::string(detail::kFailuresHeader) + "\n");
   }
   SweepReport report{tasks.size(), done, 0.0, 0.0};
 
-  AppendFile trials_file(trials_path), timings_file(timings_path), failures_file(failures_path);
-  PeriodicSync sync({&trials_file, &failures_file, &timings_file});
+  CheckedAppendFile trials_file(trials_path, kTrialsHeader);
+  AppendFile timings_file(timings_path), failures_file(failures_path);
+  std::vector<AppendFile*> synced = trials_file.files();
+  synced.insert(synced.end(), {&failures_file, &timings_file});
+  PeriodicSync sync(synced);
   Progress progress(
       options.shard ? config.name + " shard " + to_string(*options.shard) : config.name,
       tasks.size(), done, options.progress);

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "ilgap/append_file.hpp"
 #include "ilgap/csv.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
@@ -82,7 +83,9 @@ TrialRow parse_trial_row(std::string_view line, const std::string& source,
 }
 
 std::vector<TrialRow> read_trials(const std::filesystem::path& path) {
-  const CsvTable csv = parse_csv(read_text_file(path), path.string(), kTrialsHeader);
+  const std::string text = read_text_file(path);
+  check_rows(text, path);
+  const CsvTable csv = parse_csv(text, path.string(), kTrialsHeader);
   std::vector<TrialRow> rows;
   for (const CsvRecord& record : csv.records)
     rows.push_back(trial_row(record.fields, path.string(), record.line));

@@ -67,7 +67,9 @@ RowKey row_key(const fs::path& path, const std::string& header, std::size_t n_co
 json summarise(const std::vector<WalkerGridCell>& cells,
                const std::vector<walkers::ReturnStats>& experts, const fs::path& trials_path,
                const json& config) {
-  const CsvTable trials = parse_csv(read_text_file(trials_path), trials_path.string());
+  const std::string text = read_text_file(trials_path);
+  check_rows(text, trials_path);
+  const CsvTable trials = parse_csv(text, trials_path.string());
   const std::string source = trials_path.string();
   // (env, variant) -> estimator -> n -> final returns over seeds
   std::map<std::pair<std::string, std::string>,
@@ -174,7 +176,12 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
   for (const auto& cell : cells)
     if (cell.experiment.game.has_value() != cells.front().experiment.game.has_value())
       throw InputError("walker experiment: every cell needs a game, or none");
-  open_sweep_directory(options.out, options.resume);
+  double task_count = 0;
+  for (const auto& cell : cells)
+    task_count +=
+        static_cast<double>(cell.experiment.seeds) * static_cast<double>(cell.experiment.ns.size());
+  require_run_fits(task_count, std::max(1, options.threads), 0.0);
+  const DirectoryLock lock = open_sweep_directory(options.out, options.resume);
   stamp_or_check(options.out, config, std::nullopt);
   const std::vector<Task> tasks = grid_tasks(cells);
   std::vector<TaskRows> rows;
@@ -190,9 +197,11 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
   if (fs::exists(trials_path)) {
     // Columns 2 and 4 are n and seed in trials.csv (env,variant,n,n1,seed,...)
     // and 2 and 3 in curves.csv (env,variant,n,seed,...).
-    const ResumePrefix trials = scan_resume_prefix(read_text_file(trials_path), trials_path, header,
-                                                   rows, row_key(trials_path, header, 2, 4));
-    keep_file_prefix(trials_path, trials.bytes, trials.torn_header, header);
+    const std::string text = read_text_file(trials_path);
+    check_rows(text, trials_path);
+    const ResumePrefix trials =
+        scan_resume_prefix(text, trials_path, header, rows, row_key(trials_path, header, 2, 4));
+    keep_checked_prefix(trials_path, trials.bytes, trials.torn_header, header);
     done = trials.tasks;
     if (games) {
       if (!fs::exists(curves_path)) write_file_atomically(curves_path, curves_header + "\n");
@@ -211,7 +220,7 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
     }
     keep_rows(timings_path, done, kTimingsHeader);
   } else {
-    write_file_atomically(trials_path, header + "\n");
+    start_checked_file(trials_path, header);
     if (games) write_file_atomically(curves_path, curves_header + "\n");
     write_file_atomically(timings_path, std::string(kTimingsHeader) + "\n");
   }
@@ -221,10 +230,12 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
     WalkerTrial trial;
     double seconds = 0, cpu_seconds = 0;
   };
-  AppendFile trials_file(trials_path), timings_file(timings_path);
+  CheckedAppendFile trials_file(trials_path, header);
+  AppendFile timings_file(timings_path);
   std::optional<AppendFile> curves_file;
   if (games) curves_file.emplace(curves_path);
-  std::vector<AppendFile*> synced{&trials_file, &timings_file};
+  std::vector<AppendFile*> synced = trials_file.files();
+  synced.push_back(&timings_file);
   if (curves_file) synced.push_back(&*curves_file);
   PeriodicSync sync(synced);
   Progress progress("walker experiment", tasks.size(), done, options.progress);

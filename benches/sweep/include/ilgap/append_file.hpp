@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -81,6 +82,47 @@ ResumePrefix scan_resume_prefix(std::string_view text, const std::filesystem::pa
 // found), or rewrites it as `header` alone when it held only a torn header.
 void keep_file_prefix(const std::filesystem::path& path, std::size_t bytes, bool torn_header,
                       const std::string& header);
+// ---- Row digests ------------------------------------------------------------
+// A results file of rows under a header (every trials.csv) keeps, beside it,
+// a digest file (trials.csv -> trials.digest): a title line, then one line
+// per row, the 64-bit FNV-1a hash of the previous digest and the row, so that
+// an edited row, a row added by hand or copied from another file, a removed
+// or reordered row is found, at its line, by resume, merge and plot. It
+// guards against accidents, not against a forger, who can recompute it. The
+// rows file itself is unchanged. A block's digests are written before its
+// rows: a killed writer leaves digests of rows it never wrote, which are
+// ignored and cut on resume, never rows without digests.
+
+// DIR/STEM.digest for DIR/STEM.csv.
+std::filesystem::path digest_path(const std::filesystem::path& path);
+// Checks the complete rows of `text` (the content of `path`, header first)
+// against their digests; InputError naming the first line whose row differs
+// from what ilgap wrote, has no digest, or holds a field that is NaN or
+// infinite. A torn last line is not checked (a resume cuts it).
+void check_rows(std::string_view text, const std::filesystem::path& path);
+// Writes `header` into a new rows file and its empty digest file.
+void start_checked_file(const std::filesystem::path& path, const std::string& header);
+// write_file_atomically for a whole rows file (a merge), with its digests.
+void write_checked_file(const std::filesystem::path& path, const std::string& text);
+// keep_file_prefix for a rows file and its digests.
+void keep_checked_prefix(const std::filesystem::path& path, std::size_t bytes, bool torn_header,
+                         const std::string& header);
+
+// An AppendFile of rows and its digest file, continuing the digest chain of
+// the rows `path` holds (as start_checked_file or keep_checked_prefix left
+// them). append() takes whole lines.
+class CheckedAppendFile {
+ public:
+  CheckedAppendFile(const std::filesystem::path& path, const std::string& header);
+  void append(std::string_view rows);
+  // For PeriodicSync: the digests first.
+  std::vector<AppendFile*> files() { return {&digests_, &rows_}; }
+
+ private:
+  AppendFile digests_, rows_;
+  std::uint64_t chain_ = 0;
+};
+
 // A file of one line per row after `header` (timings.csv) cut to `rows` rows;
 // started over (header only) if missing or shorter, rather than misaligned.
 void keep_rows(const std::filesystem::path& path, std::size_t rows, const std::string& header);

@@ -13,9 +13,34 @@
 
 namespace ilgap {
 
-// Creates `dir`; InputError if it cannot, or if DIR/trials.csv exists and
-// `resume` is false (a finished or interrupted sweep is never overwritten).
-void open_sweep_directory(const std::filesystem::path& dir, bool resume);
+// One writer per directory: an advisory flock(2) on DIR/lock, held until the
+// object is destroyed (or the process ends, however it ends: the lock of a
+// killed run does not outlive it, so a resume is never blocked by it). The
+// file holds the holder's PID, for the message of a second writer, which
+// gets an InputError naming the directory and that PID.
+class DirectoryLock {
+ public:
+  explicit DirectoryLock(const std::filesystem::path& dir);
+  ~DirectoryLock();
+  DirectoryLock(DirectoryLock&& other) noexcept;
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(DirectoryLock&&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+// Checked before a run creates its directory (require_memory_fits): its
+// `rows` result rows, read back for the summaries at about 256 bytes each,
+// and `threads` workers holding `thread_bytes` of tables each.
+void require_run_fits(double rows, int threads, double thread_bytes);
+
+// Creates `dir` and locks it; InputError if it cannot, if another process
+// holds its lock, or if DIR/trials.csv exists and `resume` is false (a
+// finished or interrupted sweep is never overwritten). Keep the lock for the
+// whole run.
+[[nodiscard]] DirectoryLock open_sweep_directory(const std::filesystem::path& dir, bool resume);
 
 // sweep.json: the version, the configuration document and, for a shard, which one.
 nlohmann::json sweep_stamp(const nlohmann::json& config_document,
@@ -25,7 +50,9 @@ nlohmann::json read_stamp(const std::filesystem::path& dir);
 // The shard a stamp names (none for a whole sweep); InputError if malformed.
 std::optional<Shard> stamp_shard(const nlohmann::json& stamp, const std::filesystem::path& dir);
 // Writes the stamp into a new directory, or checks that an existing one holds
-// the same configuration (and the same shard); InputError otherwise.
+// the same configuration (and the same shard); InputError otherwise, and if
+// the stamp is missing from a directory with a trials.csv (whose seed and
+// configuration it records).
 void stamp_or_check(const std::filesystem::path& dir, const nlohmann::json& config_document,
                     const std::optional<Shard>& shard);
 
