@@ -330,16 +330,16 @@ void add_bounds_command(CLI::App& app) {
       "Theorem RE-tabular's bound");
   rates_command->add_option("--states,-S", rates->states, "Number of states S")
       ->required()
-      ->check(positive);
+      ->check(positive_integer);
   rates_command->add_option("--horizon,-H", rates->horizon, "Horizon H")
       ->required()
-      ->check(positive);
+      ->check(positive_integer);
   rates_command->add_option("--n", rates->n, "Number of expert trajectories N")
       ->required()
-      ->check(positive);
+      ->check(positive_integer);
   rates_command->add_option("--delta", rates->delta, "Failure probability in log(S H/delta)")
       ->default_val(0.05)
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(fraction);
   rates_command->add_flag("--json", rates->json, "Print one JSON object");
   rates_command->callback([rates] { run_rates(*rates); });
 
@@ -351,7 +351,7 @@ void add_bounds_command(CLI::App& app) {
   missing_command->add_option("--instance,-i", missing->instance, "Instance JSON file")->required();
   missing_command->add_option("--n", missing->n, "Number of samples n (e.g. |D1|)")
       ->required()
-      ->check(non_negative);
+      ->check(integer_in(0, std::int64_t{1} << 53));
   missing_command->add_flag("--json", missing->json, "Print one JSON object");
   missing_command->callback([missing] { run_missing_mass(*missing); });
 
@@ -362,11 +362,11 @@ void add_bounds_command(CLI::App& app) {
       "mean absolute deviation), beside sqrt((S-1)/n) and the uniform asymptote");
   auto* states_option =
       l1_command->add_option("--states,-S", l1->states, "Uniform distribution on S atoms")
-          ->check(positive);
+          ->check(positive_integer);
   l1_command->add_option("--probs", l1->probabilities, "Comma-separated probabilities p1,p2,...")
       ->delimiter(',')
       ->excludes(states_option);
-  l1_command->add_option("--n", l1->n, "Number of samples n")->required()->check(positive);
+  l1_command->add_option("--n", l1->n, "Number of samples n")->required()->check(positive_integer);
   l1_command->add_flag("--json", l1->json, "Print one JSON object");
   l1_command->callback([l1] { run_l1_error(*l1); });
 
@@ -377,7 +377,7 @@ void add_bounds_command(CLI::App& app) {
       "optionally beside a Monte Carlo estimate on sampled datasets");
   lemma7_command->add_option("--n", lemma7->n, "Number of expert trajectories N")
       ->required()
-      ->check(positive);
+      ->check(positive_integer);
   lemma7_command
       ->add_option("--delta-multiplier", lemma7->delta_multiplier,
                    "c in E3's delta >= c/sqrt(N) (the paper: 2)")
@@ -387,11 +387,12 @@ void add_bounds_command(CLI::App& app) {
       ->add_option("--monte-carlo", lemma7->monte_carlo,
                    "Also sample this many datasets of mm-lower-bound (0: exact only)")
       ->default_val(0)
-      ->check(non_negative);
+      ->check(integer_in(0, 1000000000));
   lemma7_command
       ->add_option("--seed", lemma7->seed,
                    "Base seed; the stream is trial_seed(seed, mm-lower-bound, N, H, 0)")
-      ->default_val(0);
+      ->default_val(0)
+      ->check(seed);
   lemma7_command->add_option("--horizon,-H", lemma7->horizon, "Horizon of the sampled instance")
       ->default_val(4)
       ->check(CLI::Range(4, 1 << 20));
@@ -407,18 +408,20 @@ void add_bounds_command(CLI::App& app) {
   main_command->add_option("--data,-d", main_terms->data, "Dataset CSV file")->required();
   main_command
       ->add_option("--split", main_terms->split, "|D1| = floor(split*N) clamped to [1, N-1]")
-      ->default_val(0.5);
+      ->default_val(0.5)
+      ->check(fraction);
   main_command->add_option("--delta", main_terms->delta, "Failure probability delta")
       ->default_val(0.05)
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(fraction);
   main_command->add_option(
       "--log-fmax", main_terms->log_fmax,
-      "log F_max (default: S, the tabular class's effective F_max ~ e^S, Appendix RE-tabular)");
+      "log F_max (default: S, the tabular class's effective F_max ~ e^S, Appendix RE-tabular)")
+      ->check(non_negative);
   main_command
       ->add_option("--n-rep", main_terms->replay_rollouts,
                    "N_rep for Theorem main-general's L3 (0: infinity)")
       ->default_val(0)
-      ->check(non_negative);
+      ->check(integer_in(0, 1000000000));
   main_command->add_flag("--json", main_terms->json, "Print one JSON object");
   main_command->callback([main_terms] { run_theorem_main(*main_terms); });
   auto expected = std::make_shared<ExpectedGapOptions>();
@@ -430,14 +433,17 @@ void add_bounds_command(CLI::App& app) {
   expected_command->add_option("--estimator,-e", expected->estimator, "bc, mm or re")->required();
   expected_command->add_option("--n", expected->n, "Number of expert trajectories N")
       ->required()
-      ->check(positive);
+      ->check(positive_integer);
   expected_command->add_option("--horizon,-H", expected->horizon, "Horizon H")
       ->required()
-      ->check(positive);
-  expected_command->add_option("--states,-S", expected->states,
-                               "Number of states (0: the instance's default)");
-  expected_command->add_option("--actions,-A", expected->actions,
-                               "Number of actions (0: the instance's default)");
+      ->check(positive_integer);
+  expected_command
+      ->add_option("--states,-S", expected->states, "Number of states (0: the instance's default)")
+      ->check(integer_in(0, std::numeric_limits<int>::max()));
+  expected_command
+      ->add_option("--actions,-A", expected->actions,
+                   "Number of actions (0: the instance's default)")
+      ->check(integer_in(0, std::numeric_limits<int>::max()));
   expected_command->add_flag("--json", expected->json, "Print one JSON object");
   expected_command->callback([expected] { run_expected_gap(*expected); });
 }

@@ -4,6 +4,7 @@
 #include "commands.hpp"
 #include "ilgap/instances.hpp"
 #include "ilgap/io.hpp"
+#include "validators.hpp"
 
 namespace ilgap::cli {
 
@@ -21,22 +22,29 @@ void add_instance_command(CLI::App& app) {
   command
       ->add_option("--n", options->parameters.n,
                    "Number of expert trajectories N the instance is built for")
-      ->default_val(100);
-  command->add_option("--horizon,-H", options->parameters.horizon, "Horizon H")->default_val(20);
+      ->default_val(100)
+      ->check(integer_in(1, std::numeric_limits<int>::max()));
+  command->add_option("--horizon,-H", options->parameters.horizon, "Horizon H")
+      ->default_val(20)
+      ->check(integer_in(1, std::numeric_limits<int>::max()));
   command
       ->add_option("--states,-S", options->parameters.states,
                    "States S (0: the instance's default)")
-      ->default_val(0);
+      ->default_val(0)
+      ->check(integer_in(0, std::numeric_limits<int>::max()));
   command
       ->add_option("--actions,-A", options->parameters.actions,
                    "Actions A (0: the instance's default)")
-      ->default_val(0);
+      ->default_val(0)
+      ->check(integer_in(0, std::numeric_limits<int>::max()));
   command->add_option("--seed", options->parameters.seed, "Seed of the instance's random parts")
-      ->default_val(0);
+      ->default_val(0)
+      ->check(seed);
   command
       ->add_option("--successors", options->successors,
                    "random: next states per (s, a), 0 for dense")
-      ->default_val(0);
+      ->default_val(0)
+      ->check(integer_in(0, std::numeric_limits<int>::max()));
   command->add_option("--out,-o", options->out, "Output JSON file")->required();
   command->callback([options] {
     const InstanceSpec spec = options->name == "random"

@@ -93,7 +93,8 @@ void add_linear_command(CLI::App& app) {
   run->add_option("-n,--n", ro->n, "Number of expert trajectories")
       ->required()
       ->check(CLI::Range(2, 1 << 24));
-  run->add_option("--seed", ro->seed, "Seed of the dataset")->default_val(0);
+  run->add_option("--seed", ro->seed, "Seed of the dataset")->default_val(0)
+      ->check(seed);
   run->add_option("--epsilon", ro->epsilon,
                   "ε of the margin oracle: exact (‖θ̂ − θ*‖₂), bound (Lemma Etheta) or a number")
       ->default_val("exact");
@@ -164,7 +165,7 @@ void add_linear_command(CLI::App& app) {
       ->check(positive);
   sweep->add_option("--threads,-j", so->run.threads, "Worker threads (results do not depend on it)")
       ->default_val(std::max(1u, std::thread::hardware_concurrency()))
-      ->check(positive);
+      ->check(thread_count);
   sweep->add_flag("--resume", so->run.resume,
                   "Continue an interrupted sweep in --out (skips trials already written)");
   sweep->add_flag("--quiet,-q", so->quiet, "No progress on stderr");

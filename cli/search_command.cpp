@@ -111,7 +111,7 @@ void add_search_command(CLI::App& app) {
       ->add_option("--threads,-j", o->problem.threads,
                    "Worker threads per evaluation (results do not depend on it)")
       ->default_val(1)
-      ->check(positive);
+      ->check(thread_count);
   command->add_option("--out,-o", o->out, "Output directory")->required();
   command->add_flag("--quiet,-q", o->quiet, "No progress on stderr");
   command->callback([o] {

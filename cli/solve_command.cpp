@@ -11,6 +11,7 @@
 #include "ilgap/estimators.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/staircase_ipm.hpp"
+#include "validators.hpp"
 
 namespace ilgap::cli {
 namespace {
@@ -126,13 +127,15 @@ void add_solve_command(CLI::App& app) {
       ->delimiter(',')
       ->default_str("bc,mm,re");
   command->add_option("--split", o->split, "RE: |D1| = floor(split*N) clamped to [1, N-1]")
-      ->default_val(0.5);
+      ->default_val(0.5)
+      ->check(fraction);
   command
       ->add_option("--replay", o->replay,
                    "RE: 'exact' (N_rep = infinity, closed form) or a number of BC rollouts")
       ->default_val("exact");
   command->add_option("--replay-seed", o->replay_seed, "RE: seed of the BC rollouts")
-      ->default_val(0);
+      ->default_val(0)
+      ->check(seed);
   command
       ->add_option("--re-second-term", o->second_term,
                    "RE: empirical term over 'd2' (Algorithm 1) or 'all' of D")

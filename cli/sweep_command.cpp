@@ -56,7 +56,7 @@ void add_sweep_command(CLI::App& app) {
                                    "Worker threads (results do not depend on it; under mpirun: the "
                                    "node's cores shared among its ranks)")
                       ->default_val(std::max(1u, std::thread::hardware_concurrency()))
-                      ->check(positive);
+                      ->check(thread_count);
   command->add_option("--shard", o->shard,
                       "Run only shard i of K (0-based, \"i/K\"): a cost-balanced share of the "
                       "trials, for job arrays; `ilgap merge` joins the K directories");

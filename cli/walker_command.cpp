@@ -39,7 +39,8 @@ void add_walker_command(CLI::App& app) {
   c->add_option("--env", o->env, "hopper or walker2d")->default_val("hopper");
   c->add_option("--out,-o", o->out, "Weight file (JSON)")->required();
   c->add_option("--log", o->log, "Optional CSV of the training evaluations");
-  c->add_option("--seed", o->ars.seed, "Seed")->default_val(0);
+  c->add_option("--seed", o->ars.seed, "Seed")->default_val(0)
+      ->check(seed);
   c->add_option("--iterations", o->ars.iterations, "Maximum ARS iterations")
       ->default_val(1000)
       ->check(positive);
@@ -51,17 +52,20 @@ void add_walker_command(CLI::App& app) {
   c->add_option("--noise", o->ars.noise, "nu (exploration noise)")
       ->default_val(0.03)
       ->check(positive);
-  c->add_option("--shift", o->ars.shift, "Survival-bonus shift per step")->default_val(1.0);
+  c->add_option("--shift", o->ars.shift, "Survival-bonus shift per step")
+      ->default_val(1.0)
+      ->check(finite);
   c->add_option("--eval-every", o->ars.eval_every, "Iterations between evaluations")
       ->default_val(10)
       ->check(positive);
   c->add_option("--eval-episodes", o->ars.eval_episodes, "Episodes per evaluation")
       ->default_val(10)
       ->check(non_negative);
-  c->add_option("--target", o->ars.target_return, "Stop once an evaluation reaches this");
+  c->add_option("--target", o->ars.target_return, "Stop once an evaluation reaches this")
+      ->check(finite);
   c->add_option("--max-seconds", o->ars.max_seconds, "Wall-clock budget in seconds")
       ->check(positive);
-  c->add_option("--threads", o->ars.threads, "Rollout threads")->default_val(1)->check(positive);
+  c->add_option("--threads", o->ars.threads, "Rollout threads")->default_val(1)->check(thread_count);
   c->add_option("--final-episodes", o->final_episodes,
                 "Noise-free episodes of the final evaluation")
       ->default_val(50)

@@ -45,7 +45,7 @@ void add_walker_experiment_command(CLI::App& walker) {
               "Continue an interrupted run in --out-dir (same configuration)");
   c->add_option("--threads", o->threads, "Worker threads (results do not depend on it)")
       ->default_val(1)
-      ->check(positive);
+      ->check(thread_count);
   auto& ov = o->overrides;
   c->add_option("--envs", ov.envs, "Override the preset's environments (hopper, walker2d)")
       ->delimiter(',');
@@ -60,7 +60,8 @@ void add_walker_experiment_command(CLI::App& walker) {
   c->add_option("--shift-sigma", o->shift_sigma, "Initial-velocity shift of the shifted variant")
       ->default_val(0.1)
       ->check(non_negative);
-  c->add_option("--seed", o->seed, "Base seed")->default_val(0);
+  c->add_option("--seed", o->seed, "Base seed")->default_val(0)
+      ->check(seed);
   c->add_option("--format", o->format, "Figure format: png, svg or pdf")->default_val("png");
   c->add_flag("--no-plot", o->no_plot, "Skip the figures (no gnuplot needed)");
   c->add_flag("--quiet", o->quiet, "No progress line");
