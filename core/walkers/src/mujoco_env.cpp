@@ -5,17 +5,45 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <mutex>
 #include <random>
+#include <string>
 
 #include "ilgap/errors.hpp"
 #include "ilgap/walkers/mujoco_env.hpp"
 
 namespace ilgap::walkers {
 
+namespace {
+
+// MuJoCo's default handlers print and append to MUJOCO_LOG.TXT in the working
+// directory (and exit on an error). ilgap reads an unstable simulation from
+// mjData's warning counters instead (WalkerEnv::step), and turns an error into
+// the one exit path.
+void install_mujoco_handlers() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mju_user_warning = [](const char*) {};
+    mju_user_error = [](const char* message) {
+      throw SolverError(std::string("MuJoCo: ") + message);
+    };
+  });
+}
+
+// MuJoCo found NaN, infinity or a huge value in the state and reset it.
+bool diverged(const mjData* d) {
+  return d->warning[mjWARN_BADQPOS].number + d->warning[mjWARN_BADQVEL].number +
+             d->warning[mjWARN_BADQACC].number >
+         0;
+}
+
+}  // namespace
+
 void ModelDeleter::operator()(mjModel_* model) const { mj_deleteModel(model); }
 void DataDeleter::operator()(mjData_* data) const { mj_deleteData(data); }
 
 WalkerModel::WalkerModel(Task task, const std::filesystem::path& mjcf) : task_(task), path_(mjcf) {
+  install_mujoco_handlers();
   std::array<char, 1000> error{};
   model_.reset(mj_loadXML(mjcf.c_str(), nullptr, error.data(), static_cast<int>(error.size())));
   if (!model_) throw InputError("cannot load MJCF " + mjcf.string() + ": " + error.data());
@@ -67,6 +95,12 @@ StepResult WalkerEnv::step(const Eigen::VectorXd& action, Rng& rng) {
   for (int k = 0; k < options_.frame_skip; ++k) mj_step(m, d);
   ++steps_;
   StepResult result;
+  if (diverged(d)) {
+    // MuJoCo has put the state back to its initial one: the episode ends as
+    // a failure here, and this step earns nothing.
+    result.terminated = result.diverged = true;
+    return result;
+  }
   result.reward = step_reward(x_before, d->qpos[0], dt_, std::span(applied.data(), nu), options_);
   result.terminated = !is_healthy(model_->task(), qpos(), qvel());
   result.truncated = !result.terminated && steps_ >= options_.max_steps;

@@ -17,6 +17,7 @@ struct StepResult {
   double reward = 0;
   bool terminated = false;  // failed (fell) after the step
   bool truncated = false;   // reached the step limit without failing
+  bool diverged = false;    // the simulation became unstable (counted as a failure: terminated)
 };
 
 // One simulation workspace. Not thread-safe; one per thread.
