@@ -242,6 +242,20 @@ std::string first_error_line(const std::string& log) {
   return last.empty() ? "no message" : last;
 }
 
+// Seconds gnuplot may take for one figure (a figure takes well under one):
+// 120, or $ILGAP_GNUPLOT_TIMEOUT, an integer in [1, 86400].
+int gnuplot_time_limit() {
+  const char* text = std::getenv("ILGAP_GNUPLOT_TIMEOUT");
+  if (text == nullptr || *text == '\0') return 120;
+  int seconds = 0;
+  const std::string_view value(text);
+  const auto [end, error] = std::from_chars(value.data(), value.data() + value.size(), seconds);
+  if (error != std::errc() || end != value.data() + value.size() || seconds < 1 || seconds > 86400)
+    throw InputError(fmt::format(
+        "ILGAP_GNUPLOT_TIMEOUT: '{}' is not a number of seconds in [1, 86400]", value));
+  return seconds;
+}
+
 }  // namespace
 
 void render_figure(const Figure& figure, const fs::path& out, ImageFormat format,
@@ -255,6 +269,7 @@ void render_figure(const Figure& figure, const fs::path& out, ImageFormat format
       throw InputError(fmt::format("{}: the results hold no values for {}{}", target.string(),
                                    figure.name,
                                    panel.title.empty() ? "" : " (panel " + panel.title + ")"));
+  const int time_limit = gnuplot_time_limit();
   const ScratchDirectory scratch;
   const fs::path image = scratch / ("figure." + extension);
   const fs::path log = scratch / "gnuplot.log";
@@ -277,8 +292,11 @@ void render_figure(const Figure& figure, const fs::path& out, ImageFormat format
   {
     IgnoreSigpipe guard;
     try {
-      Gnuplot gp(shell_quote(gnuplot.string()) + " >" + shell_quote(log.string()) +
-                 " 2>&1; echo $? >" + shell_quote(status.string()));
+      // Under coreutils' timeout: a gnuplot that never exits is stopped (and
+      // its pipe closes, so a blocked write fails) instead of hanging ilgap.
+      Gnuplot gp(fmt::format("timeout -k 5 {} ", time_limit) + shell_quote(gnuplot.string()) +
+                 " >" + shell_quote(log.string()) + " 2>&1; echo $? >" +
+                 shell_quote(status.string()));
       gp << head;
       for (std::size_t i = 0; i < figure.panels.size(); ++i) {
         const Panel& panel = figure.panels[i];
@@ -304,6 +322,11 @@ void render_figure(const Figure& figure, const fs::path& out, ImageFormat format
     }
   }
   const auto exit_status = parse_exit_status(read_if_present(status));
+  if (exit_status == 124 || exit_status == 137)  // timeout's: stopped, or killed after -k
+    throw IoError(fmt::format(
+        "gnuplot ({}) did not finish drawing {} within the time limit of {} s, and was stopped "
+        "(set ILGAP_GNUPLOT_TIMEOUT to change the limit)",
+        gnuplot.string(), target.string(), time_limit));
   const std::string drawn = read_if_present(image);
   if (exit_status != 0 || drawn.empty())
     throw IoError(fmt::format(
