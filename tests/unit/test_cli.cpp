@@ -131,30 +131,15 @@ TEST_CASE("a dataset that does not fit the instance is rejected", "[cli]") {
   CHECK_THAT(run.err, Contains("trajectory"));
 }
 
+using ilgap::test::line_count;
+
 namespace {
 
-// Starts ilgap with `arguments` (no shell, so signals reach it directly),
-// stdout to /dev/null and stderr into `err`.
+// Starts ilgap (tests/support/run.hpp's spawn_ilgap), which must start.
 pid_t spawn_ilgap(const std::vector<std::string>& arguments, const std::filesystem::path& err) {
-  std::vector<std::string> words = {ILGAP_BINARY};
-  words.insert(words.end(), arguments.begin(), arguments.end());
-  std::vector<char*> argv;
-  for (auto& word : words) argv.push_back(word.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t files;
-  posix_spawn_file_actions_init(&files);
-  posix_spawn_file_actions_addopen(&files, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&files, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  const int spawned = posix_spawn(&pid, ILGAP_BINARY, &files, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&files);
-  REQUIRE(spawned == 0);
+  const pid_t pid = ilgap::test::spawn_ilgap(arguments, err);
+  REQUIRE(pid > 0);
   return pid;
-}
-
-std::size_t line_count(const std::filesystem::path& path) {
-  const std::string text = ilgap::test::slurp(path);
-  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <functional>
 #include <sstream>
 
+#include "ilgap/append_file.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/fit.hpp"
 #include "ilgap/io.hpp"
@@ -263,7 +264,7 @@ json write_walker_results(const WalkerExperiment& e, const WalkerExperimentResul
   std::filesystem::create_directories(out_dir);
   std::string csv = walker_trials_header(e) + "\n";
   for (const auto& t : r.trials) csv += walker_trial_fields(e, t) + "\n";
-  write_file_atomically(out_dir / "trials.csv", csv);
+  write_checked_file(out_dir / "trials.csv", csv);
   if (e.game) {
     std::string curves = std::string(kWalkerCurvesHeader) + "\n";
     for (const auto& t : r.trials) curves += walker_curve_rows(t, "");
