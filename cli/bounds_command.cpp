@@ -413,9 +413,10 @@ void add_bounds_command(CLI::App& app) {
   main_command->add_option("--delta", main_terms->delta, "Failure probability delta")
       ->default_val(0.05)
       ->check(fraction);
-  main_command->add_option(
-      "--log-fmax", main_terms->log_fmax,
-      "log F_max (default: S, the tabular class's effective F_max ~ e^S, Appendix RE-tabular)")
+  main_command
+      ->add_option(
+          "--log-fmax", main_terms->log_fmax,
+          "log F_max (default: S, the tabular class's effective F_max ~ e^S, Appendix RE-tabular)")
       ->check(non_negative);
   main_command
       ->add_option("--n-rep", main_terms->replay_rollouts,

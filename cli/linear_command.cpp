@@ -93,8 +93,7 @@ void add_linear_command(CLI::App& app) {
   run->add_option("-n,--n", ro->n, "Number of expert trajectories")
       ->required()
       ->check(CLI::Range(2, 1 << 24));
-  run->add_option("--seed", ro->seed, "Seed of the dataset")->default_val(0)
-      ->check(seed);
+  run->add_option("--seed", ro->seed, "Seed of the dataset")->default_val(0)->check(seed);
   run->add_option("--epsilon", ro->epsilon,
                   "ε of the margin oracle: exact (‖θ̂ − θ*‖₂), bound (Lemma Etheta) or a number")
       ->default_val("exact");

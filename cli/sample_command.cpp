@@ -20,8 +20,7 @@ void add_sample_command(CLI::App& app) {
       "same one a sweep uses for that trial");
   command->add_option("--instance,-i", options->instance, "Instance JSON file")->required();
   command->add_option("--n", options->n, "Number of trajectories N")->required()->check(positive);
-  command->add_option("--seed", options->seed, "Base seed")->default_val(0)
-      ->check(seed);
+  command->add_option("--seed", options->seed, "Base seed")->default_val(0)->check(seed);
   command->add_option("--trial", options->trial, "Trial index within the seed's streams")
       ->default_val(0)
       ->check(non_negative);

@@ -39,8 +39,7 @@ void add_walker_command(CLI::App& app) {
   c->add_option("--env", o->env, "hopper or walker2d")->default_val("hopper");
   c->add_option("--out,-o", o->out, "Weight file (JSON)")->required();
   c->add_option("--log", o->log, "Optional CSV of the training evaluations");
-  c->add_option("--seed", o->ars.seed, "Seed")->default_val(0)
-      ->check(seed);
+  c->add_option("--seed", o->ars.seed, "Seed")->default_val(0)->check(seed);
   c->add_option("--iterations", o->ars.iterations, "Maximum ARS iterations")
       ->default_val(1000)
       ->check(positive);
@@ -65,7 +64,9 @@ void add_walker_command(CLI::App& app) {
       ->check(finite);
   c->add_option("--max-seconds", o->ars.max_seconds, "Wall-clock budget in seconds")
       ->check(positive);
-  c->add_option("--threads", o->ars.threads, "Rollout threads")->default_val(1)->check(thread_count);
+  c->add_option("--threads", o->ars.threads, "Rollout threads")
+      ->default_val(1)
+      ->check(thread_count);
   c->add_option("--final-episodes", o->final_episodes,
                 "Noise-free episodes of the final evaluation")
       ->default_val(50)

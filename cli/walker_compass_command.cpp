@@ -39,8 +39,7 @@ void add_common(CLI::App* c, CompassCommon& o) {
   c->add_option("--variant", o.variant,
                 "standard, noisy (action noise) or shifted (learner's initial velocity)")
       ->default_val("noisy");
-  c->add_option("--seed", o.seed, "Base seed")->default_val(0)
-      ->check(seed);
+  c->add_option("--seed", o.seed, "Base seed")->default_val(0)->check(seed);
   c->add_option("--threads", o.threads, "Threads")->default_val(1)->check(thread_count);
 }
 

@@ -60,8 +60,7 @@ void add_walker_experiment_command(CLI::App& walker) {
   c->add_option("--shift-sigma", o->shift_sigma, "Initial-velocity shift of the shifted variant")
       ->default_val(0.1)
       ->check(non_negative);
-  c->add_option("--seed", o->seed, "Base seed")->default_val(0)
-      ->check(seed);
+  c->add_option("--seed", o->seed, "Base seed")->default_val(0)->check(seed);
   c->add_option("--format", o->format, "Figure format: png, svg or pdf")->default_val("png");
   c->add_flag("--no-plot", o->no_plot, "Skip the figures (no gnuplot needed)");
   c->add_flag("--quiet", o->quiet, "No progress line");

@@ -46,8 +46,7 @@ void add_common(CLI::App* c, Common& o) {
   c->add_option("--shift-sigma", o.shift_sigma, "Initial-velocity shift (shifted variant)")
       ->default_val(0.1)
       ->check(non_negative);
-  c->add_option("--seed", o.seed, "Seed")->default_val(0)
-      ->check(seed);
+  c->add_option("--seed", o.seed, "Seed")->default_val(0)->check(seed);
   c->add_option("--threads", o.threads, "Rollout threads")->default_val(1)->check(thread_count);
 }
 

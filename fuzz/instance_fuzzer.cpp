@@ -10,7 +10,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     // read_instance's parser, with its depth and size limits and its refusal
     // of duplicate keys.
-    const nlohmann::json document = ilgap::parse_json(ilgap::fuzz::as_text(data, size), "fuzz.json");
+    const nlohmann::json document =
+        ilgap::parse_json(ilgap::fuzz::as_text(data, size), "fuzz.json");
     const auto spec = ilgap::parse_instance_spec(document, "fuzz.json");
     if (ilgap::step_matrices_bytes(spec.horizon, spec.states, spec.actions) >
         ilgap::fuzz::kMaxFuzzTableBytes)

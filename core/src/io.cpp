@@ -16,9 +16,9 @@
 #include <iterator>
 #include <map>
 #include <memory>
-#include <set>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <string_view>
 #include <utility>
 
@@ -367,8 +367,9 @@ class DuplicateKeyCheck {
         auto& frame = frames_->back();
         frame.key = parsed.get<std::string>();
         if (!frame.keys.insert(frame.key).second)
-          throw InputError(fmt::format("{}: invalid JSON: the object at \"{}\" names the key \"{}\" twice",
-                                       source_, pointer(), frame.key));
+          throw InputError(
+              fmt::format("{}: invalid JSON: the object at \"{}\" names the key \"{}\" twice",
+                          source_, pointer(), frame.key));
         break;
       }
       case Event::object_end:

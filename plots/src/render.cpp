@@ -251,8 +251,8 @@ int gnuplot_time_limit() {
   const std::string_view value(text);
   const auto [end, error] = std::from_chars(value.data(), value.data() + value.size(), seconds);
   if (error != std::errc() || end != value.data() + value.size() || seconds < 1 || seconds > 86400)
-    throw InputError(fmt::format(
-        "ILGAP_GNUPLOT_TIMEOUT: '{}' is not a number of seconds in [1, 86400]", value));
+    throw InputError(
+        fmt::format("ILGAP_GNUPLOT_TIMEOUT: '{}' is not a number of seconds in [1, 86400]", value));
   return seconds;
 }
 

@@ -74,8 +74,8 @@ inline Run run_ilgap(const std::string& arguments) {
 // Runs ilgap with `arguments` and SIGKILLs it after `seconds` if it is still
 // running (an interrupted sweep for the resume tests); output discarded.
 inline void run_ilgap_killed_after(double seconds, const std::string& arguments) {
-  const std::string command = "timeout -s KILL " + std::to_string(seconds) + " " +
-                              ilgap_binary() + " " + arguments + " >/dev/null 2>&1";
+  const std::string command = "timeout -s KILL " + std::to_string(seconds) + " " + ilgap_binary() +
+                              " " + arguments + " >/dev/null 2>&1";
   (void)std::system(command.c_str());
 }
 

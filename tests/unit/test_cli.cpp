@@ -131,13 +131,11 @@ TEST_CASE("a dataset that does not fit the instance is rejected", "[cli]") {
   CHECK_THAT(run.err, Contains("trajectory"));
 }
 
-using ilgap::test::line_count;
-
 namespace {
 
 // Starts ilgap (tests/support/run.hpp's spawn_ilgap), which must start.
-pid_t spawn_ilgap(const std::vector<std::string>& arguments, const std::filesystem::path& err) {
-  const pid_t pid = ilgap::test::spawn_ilgap(arguments, err);
+pid_t start_ilgap(const std::vector<std::string>& arguments, const std::filesystem::path& err) {
+  const pid_t pid = spawn_ilgap(arguments, err);
   REQUIRE(pid > 0);
   return pid;
 }
@@ -170,7 +168,7 @@ TEST_CASE("SIGINT and SIGTERM stop a sweep between trials; --resume completes it
     const std::string name = signal == SIGINT ? "SIGINT" : "SIGTERM";
     INFO(name);
     const auto out = dir / name;
-    const pid_t pid = spawn_ilgap(
+    const pid_t pid = start_ilgap(
         {"sweep", config.string(), "-q", "--threads", "2", "--out", out.string()}, dir / "err");
     // A fifth of the trials written, then the signal.
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
@@ -206,7 +204,7 @@ TEST_CASE("SIGINT stops a linear sweep between trials too", "[cli][signals][line
   REQUIRE(run_ilgap("linear sweep linear-quick -q --threads 2 --out " + quoted(full)).exit_code ==
           0);
   const std::string full_trials = ilgap::test::slurp(full / "trials.csv");
-  const pid_t pid = spawn_ilgap(
+  const pid_t pid = start_ilgap(
       {"linear", "sweep", "linear-quick", "-q", "--threads", "2", "--out", out.string()},
       dir / "err");
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);

@@ -16,8 +16,8 @@
 #include <thread>
 #include <vector>
 
-#include <catch2/catch.hpp>
 #include <fmt/format.h>
+#include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
 #include "../support/run.hpp"
@@ -25,12 +25,7 @@
 #include "ilgap/walkers/mujoco_env.hpp"
 
 using Catch::Matchers::Contains;
-using ilgap::test::line_count;
-using ilgap::test::quoted;
-using ilgap::test::Run;
-using ilgap::test::run_ilgap;
-using ilgap::test::slurp;
-using ilgap::test::TempDir;
+using namespace ilgap::test;
 
 namespace {
 
@@ -43,8 +38,10 @@ void write_config(const fs::path& path, int trials, int seed = 4) {
       {"seed", seed},
       {"trials", trials},
       {"estimators", {"bc", "mm", "re"}},
-      {"grids", {{{"instance", "bc-lower-bound"}, {"horizons", {12}}, {"n", {60, 200}}}}}}
-                             .dump();
+      {"grids",
+       {{{"instance", "bc-lower-bound"},
+         {"horizons", {12}},
+         {"n", {60, 200}}}}}}.dump();
 }
 
 std::string sweep(const fs::path& config, const fs::path& out, const std::string& flags = "") {
@@ -91,7 +88,7 @@ TEST_CASE("a second writer of a result directory is refused; a killed writer's l
   const auto config = dir / "config.json";
   write_config(config, 400);
   const auto out = dir / "out";
-  const pid_t first = ilgap::test::spawn_ilgap(
+  const pid_t first = spawn_ilgap(
       {"sweep", config.string(), "-q", "--threads", "1", "--out", out.string()}, dir / "first.err");
   REQUIRE(first > 0);
   wait_for_lines(out / "trials.csv", 4);
@@ -138,7 +135,8 @@ TEST_CASE("an edited, non-finite or added row is refused by resume, plot and mer
       {"edited", edited, {"line 3", "differs from the one ilgap wrote"}},
       {"nan", nan, {"line 3", "field 8 is nan"}},
       {"inf", inf, {"line 3", "field 8 is inf"}},
-      {"appended", trials + line3,
+      {"appended",
+       trials + line3,
        {fmt::format("line {}", line_count(full / "trials.csv") + 1), "did not write"}},
   };
   for (const Case& c : cases) {
@@ -239,8 +237,7 @@ TEST_CASE("sizes beyond memory are refused with their estimate, before any outpu
   const std::vector<Case> cases = {
       {"sample --instance " + quoted(instance) + " --n 2000000000 --out " + quoted(out),
        {"N = 2000000000 trajectories x H = 10 steps needs 149 GiB", "8 GiB limit"}},
-      {"solve --instance " + quoted(instance) + " --data " + quoted(data) +
-           " --replay 2000000000",
+      {"solve --instance " + quoted(instance) + " --data " + quoted(data) + " --replay 2000000000",
        {"rollouts = 2000000000 trajectories x H = 10 steps needs 149 GiB"}},
       {"instance random -S 100000 -A 1000 -H 10 --out " + quoted(out),
        {"9 x 100000 x 1000 x 100000 transition entries needs", "GiB"}},
@@ -264,15 +261,18 @@ TEST_CASE("meaningless option values are refused, each naming its valid range",
   const auto instance = dir / "mm.json";
   REQUIRE(run_ilgap("instance mm-lower-bound -H 6 --out " + quoted(instance)).exit_code == 0);
   const auto out = dir / "out";
-  const std::string sample = "sample --instance " + quoted(instance) + " --n 5 --out " + quoted(out);
+  const std::string sample =
+      "sample --instance " + quoted(instance) + " --n 5 --out " + quoted(out);
   struct Case {
     std::string arguments, expected;
   };
   const std::vector<Case> cases = {
-      {sample + " --seed -1", "--seed: '-1' is not a seed, an integer in [0, 18446744073709551615]"},
+      {sample + " --seed -1",
+       "--seed: '-1' is not a seed, an integer in [0, 18446744073709551615]"},
       {sample + " --seed 18446744073709551616", "is not a seed"},
-      {"sweep quick -q --threads 1000000 --out " + quoted(out), "--threads: '1000000' is not an "
-                                                                "integer in [1, 1024]"},
+      {"sweep quick -q --threads 1000000 --out " + quoted(out),
+       "--threads: '1000000' is not an "
+       "integer in [1, 1024]"},
       {"bounds rates -S 2 -H 1.5 --n 10", "--horizon: '1.5' is not an integer in [1, "},
       {"bounds rates -S 2 -H 10 --n inf", "--n: 'inf' is not an integer in [1, "},
       {"bounds rates -S 2 -H 10 --n 10 --delta nan", "--delta: 'nan' is not a finite number"},
@@ -302,7 +302,7 @@ TEST_CASE("a gnuplot that never exits is stopped at the time limit: exit 4", "[h
   fs::permissions(hang, fs::perms::owner_all);
   ::setenv("ILGAP_GNUPLOT", hang.c_str(), 1);
   ::setenv("ILGAP_GNUPLOT_TIMEOUT", "1", 1);
-  const pid_t pid = ilgap::test::spawn_ilgap(
+  const pid_t pid = spawn_ilgap(
       {"plot", (dir / "results").string(), "--out", (dir / "figures").string()}, dir / "err");
   ::unsetenv("ILGAP_GNUPLOT");
   ::unsetenv("ILGAP_GNUPLOT_TIMEOUT");
@@ -345,10 +345,9 @@ TEST_CASE("SIGINT at seeded random moments, then --resume: the uninterrupted tri
   for (int k = 0; k < 10; ++k) {
     const double seconds = delay(rng);
     INFO("SIGINT " << k << " after " << seconds << " s");
-    const pid_t pid = ilgap::test::spawn_ilgap(
-        {"sweep", config.string(), "-q", "--resume", "--threads", k % 2 ? "1" : "2", "--out",
-         out.string()},
-        dir / "err");
+    const pid_t pid = spawn_ilgap({"sweep", config.string(), "-q", "--resume", "--threads",
+                                   k % 2 ? "1" : "2", "--out", out.string()},
+                                  dir / "err");
     REQUIRE(pid > 0);
     std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
     ::kill(pid, SIGINT);
@@ -373,9 +372,9 @@ TEST_CASE("SIGINT stops a walker experiment between trials; --resume completes i
           "[hostile][signals][walkers]") {
   TempDir dir("sigint-walker");
   const auto quick = [](const fs::path& out, const std::string& flag) {
-    std::vector<std::string> words = {"walker", "experiment", "quick", "--seeds", "3", "--ns",
-                                      "4,6", "--no-plot", "--quiet", "--threads", "2", "--out",
-                                      out.string()};
+    std::vector<std::string> words = {"walker", "experiment", "quick",     "--seeds", "3",
+                                      "--ns",   "4,6",        "--no-plot", "--quiet", "--threads",
+                                      "2",      "--out",      out.string()};
     if (!flag.empty()) words.push_back(flag);
     return words;
   };
@@ -387,7 +386,7 @@ TEST_CASE("SIGINT stops a walker experiment between trials; --resume completes i
   REQUIRE(run_ilgap(shell(dir / "full", "")).exit_code == 0);
   const std::string full = slurp(dir / "full" / "trials.csv");
   const auto out = dir / "out";
-  const pid_t pid = ilgap::test::spawn_ilgap(quick(out, ""), dir / "err");
+  const pid_t pid = spawn_ilgap(quick(out, ""), dir / "err");
   REQUIRE(pid > 0);
   wait_for_lines(out / "trials.csv", 2);
   REQUIRE(::kill(pid, SIGINT) == 0);

@@ -223,12 +223,11 @@ ResumePrefix scan_linear_prefix(const std::filesystem::path& path,
   }
   const std::string text = read_text_file(path);
   check_rows(text, path);
-  return scan_resume_prefix(text, path, linear_trials_header(), rows,
-                            [&](std::string_view line, std::size_t number) {
-                              const LinearTrialRow row =
-                                  parse_linear_trial_row(line, path.string(), number);
-                              return key(row.dimension, row.horizon, row.n, row.trial);
-                            });
+  return scan_resume_prefix(
+      text, path, linear_trials_header(), rows, [&](std::string_view line, std::size_t number) {
+        const LinearTrialRow row = parse_linear_trial_row(line, path.string(), number);
+        return key(row.dimension, row.horizon, row.n, row.trial);
+      });
 }
 
 }  // namespace
@@ -240,8 +239,8 @@ SweepReport run_linear_sweep(const LinearSweepConfig& config, const SweepRunOpti
   double rows = 0, largest_table = 0;
   for (const auto& cell : cells) {
     rows += static_cast<double>(cell.n.size()) * config.trials;
-    largest_table = std::max(largest_table, step_matrices_bytes(cell.mdp.horizon(),
-                                                                cell.mdp.states(), 2));
+    largest_table =
+        std::max(largest_table, step_matrices_bytes(cell.mdp.horizon(), cell.mdp.states(), 2));
   }
   require_run_fits(rows, std::max(1, options.threads), 16.0 * largest_table);
   const DirectoryLock lock = open_sweep_directory(options.out, options.resume);

@@ -212,8 +212,8 @@ void check_rows(std::string_view text, const fs::path& path) {
   const auto digests = read_digests(path);
   std::uint64_t chain = first_digest(text.substr(0, header_end));
   std::size_t row = 0;
-  for (std::size_t offset = header_end + 1, newline; (newline = text.find('\n', offset)) != text.npos;
-       offset = newline + 1, ++row) {
+  for (std::size_t offset = header_end + 1, newline;
+       (newline = text.find('\n', offset)) != text.npos; offset = newline + 1, ++row) {
     const std::size_t line = row + 2;
     const auto entry = text.substr(offset, newline - offset);
     require_finite(entry, path, line);
