@@ -25,6 +25,14 @@ if(ILGAP_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()
 
+# The data ilgap ships, laid out in the build tree as it is installed
+# (PREFIX/share/ilgap): the binaries find it relative to their own location
+# (ilgap/data_dir.hpp), in the build tree through these links.
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/ilgap)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/benches/sweeps ${PROJECT_BINARY_DIR}/share/ilgap/sweeps SYMBOLIC)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/instances/walkers ${PROJECT_BINARY_DIR}/share/ilgap/walkers
+     SYMBOLIC)
+
 add_subdirectory(core)
 add_subdirectory(stats)
 add_subdirectory(instances)

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "ilgap/data_dir.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/linear_sweep.hpp"
@@ -150,7 +151,6 @@ void add_linear_command(CLI::App& app) {
     bool quiet = false;
   };
   auto so = std::make_shared<SweepOptions>();
-  const std::filesystem::path preset_dir = std::filesystem::path(ILGAP_PRESET_DIR) / "linear";
   auto* sweep = linear->add_subcommand(
       "sweep",
       "Run a linear sweep over N, d and H; writes trials.csv, timings.csv, summary.json "
@@ -168,9 +168,9 @@ void add_linear_command(CLI::App& app) {
   sweep->add_flag("--resume", so->run.resume,
                   "Continue an interrupted sweep in --out (skips trials already written)");
   sweep->add_flag("--quiet,-q", so->quiet, "No progress on stderr");
-  sweep->callback([so, preset_dir] {
+  sweep->callback([so] {
     install_stop_handlers();
-    const auto path = resolve_preset(so->config, preset_dir);
+    const auto path = resolve_preset(so->config, preset_dir() / "linear");
     LinearSweepConfig config = parse_linear_sweep_config(read_json_file(path), path.string());
     if (so->trials > 0) {
       config.trials = so->trials;

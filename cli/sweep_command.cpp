@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "ilgap/data_dir.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/stop_signal.hpp"
@@ -36,9 +37,13 @@ void add_sweep_command(CLI::App& app) {
     bool quiet = false;
   };
   auto o = std::make_shared<Options>();
-  const std::filesystem::path preset_dir = ILGAP_PRESET_DIR;
   std::string presets;
-  for (const auto& name : preset_names(preset_dir)) presets += (presets.empty() ? "" : ", ") + name;
+  try {
+    for (const auto& name : preset_names(preset_dir()))
+      presets += (presets.empty() ? "" : ", ") + name;
+  } catch (const InputError&) {
+    presets = "none: data directory not found";  // the help still prints; a run says why
+  }
   auto* command = app.add_subcommand(
       "sweep",
       "Run a rate sweep: every (instance, H, N, trial) of a grid, every estimator on the same "
@@ -64,9 +69,9 @@ void add_sweep_command(CLI::App& app) {
                     "Continue an interrupted sweep (or shard) in --out (skips trials already "
                     "written)");
   command->add_flag("--quiet,-q", o->quiet, "No progress on stderr");
-  command->callback([o, preset_dir, threads] {
+  command->callback([o, threads] {
     install_stop_handlers();
-    SweepConfig config = load_sweep_config(o->config, preset_dir);
+    SweepConfig config = load_sweep_config(o->config, preset_dir());
     if (o->trials > 0) {
       config.trials = o->trials;
       config.document["trials"] = o->trials;

@@ -6,6 +6,7 @@
 #include <iterator>
 #include <string>
 
+#include "ilgap/data_dir.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
 
@@ -33,7 +34,7 @@ inline void write_walker_output(const std::filesystem::path& path, const std::st
 
 // The directory of the walker presets (benches/sweeps/walkers, .../compass).
 inline std::filesystem::path walker_preset_dir(const std::string& family) {
-  return std::filesystem::path(ILGAP_PRESET_DIR) / family;
+  return preset_dir() / family;
 }
 
 // Registers the eval / demos / replay / bc-returns / bench subcommands (walker_replay_command.cpp).

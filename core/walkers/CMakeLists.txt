@@ -10,8 +10,6 @@ target_include_directories(ilgap_walkers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/incl
 target_link_libraries(ilgap_walkers
   PUBLIC ilgap_stats ilgap_core Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Boost::headers
   PRIVATE Threads::Threads)
-target_compile_definitions(ilgap_walkers PRIVATE
-  ILGAP_WALKERS_DIR="${PROJECT_SOURCE_DIR}/instances/walkers")
 
 find_package(mujoco 2.2 REQUIRED)
 add_library(ilgap_mujoco_walkers STATIC ${CMAKE_CURRENT_SOURCE_DIR}/src/mujoco_env.cpp)

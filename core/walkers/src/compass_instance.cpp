@@ -2,6 +2,7 @@
 
 #include <numbers>
 
+#include "ilgap/data_dir.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/json_fields.hpp"
@@ -130,7 +131,7 @@ CompassInstance read_compass_instance(const std::filesystem::path& path) {
 }
 
 std::filesystem::path default_compass_path() {
-  return std::filesystem::path(ILGAP_WALKERS_DIR) / "compass.json";
+  return walker_data_dir() / "compass.json";
 }
 
 }  // namespace ilgap::walkers

@@ -2,6 +2,7 @@
 
 #include <memory>
 
+#include "ilgap/data_dir.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
 
@@ -76,7 +77,7 @@ LinearPolicy read_linear_policy(const std::filesystem::path& path, Task task) {
 }
 
 std::filesystem::path default_expert_path(Task task) {
-  return std::filesystem::path(ILGAP_WALKERS_DIR) / "experts" /
+  return walker_data_dir() / "experts" /
          (std::string(task_name(task)) + ".json");
 }
 

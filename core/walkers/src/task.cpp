@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "ilgap/data_dir.hpp"
 #include "ilgap/errors.hpp"
 
 namespace ilgap::walkers {
@@ -30,7 +31,7 @@ Task parse_task(std::string_view name) {
 }
 
 std::filesystem::path default_model_path(Task task) {
-  return std::filesystem::path(ILGAP_WALKERS_DIR) / (std::string(task_name(task)) + ".xml");
+  return walker_data_dir() / (std::string(task_name(task)) + ".xml");
 }
 
 const TaskSpec& task_spec(Task task) { return kSpecs[task == Task::hopper ? 0 : 1]; }

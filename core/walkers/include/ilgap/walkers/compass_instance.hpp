@@ -28,7 +28,7 @@ struct CompassInstance {
 
 CompassInstance compass_instance_from_json(const nlohmann::json& j, const std::string& source);
 CompassInstance read_compass_instance(const std::filesystem::path& path);
-// instances/walkers/compass.json in the source tree.
+// walker_data_dir()/compass.json (instances/walkers in the source tree).
 std::filesystem::path default_compass_path();
 
 }  // namespace ilgap::walkers

@@ -26,7 +26,7 @@ struct LinearPolicy {
 nlohmann::json to_json(const LinearPolicy& policy, Task task, const nlohmann::json& metadata);
 LinearPolicy linear_policy_from_json(const nlohmann::json& j, Task task);
 LinearPolicy read_linear_policy(const std::filesystem::path& path, Task task);
-// instances/walkers/experts/<task>.json in the source tree.
+// walker_data_dir()/experts/<task>.json (instances/walkers/experts in the source tree).
 std::filesystem::path default_expert_path(Task task);
 
 }  // namespace ilgap::walkers

@@ -25,7 +25,7 @@ enum class Task { hopper, walker2d };
 std::string_view task_name(Task task);
 // "hopper" or "walker2d"; throws InputError otherwise.
 Task parse_task(std::string_view name);
-// instances/walkers/<task>.xml in the source tree.
+// walker_data_dir()/<task>.xml (instances/walkers in the source tree).
 std::filesystem::path default_model_path(Task task);
 
 // Dimensions and health limits of a task (Gym v4 Hopper / Walker2d).
