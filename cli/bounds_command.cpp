@@ -70,20 +70,14 @@ struct MissingMassOptions {
 
 void run_missing_mass(const MissingMassOptions& o) {
   const TabularMDP mdp = read_instance(o.instance);
-  const std::vector<double> per_step = expected_missing_mass_per_step(mdp, o.n);
-  const Occupancy expert = occupancy(mdp, expert_policy(mdp));
+  const MissingMassReport report = missing_mass_report(mdp, o.n);
   nlohmann::json steps = nlohmann::json::array();
-  double total = 0.0;
-  for (int t = 0; t < mdp.horizon(); ++t) {
-    const auto support = (expert.state_marginal(t).array() > 0.0).count();
-    const double mass = per_step[static_cast<std::size_t>(t)];
-    total += mass;
+  for (std::size_t t = 0; t < report.expected.size(); ++t)
     steps.push_back({{"t", t},
-                     {"support", support},
-                     {"expected_missing_mass", mass},
-                     {"bound", missing_mass_bound(static_cast<double>(support), o.n)}});
-  }
-  const double bound_total = mdp.horizon() * missing_mass_bound(mdp.states(), o.n);
+                     {"support", report.support[t]},
+                     {"expected_missing_mass", report.expected[t]},
+                     {"bound", report.bound[t]}});
+  const double total = report.total, bound_total = report.bound_total;
   nlohmann::json out = {{"instance", mdp.name()},    {"n", o.n},          {"states", mdp.states()},
                         {"horizon", mdp.horizon()},  {"per_step", steps}, {"total", total},
                         {"bound_total", bound_total}};
@@ -216,18 +210,13 @@ struct TheoremMainOptions {
 void run_theorem_main(const TheoremMainOptions& o) {
   const TabularMDP mdp = read_instance(o.instance);
   const Dataset data = read_dataset(o.data, mdp);
-  EstimatorOptions options;
-  options.split = o.split;
-  const ReplayEstimate re = replay_estimate(mdp, data, options);
-  const int n1 = re.d1_size;
-  TheoremMainParameters parameters;
-  parameters.n = data.size();
-  parameters.replay_rollouts = o.replay_rollouts;
-  parameters.log_fmax = o.log_fmax.value_or(static_cast<double>(mdp.states()));
-  parameters.delta = o.delta;
-  const TheoremMainTerms terms = theorem_main_terms(mdp, re.membership, re.bc, parameters);
-  const double re_bound = re_tabular_bound(mdp.states(), mdp.horizon(), data.size(), o.delta);
-  const double missing = expected_missing_mass(mdp, n1);
+  const TheoremMainReport report =
+      theorem_main_report(mdp, data, o.split, o.replay_rollouts, o.log_fmax, o.delta);
+  const int n1 = report.d1_size;
+  const TheoremMainParameters& parameters = report.parameters;
+  const TheoremMainTerms& terms = report.terms;
+  const double re_bound = report.re_tabular_bound;
+  const double missing = report.expected_missing_mass_d1;
   nlohmann::json out = {
       {"instance", mdp.name()},
       {"n", data.size()},

@@ -39,10 +39,8 @@ void add_instance_command(CLI::App& app) {
       ->default_val(0);
   command->add_option("--out,-o", options->out, "Output JSON file")->required();
   command->callback([options] {
-    const InstanceSpec spec = options->name == "random"
-                                  ? random_instance(options->parameters, options->successors)
-                                  : make_instance(options->name, options->parameters);
-    write_instance(build_mdp(spec), options->out);
+    write_instance(build_mdp(make_instance(options->name, options->parameters, options->successors)),
+                   options->out);
   });
 }
 

@@ -10,56 +10,16 @@
 #include "ilgap/errors.hpp"
 #include "ilgap/estimators.hpp"
 #include "ilgap/io.hpp"
-#include "ilgap/staircase_ipm.hpp"
+#include "ilgap/solve.hpp"
 
 namespace ilgap::cli {
 namespace {
 
 struct SolveOptions {
   std::string instance, data;
-  std::vector<std::string> algorithms{"bc", "mm", "re"};
-  std::string replay = "exact", second_term = "d2", fallback = "uniform";
-  std::uint64_t replay_seed = 0;
-  double split = 0.5;
-  std::string lp_solver = "clp";
+  SolveSettings settings;
   bool json = false;
 };
-
-int parse_nonnegative(const std::string& text, const std::string& option) {
-  std::size_t used = 0;
-  int value = -1;
-  try {
-    value = std::stoi(text, &used);
-  } catch (const std::exception&) {
-  }
-  if (used != text.size() || value < 0)
-    throw InputError(fmt::format("{}: '{}' is not a non-negative integer", option, text));
-  return value;
-}
-
-EstimatorOptions estimator_options(const SolveOptions& o, const TabularMDP& mdp) {
-  EstimatorOptions options;
-  if (!(o.split > 0.0 && o.split < 1.0))
-    throw InputError(fmt::format("--split: {} is not in (0, 1)", o.split));
-  options.split = o.split;
-  options.replay_seed = o.replay_seed;
-  if (o.replay != "exact") {
-    options.replay_rollouts = parse_nonnegative(o.replay, "--replay");
-    if (options.replay_rollouts == 0)
-      throw InputError("--replay: use 'exact' or a positive number of rollouts, not 0");
-  }
-  if (o.second_term == "all")
-    options.second_term = SecondTerm::all;
-  else if (o.second_term != "d2")
-    throw InputError(fmt::format("--re-second-term: '{}' is not d2 or all", o.second_term));
-  if (o.fallback != "uniform") {
-    options.fallback.fixed_action = parse_nonnegative(o.fallback, "--bc-fallback");
-    if (options.fallback.fixed_action >= mdp.actions())
-      throw InputError(fmt::format("--bc-fallback: action {} out of range [0, {})",
-                                   options.fallback.fixed_action, mdp.actions()));
-  }
-  return options;
-}
 
 nlohmann::json optional_json(const std::optional<double>& value) {
   return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
@@ -93,21 +53,10 @@ void print_table(const TabularMDP& mdp, const Dataset& data, const ExpertReferen
 }
 
 void run(const SolveOptions& o) {
-  std::vector<Algorithm> algorithms;
-  for (const auto& name : o.algorithms) algorithms.push_back(parse_algorithm(name));
   const TabularMDP mdp = read_instance(o.instance);
   const Dataset data = read_dataset(o.data, mdp);
-  const EstimatorOptions options = estimator_options(o, mdp);
   const ExpertReference expert = expert_reference(mdp);
-  std::optional<TvMatchingLp> lp;  // built only for CLP: at large H·S the model is large
-  if (o.lp_solver == "clp") lp.emplace(mdp);
-  const TvMatchingSolver solve = [&](const Occupancy& target, const Policy& fallback) {
-    if (lp) return lp->solve(target, fallback);
-    return solve_tv_matching_staircase(mdp, target, fallback).solution;
-  };
-  std::vector<Estimate> estimates;
-  for (const auto algorithm : algorithms)
-    estimates.push_back(estimate(algorithm, mdp, expert, data, options, solve));
+  const std::vector<Estimate> estimates = solve_estimators(mdp, expert, data, o.settings);
   if (!o.json) return print_table(mdp, data, expert, estimates);
   nlohmann::json out = nlohmann::json::object();
   for (const auto& e : estimates) out[to_string(e.algorithm)] = to_json(e);
@@ -122,26 +71,26 @@ void add_solve_command(CLI::App& app) {
       "solve", "Run BC, MM and RE on an instance and dataset; report exact gaps");
   command->add_option("--instance,-i", o->instance, "Instance JSON file")->required();
   command->add_option("--data,-d", o->data, "Dataset CSV file")->required();
-  command->add_option("--algos", o->algorithms, "Comma-separated estimators: bc, mm, re")
+  command->add_option("--algos", o->settings.algorithms, "Comma-separated estimators: bc, mm, re")
       ->delimiter(',')
       ->default_str("bc,mm,re");
-  command->add_option("--split", o->split, "RE: |D1| = floor(split*N) clamped to [1, N-1]")
+  command->add_option("--split", o->settings.split, "RE: |D1| = floor(split*N) clamped to [1, N-1]")
       ->default_val(0.5);
   command
-      ->add_option("--replay", o->replay,
+      ->add_option("--replay", o->settings.replay,
                    "RE: 'exact' (N_rep = infinity, closed form) or a number of BC rollouts")
       ->default_val("exact");
-  command->add_option("--replay-seed", o->replay_seed, "RE: seed of the BC rollouts")
+  command->add_option("--replay-seed", o->settings.replay_seed, "RE: seed of the BC rollouts")
       ->default_val(0);
   command
-      ->add_option("--re-second-term", o->second_term,
+      ->add_option("--re-second-term", o->settings.second_term,
                    "RE: empirical term over 'd2' (Algorithm 1) or 'all' of D")
       ->default_val("d2");
   command
-      ->add_option("--bc-fallback", o->fallback, "BC at unseen (s, t): 'uniform' or a fixed action")
+      ->add_option("--bc-fallback", o->settings.fallback, "BC at unseen (s, t): 'uniform' or a fixed action")
       ->default_val("uniform");
   command
-      ->add_option("--lp-solver", o->lp_solver,
+      ->add_option("--lp-solver", o->settings.lp_solver,
                    "MM/RE: 'clp' (an exact vertex, CLP) or 'staircase-ipm' (interior point on "
                    "the time staircase, certified by bounds; for large H and S)")
       ->check(CLI::IsMember({"clp", "staircase-ipm"}))

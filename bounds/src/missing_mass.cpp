@@ -50,6 +50,20 @@ double expected_missing_mass(const TabularMDP& mdp, int n) {
   return total;
 }
 
+MissingMassReport missing_mass_report(const TabularMDP& mdp, int n) {
+  MissingMassReport report;
+  report.expected = expected_missing_mass_per_step(mdp, n);
+  const Occupancy expert = occupancy(mdp, expert_policy(mdp));
+  for (int t = 0; t < mdp.horizon(); ++t) {
+    const long support = (expert.state_marginal(t).array() > 0.0).count();
+    report.support.push_back(support);
+    report.bound.push_back(missing_mass_bound(static_cast<double>(support), n));
+    report.total += report.expected[static_cast<std::size_t>(t)];
+  }
+  report.bound_total = mdp.horizon() * missing_mass_bound(mdp.states(), n);
+  return report;
+}
+
 // ρ(1 − ρ)^n ≤ ρ e^{−nρ} ≤ 1/(e n) for each of the S atoms.
 double missing_mass_bound(double support_size, double n) {
   if (!(support_size >= 0.0 && n >= 0.0))

@@ -103,4 +103,22 @@ double re_tabular_bound(double states, double horizon, double n, double delta) {
   return rate * std::log(states * horizon / delta);
 }
 
+TheoremMainReport theorem_main_report(const TabularMDP& mdp, const Dataset& data, double split,
+                                      int replay_rollouts, std::optional<double> log_fmax,
+                                      double delta) {
+  EstimatorOptions options;
+  options.split = split;
+  const ReplayEstimate re = replay_estimate(mdp, data, options);
+  TheoremMainReport report;
+  report.d1_size = re.d1_size;
+  report.parameters.n = data.size();
+  report.parameters.replay_rollouts = replay_rollouts;
+  report.parameters.log_fmax = log_fmax.value_or(static_cast<double>(mdp.states()));
+  report.parameters.delta = delta;
+  report.terms = theorem_main_terms(mdp, re.membership, re.bc, report.parameters);
+  report.re_tabular_bound = re_tabular_bound(mdp.states(), mdp.horizon(), data.size(), delta);
+  report.expected_missing_mass_d1 = expected_missing_mass(mdp, re.d1_size);
+  return report;
+}
+
 }  // namespace ilgap

@@ -470,7 +470,11 @@ Dataset parse_dataset(const std::string& text, const TabularMDP& mdp, const std:
   if (csv.records.empty())
     throw InputError(
         fmt::format("{}: no data rows (a dataset needs at least one trajectory)", source));
-  auto data = assemble(read_rows(csv.records, mdp.horizon(), source), mdp.horizon(), source);
+  return checked_dataset(
+      mdp, assemble(read_rows(csv.records, mdp.horizon(), source), mdp.horizon(), source), source);
+}
+
+Dataset checked_dataset(const TabularMDP& mdp, Dataset data, const std::string& source) {
   prefixed(source, [&] { check_dataset_fits(mdp, data); });
   return data;
 }

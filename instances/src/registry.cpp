@@ -14,14 +14,14 @@ const std::vector<std::string>& instance_names() {
   return names;
 }
 
-InstanceSpec make_instance(const std::string& name, const InstanceParameters& p) {
+InstanceSpec make_instance(const std::string& name, const InstanceParameters& p, int successors) {
   if (name == "mm-lower-bound") return mm_lower_bound(p);
   if (name == "bc-lower-bound") return bc_lower_bound(p);
   if (name == "re-lower-bound") return re_lower_bound(p);
   if (name == "mixture") return mixture(p);
   if (name == "fig2") return fig2(p);
   if (name == "fig3") return fig3(p);
-  if (name == "random") return random_instance(p);
+  if (name == "random") return random_instance(p, successors);
   throw InputError(fmt::format("instance: name = \"{}\" is unknown; known instances: {}", name,
                                fmt::join(instance_names(), ", ")));
 }

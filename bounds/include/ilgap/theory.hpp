@@ -6,6 +6,7 @@
 // function to its statement. Time is 0-based (the paper's t = 1 is our t = 0);
 // all sums over t run over t = 0 .. H−1.
 
+#include <optional>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -59,6 +60,21 @@ TheoremMainTerms theorem_main_terms(const TabularMDP& mdp, const Membership& mem
 // Theorem RE-tabular: min(S H^{3/2}/N, H √(S/N)) · log(S H/δ).
 double re_tabular_bound(double states, double horizon, double n, double delta);
 
+// Theorem main for one dataset (`ilgap bounds theorem-main`, ilgap.bounds.theorem_main):
+// D1 = RE's first ⌊split·N⌋ trajectories, the tabular oracle and BC on D1, the
+// terms with F_max = e^S unless `log_fmax` is given, beside Theorem RE-tabular's
+// bound and the expected missing mass of |D1| expert samples.
+struct TheoremMainReport {
+  int d1_size = 0;
+  TheoremMainParameters parameters;  // as used (n = N, log F_max resolved)
+  TheoremMainTerms terms;
+  double re_tabular_bound = 0.0;
+  double expected_missing_mass_d1 = 0.0;
+};
+TheoremMainReport theorem_main_report(const TabularMDP& mdp, const Dataset& data, double split,
+                                      int replay_rollouts, std::optional<double> log_fmax,
+                                      double delta);
+
 // ---------------------------------------------------------------------------
 // Missing mass (the proof of Theorem RE-tabular; Lemma A.3 of Rajaraman et al.).
 // With M the tabular oracle on n expert trajectories, E_{D1} E_E[1 − M(s_t,t)]
@@ -71,6 +87,14 @@ double expected_missing_mass(const Eigen::VectorXd& distribution, int n);
 std::vector<double> expected_missing_mass_per_step(const TabularMDP& mdp, int n);
 // Σ_t of the above.
 double expected_missing_mass(const TabularMDP& mdp, int n);
+// The per-step terms beside their bound support_t/(e n), support_t = #{s : d^E_t(s) > 0},
+// and the totals (the bound's total is H·S/(e n)).
+struct MissingMassReport {
+  std::vector<double> expected, bound;
+  std::vector<long> support;
+  double total = 0.0, bound_total = 0.0;
+};
+MissingMassReport missing_mass_report(const TabularMDP& mdp, int n);
 // S/(e n) ≥ Σ_s ρ(s)(1 − ρ(s))^n for any ρ on S atoms (max_x x e^{−nx} = 1/(e n));
 // +∞ for n = 0.
 double missing_mass_bound(double support_size, double n);

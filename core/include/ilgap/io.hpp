@@ -26,6 +26,9 @@ void write_instance(const TabularMDP& mdp, const std::filesystem::path& path);
 // t = 0..H−1 must appear exactly once, and the data must fit the instance.
 Dataset parse_dataset(const std::string& text, const TabularMDP& mdp, const std::string& source);
 Dataset read_dataset(const std::filesystem::path& path, const TabularMDP& mdp);
+// A dataset assembled elsewhere (e.g. from a NumPy array), checked against the
+// instance as parse_dataset checks a file's: InputError prefixed by `source`.
+Dataset checked_dataset(const TabularMDP& mdp, Dataset data, const std::string& source);
 std::string dataset_to_csv(const Dataset& data);
 void write_dataset(const Dataset& data, const std::filesystem::path& path);
 

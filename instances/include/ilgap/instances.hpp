@@ -62,7 +62,9 @@ InstanceSpec disjoint_union(const InstanceSpec& first, const InstanceSpec& secon
 // Names accepted by make_instance, in a stable order.
 const std::vector<std::string>& instance_names();
 // Builds a named instance; throws InputError for unknown names or parameters
-// out of range (naming the parameter and its value).
-InstanceSpec make_instance(const std::string& name, const InstanceParameters& p);
+// out of range (naming the parameter and its value). `successors` is
+// random_instance's (the other instances have none and ignore it).
+InstanceSpec make_instance(const std::string& name, const InstanceParameters& p,
+                           int successors = 0);
 
 }  // namespace ilgap

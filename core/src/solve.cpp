@@ -1,0 +1,72 @@
+#include "ilgap/solve.hpp"
+
+#include <fmt/format.h>
+
+#include <exception>
+#include <optional>
+
+#include "ilgap/errors.hpp"
+#include "ilgap/staircase_ipm.hpp"
+
+namespace ilgap {
+namespace {
+
+int parse_nonnegative(const std::string& text, const std::string& option) {
+  std::size_t used = 0;
+  int value = -1;
+  try {
+    value = std::stoi(text, &used);
+  } catch (const std::exception&) {
+  }
+  if (used != text.size() || value < 0)
+    throw InputError(fmt::format("{}: '{}' is not a non-negative integer", option, text));
+  return value;
+}
+
+}  // namespace
+
+EstimatorOptions estimator_options(const SolveSettings& s, const TabularMDP& mdp) {
+  EstimatorOptions options;
+  if (!(s.split > 0.0 && s.split < 1.0))
+    throw InputError(fmt::format("--split: {} is not in (0, 1)", s.split));
+  options.split = s.split;
+  options.replay_seed = s.replay_seed;
+  if (s.replay != "exact") {
+    options.replay_rollouts = parse_nonnegative(s.replay, "--replay");
+    if (options.replay_rollouts == 0)
+      throw InputError("--replay: use 'exact' or a positive number of rollouts, not 0");
+  }
+  if (s.second_term == "all")
+    options.second_term = SecondTerm::all;
+  else if (s.second_term != "d2")
+    throw InputError(fmt::format("--re-second-term: '{}' is not d2 or all", s.second_term));
+  if (s.fallback != "uniform") {
+    options.fallback.fixed_action = parse_nonnegative(s.fallback, "--bc-fallback");
+    if (options.fallback.fixed_action >= mdp.actions())
+      throw InputError(fmt::format("--bc-fallback: action {} out of range [0, {})",
+                                   options.fallback.fixed_action, mdp.actions()));
+  }
+  return options;
+}
+
+std::vector<Estimate> solve_estimators(const TabularMDP& mdp, const ExpertReference& expert,
+                                       const Dataset& data, const SolveSettings& settings) {
+  std::vector<Algorithm> algorithms;
+  for (const auto& name : settings.algorithms) algorithms.push_back(parse_algorithm(name));
+  if (settings.lp_solver != "clp" && settings.lp_solver != "staircase-ipm")
+    throw InputError(
+        fmt::format("--lp-solver: '{}' is not clp or staircase-ipm", settings.lp_solver));
+  const EstimatorOptions options = estimator_options(settings, mdp);
+  std::optional<TvMatchingLp> lp;  // built only for CLP: at large H·S the model is large
+  if (settings.lp_solver == "clp") lp.emplace(mdp);
+  const TvMatchingSolver solve = [&](const Occupancy& target, const Policy& fallback) {
+    if (lp) return lp->solve(target, fallback);
+    return solve_tv_matching_staircase(mdp, target, fallback).solution;
+  };
+  std::vector<Estimate> estimates;
+  for (const auto algorithm : algorithms)
+    estimates.push_back(estimate(algorithm, mdp, expert, data, options, solve));
+  return estimates;
+}
+
+}  // namespace ilgap
