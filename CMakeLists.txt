@@ -10,6 +10,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 add_compile_definitions(ILGAP_VERSION="${PROJECT_VERSION}")
+# The static libraries also go into the Python module, a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -41,6 +43,12 @@ add_subdirectory(benches)
 add_subdirectory(search)
 add_subdirectory(plots)
 add_subdirectory(cli)
+option(ILGAP_WITH_PYTHON "The Python module ilgap (pybind11-dev, python3-numpy)" ON)
+if(ILGAP_WITH_PYTHON)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.10 REQUIRED CONFIG)
+  add_subdirectory(python)
+endif()
 
 include(CTest)
 if(BUILD_TESTING)

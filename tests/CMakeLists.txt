@@ -28,3 +28,17 @@ target_link_libraries(ilgap_property_tests PRIVATE
 catch_discover_tests(ilgap_property_tests PROPERTIES LABELS property)
 # The reproducibility property runs ilgap::run_sweep in-process.
 target_link_libraries(ilgap_property_tests PRIVATE ilgap_sweep)
+
+# The Python module's pytest tests (tests/python), one CTest test per file so
+# that they run in parallel; each compares the bindings with the CLI binary.
+if(TARGET ilgap_python)
+  file(GLOB ILGAP_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(test_file IN LISTS ILGAP_PYTHON_TESTS)
+    get_filename_component(test_name ${test_file} NAME_WE)
+    add_test(NAME python.${test_name}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file})
+    set_tests_properties(python.${test_name} PROPERTIES LABELS python
+      ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;ILGAP_BINARY=$<TARGET_FILE:ilgap>")
+  endforeach()
+endif()
