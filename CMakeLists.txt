@@ -12,6 +12,9 @@ endif()
 add_compile_definitions(ILGAP_VERSION="${PROJECT_VERSION}")
 # The static libraries also go into the Python module, a shared object.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# ilgap's own libraries are static; the only run path is the one MPI's link
+# flags carry, which `cmake --install` cannot rewrite, so there is nothing to rewrite.
+set(CMAKE_BUILD_WITH_INSTALL_RPATH ON)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -26,6 +29,17 @@ option(ILGAP_WITH_MPI "Run sweeps across MPI ranks (OpenMPI: libopenmpi-dev)" OF
 if(ILGAP_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()
+
+# Installs a static library and its public headers (include_dir/ilgap/...)
+# and exports it as ilgap::NAME (lib/cmake/ilgap/ilgapConfig.cmake).
+include(GNUInstallDirs)
+function(ilgap_export_library target name include_dir)
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${include_dir}>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
+  install(TARGETS ${target} EXPORT ilgapTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${include_dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()
 
 # The data ilgap ships, laid out in the build tree as it is installed
 # (PREFIX/share/ilgap): the binaries find it relative to their own location
@@ -54,3 +68,27 @@ include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
+
+# `cmake --install build --prefix DIR`: bin/ilgap, lib/libilgap_*.a,
+# include/ilgap, share/ilgap (presets, walker models and experts), the Python
+# package, and lib/cmake/ilgap for find_package(ilgap) (docs/formats.md, "Installed layout").
+install(DIRECTORY benches/sweeps/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ilgap/sweeps)
+install(DIRECTORY instances/walkers/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ilgap/walkers)
+include(CMakePackageConfigHelpers)
+set(ILGAP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/ilgap)
+install(EXPORT ilgapTargets NAMESPACE ilgap:: DESTINATION ${ILGAP_CMAKE_DIR})
+configure_package_config_file(cmake/ilgapConfig.cmake.in ${PROJECT_BINARY_DIR}/ilgapConfig.cmake
+  INSTALL_DESTINATION ${ILGAP_CMAKE_DIR} PATH_VARS CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/ilgapConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/ilgapConfig.cmake ${PROJECT_BINARY_DIR}/ilgapConfigVersion.cmake
+  DESTINATION ${ILGAP_CMAKE_DIR})
+
+# cpack -G DEB: the installed tree as a Debian package.
+set(CPACK_PACKAGE_NAME ilgap)
+set(CPACK_PACKAGE_CONTACT "ilgap maintainers")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Exact checks of imitation-learning rates (BC, MM, RE)")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+include(CPack)

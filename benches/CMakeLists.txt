@@ -1,6 +1,6 @@
 file(GLOB ILGAP_SWEEP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sweep/src/*.cpp)
 add_library(ilgap_sweep STATIC ${ILGAP_SWEEP_SOURCES})
-target_include_directories(ilgap_sweep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sweep/include)
+ilgap_export_library(ilgap_sweep sweep ${CMAKE_CURRENT_SOURCE_DIR}/sweep/include)
 target_link_libraries(ilgap_sweep PUBLIC ilgap_stats ilgap_bounds ilgap_instances ilgap_core PRIVATE Threads::Threads)
 add_subdirectory(perf)  # performance benchmarks; built only where Google Benchmark is found
 

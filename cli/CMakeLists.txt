@@ -4,6 +4,7 @@ target_link_libraries(ilgap PRIVATE ilgap_plots ilgap_search ilgap_sweep ilgap_b
 target_link_libraries(ilgap PRIVATE ilgap_linear_sweep)
 target_link_libraries(ilgap PRIVATE ilgap_walker_experiments ilgap_mujoco_walkers ilgap_walkers)
 set_target_properties(ilgap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+install(TARGETS ilgap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(ILGAP_WITH_MPI)
   # Sweeps across the ranks of an MPI job (cli/mpi/sweep_ranks.cpp, the only MPI code).
   target_sources(ilgap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/mpi/sweep_ranks.cpp)

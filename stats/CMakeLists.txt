@@ -4,5 +4,5 @@
 # the reproducible random stream of ilgap/rng.hpp.
 file(GLOB ILGAP_STATS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(ilgap_stats STATIC ${ILGAP_STATS_SOURCES})
-target_include_directories(ilgap_stats PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+ilgap_export_library(ilgap_stats stats ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ilgap_stats PUBLIC Eigen3::Eigen Boost::headers PRIVATE ilgap_core fmt::fmt)

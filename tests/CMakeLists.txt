@@ -42,3 +42,10 @@ if(TARGET ilgap_python)
       "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;ILGAP_BINARY=$<TARGET_FILE:ilgap>")
   endforeach()
 endif()
+
+# `cmake --install` into a temporary prefix, then the installed binary, an
+# outside CMake project on ilgap::core and the installed Python module.
+add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh
+                              ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                              $<$<TARGET_EXISTS:ilgap_python>:${Python3_EXECUTABLE}>)
+set_tests_properties(install PROPERTIES LABELS install)

@@ -6,7 +6,7 @@
 file(GLOB ILGAP_WALKERS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(REMOVE_ITEM ILGAP_WALKERS_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/mujoco_env.cpp)
 add_library(ilgap_walkers STATIC ${ILGAP_WALKERS_SOURCES})
-target_include_directories(ilgap_walkers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+ilgap_export_library(ilgap_walkers walkers ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ilgap_walkers
   PUBLIC ilgap_stats ilgap_core Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Boost::headers
   PRIVATE Threads::Threads)
@@ -14,3 +14,5 @@ target_link_libraries(ilgap_walkers
 find_package(mujoco 2.2 REQUIRED)
 add_library(ilgap_mujoco_walkers STATIC ${CMAKE_CURRENT_SOURCE_DIR}/src/mujoco_env.cpp)
 target_link_libraries(ilgap_mujoco_walkers PUBLIC ilgap_walkers PRIVATE mujoco::mujoco)
+set_target_properties(ilgap_mujoco_walkers PROPERTIES EXPORT_NAME mujoco_walkers)
+install(TARGETS ilgap_mujoco_walkers EXPORT ilgapTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -1,0 +1,6 @@
+cmake_minimum_required(VERSION 3.25)
+project(ilgap_external LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+find_package(ilgap 0.1 REQUIRED)
+add_executable(solve_mm solve_mm.cpp)
+target_link_libraries(solve_mm PRIVATE ilgap::core)
