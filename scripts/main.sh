@@ -6,6 +6,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/setup.sh"
-"$root/scripts/build.sh"
+# Only the binary: the tests, benchmarks and the Python module are test.sh's.
+"$root/scripts/build.sh" ilgap
 "$root/build/ilgap" sweep paper --out "$root/results/paper" --resume
 "$root/build/ilgap" plot "$root/results/paper" --out "$root/results/paper/figures"
