@@ -29,17 +29,15 @@ option(ILGAP_WITH_MPI "Run sweeps across MPI ranks (OpenMPI: libopenmpi-dev)" OF
 if(ILGAP_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()
+# The MuJoCo walkers (Hopper, Walker2d) where MuJoCo is installed; without it
+# every other part builds and the Hopper and Walker2d commands exit 2 saying so.
+find_package(mujoco 2.2 QUIET)
+option(ILGAP_WITH_MUJOCO "The MuJoCo walkers (libmujoco-dev, libqhull-dev)" ${mujoco_FOUND})
+if(ILGAP_WITH_MUJOCO AND NOT mujoco_FOUND)
+  find_package(mujoco 2.2 REQUIRED)  # fails, naming what is missing
+endif()
 
-# Installs a static library and its public headers (include_dir/ilgap/...)
-# and exports it as ilgap::NAME (lib/cmake/ilgap/ilgapConfig.cmake).
-include(GNUInstallDirs)
-function(ilgap_export_library target name include_dir)
-  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${include_dir}>
-                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
-  install(TARGETS ${target} EXPORT ilgapTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-  install(DIRECTORY ${include_dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-endfunction()
+include(cmake/ilgap_export_library.cmake)
 
 # The data ilgap ships, laid out in the build tree as it is installed
 # (PREFIX/share/ilgap): the binaries find it relative to their own location
@@ -51,6 +49,7 @@ file(CREATE_LINK ${PROJECT_SOURCE_DIR}/instances/walkers ${PROJECT_BINARY_DIR}/s
 
 add_subdirectory(core)
 add_subdirectory(stats)
+add_subdirectory(walkers)
 add_subdirectory(instances)
 add_subdirectory(bounds)
 add_subdirectory(benches)

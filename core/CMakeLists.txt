@@ -21,4 +21,3 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$")
   set_source_files_properties(src/staircase_kernels.cpp TARGET_DIRECTORY ilgap_core
     PROPERTIES COMPILE_DEFINITIONS ILGAP_HAVE_ISA_KERNELS)
 endif()
-add_subdirectory(walkers)

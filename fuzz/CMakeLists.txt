@@ -35,6 +35,7 @@ pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
 find_package(Threads REQUIRED)
 find_package(fmt 9 REQUIRED)
 
+include(${ILGAP_ROOT}/cmake/ilgap_export_library.cmake)  # the libraries declare their exports
 add_subdirectory(${ILGAP_ROOT}/core core)
 add_subdirectory(${ILGAP_ROOT}/instances instances)
 add_subdirectory(${ILGAP_ROOT}/bounds bounds)

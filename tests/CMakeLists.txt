@@ -18,7 +18,14 @@ endif()
 target_compile_definitions(ilgap_unit_tests PRIVATE
   ILGAP_BINARY="$<TARGET_FILE:ilgap>" ILGAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(ilgap_unit_tests ilgap)
-catch_discover_tests(ilgap_unit_tests PROPERTIES LABELS unit)
+if(ILGAP_WITH_MUJOCO)
+  # Only this file asks (its no-MuJoCo case), so the other files compile alike in both builds.
+  set_source_files_properties(unit/test_walkers.cpp PROPERTIES COMPILE_DEFINITIONS ILGAP_WITH_MUJOCO)
+  catch_discover_tests(ilgap_unit_tests PROPERTIES LABELS unit)
+else()
+  # The Hopper and Walker2d cases ([mujoco]) need MuJoCo.
+  catch_discover_tests(ilgap_unit_tests TEST_SPEC "~[mujoco]" PROPERTIES LABELS unit)
+endif()
 
 # Property-based tests of the paper's statements (RapidCheck; docs/properties.md).
 file(GLOB ILGAP_PROPERTY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/properties/*.cpp)

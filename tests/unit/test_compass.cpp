@@ -1,4 +1,4 @@
-// The compass-gait walker (core/walkers/compass_*, docs/compass.md): energy
+// The compass-gait walker (walkers/compass_*, docs/compass.md): energy
 // conservation, the impact map's momenta, the passive limit cycle, and the
 // walker environment through the shared interface. Fast: under a second.
 

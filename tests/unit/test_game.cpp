@@ -1,4 +1,4 @@
-// The moment-matching game (core/walkers/discriminator.hpp, game.hpp): the
+// The moment-matching game (walkers/discriminator.hpp, game.hpp): the
 // discriminator's best response in closed form, optimistic against plain
 // gradient play on a bilinear game, and a small game on the compass walker.
 

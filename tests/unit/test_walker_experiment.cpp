@@ -42,7 +42,7 @@ std::vector<std::string> column(const std::string& csv, const std::string& name)
 
 TEST_CASE(
     "the walker experiment's quick preset: same files for 1 and 2 threads, a summary of its trials",
-    "[walkers][cli]") {
+    "[walkers][cli][mujoco]") {
   TempDir dir("walker-experiment");
   REQUIRE(run_ilgap(quick(dir / "one", "--threads 1")).exit_code == 0);
   REQUIRE(run_ilgap(quick(dir / "two", "--threads 2")).exit_code == 0);
@@ -106,7 +106,7 @@ TEST_CASE(
 }
 
 TEST_CASE("a walker experiment cut or killed and resumed ends with the same files",
-          "[walkers][cli]") {
+          "[walkers][cli][mujoco]") {
   TempDir dir("walker-resume");
   REQUIRE(run_ilgap(quick(dir / "full", "--threads 2")).exit_code == 0);
   const std::string full = slurp(dir / "full" / "trials.csv"),
@@ -135,7 +135,7 @@ TEST_CASE("a walker experiment cut or killed and resumed ends with the same file
 }
 
 TEST_CASE("ilgap walker experiment refuses bad input, overwriting, and another configuration",
-          "[walkers][cli]") {
+          "[walkers][cli][mujoco]") {
   TempDir dir("walker-refuse");
   const auto preset = run_ilgap("walker experiment huge --no-plot --out " + quoted(dir / "x"));
   CHECK(preset.exit_code == 2);
@@ -172,7 +172,7 @@ TEST_CASE("ilgap walker experiment refuses bad input, overwriting, and another c
 TEST_CASE(
     "walker experiment presets are JSON files: a copy given by path runs the same, bad fields are "
     "named",
-    "[walkers][cli]") {
+    "[walkers][cli][mujoco]") {
   TempDir dir("walker-presets");
   const std::filesystem::path source =
       std::filesystem::path(ILGAP_SOURCE_DIR) / "benches/sweeps/walkers/quick.json";

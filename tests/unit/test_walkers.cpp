@@ -1,7 +1,8 @@
 // MuJoCo walkers, BC ensembles, membership oracles, prefix weights and the
-// replay estimate (core/walkers, docs/walkers.md). Fast: a few hundred steps.
+// replay estimate (walkers/, docs/walkers.md). Fast: a few hundred steps.
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -44,7 +45,7 @@ RidgeRegressor constant_regressor(int obs_dim, const Eigen::VectorXd& output) {
 
 }  // namespace
 
-TEST_CASE("walker models load with the Gym v4 dimensions", "[walkers]") {
+TEST_CASE("walker models load with the Gym v4 dimensions", "[walkers][mujoco]") {
   const WalkerModel hopper(Task::hopper), walker(Task::walker2d);
   CHECK(hopper.obs_dim() == 11);
   CHECK(hopper.act_dim() == 3);
@@ -98,7 +99,7 @@ TEST_CASE("health rules on hand-set states", "[walkers]") {
   CHECK_FALSE(is_healthy(Task::walker2d, wq, wv));
 }
 
-TEST_CASE("reward and observation formulas", "[walkers]") {
+TEST_CASE("reward and observation formulas", "[walkers][mujoco]") {
   const EnvOptions options;
   const std::vector<double> action{0.5, -1.0, 0.0};
   CHECK(step_reward(0.0, 0.016, 0.008, action, options) ==
@@ -133,7 +134,7 @@ TEST_CASE("reward and observation formulas", "[walkers]") {
   CHECK(env.step(Eigen::VectorXd::Zero(3), rng).terminated);
 }
 
-TEST_CASE("episodes truncate at max_steps", "[walkers]") {
+TEST_CASE("episodes truncate at max_steps", "[walkers][mujoco]") {
   const WalkerModel model(Task::hopper);
   EnvOptions options;
   options.max_steps = 5;
@@ -146,7 +147,7 @@ TEST_CASE("episodes truncate at max_steps", "[walkers]") {
   CHECK(t.rewards.sum() == Approx(t.total_return));
 }
 
-TEST_CASE("the shipped experts walk", "[walkers]") {
+TEST_CASE("the shipped experts walk", "[walkers][mujoco]") {
   // 300 noise-free steps from a reset: healthy throughout, and a return above
   // the healthy bonus alone (300), i.e. the walker moves forward.
   for (const Task task : {Task::hopper, Task::walker2d}) {
@@ -163,7 +164,7 @@ TEST_CASE("the shipped experts walk", "[walkers]") {
   }
 }
 
-TEST_CASE("rollouts are bit-identical across runs and thread counts", "[walkers]") {
+TEST_CASE("rollouts are bit-identical across runs and thread counts", "[walkers][mujoco]") {
   const WalkerModel model(Task::hopper);
   const LinearPolicy expert = read_linear_policy(default_expert_path(Task::hopper), Task::hopper);
   EnvOptions options;
@@ -181,7 +182,7 @@ TEST_CASE("rollouts are bit-identical across runs and thread counts", "[walkers]
   CHECK(one[0].observations != one[1].observations);  // episodes draw distinct streams
 }
 
-TEST_CASE("ARS is deterministic per seed for any thread count", "[walkers]") {
+TEST_CASE("ARS is deterministic per seed for any thread count", "[walkers][mujoco]") {
   const WalkerModel model(Task::hopper);
   EnvOptions options;
   options.max_steps = 40;
@@ -350,7 +351,7 @@ TEST_CASE("replay estimate weights D_rep by P and D2 by 1 - P", "[walkers]") {
 
 TEST_CASE(
     "ilgap walker replay: the written sample is the study's, the histograms count every BC step",
-    "[walkers][cli]") {
+    "[walkers][cli][mujoco]") {
   using ilgap::test::quoted;
   ilgap::test::TempDir dir("walker-replay");
   const auto run = ilgap::test::run_ilgap(
@@ -385,3 +386,20 @@ TEST_CASE(
   CHECK(study["prefix_weights"]["average"]["exp"]["correlation_with_exp"].get<double>() ==
         Approx(1.0));
 }
+
+#ifndef ILGAP_WITH_MUJOCO
+TEST_CASE("without MuJoCo the Hopper and Walker2d commands exit 2 with one line saying so",
+          "[walkers][cli]") {
+  ilgap::test::TempDir dir("no-mujoco");
+  for (const std::string command :
+       {"walker eval --env walker2d --episodes 1", "walker train-expert --env hopper --out " +
+                                                       ilgap::test::quoted(dir.path() / "e.json"),
+        "walker experiment quick --no-plot --quiet --out " + ilgap::test::quoted(dir.path() / "x")}) {
+    const auto run = ilgap::test::run_ilgap(command);
+    INFO(command << ": " << run.err);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err.find("built without MuJoCo (ILGAP_WITH_MUJOCO=OFF)") != std::string::npos);
+    CHECK(std::count(run.err.begin(), run.err.end(), '\n') == 1);
+  }
+}
+#endif
