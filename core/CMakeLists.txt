@@ -1,7 +1,7 @@
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt_cxx)
 file(GLOB ILGAP_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(ilgap_core STATIC ${ILGAP_CORE_SOURCES})
-target_include_directories(ilgap_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+ilgap_export_library(ilgap_core core ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ilgap_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Boost::headers fmt::fmt
   PRIVATE PkgConfig::CLP PkgConfig::NLOPT SuiteSparse::CHOLMOD Threads::Threads)
@@ -21,4 +21,3 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$")
   set_source_files_properties(src/staircase_kernels.cpp TARGET_DIRECTORY ilgap_core
     PROPERTIES COMPILE_DEFINITIONS ILGAP_HAVE_ISA_KERNELS)
 endif()
-add_subdirectory(walkers)

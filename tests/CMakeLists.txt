@@ -18,7 +18,14 @@ endif()
 target_compile_definitions(ilgap_unit_tests PRIVATE
   ILGAP_BINARY="$<TARGET_FILE:ilgap>" ILGAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(ilgap_unit_tests ilgap)
-catch_discover_tests(ilgap_unit_tests PROPERTIES LABELS unit)
+if(ILGAP_WITH_MUJOCO)
+  # Only this file asks (its no-MuJoCo case), so the other files compile alike in both builds.
+  set_source_files_properties(unit/test_walkers.cpp PROPERTIES COMPILE_DEFINITIONS ILGAP_WITH_MUJOCO)
+  catch_discover_tests(ilgap_unit_tests PROPERTIES LABELS unit)
+else()
+  # The Hopper and Walker2d cases ([mujoco]) need MuJoCo.
+  catch_discover_tests(ilgap_unit_tests TEST_SPEC "~[mujoco]" PROPERTIES LABELS unit)
+endif()
 
 # Property-based tests of the paper's statements (RapidCheck; docs/properties.md).
 file(GLOB ILGAP_PROPERTY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/properties/*.cpp)
@@ -28,3 +35,24 @@ target_link_libraries(ilgap_property_tests PRIVATE
 catch_discover_tests(ilgap_property_tests PROPERTIES LABELS property)
 # The reproducibility property runs ilgap::run_sweep in-process.
 target_link_libraries(ilgap_property_tests PRIVATE ilgap_sweep)
+
+# The Python module's pytest tests (tests/python), one CTest test per file so
+# that they run in parallel; each compares the bindings with the CLI binary.
+if(TARGET ilgap_python)
+  file(GLOB ILGAP_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(test_file IN LISTS ILGAP_PYTHON_TESTS)
+    get_filename_component(test_name ${test_file} NAME_WE)
+    add_test(NAME python.${test_name}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file})
+    set_tests_properties(python.${test_name} PROPERTIES LABELS python
+      ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;ILGAP_BINARY=$<TARGET_FILE:ilgap>")
+  endforeach()
+endif()
+
+# `cmake --install` into a temporary prefix, then the installed binary, an
+# outside CMake project on ilgap::core and the installed Python module.
+add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh
+                              ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                              $<$<TARGET_EXISTS:ilgap_python>:${Python3_EXECUTABLE}>)
+set_tests_properties(install PROPERTIES LABELS install)
