@@ -80,8 +80,8 @@ StaircaseIpmOptions staircase_options(const SolverChoice& choice) {
   if (choice.factorisation == "simplicial")
     o.factorisation = SparseFactorisation::simplicial;
   else if (choice.factorisation != "supernodal")
-    throw InputError(fmt::format("unknown factorisation '{}' (supernodal, simplicial)",
-                                 choice.factorisation));
+    throw InputError(
+        fmt::format("unknown factorisation '{}' (supernodal, simplicial)", choice.factorisation));
   return o;
 }
 
@@ -149,8 +149,9 @@ TabularMDP growth_instance(int horizon, int states, int actions, int successors,
     for (auto& list : spec.transitions) {
       std::map<std::tuple<int, int, int>, double> merged;
       for (const auto& e : list)
-        merged[{e.state, e.action, (e.state + e.next_state % (2 * window + 1) - window + states) %
-                                       states}] += e.probability;
+        merged[{e.state, e.action,
+                (e.state + e.next_state % (2 * window + 1) - window + states) % states}] +=
+            e.probability;
       list.clear();
       for (const auto& [key, probability] : merged)
         list.push_back({std::get<0>(key), std::get<1>(key), std::get<2>(key), probability});
@@ -204,12 +205,9 @@ nlohmann::json growth(const std::vector<std::pair<int, int>>& points, int action
     cells.push_back(std::move(cell));
   }
   const FitOutcome outcome = fit_exponents(cells, 1000, 8);
-  nlohmann::json out = {{"algorithm", choice.algorithm},
-                        {"form", choice.form},
-                        {"normal", choice.normal},
-                        {"successors", successors},
-                        {"window", window},
-                        {"solves", rows}};
+  nlohmann::json out = {
+      {"algorithm", choice.algorithm}, {"form", choice.form}, {"normal", choice.normal},
+      {"successors", successors},      {"window", window},    {"solves", rows}};
   if (!outcome.fit) {
     out["exponent_S"] = nullptr;
     out["no_fit"] = outcome.no_fit_reason;
@@ -284,7 +282,8 @@ int main(int argc, char** argv) {
   gr->add_option("-A", actions);
   gr->add_option("--successors", successors, "successors per (s, a); 0: all states");
   int window = 0;
-  gr->add_option("--window", window, "successors within this distance on a ring of states (0: any)");
+  gr->add_option("--window", window,
+                 "successors within this distance on a ring of states (0: any)");
   gr->add_option("--n", n, "expert trajectories per target");
   gr->add_option("--repeats", repeats, "targets per grid point");
   add_solver_options(gr);

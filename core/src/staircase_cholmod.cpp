@@ -43,8 +43,7 @@ struct SparseNormalEquations::Cholmod {
 
 namespace {
 
-void configure(cholmod_common& common, SparseOrdering ordering,
-               SparseFactorisation factorisation) {
+void configure(cholmod_common& common, SparseOrdering ordering, SparseFactorisation factorisation) {
   common.print = 0;  // failures are reported by status, as SolverError
   common.error_handler = nullptr;
   common.nmethods = 1;
@@ -69,10 +68,9 @@ cholmod_sparse* flow_matrix(const TabularMDP& mdp, int steps, std::vector<double
   const Long rows = static_cast<Long>(steps) * S, cells = rows * A;
   Long entries = cells;
   for (int t = 0; t + 1 < steps; ++t) entries += static_cast<Long>(mdp.transitions(t).nonzeros());
-  cholmod_sparse* flow =
-      cholmod_l_allocate_sparse(static_cast<std::size_t>(rows), static_cast<std::size_t>(cells),
-                                static_cast<std::size_t>(entries), true, true, 0, CHOLMOD_REAL,
-                                &common);
+  cholmod_sparse* flow = cholmod_l_allocate_sparse(
+      static_cast<std::size_t>(rows), static_cast<std::size_t>(cells),
+      static_cast<std::size_t>(entries), true, true, 0, CHOLMOD_REAL, &common);
   if (!flow) return nullptr;
   auto* p = static_cast<Long*>(flow->p);
   auto* i = static_cast<Long*>(flow->i);

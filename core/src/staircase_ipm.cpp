@@ -132,26 +132,27 @@ class DenseBlocks final : public staircase::NormalFactor {
         // M_{t+1,t+1} += P_tᵀ Θ_t P_t as one product of G = Θ_t^{1/2} P_t.
         gram_.setZero();
         const Index first = static_cast<Index>(t) * S_ * A_;
-        staircase_.for_each_cell(t, [&](Index row, Index c, std::span<const Successor> succ,
-                                        Index) {
-          const double w = theta[c], root = std::sqrt(w);
-          for (const auto& i : succ) {
-            coupling(i.state, row % S_) -= w * i.probability;
-            gram_(c - first, i.state) = root * i.probability;
-          }
-        });
+        staircase_.for_each_cell(t,
+                                 [&](Index row, Index c, std::span<const Successor> succ, Index) {
+                                   const double w = theta[c], root = std::sqrt(w);
+                                   for (const auto& i : succ) {
+                                     coupling(i.state, row % S_) -= w * i.probability;
+                                     gram_(c - first, i.state) = root * i.probability;
+                                   }
+                                 });
         kernels_.gram_update(S_, S_ * A_, gram_.data(), next.data());
       } else {
-        staircase_.for_each_cell(t, [&](Index row, Index c, std::span<const Successor> succ,
-                                        Index) {
-          const Index s = row % S_;
-          const double w = theta[c];
-          for (const auto& i : succ) {
-            coupling(i.state, s) -= w * i.probability;
-            for (const auto& j : succ)
-              if (i.state >= j.state) next(i.state, j.state) += w * i.probability * j.probability;
-          }
-        });
+        staircase_.for_each_cell(
+            t, [&](Index row, Index c, std::span<const Successor> succ, Index) {
+              const Index s = row % S_;
+              const double w = theta[c];
+              for (const auto& i : succ) {
+                coupling(i.state, s) -= w * i.probability;
+                for (const auto& j : succ)
+                  if (i.state >= j.state)
+                    next(i.state, j.state) += w * i.probability * j.probability;
+              }
+            });
       }
     }
     return shifted;

@@ -66,8 +66,8 @@ void backward(int size, const double* lower, const double* coupling, const doubl
 #ifdef ILGAP_BASELINE_KERNELS
 const BlockKernels kernels{schur_update, gram_update, cholesky, forward, backward, "baseline"};
 #else
-const BlockKernels kernels{schur_update, gram_update, cholesky, forward, backward,
-                           ILGAP_ISA_NAME(ILGAP_KERNEL_NAMESPACE)};
+const BlockKernels kernels{schur_update, gram_update, cholesky,
+                           forward,      backward,    ILGAP_ISA_NAME(ILGAP_KERNEL_NAMESPACE)};
 #endif
 
 }  // namespace ilgap::staircase::ILGAP_KERNEL_NAMESPACE

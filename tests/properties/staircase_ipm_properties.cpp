@@ -71,10 +71,11 @@ TEST_CASE("the sparse normal equations certify the dense blocks' bounds and brac
                                             SparseOrdering::nested_dissection);
     const auto factorisation =
         *rc::gen::element(SparseFactorisation::supernodal, SparseFactorisation::simplicial);
-    const StaircaseIpmSolution sparse = solve_tv_matching_staircase(
-        mdp, target, fallback,
-        {.normal_equations = NormalEquations::sparse, .ordering = ordering,
-         .factorisation = factorisation});
+    const StaircaseIpmSolution sparse =
+        solve_tv_matching_staircase(mdp, target, fallback,
+                                    {.normal_equations = NormalEquations::sparse,
+                                     .ordering = ordering,
+                                     .factorisation = factorisation});
     const StaircaseIpmSolution dense = solve_tv_matching_staircase(mdp, target, fallback);
     const double scale = std::max(1.0, exact.objective);
     ILGAP_RC_LE(sparse.lower_bound, exact.objective, kBoth * scale);

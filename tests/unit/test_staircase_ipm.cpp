@@ -123,10 +123,11 @@ TEST_CASE("the sparse normal equations reach the dense blocks' certified optimum
        {SparseOrdering::amd, SparseOrdering::metis, SparseOrdering::nested_dissection})
     for (const auto factorisation :
          {SparseFactorisation::supernodal, SparseFactorisation::simplicial}) {
-      const StaircaseIpmSolution sparse = solve_tv_matching_staircase(
-          p.mdp, p.target, p.fallback,
-          {.normal_equations = NormalEquations::sparse, .ordering = ordering,
-           .factorisation = factorisation});
+      const StaircaseIpmSolution sparse =
+          solve_tv_matching_staircase(p.mdp, p.target, p.fallback,
+                                      {.normal_equations = NormalEquations::sparse,
+                                       .ordering = ordering,
+                                       .factorisation = factorisation});
       INFO("ordering " << static_cast<int>(ordering) << ", factorisation "
                        << static_cast<int>(factorisation));
       CHECK(sparse.solution.objective == Approx(dense.solution.objective).margin(tolerance));
@@ -138,9 +139,9 @@ TEST_CASE("the sparse normal equations reach the dense blocks' certified optimum
       CHECK(sparse.factor_nonzeros > 0.5 * dense.factor_nonzeros);
       CHECK(sparse.kernels.empty());
     }
-  CHECK_THROWS_AS(solve_tv_matching_staircase(p.mdp, p.target, p.fallback,
-                                              {.max_iterations = 2,
-                                               .normal_equations = NormalEquations::sparse}),
+  CHECK_THROWS_AS(solve_tv_matching_staircase(
+                      p.mdp, p.target, p.fallback,
+                      {.max_iterations = 2, .normal_equations = NormalEquations::sparse}),
                   SolverError);
 }
 
@@ -170,8 +171,9 @@ TEST_CASE("a singular sparse factorisation is shifted and the answer still certi
   CHECK(sparse.relative_gap <= kCertificateTolerance);
 }
 
-TEST_CASE("--lp-solver auto's rule: CLP when small, sparse for local and dense for random transitions",
-          "[staircase][sparse]") {
+TEST_CASE(
+    "the rule of --lp-solver auto: CLP when small, sparse for local, dense for random transitions",
+    "[staircase][sparse]") {
   CHECK(choose_lp_solver(random_problem(5, 5, 10, 1).mdp) == LpSolverKind::clp);
   CHECK(choose_lp_solver(random_problem(40, 40, 10, 1).mdp) ==
         LpSolverKind::staircase_dense_blocks);

@@ -62,8 +62,8 @@ struct StaircaseIpmSolution {
   // primal objective as lp_objective, iterations and seconds; its
   // certificate_residual is relative_gap.
   TvMatchingSolution solution;
-  double lower_bound = 0.0;    // ½(min_π ⟨f, d^π⟩ − ⟨f, τ⟩), exact
-  double relative_gap = 0.0;   // (objective − lower_bound) / max(1, objective)
+  double lower_bound = 0.0;   // ½(min_π ⟨f, d^π⟩ − ⟨f, τ⟩), exact
+  double relative_gap = 0.0;  // (objective − lower_bound) / max(1, objective)
   // Dense blocks: Cholesky blocks that needed a diagonal shift; sparse: whole
   // factorisations that did.
   int regularised_blocks = 0;
