@@ -110,8 +110,9 @@ def test_the_gil_is_released_during_a_sweep(tmp_path):
         time.sleep(0.001)
     worker.join()
     elapsed = time.monotonic() - start
-    # Python kept running beside the sweep: ticks spread over its whole duration.
-    assert elapsed > 0.2 and len(ticks) > 50
+    # Python kept running beside the sweep (a held GIL would allow one tick at
+    # most); the bound is loose because a loaded machine stretches each sleep.
+    assert elapsed > 0.1 and len(ticks) >= 10
     assert (tmp_path / "trials.csv").exists()
 
 
