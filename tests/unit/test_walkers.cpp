@@ -391,10 +391,11 @@ TEST_CASE(
 TEST_CASE("without MuJoCo the Hopper and Walker2d commands exit 2 with one line saying so",
           "[walkers][cli]") {
   ilgap::test::TempDir dir("no-mujoco");
-  for (const std::string command :
-       {"walker eval --env walker2d --episodes 1", "walker train-expert --env hopper --out " +
-                                                       ilgap::test::quoted(dir.path() / "e.json"),
-        "walker experiment quick --no-plot --quiet --out " + ilgap::test::quoted(dir.path() / "x")}) {
+  const std::vector<std::string> commands{
+      "walker eval --env walker2d --episodes 1",
+      "walker train-expert --env hopper --out " + ilgap::test::quoted(dir.path() / "e.json"),
+      "walker experiment quick --no-plot --quiet --out " + ilgap::test::quoted(dir.path() / "x")};
+  for (const std::string& command : commands) {
     const auto run = ilgap::test::run_ilgap(command);
     INFO(command << ": " << run.err);
     CHECK(run.exit_code == 2);
