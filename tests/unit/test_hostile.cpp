@@ -335,11 +335,17 @@ TEST_CASE("SIGINT at seeded random moments, then --resume: the uninterrupted tri
   const double full_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   const std::string full = slurp(dir / "full" / "trials.csv");
-  // Delays from a fixed seed, scaled to this build's speed: up to the whole
-  // run's length, so that some land in the start-up, most mid-run and some
-  // after the end.
+  // A run with nothing left to do: start-up, recovery and summaries.
+  const auto idle_started = std::chrono::steady_clock::now();
+  REQUIRE(run_ilgap(sweep(config, dir / "full", "--resume")).exit_code == 0);
+  const double idle_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - idle_started).count();
+  // Delays from a fixed seed, scaled to this build's speed: each run lives
+  // for half its start-up plus up to a tenth of a full run, so the signals
+  // land in the start-up, between trials and in the summaries.
   std::mt19937_64 rng(20261217);
-  std::uniform_real_distribution<double> delay(0.02 * full_seconds, full_seconds);
+  std::uniform_real_distribution<double> delay(0.5 * idle_seconds,
+                                               0.5 * idle_seconds + full_seconds / 10);
   const auto out = dir / "interrupted";
   int interrupted = 0;
   for (int k = 0; k < 10; ++k) {
