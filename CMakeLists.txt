@@ -23,21 +23,7 @@ find_package(CLI11 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
-# SuiteSparse's CHOLMOD (Debian: libsuitesparse-dev). SuiteSparse 5 ships
-# neither a CMake package nor a pkg-config file, so the header and library
-# are found directly; SuiteSparse 7's CMake package is preferred if present.
-find_package(CHOLMOD CONFIG QUIET)
-if(NOT TARGET SuiteSparse::CHOLMOD)
-  find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
-  find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
-  find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig REQUIRED)
-  add_library(SuiteSparse::CHOLMOD UNKNOWN IMPORTED)
-  set_target_properties(SuiteSparse::CHOLMOD PROPERTIES
-    IMPORTED_LOCATION ${CHOLMOD_LIBRARY}
-    INTERFACE_INCLUDE_DIRECTORIES ${CHOLMOD_INCLUDE_DIR}
-    INTERFACE_LINK_LIBRARIES ${SUITESPARSE_CONFIG_LIBRARY})
-  message(STATUS "CHOLMOD: ${CHOLMOD_LIBRARY}")
-endif()
+include(cmake/ilgap_find_cholmod.cmake)
 find_package(Threads REQUIRED)
 find_package(fmt 9 REQUIRED)
 option(ILGAP_WITH_MPI "Run sweeps across MPI ranks (OpenMPI: libopenmpi-dev)" OFF)
@@ -96,7 +82,7 @@ configure_package_config_file(cmake/ilgapConfig.cmake.in ${PROJECT_BINARY_DIR}/i
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/ilgapConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/ilgapConfig.cmake ${PROJECT_BINARY_DIR}/ilgapConfigVersion.cmake
-  DESTINATION ${ILGAP_CMAKE_DIR})
+  cmake/ilgap_find_cholmod.cmake DESTINATION ${ILGAP_CMAKE_DIR})
 
 # cpack -G DEB: the installed tree as a Debian package.
 set(CPACK_PACKAGE_NAME ilgap)

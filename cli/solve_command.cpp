@@ -84,8 +84,7 @@ void add_solve_command(CLI::App& app) {
       ->delimiter(',')
       ->default_str("bc,mm,re");
   command->add_option("--split", o->settings.split, "RE: |D1| = floor(split*N) clamped to [1, N-1]")
-      ->default_val(0.5)
-      ->check(fraction);
+      ->default_val(0.5);
   command
       ->add_option("--replay", o->settings.replay,
                    "RE: 'exact' (N_rep = infinity, closed form) or a number of BC rollouts")

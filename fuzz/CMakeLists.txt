@@ -32,6 +32,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
+include(${ILGAP_ROOT}/cmake/ilgap_find_cholmod.cmake)
 find_package(Threads REQUIRED)
 find_package(fmt 9 REQUIRED)
 
