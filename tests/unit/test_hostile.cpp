@@ -407,7 +407,7 @@ TEST_CASE("SIGINT stops a walker experiment between trials; --resume completes i
 }
 
 TEST_CASE("a diverging MuJoCo simulation ends its episode as a failure and writes no log",
-          "[hostile][walkers]") {
+          "[hostile][walkers][mujoco]") {
   using namespace ilgap::walkers;
   TempDir dir("mujoco-diverge");
   const auto previous = fs::current_path();
