@@ -39,6 +39,7 @@ target_link_libraries(ilgap_property_tests PRIVATE ilgap_sweep)
 # The Python module's pytest tests (tests/python), one CTest test per file so
 # that they run in parallel; each compares the bindings with the CLI binary.
 if(TARGET ilgap_python)
+  ilgap_require_python_modules(pytest)
   file(GLOB ILGAP_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
   foreach(test_file IN LISTS ILGAP_PYTHON_TESTS)
     get_filename_component(test_name ${test_file} NAME_WE)
