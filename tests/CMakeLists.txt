@@ -18,13 +18,15 @@ endif()
 target_compile_definitions(ilgap_unit_tests PRIVATE
   ILGAP_BINARY="$<TARGET_FILE:ilgap>" ILGAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(ilgap_unit_tests ilgap)
+# --warn NoTests: a test whose name CTest cannot hand back to Catch fails
+# instead of passing with nothing run.
 if(ILGAP_WITH_MUJOCO)
   # Only this file asks (its no-MuJoCo case), so the other files compile alike in both builds.
   set_source_files_properties(unit/test_walkers.cpp PROPERTIES COMPILE_DEFINITIONS ILGAP_WITH_MUJOCO)
-  catch_discover_tests(ilgap_unit_tests PROPERTIES LABELS unit)
+  catch_discover_tests(ilgap_unit_tests EXTRA_ARGS --warn NoTests PROPERTIES LABELS unit)
 else()
   # The Hopper and Walker2d cases ([mujoco]) need MuJoCo.
-  catch_discover_tests(ilgap_unit_tests TEST_SPEC "~[mujoco]" PROPERTIES LABELS unit)
+  catch_discover_tests(ilgap_unit_tests TEST_SPEC "~[mujoco]" EXTRA_ARGS --warn NoTests PROPERTIES LABELS unit)
 endif()
 
 # Property-based tests of the paper's statements (RapidCheck; docs/properties.md).
@@ -32,7 +34,7 @@ file(GLOB ILGAP_PROPERTY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pro
 add_executable(ilgap_property_tests ${ILGAP_PROPERTY_TESTS})
 target_link_libraries(ilgap_property_tests PRIVATE
   ilgap_test_main ilgap_bounds ilgap_instances ilgap_core rapidcheck rapidcheck_catch fmt::fmt)
-catch_discover_tests(ilgap_property_tests PROPERTIES LABELS property)
+catch_discover_tests(ilgap_property_tests EXTRA_ARGS --warn NoTests PROPERTIES LABELS property)
 # The reproducibility property runs ilgap::run_sweep in-process.
 target_link_libraries(ilgap_property_tests PRIVATE ilgap_sweep)
 

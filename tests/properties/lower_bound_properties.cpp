@@ -69,7 +69,7 @@ TEST_CASE("Lemma 8: TV(d_t^pi, d_t^D) >= TV(d_1^pi(.), d_1^D(.)) on mm-lower-bou
 // The paper's "only if" is false as stated (see the fixed counter-example
 // below); this property checks the exact slack under E1–E3.
 TEST_CASE(
-    "Lemma 8: under E1-E3 the slack of eq. 1231200 is sum_s min(x_s(1-p_s), (y_s - x_s p_s)^+); "
+    "Lemma 8: under E1-E3 the slack of eq. 1231200 is sum_s min(x_s(1-p_s), (y_s - x_s p_s)^+), "
     "equality if pi_t = pi^E_t",
     "[property][lower-bound][lemma8]") {
   rc::prop("exact slack, and equality for expert rows", [] {

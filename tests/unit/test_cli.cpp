@@ -153,7 +153,7 @@ pid_t start_ilgap(const std::vector<std::string>& arguments, const std::filesyst
 
 }  // namespace
 
-TEST_CASE("SIGINT and SIGTERM stop a sweep between trials; --resume completes it",
+TEST_CASE("SIGINT and SIGTERM stop a sweep between trials, --resume completes it",
           "[cli][signals]") {
   TempDir dir("signals");
   const auto config = dir / "signals.json";

@@ -30,7 +30,7 @@ std::string input_error(std::string_view line) {
 
 }  // namespace
 
-TEST_CASE("a trailing comma ends in an empty field; an empty line is one empty field", "[csv]") {
+TEST_CASE("a trailing comma ends in an empty field, an empty line is one empty field", "[csv]") {
   CHECK(split("a,b,") == Fields{"a", "b", ""});
   CHECK(split("a,,b") == Fields{"a", "", "b"});
   CHECK(split(",") == Fields{"", ""});
@@ -38,7 +38,7 @@ TEST_CASE("a trailing comma ends in an empty field; an empty line is one empty f
   CHECK(split("1.5,x") == Fields{"1.5", "x"});
 }
 
-TEST_CASE("CRLF lines read as LF lines; a final newline ends the last line", "[csv]") {
+TEST_CASE("CRLF lines read as LF lines, a final newline ends the last line", "[csv]") {
   using ilgap::csv_lines;
   CHECK(csv_lines("h\r\n1,2\r\n") == std::vector<std::string_view>{"h", "1,2"});
   CHECK(csv_lines("h\n1,2") == std::vector<std::string_view>{"h", "1,2"});

@@ -82,7 +82,7 @@ int wait_exit(pid_t pid) {
 
 }  // namespace
 
-TEST_CASE("a second writer of a result directory is refused; a killed writer's lock is not",
+TEST_CASE("a second writer of a result directory is refused, a killed writer's lock is not",
           "[hostile][lock]") {
   TempDir dir("lock");
   const auto config = dir / "config.json";
@@ -374,7 +374,7 @@ TEST_CASE("SIGINT at seeded random moments, then --resume: the uninterrupted tri
   CHECK(slurp(out / "summary.json") == slurp(dir / "full" / "summary.json"));
 }
 
-TEST_CASE("SIGINT stops a walker experiment between trials; --resume completes it",
+TEST_CASE("SIGINT stops a walker experiment between trials, --resume completes it",
           "[hostile][signals][walkers]") {
   TempDir dir("sigint-walker");
   const auto quick = [](const fs::path& out, const std::string& flag) {

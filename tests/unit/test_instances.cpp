@@ -235,7 +235,7 @@ TEST_CASE("bc-lower-bound has the structure of Theorem bclb", "[instances]") {
         }
 }
 
-TEST_CASE("bc-lower-bound: expert value H; uniform play survives each step w.p. 1/A",
+TEST_CASE("bc-lower-bound: expert value H, uniform play survives each step w.p. 1/A",
           "[instances]") {
   for (const int actions : {2, 3})
     for (const int horizon : {1, 2, 8, 30}) {

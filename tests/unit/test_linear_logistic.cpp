@@ -131,7 +131,7 @@ TEST_CASE("logistic BC's angle to θ* shrinks as N grows on the sphere family",
   CHECK(angle_large < angle_small / 2.0);
 }
 
-TEST_CASE("ilgap linear run --bc and the sweep's \"bc\" select the learner; bad names exit 2",
+TEST_CASE("ilgap linear run --bc and the sweep's \"bc\" select the learner, bad names exit 2",
           "[linear][logistic][cli]") {
   using test::quoted;
   test::TempDir dir("linear-logistic");

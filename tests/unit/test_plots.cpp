@@ -139,7 +139,7 @@ TEST_CASE("ilgap plot writes every figure of a quick sweep as a PNG with its cap
   CHECK_THAT(index, Contains("rate-mm-lower-bound-S2-re-gap-vs-n: the metric is 0 in every cell"));
 }
 
-TEST_CASE("ilgap plot without a results directory draws the theory figures; --format svg",
+TEST_CASE("ilgap plot without a results directory draws the theory figures, --format svg",
           "[plots]") {
   TempDir dir("plots-theory");
   const auto run = run_ilgap("plot --out " + quoted(dir / "f") + " --format svg");

@@ -69,7 +69,7 @@ TEST_CASE("the exponent fitter recovers known exponents with covering intervals"
   }
 }
 
-TEST_CASE("with one H the fit has no beta; unusable cells are left out", "[stats]") {
+TEST_CASE("with one H the fit has no beta, unusable cells are left out", "[stats]") {
   auto cells = synthetic_cells(2.0, -0.5, 1.0, {10}, 20, 5);
   const ExponentFit fit = fit_exponents(cells, 200, 1).fit.value();
   CHECK_FALSE(fit.beta.has_value());
