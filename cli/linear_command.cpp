@@ -1,4 +1,6 @@
 // ilgap linear {instance,run,sweep}: the linear-expert setting (docs/linear.md).
+#include <charconv>
+#include <cmath>
 #include <iostream>
 #include <thread>
 
@@ -17,25 +19,18 @@
 namespace ilgap::cli {
 namespace {
 
-// A preset name in `dir` or a path to a JSON file.
-MarginOracleOptions parse_epsilon_option(const std::string& text) {
-  MarginOracleOptions o;
-  if (text == "exact") return o;
-  if (text == "bound") {
-    o.rule = EpsilonRule::bound;
-    return o;
-  }
-  try {
-    std::size_t used = 0;
-    o.value = std::stod(text, &used);
-    if (used == text.size() && o.value >= 0.0) {
-      o.rule = EpsilonRule::fixed;
-      return o;
-    }
-  } catch (const std::exception&) {
-  }
-  throw InputError(
-      fmt::format("--epsilon: '{}' is not exact, bound or a non-negative number", text));
+constexpr const char* kEpsilonHelp =
+    "ε of the margin oracle: bound (Lemma Etheta at δ = 0.1), held-out (calibrated on RE's D2), "
+    "exact (‖θ̂ − θ*‖₂, reads θ*) or a number";
+
+// --epsilon as the configuration's "epsilon": a rule's name, or a number for
+// the fixed rule.
+nlohmann::json epsilon_option(const std::string& text) {
+  double value = 0.0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error == std::errc() && end == text.data() + text.size() && std::isfinite(value))
+    return {{"rule", "fixed"}, {"value", value}};
+  return text;
 }
 
 BcLearner parse_bc_option(const std::string& text) {
@@ -82,7 +77,7 @@ void add_linear_command(CLI::App& app) {
   });
 
   struct RunOptions {
-    std::string config, epsilon = "exact", bc = "max-margin";
+    std::string config, epsilon = "bound", bc = "max-margin";
     int n = 0;
     std::uint64_t seed = 0;
     bool no_lp = false;
@@ -95,9 +90,7 @@ void add_linear_command(CLI::App& app) {
       ->required()
       ->check(CLI::Range(2, 1 << 24));
   run->add_option("--seed", ro->seed, "Seed of the dataset")->default_val(0)->check(seed);
-  run->add_option("--epsilon", ro->epsilon,
-                  "ε of the margin oracle: exact (‖θ̂ − θ*‖₂), bound (Lemma Etheta) or a number")
-      ->default_val("exact");
+  run->add_option("--epsilon", ro->epsilon, kEpsilonHelp)->default_val("bound");
   run->add_option("--bc", ro->bc,
                   "BC's classifier: max-margin (the LP) or logistic (softmax regression, NLopt)")
       ->default_val("max-margin");
@@ -106,7 +99,7 @@ void add_linear_command(CLI::App& app) {
     const auto p = parse_linear_instance(read_json_file(ro->config), ro->config);
     const LinearMDP mdp = build_linear_mdp(linear_instance(p));
     LinearEstimatorOptions options;
-    options.oracle = parse_epsilon_option(ro->epsilon);
+    options.oracle = parse_margin_oracle(epsilon_option(ro->epsilon), {"--epsilon", ""});
     options.bc = parse_bc_option(ro->bc);
     options.solve_lp = !ro->no_lp;
     const Occupancy expert = linear_occupancy(mdp, linear_expert_policy(mdp));
@@ -145,7 +138,7 @@ void add_linear_command(CLI::App& app) {
   });
 
   struct SweepOptions {
-    std::string config;
+    std::string config, epsilon;
     SweepRunOptions run;
     int trials = 0;
     bool quiet = false;
@@ -162,6 +155,8 @@ void add_linear_command(CLI::App& app) {
   sweep->add_option("--out,-o", so->run.out, "Output directory")->required();
   sweep->add_option("--trials", so->trials, "Trials per cell (overrides the configuration)")
       ->check(positive);
+  sweep->add_option("--epsilon", so->epsilon,
+                    std::string(kEpsilonHelp) + " (overrides the configuration)");
   sweep->add_option("--threads,-j", so->run.threads, "Worker threads (results do not depend on it)")
       ->default_val(std::max(1u, std::thread::hardware_concurrency()))
       ->check(thread_count);
@@ -175,6 +170,11 @@ void add_linear_command(CLI::App& app) {
     if (so->trials > 0) {
       config.trials = so->trials;
       config.document["trials"] = so->trials;
+    }
+    if (!so->epsilon.empty()) {
+      const nlohmann::json epsilon = epsilon_option(so->epsilon);
+      config.options.oracle = parse_margin_oracle(epsilon, {"--epsilon", ""});
+      config.document["estimators"]["epsilon"] = epsilon;
     }
     so->run.progress = !so->quiet;
     const SweepReport report = run_linear_sweep(config, so->run);

@@ -114,12 +114,43 @@ Membership margin_membership(const LinearMDP& mdp, const std::vector<Eigen::Vect
   return m;
 }
 
+std::optional<EpsilonRule> epsilon_rule_named(const std::string& name) {
+  if (name == "bound") return EpsilonRule::bound;
+  if (name == "held-out") return EpsilonRule::held_out;
+  if (name == "exact") return EpsilonRule::exact;
+  return std::nullopt;
+}
+
+namespace {
+
+// Per classifier (1 or H), the largest margin of θ̂ at a held-out good state
+// where π^θ̂ differs from the demonstrated action.
+std::vector<double> largest_wrong_margins(const LinearMDP& mdp, const LinearBc& bc,
+                                          const Dataset& held_out) {
+  std::vector<double> largest(bc.classifiers.size(), 0.0);
+  for (int i = 0; i < held_out.size(); ++i)
+    for (int t = 0; t < mdp.horizon(); ++t) {
+      const int s = held_out.state(i, t);
+      if (s >= mdp.good_states() || bc.policy(t, s, held_out.action(i, t)) == 1.0) continue;
+      const std::size_t c = bc.classifiers.size() == 1 ? 0 : static_cast<std::size_t>(t);
+      largest[c] = std::max(largest[c], linear_margin(mdp, t, s, bc.at(t).theta));
+    }
+  return largest;
+}
+
+}  // namespace
+
 std::vector<double> oracle_epsilons(const LinearMDP& mdp, const LinearBc& bc,
-                                    const MarginOracleOptions& options) {
-  std::vector<double> epsilons;
+                                    const MarginOracleOptions& options, const Dataset& held_out) {
+  std::vector<double> epsilons, wrong;
+  if (options.rule == EpsilonRule::held_out) wrong = largest_wrong_margins(mdp, bc, held_out);
   for (int t = 0; t < mdp.horizon(); ++t) {
     const LinearClassifier& c = bc.at(t);
     switch (options.rule) {
+      case EpsilonRule::held_out:
+        epsilons.push_back(wrong[bc.classifiers.size() == 1 ? 0 : static_cast<std::size_t>(t)] /
+                           (2.0 * mdp.lipschitz()) * (1.0 + 1e-12));
+        break;
       case EpsilonRule::exact:
         epsilons.push_back(parameter_error(c.theta, mdp.expert_parameter(t)).distance);
         break;

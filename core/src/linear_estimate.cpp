@@ -57,7 +57,8 @@ LinearOutcome run_linear_estimators(const LinearMDP& mdp, const Occupancy& exper
   out.bc_d1 = linear_behavioural_cloning(mdp, d1, options.bc);
   double unused_angle = 0.0;
   describe_bc(mdp, out.bc_d1, out.re_parameter_error, unused_angle, nullptr);
-  const std::vector<double> epsilons = oracle_epsilons(mdp, out.bc_d1, options.oracle);
+  const std::vector<double> epsilons =
+      oracle_epsilons(mdp, out.bc_d1, options.oracle, data.slice(n1, data.size()));
   std::vector<double> thresholds;
   for (const double e : epsilons) {
     thresholds.push_back(2.0 * mdp.lipschitz() * e);

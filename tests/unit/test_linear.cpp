@@ -159,6 +159,49 @@ TEST_CASE("the margin oracle with θ̂ = θ* makes RE's target the expert's occu
   CHECK(replay_difference == 0.0);
 }
 
+TEST_CASE("the margin oracle's ε without θ*: Lemma Etheta's bound, and the held-out calibration",
+          "[linear]") {
+  CHECK(MarginOracleOptions{}.rule == EpsilonRule::bound);  // the default reads no θ*
+  const int d = 4, H = 4;
+  const LinearMDP mdp = small_instance(LinearDynamics::absorbing, false, 3, 2000, d, H);
+  const double two_l = 2.0 * mdp.lipschitz();
+  int wrong_states = 0;
+  for (std::uint64_t seed = 0; seed < 5; ++seed) {
+    Rng rng(seed);
+    const Dataset data = sample_linear_dataset(mdp, 200, rng);
+    const Dataset d1 = data.slice(0, 100), d2 = data.slice(100, 200);
+    const LinearBc bc = linear_behavioural_cloning(mdp, d1);
+
+    const auto bound = oracle_epsilons(mdp, bc, {.rule = EpsilonRule::bound}, d2);
+    for (int t = 0; t < H; ++t) {
+      const double n = bc.at(t).examples;  // 100 alive demonstrations at most
+      CHECK(bound[t] == Approx(std::numbers::pi * (d + std::log(H / 0.1)) * std::log(n) / n));
+    }
+
+    const auto exact = oracle_epsilons(mdp, bc, {.rule = EpsilonRule::exact}, d2);
+    const auto held_out = oracle_epsilons(mdp, bc, {.rule = EpsilonRule::held_out}, d2);
+    std::vector<double> thresholds;
+    for (int t = 0; t < H; ++t) {
+      // A held-out error at margin m forces ‖θ̂ − θ*‖ ≥ m/2L: never above the truth.
+      CHECK(held_out[t] <= exact[t]);
+      thresholds.push_back(two_l * held_out[t]);
+    }
+    const Membership m = margin_membership(mdp, bc.thetas(), thresholds);
+    std::vector<double> largest(H, 0.0);
+    for (int i = 0; i < d2.size(); ++i)
+      for (int t = 0; t < H; ++t) {
+        const int s = d2.state(i, t);
+        if (s >= mdp.good_states() || bc.policy(t, s, d2.action(i, t)) == 1.0) continue;
+        ++wrong_states;
+        CHECK(m.at(t, s) == 0.0);  // every held-out error is masked
+        largest[t] = std::max(largest[t], linear_margin(mdp, t, s, bc.at(t).theta));
+      }
+    // ... and no smaller ε would mask them all.
+    for (int t = 0; t < H; ++t) CHECK(thresholds[t] == Approx(largest[t]).epsilon(1e-11));
+  }
+  CHECK(wrong_states > 0);  // the calibration had something to mask
+}
+
 TEST_CASE("linear moment matching is exact on the expert's moments and certified", "[linear]") {
   for (const auto& [dynamics, failure] :
        {std::pair{LinearDynamics::absorbing, 0.0}, std::pair{LinearDynamics::redraw, 0.0},
@@ -312,6 +355,10 @@ TEST_CASE("ilgap linear run, instance and sweep", "[linear][cli]") {
   const test::Run bad = test::run_ilgap("linear run " + quoted(dir / "bad.json") + " -n 10");
   CHECK(bad.exit_code == 2);
   CHECK_THAT(bad.err, Catch::Contains("states = -3"));
+  const test::Run bad_epsilon =
+      test::run_ilgap("linear run " + quoted(instance) + " -n 10 --epsilon tight");
+  CHECK(bad_epsilon.exit_code == 2);
+  CHECK_THAT(bad_epsilon.err, Catch::Contains("--epsilon") && Catch::Contains("\"tight\""));
 
   write_file_atomically(dir / "sweep.json", R"({"name": "tiny", "seed": 1, "trials": 3,
       "instance": {"family": "sphere", "states": 200, "seed": 4},
@@ -326,4 +373,19 @@ TEST_CASE("ilgap linear run, instance and sweep", "[linear][cli]") {
   // 2 dimensions × 2 horizons × 2 N × 3 trials rows plus the header.
   const std::string csv = test::slurp(dir / "out" / "trials.csv");
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 25);
+
+  // --epsilon overrides the configuration's oracle as the same key in the file would.
+  write_file_atomically(dir / "exact.json", R"({"name": "tiny", "seed": 1, "trials": 3,
+      "instance": {"family": "sphere", "states": 200, "seed": 4},
+      "estimators": {"solve_lp": false, "epsilon": "exact"},
+      "grids": [{"dimensions": [2, 4], "horizons": [4, 8], "n": [20, 40]}]})");
+  for (const auto& [config, extra] : {std::pair{"exact.json", ""}, {"sweep.json", " --epsilon exact"}})
+    REQUIRE(test::run_ilgap("linear sweep " + quoted(dir / config) + extra + " --out " +
+                            quoted(dir / (std::string(config) + ".out")) + " -q")
+                .exit_code == 0);
+  const std::string exact_csv = test::slurp(dir / "exact.json.out" / "trials.csv");
+  CHECK(exact_csv == test::slurp(dir / "sweep.json.out" / "trials.csv"));
+  CHECK(exact_csv != csv);  // θ* changes the oracle
+  const auto stamp = nlohmann::json::parse(test::slurp(dir / "sweep.json.out" / "sweep.json"));
+  CHECK(stamp["config"]["estimators"]["epsilon"] == "exact");
 }

@@ -119,13 +119,31 @@ std::tuple<int, int, int> cell_key(const LinearTrialRow& r) {
   return {r.dimension, r.horizon, r.n};
 }
 
+// What RE's margin oracle read, for the reader of a summary.
+std::string margin_oracle_description(const MarginOracleOptions& o) {
+  switch (o.rule) {
+    case EpsilonRule::bound:
+      return fmt::format("ε_t from Lemma Etheta at δ = {:g}, c_min = {:g} (no θ*)", o.delta,
+                         o.c_min);
+    case EpsilonRule::held_out:
+      return "ε_t calibrated on the held-out D2: the largest margin of a held-out error / 2L "
+             "(no θ*)";
+    case EpsilonRule::exact:
+      return "ε_t = ‖θ̂_t − θ*_t‖₂ (reads θ*: a baseline no learner has)";
+    case EpsilonRule::fixed:
+      return fmt::format("ε_t = {:g} (fixed)", o.value);
+  }
+  return {};
+}
+
 }  // namespace
 
 json summarise_linear_sweep(const LinearSweepConfig& config,
                             const std::vector<LinearTrialRow>& rows) {
   json summary = {{"name", config.name},   {"version", ILGAP_VERSION},
                   {"seed", config.seed},   {"configuration", config.document},
-                  {"fits", json::array()}, {"weak_margin", json::array()}};
+                  {"fits", json::array()}, {"weak_margin", json::array()},
+                  {"margin_oracle", margin_oracle_description(config.options.oracle)}};
   std::map<std::tuple<int, int, int>, std::vector<const LinearTrialRow*>> cells;
   for (const auto& r : rows) cells[cell_key(r)].push_back(&r);
 
@@ -225,8 +243,9 @@ std::string linear_summary_markdown(const json& summary) {
     return t[key].is_null() ? "–" : fmt::format("{:g}", t[key].get<double>());
   };
   std::string out = fmt::format(
-      "# Linear sweep `{}`\n\nilgap {}, seed {}.\n\n", summary["name"].get<std::string>(),
-      summary["version"].get<std::string>(), summary["seed"].get<std::uint64_t>());
+      "# Linear sweep `{}`\n\nilgap {}, seed {}. RE's margin oracle: {}.\n\n",
+      summary["name"].get<std::string>(), summary["version"].get<std::string>(),
+      summary["seed"].get<std::uint64_t>(), summary["margin_oracle"].get<std::string>());
   out += "| metric | theory | α (N) | β (H) | γ (d) | theory (α, β, γ) | verdicts |\n";
   out += "|---|---|---|---|---|---|---|\n";
   for (const auto& e : summary["fits"]) {

@@ -36,37 +36,39 @@ std::vector<int> positive_list(const nlohmann::json& object, const char* key,
   return values;
 }
 
-MarginOracleOptions parse_epsilon(const nlohmann::json& value, const JsonLocation& where) {
-  MarginOracleOptions o;
-  if (value.is_string()) {
-    const std::string rule = json_string(value, where);
-    if (rule == "exact") return o;
-    where.fail(fmt::format("expected \"exact\" or an object with a rule, got \"{}\"", rule));
+}  // namespace
+
+MarginOracleOptions parse_margin_oracle(const nlohmann::json& value, const JsonLocation& where) {
+  const bool named = value.is_string();
+  if (!named) {
+    json_object(value, where);
+    json_reject_unknown(value, {"rule", "value", "delta", "c_min"}, where);
   }
-  json_object(value, where);
-  json_reject_unknown(value, {"rule", "value", "delta", "c_min"}, where);
-  const std::string rule = json_string(json_required(value, "rule", where), where.member("rule"));
-  if (rule == "exact") {
-    o.rule = EpsilonRule::exact;
-  } else if (rule == "fixed") {
+  const JsonLocation at = named ? where : where.member("rule");
+  const std::string rule = json_string(named ? value : json_required(value, "rule", where), at);
+  MarginOracleOptions o;
+  if (const auto r = epsilon_rule_named(rule)) {
+    o.rule = *r;
+  } else if (rule == "fixed" && !named) {
     o.rule = EpsilonRule::fixed;
     o.value = json_number(json_required(value, "value", where), where.member("value"));
     if (!(o.value >= 0.0)) where.member("value").fail(fmt::format("{} is negative", o.value));
-  } else if (rule == "bound") {
-    o.rule = EpsilonRule::bound;
+  } else {
+    at.fail(fmt::format("expected {}, got \"{}\"",
+                        named ? R"("bound", "held-out" or "exact")"
+                              : R"("bound", "held-out", "exact" or "fixed")",
+                        rule));
+  }
+  if (o.rule == EpsilonRule::bound && !named) {
     if (value.contains("delta")) o.delta = json_number(value["delta"], where.member("delta"));
     if (value.contains("c_min")) o.c_min = json_number(value["c_min"], where.member("c_min"));
     if (!(o.delta > 0.0 && o.delta < 1.0))
       where.member("delta").fail(fmt::format("{} is not in (0, 1)", o.delta));
     if (!(o.c_min > 0.0)) where.member("c_min").fail(fmt::format("{} is not positive", o.c_min));
-  } else {
-    where.member("rule").fail(
-        fmt::format("expected \"exact\", \"fixed\" or \"bound\", got \"{}\"", rule));
   }
   return o;
 }
 
-}  // namespace
 
 LinearSweepConfig parse_linear_sweep_config(const nlohmann::json& document,
                                             const std::string& source) {
@@ -106,7 +108,7 @@ LinearSweepConfig parse_linear_sweep_config(const nlohmann::json& document,
             fmt::format("expected \"max-margin\" or \"logistic\", got \"{}\"", name));
       c.options.bc = *learner;
     }
-    if (e.contains("epsilon")) c.options.oracle = parse_epsilon(e["epsilon"], at.member("epsilon"));
+    if (e.contains("epsilon")) c.options.oracle = parse_margin_oracle(e["epsilon"], at.member("epsilon"));
     if (e.contains("solve_lp")) {
       if (!e["solve_lp"].is_boolean())
         json_expected(at.member("solve_lp"), "a boolean", e["solve_lp"]);

@@ -109,20 +109,29 @@ double disagreement_mass(const LinearMDP& mdp, int t, const Eigen::VectorXd& the
 Membership margin_membership(const LinearMDP& mdp, const std::vector<Eigen::VectorXd>& thetas,
                              const std::vector<double>& thresholds);
 
-// Where ε_t of eq. memdef comes from.
+// Where ε_t of eq. memdef comes from. Only `exact` reads θ*; the default is
+// what a learner can compute.
 enum class EpsilonRule {
-  exact,  // ‖θ̂_t − θ*_t‖₂: Assumption A:classorc with E its realised value
-  fixed,  // a supplied value
-  bound,  // Lemma Etheta: (π/c_min)(d + log(H/δ)) log(n)/n, n examples per classifier
+  bound,     // Lemma Etheta: (π/c_min)(d + log(H/δ)) log(n)/n, n examples per classifier
+  held_out,  // the largest margin of θ̂_t at a held-out demonstration it gets wrong, / 2L
+  exact,     // ‖θ̂_t − θ*_t‖₂: Assumption A:classorc with E its realised value (a baseline)
+  fixed,     // a supplied value
 };
+// "bound", "held-out", "exact" (nullopt for any other text; `fixed` is a number).
+std::optional<EpsilonRule> epsilon_rule_named(const std::string& name);
 struct MarginOracleOptions {
-  EpsilonRule rule = EpsilonRule::exact;
+  EpsilonRule rule = EpsilonRule::bound;
   double value = 0.0;  // fixed
   double delta = 0.1;  // bound
   double c_min = 1.0;  // bound
 };
+// ε_t per step. `held_out` are demonstrations BC did not see (RE's D2): a
+// wrong action at margin m forces ‖θ̂_t − θ*_t‖₂ ≥ m/2L (the expert's action
+// scores at least θ̂'s under θ*, and ‖φ(s, a) − φ(s, a')‖₂ ≤ 2L), so that rule
+// is the smallest ε the held-out data allow, raised by a relative 1e-12 so that
+// the state itself is masked; 0 when θ̂_t gets every held-out state right.
 std::vector<double> oracle_epsilons(const LinearMDP& mdp, const LinearBc& bc,
-                                    const MarginOracleOptions& options);
+                                    const MarginOracleOptions& options, const Dataset& held_out);
 
 // Moment matching over F (header comment) on the occupancy polytope:
 //   min_d Σ_t ‖Ψ_tᵀ d_t − m̂_t‖₁,

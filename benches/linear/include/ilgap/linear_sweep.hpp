@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ilgap/json_fields.hpp"
 #include "ilgap/linear_estimators.hpp"
 #include "ilgap/linear_instances.hpp"
 #include "ilgap/sweep.hpp"
@@ -33,6 +34,10 @@ struct LinearSweepConfig : SweepHeader {
   std::vector<LinearSweepGrid> grids;
   nlohmann::json document;
 };
+
+// The margin oracle's "epsilon": a rule's name (epsilon_rule_named; "bound" when
+// absent) or {"rule": ..., "value" (for "fixed"), "delta", "c_min" (for "bound")}.
+MarginOracleOptions parse_margin_oracle(const nlohmann::json& value, const JsonLocation& where);
 
 // Parses a configuration (InputError naming the field).
 LinearSweepConfig parse_linear_sweep_config(const nlohmann::json& document,
