@@ -2,7 +2,8 @@
 """RE under each margin oracle, cell by cell, from linear sweeps of one preset
 run with --epsilon exact, bound and held-out (the same datasets: trials are
 paired). Prints a markdown table of cell means and the mean paired ratio of
-each rule's RE metric to the exact oracle's.
+each rule's RE metric to the exact oracle's, beside MM's counterpart (the
+same column with mm_ for re_, where there is one), which no oracle changes.
 
     python3 benches/linear/oracle_table.py METRIC exact=DIR bound=DIR held-out=DIR
 """
@@ -34,15 +35,18 @@ def main():
     cells = defaultdict(list)
     for key in exact:
         cells[key[:3]].append(key)
-    print("| d | H | N | " + " | ".join(f"{metric} ({n})" for n in names) + " | mm_estimation_error |")
-    print("|---" * (4 + len(names)) + "|")
+    mm_metric = "mm_" + metric.removeprefix("re_")
+    mm_columns = [mm_metric] if mm_metric in next(iter(exact.values())) else []
+    header = [f"{metric} ({n})" for n in names] + mm_columns
+    print("| d | H | N | " + " | ".join(header) + " |")
+    print("|---" * (3 + len(header)) + "|")
     for cell in sorted(cells, key=lambda c: tuple(map(int, c))):
         keys = cells[cell]
         means = []
         for rows in [exact] + rules:
             means.append(sum(value(rows[k], metric) for k in keys) / len(keys))
-        mm = sum(value(exact[k], "mm_estimation_error") for k in keys) / len(keys)
-        print(f"| {' | '.join(cell)} | " + " | ".join(f"{m:.4g}" for m in means) + f" | {mm:.4g} |")
+        means += [sum(value(exact[k], c) for k in keys) / len(keys) for c in mm_columns]
+        print(f"| {' | '.join(cell)} | " + " | ".join(f"{m:.4g}" for m in means) + " |")
     for name, rows in zip(names[1:], rules):
         ratios = [value(rows[k], metric) / value(exact[k], metric) for k in exact
                   if value(exact[k], metric) > 0]
