@@ -5,10 +5,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <string>
+#include <tuple>
 #include <vector>
 
+#include "../support/run.hpp"
 #include "ilgap/claims.hpp"
+#include "ilgap/csv.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/instances.hpp"
 #include "ilgap/mdp.hpp"
@@ -485,4 +489,42 @@ TEST_CASE("every claim names a known instance, and the most specific claim wins"
         ClaimKind::upper_bound);
   CHECK_FALSE(claim_for("mm-lower-bound", Algorithm::bc, ClaimMetric::gap));
   CHECK_FALSE(claim_for("mixture", Algorithm::mm, ClaimMetric::estimation_error));
+}
+
+TEST_CASE("Section 2's vignettes, measured: fig2 fails MM and not BC, fig3 fails BC and not MM",
+          "[instances][sweep]") {
+  ilgap::test::TempDir dir("section2");
+  const auto run = ilgap::test::run_ilgap("sweep section2 --trials 30 -q -j 2 --out " +
+                                          ilgap::test::quoted(dir / "out"));
+  REQUIRE(run.exit_code == 0);
+  const std::string text = ilgap::test::slurp(dir / "out" / "trials.csv");
+  const ilgap::CsvTable table = ilgap::parse_csv(text, "trials.csv");
+  const auto at = [&](const char* name) { return table.column(name, "trials.csv"); };
+  struct Cell {
+    double sum = 0, largest = 0;
+    int count = 0;
+  };
+  std::map<std::tuple<std::string, int, int, std::string>, Cell> cells;
+  for (const auto& r : table.records) {
+    auto& c = cells[{r.fields[at("instance")], std::stoi(r.fields[at("horizon")]),
+                     std::stoi(r.fields[at("n")]), r.fields[at("estimator")]}];
+    const double gap = std::stod(r.fields[at("gap")]);
+    c.sum += gap;
+    c.largest = std::max(c.largest, gap);
+    ++c.count;
+  }
+  const auto mean = [&](const char* instance, int H, int n, const char* estimator) {
+    const Cell& c = cells.at({instance, H, n, estimator});
+    return c.sum / c.count;
+  };
+  // fig2: with both states in the data BC is the expert in every trial; MM
+  // chases the tilted frequencies (measured 0.065 ± 0.005 at H = 16, N = 64
+  // over 200 trials; 0.03 is about four standard errors of 30 trials below).
+  for (const int n : {16, 64, 256}) CHECK(cells.at({"fig2", 16, n, "bc"}).largest == 0.0);
+  CHECK(mean("fig2", 16, 64, "mm") > 0.03);
+  CHECK(cells.at({"fig2", 16, 64, "re"}).largest == 0.0);
+  // fig3: BC compounds at unseen top-row states (9.1 at H = 16, N = 16), MM
+  // steers back (0.11); a factor 10 leaves room for any 30-trial draw.
+  CHECK(mean("fig3", 16, 16, "bc") > 10.0 * mean("fig3", 16, 16, "mm"));
+  CHECK(mean("fig3", 16, 16, "bc") > 10.0 * mean("fig3", 16, 16, "re"));
 }
