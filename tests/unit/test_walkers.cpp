@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <sstream>
 #include <vector>
 
@@ -347,6 +348,91 @@ TEST_CASE("replay estimate weights D_rep by P and D2 by 1 - P", "[walkers]") {
   const double replay_mass = w.weights.head(6).sum(), d2_mass = w.weights.tail(4).sum();
   CHECK(m[0] == Approx(replay_mass * 1.0 + d2_mass * 3.0));
   CHECK(empirical_sample(d2, 4).total_weight() == Approx(1.0));
+}
+
+namespace {
+
+// A trajectory whose observation i is (d_i, 0) with action 0 (obs_dim 2, act_dim 1).
+Trajectory distance_trajectory(std::vector<double> distances) {
+  Trajectory t;
+  const auto n = static_cast<Eigen::Index>(distances.size());
+  t.observations = Eigen::MatrixXd::Zero(2, n);
+  for (Eigen::Index i = 0; i < n; ++i) t.observations(0, i) = distances[static_cast<std::size_t>(i)];
+  t.actions = Eigen::MatrixXd::Zero(1, n);
+  t.rewards = Eigen::VectorXd::Zero(n);
+  return t;
+}
+
+}  // namespace
+
+TEST_CASE("both replay targets equal hand-computed weights on a constructed case", "[walkers]") {
+  // BC always plays 0 and the expert plays obs[0], so M_EXP's distance at a
+  // state is |obs[0]|: replay rollouts A (d = 0, 2) and B (d = 1), D2 = {C (d = 2, 0)}.
+  BcEnsemble bc;
+  bc.members.push_back(constant_regressor(2, Eigen::VectorXd::Zero(1)));
+  const ContinuousPolicy expert = [](const Eigen::VectorXd& s) {
+    return Eigen::VectorXd::Constant(1, s[0]);
+  };
+  const OracleModels models{&bc, nullptr, &expert};
+  const std::vector<Trajectory> replay{distance_trajectory({0, 2}), distance_trajectory({1})},
+      d2{distance_trajectory({2, 0})};
+  ReplayConfig config;
+  config.oracle = OracleKind::exp;
+  config.params = {1.0, 1.0};  // M = sigmoid(1 - d)
+  config.horizon = 2;
+  const double s1 = 1.0 / (1.0 + std::exp(-1.0)), s0 = 0.5, sm1 = 1.0 - s1;
+  SECTION("paper: running-average prefix weights, P/(N_rep H) and (1 - P)/(|D2| H)") {
+    config.target = ReplayTarget::paper;
+    const WeightedSample w = replay_estimate(replay, d2, models, config);
+    REQUIRE(w.weights.size() == 5);
+    // A: running means 0, 1; B: 1; C: 2, 1.
+    CHECK(w.weights[0] == Approx(s1 / 4));
+    CHECK(w.weights[1] == Approx(s0 / 4));
+    CHECK(w.weights[2] == Approx(s0 / 4));
+    CHECK(w.weights[3] == Approx((1 - sm1) / 2));
+    CHECK(w.weights[4] == Approx((1 - s0) / 2));
+  }
+  SECTION("code: per-state alpha, self-normalised by mean alpha + mean (1 - alpha)") {
+    config.target = ReplayTarget::code;
+    const WeightedSample w = replay_estimate(replay, d2, models, config);
+    REQUIRE(w.weights.size() == 5);
+    // alpha: A (s1, sm1), B (s0), C (sm1, s1); mean over the 3 replay states
+    // 1/2, mean of 1 - alpha over D2's 2 states 1/2: Z = 1.
+    CHECK(w.weights[0] == Approx(s1 / 3));
+    CHECK(w.weights[1] == Approx(sm1 / 3));
+    CHECK(w.weights[2] == Approx(s0 / 3));
+    CHECK(w.weights[3] == Approx((1 - sm1) / 2));
+    CHECK(w.weights[4] == Approx((1 - s1) / 2));
+    CHECK(w.total_weight() == Approx(1.0));
+    // Scaling every replay alpha changes Z, and the total stays 1.
+    config.params = {3.0, 1.0};
+    CHECK(replay_estimate(replay, d2, models, config).total_weight() == Approx(1.0));
+  }
+  CHECK(parse_replay_target("code") == ReplayTarget::code);
+  CHECK_THROWS_AS(parse_replay_target("both"), ilgap::InputError);
+}
+
+TEST_CASE("the demonstration calibration puts mu at its quantile and beta at a fraction of the IQR",
+          "[walkers]") {
+  // 0, 1, ..., 100: the 0.9 quantile is 90, the IQR 75 - 25 = 50.
+  Eigen::VectorXd d(101);
+  for (Eigen::Index i = 0; i <= 100; ++i) d[i] = static_cast<double>(100 - i);
+  const OracleParams p = calibrate_on_demonstrations(d, {0.9, 0.5});
+  CHECK(p.mu == Approx(90.0));
+  CHECK(p.beta == Approx(25.0));
+  // On a skewed sample, the share of held-out states with M >= 1/2 is the quantile.
+  std::mt19937_64 rng(5);
+  std::lognormal_distribution<double> draw(0.0, 1.0);
+  Eigen::VectorXd skewed(2001);
+  for (auto& v : skewed) v = draw(rng);
+  for (const double q : {0.5, 0.8, 0.95}) {
+    const OracleParams c = calibrate_on_demonstrations(skewed, {q, 0.25});
+    const double inside =
+        static_cast<double>((skewed.array() <= c.mu).count()) / static_cast<double>(skewed.size());
+    CHECK(inside == Approx(q).margin(1.0 / 2000));
+    CHECK(membership(c.mu, c) == Approx(0.5));
+  }
+  CHECK_THROWS_AS(calibrate_on_demonstrations(d, {1.0, 0.5}), ilgap::InputError);
 }
 
 TEST_CASE(

@@ -161,4 +161,17 @@ OracleParams calibrate_to_exp(const Eigen::VectorXd& oracle_d, const Eigen::Vect
           scale * exp_params.beta};
 }
 
+OracleParams calibrate_on_demonstrations(const Eigen::VectorXd& heldout_distances,
+                                         const OracleCalibration& rule) {
+  if (heldout_distances.size() < 2)
+    throw InputError("oracle calibration needs at least two held-out demonstration states");
+  if (!(rule.quantile > 0 && rule.quantile < 1) || !(rule.beta_fraction > 0))
+    throw InputError("oracle calibration: needs 0 < quantile < 1 and beta_fraction > 0");
+  const double iqr = quantile(heldout_distances, 0.75) - quantile(heldout_distances, 0.25);
+  const double mu = quantile(heldout_distances, rule.quantile);
+  // A degenerate spread (every distance equal) would make M a step: keep it smooth.
+  const double spread = iqr > 0 ? iqr : std::max(std::abs(mu), 1e-12);
+  return {mu, rule.beta_fraction * spread};
+}
+
 }  // namespace ilgap::walkers

@@ -1,5 +1,7 @@
 #include "ilgap/walkers/replay.hpp"
 
+#include <string>
+
 #include "ilgap/errors.hpp"
 
 namespace ilgap::walkers {
@@ -45,9 +47,51 @@ struct Builder {
 
 }  // namespace
 
+std::string_view replay_target_name(ReplayTarget target) {
+  return target == ReplayTarget::paper ? "paper" : "code";
+}
+
+ReplayTarget parse_replay_target(std::string_view name) {
+  if (name == "paper") return ReplayTarget::paper;
+  if (name == "code") return ReplayTarget::code;
+  throw InputError("unknown replay target '" + std::string(name) + "' (paper, code)");
+}
+
+namespace {
+
+WeightedSample self_normalised_estimate(std::span<const Trajectory> replay,
+                                        std::span<const Trajectory> d2, const OracleModels& models,
+                                        const ReplayConfig& config) {
+  const auto alphas = [&](std::span<const Trajectory> set, double& sum, double& count) {
+    std::vector<Eigen::VectorXd> a;
+    for (const auto& tr : set) {
+      a.push_back(oracle_distances(config.oracle, models, tr.observations)
+                      .unaryExpr([&](double d) { return membership(d, config.params); }));
+      sum += a.back().sum();
+      count += tr.length();
+    }
+    return a;
+  };
+  double replay_sum = 0, replay_count = 0, d2_sum = 0, d2_count = 0;
+  const auto replay_alpha = alphas(replay, replay_sum, replay_count);
+  const auto d2_alpha = alphas(d2, d2_sum, d2_count);
+  if (replay_count == 0 || d2_count == 0) throw InputError("replay estimate needs states");
+  const double z = replay_sum / replay_count + (d2_count - d2_sum) / d2_count;
+  Builder b;
+  for (std::size_t i = 0; i < replay.size(); ++i)
+    b.add(replay[i], replay_alpha[i] / (replay_count * z), 0);
+  for (std::size_t i = 0; i < d2.size(); ++i)
+    b.add(d2[i], (1.0 - d2_alpha[i].array()).matrix() / (d2_count * z), 1);
+  return b.finish();
+}
+
+}  // namespace
+
 WeightedSample replay_estimate(std::span<const Trajectory> replay, std::span<const Trajectory> d2,
                                const OracleModels& models, const ReplayConfig& config) {
   if (replay.empty() || d2.empty()) throw InputError("replay estimate needs D_rep and D2");
+  if (config.target == ReplayTarget::code)
+    return self_normalised_estimate(replay, d2, models, config);
   const double h = config.horizon;
   Builder b;
   for (const auto& tr : replay) {

@@ -70,4 +70,15 @@ Eigen::VectorXd soft_prefix_weights(const Eigen::VectorXd& distances, OraclePara
 OracleParams calibrate_to_exp(const Eigen::VectorXd& oracle_distances,
                               const Eigen::VectorXd& exp_distances, OracleParams exp_params);
 
+// Calibration on the ensemble's own distance scale, with no expert queries:
+// mu = the `quantile` of the oracle's distances on held-out demonstration
+// states (expert states the ensemble was not trained on), beta =
+// beta_fraction times their interquartile range (or times |mu| if that is 0).
+// So a fraction `quantile` of held-out expert states gets M >= 1/2.
+struct OracleCalibration {
+  double quantile = 0.9, beta_fraction = 0.5;
+};
+OracleParams calibrate_on_demonstrations(const Eigen::VectorXd& heldout_distances,
+                                         const OracleCalibration& rule);
+
 }  // namespace ilgap::walkers

@@ -3,10 +3,13 @@
 // lines 4-6): N_rep rollouts of pi^BC weighted by their prefix weights, plus
 // D2's expert trajectories weighted by one minus theirs,
 //   E^(f) = E_Drep[(1/H) sum_t f(s_t,a_t) P_t] + E_D2[(1/H) sum_t f(s_t,a_t) (1 - P_t)],
-// returned as a weighted sample of (s, a, t) for moment matching.
+// returned as a weighted sample of (s, a, t) for moment matching (the
+// paper's target), or the target of the paper's released code (see
+// ReplayTarget::code).
 
 #include <Eigen/Core>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include "ilgap/walkers/oracles.hpp"
@@ -23,11 +26,24 @@ struct WeightedSample {
   double total_weight() const { return weights.sum(); }
 };
 
+enum class ReplayTarget {
+  // Algorithm 1 with prefix weights: P_t / (N_rep H) on the replay states,
+  // (1 - P_t) / (|D2| H) on D2's; the total weight is not normalised.
+  paper,
+  // The released code: per-state alpha(s) = M(s) with no prefix, alpha(s) /
+  // (n_rep Z) on the n_rep replay states and (1 - alpha(s)) / (n_2 Z) on the
+  // n_2 states of D2, Z = mean_rep alpha + mean_D2 (1 - alpha): total weight 1.
+  code,
+};
+std::string_view replay_target_name(ReplayTarget target);  // "paper", "code"
+ReplayTarget parse_replay_target(std::string_view name);    // InputError otherwise
+
 struct ReplayConfig {
   OracleKind oracle = OracleKind::max;
   OracleParams params;
-  PrefixRule rule = PrefixRule::running_average;
-  int horizon = 1000;  // H in the 1/H normalisation
+  PrefixRule rule = PrefixRule::running_average;  // paper target only
+  int horizon = 1000;                             // H in the 1/H normalisation (paper target)
+  ReplayTarget target = ReplayTarget::paper;
 };
 
 // replay: BC rollouts (member 0 of the ensemble); d2: expert trajectories.
