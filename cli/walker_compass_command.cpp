@@ -137,6 +137,12 @@ void add_walker_compass_commands(CLI::App& walker) {
         ->check(positive);
     c->add_option("--step-size", ov.step_size, "Override the policy player's ARS step size")
         ->check(positive);
+    c->add_option("--start", ov.start,
+                  "The games' policy player starts from scratch or bc (default: the preset's)")
+        ->check(CLI::IsMember({"scratch", "bc"}));
+    c->add_option("--output", ov.output,
+                  "The games' returned iterate: auto, final or min_ipm (default: the preset's)")
+        ->check(CLI::IsMember({"auto", "final", "min_ipm"}));
     c->add_flag("--no-game", o->no_game,
                 "Skip the MM and RE games (BC and the value estimates only)");
     c->callback([o, c] {

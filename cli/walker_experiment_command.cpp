@@ -57,6 +57,18 @@ void add_walker_experiment_command(CLI::App& walker) {
   c->add_option("--rounds", ov.rounds, "Override the games' number of rounds")->check(non_negative);
   c->add_option("--rollouts", ov.rollouts, "Override the games' measurement rollouts per round")
       ->check(positive);
+  c->add_option("--start", ov.start,
+                "Where the games' policy player starts: scratch (the zero policy, ARS's linear "
+                "class) or bc (BC, in BC's class); default: the preset's")
+      ->check(CLI::IsMember({"scratch", "bc"}));
+  c->add_option("--output", ov.output,
+                "The games' returned iterate: final, min_ipm (smallest measured IPM) or auto "
+                "(final from scratch, min_ipm from BC); default: the preset's")
+      ->check(CLI::IsMember({"auto", "final", "min_ipm"}));
+  c->add_option("--re-target", ov.re_target,
+                "Every RE game's target: paper (prefix weights, D1/D2 of Table datasplit) or code "
+                "(the released code's per-state weights, D1 = 2 trajectories, D2 = D)")
+      ->check(CLI::IsMember({"paper", "code"}));
   c->add_option("--shift-sigma", o->shift_sigma, "Initial-velocity shift of the shifted variant")
       ->default_val(0.1)
       ->check(non_negative);

@@ -156,11 +156,11 @@ TEST_CASE("a small MM game on the compass walker is bit-identical for 1 and 2 th
     CHECK(one.curve[i].true_return == two.curve[i].true_return);
     CHECK(one.curve[i].env_steps == two.curve[i].env_steps);
   }
-  CHECK(one.last.coef == two.last.coef);
+  CHECK(one.last.weights == two.last.weights);
   CHECK(one.policy_round == two.policy_round);
   // The player did move (ARS steps were taken and changed the policy).
   CHECK(one.curve.back().env_steps > 0);
-  CHECK(one.last.coef != game.bc.coef);
+  CHECK(one.last.weights != game.bc.coef);
   // Round 0 is BC, against no discriminator; later rounds play |w| <= 1.
   CHECK(one.curve[0].discriminator_norm == 0);
   for (std::size_t i = 1; i < one.curve.size(); ++i)
@@ -185,10 +185,55 @@ TEST_CASE("MM from BC does not make the policy's IPM to the demonstrations worse
         r.curve.back().moment_distance);
   const MomentFeatures features = MomentFeatures::fit(target, config.n_features, 0, 99);
   const Eigen::VectorXd mu_hat = feature_moments(features, target);
-  const auto moment_distance = [&](const RidgeRegressor& policy) {
-    const auto episodes = rollout_batch(*game.walker, policy.as_policy(), 20, 1234, 2);
+  const auto moment_distance = [&](const ContinuousPolicy& policy) {
+    const auto episodes = rollout_batch(*game.walker, policy, 20, 1234, 2);
     return (feature_moments(features, empirical_sample(episodes, game.options.max_steps)) - mu_hat)
         .norm();
   };
-  CHECK(moment_distance(r.policy) <= moment_distance(game.bc));
+  CHECK(moment_distance(r.policy) <= moment_distance(game.bc.as_policy()));
+}
+
+TEST_CASE("MM from scratch on the noisy compass walker lowers the IPM on fresh rollouts",
+          "[game]") {
+  // Under N(0, 0.5^2) action noise the zero policy falls in almost every
+  // episode and the expert in none (compass.md): the player must learn a
+  // feedback law. 4 demonstrations, H = 200, 12 rounds of one ARS iteration
+  // (8 directions); the returned (final) iterate's IPM to the demonstrations,
+  // on 20 fresh rollouts against a discriminator with other features than the
+  // game's, must be below 0.8 of the start's (the zero policy).
+  CompassOptions options;
+  options.action_noise_sigma = 0.5;
+  const CompassWalker walker(default_model(), options);
+  const ContinuousPolicy expert =
+      make_tracking_expert(default_model(), TrackingGains{}, options.torque_limit).as_policy();
+  const auto demos = rollout_batch(walker, expert, 4, 41, 1);
+  const WeightedSample target = empirical_sample(demos, options.max_steps);
+  GameConfig config;
+  config.start = GameStart::scratch;
+  config.discriminator = FeatureKind::saturated_fourier;
+  config.rounds = 12;
+  config.ars_iterations = 1;
+  config.directions = 8;
+  config.top = 4;
+  config.step_size = 0.1;
+  config.noise = 0.2;
+  config.rollouts = 5;
+  config.seed = 17;
+  const RidgeRegressor unused;  // from scratch the game does not read BC
+  const GameResult r = play_moment_game(walker, unused, target, config);
+  REQUIRE(r.curve.size() == 13);
+  CHECK(r.policy_round == 12);  // the final iterate, not a pick
+  const MomentFeatures features =
+      MomentFeatures::fit(target, 64, 0, 99, FeatureKind::saturated_fourier);
+  const Eigen::VectorXd mu_hat = feature_moments(features, target);
+  const auto fresh_distance = [&](const ContinuousPolicy& policy) {
+    const auto episodes = rollout_batch(walker, policy, 20, 4321, 2);
+    return (feature_moments(features, empirical_sample(episodes, options.max_steps)) - mu_hat)
+        .norm();
+  };
+  const ContinuousPolicy zero = [](const Eigen::VectorXd&) { return Eigen::VectorXd::Zero(1); };
+  const double start = fresh_distance(zero), end = fresh_distance(r.policy);
+  INFO("fresh IPM: zero policy " << start << ", final iterate " << end << ", average iterate "
+                                 << fresh_distance(r.average));
+  CHECK(end < 0.8 * start);
 }

@@ -213,3 +213,69 @@ TEST_CASE(
   CHECK_THAT(features.err, Contains("bc.features"));
   CHECK_FALSE(std::filesystem::exists(dir / "typo"));
 }
+
+namespace {
+
+// The scratch-quick preset (Hopper, H = 40, three rounds of games from scratch).
+std::string scratch_quick(const std::filesystem::path& out, const std::string& flags) {
+  return "walker experiment scratch-quick --seeds 3 --no-plot --quiet " + flags + " --out " +
+         quoted(out);
+}
+
+}  // namespace
+
+TEST_CASE(
+    "games from scratch: same files for 1 and 2 threads and after a kill and --resume; the "
+    "final iterate, the average and the calibrated oracle in trials.csv",
+    "[walkers][cli][mujoco]") {
+  TempDir dir("walker-scratch");
+  REQUIRE(run_ilgap(scratch_quick(dir / "one", "--threads 1")).exit_code == 0);
+  REQUIRE(run_ilgap(scratch_quick(dir / "two", "--threads 2")).exit_code == 0);
+  const std::string trials = slurp(dir / "one" / "trials.csv"),
+                    curves = slurp(dir / "one" / "curves.csv"),
+                    summary = slurp(dir / "one" / "summary.json");
+  CHECK(slurp(dir / "two" / "trials.csv") == trials);
+  CHECK(slurp(dir / "two" / "curves.csv") == curves);
+  CHECK(slurp(dir / "two" / "summary.json") == summary);
+  CHECK(lines(trials) == 1 + 3);              // header + 3 seeds x N = 4
+  CHECK(lines(curves) == 1 + 3 * 3 * (3 + 1));  // ... x 3 games x (3 rounds + the start)
+  // The returned policy is the final iterate: its IPM is the last round's.
+  const ilgap::CsvTable table = ilgap::parse_csv(curves, "curves.csv");
+  const std::size_t ipm = table.column("ipm", "curves.csv"),
+                    round = table.column("round", "curves.csv"),
+                    estimator = table.column("estimator", "curves.csv");
+  std::vector<std::string> last_ipm;
+  for (const auto& r : table.records)
+    if (r.fields[estimator] == "mm" && r.fields[round] == "3") last_ipm.push_back(r.fields[ipm]);
+  CHECK(column(trials, "mm_ipm") == last_ipm);
+  // The start is the zero policy, the same for every game of a trial.
+  CHECK(column(trials, "mm_start_ipm") != column(trials, "mm_ipm"));
+  for (const std::string g : {"re_max", "re_max_code"}) {
+    INFO(g);
+    for (const auto& mu : column(trials, g + "_mu")) CHECK(std::stod(mu) > 0);
+    for (const auto& beta : column(trials, g + "_beta")) CHECK(std::stod(beta) > 0);
+    CHECK(column(trials, g + "_avg_return").size() == 3);
+  }
+  // The two targets differ (D1/D2 split, weights): so do their calibrations.
+  CHECK(column(trials, "re_max_mu") != column(trials, "re_max_code_mu"));
+  const auto stamp = nlohmann::json::parse(slurp(dir / "one" / "sweep.json"));
+  CHECK(stamp["config"]["game"]["start"] == "scratch");
+  CHECK(stamp["config"]["game"]["output"] == "final");
+  // From BC, the same preset plays other games.
+  REQUIRE(run_ilgap(scratch_quick(dir / "bc", "--start bc")).exit_code == 0);
+  CHECK(slurp(dir / "bc" / "trials.csv") != trials);
+  // --re-target code turns every RE game into the code target's.
+  REQUIRE(run_ilgap(scratch_quick(dir / "code", "--re-target code")).exit_code == 0);
+  const std::string code_header = slurp(dir / "code" / "trials.csv").substr(0, 2000);
+  CHECK(code_header.find("re_max_code_return") != std::string::npos);
+  CHECK(code_header.find("re_max_return") == std::string::npos);
+  for (const double delay : {0.3, 0.8}) {
+    INFO("killed after " << delay << " s");
+    const auto out = dir / ("killed" + std::to_string(delay));
+    ilgap::test::run_ilgap_killed_after(delay, scratch_quick(out, "--threads 2"));
+    REQUIRE(run_ilgap(scratch_quick(out, "--resume --threads 1")).exit_code == 0);
+    CHECK(slurp(out / "trials.csv") == trials);
+    CHECK(slurp(out / "curves.csv") == curves);
+    CHECK(slurp(out / "summary.json") == summary);
+  }
+}

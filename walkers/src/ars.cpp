@@ -13,33 +13,23 @@
 
 namespace ilgap::walkers {
 
-namespace {
-
-// Running mean / variance of observations (Welford, merged in a fixed order).
-struct RunningStats {
-  double count = 0;
-  Eigen::VectorXd mean, m2;
-  explicit RunningStats(int dim)
-      : mean(Eigen::VectorXd::Zero(dim)), m2(Eigen::VectorXd::Zero(dim)) {}
-  void add_columns(const Eigen::MatrixXd& x) {
-    for (Eigen::Index t = 0; t < x.cols(); ++t) {
-      count += 1;
-      const Eigen::VectorXd delta = x.col(t) - mean;
-      mean += delta / count;
-      m2 += delta.cwiseProduct(x.col(t) - mean);
-    }
+void ObservationStatistics::add_columns(const Eigen::MatrixXd& x) {
+  for (Eigen::Index t = 0; t < x.cols(); ++t) {
+    count += 1;
+    const Eigen::VectorXd delta = x.col(t) - mean;
+    mean += delta / count;
+    m2 += delta.cwiseProduct(x.col(t) - mean);
   }
-  Eigen::VectorXd stddev() const {
-    Eigen::VectorXd s(mean.size());
-    for (Eigen::Index i = 0; i < s.size(); ++i) {
-      const double var = count > 1 ? m2[i] / count : 0.0;
-      s[i] = var > 1e-12 ? std::sqrt(var) : 1.0;
-    }
-    return s;
-  }
-};
+}
 
-}  // namespace
+Eigen::VectorXd ObservationStatistics::stddev() const {
+  Eigen::VectorXd s(mean.size());
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    const double var = count > 1 ? m2[i] / count : 0.0;
+    s[i] = var > 1e-12 ? std::sqrt(var) : 1.0;
+  }
+  return s;
+}
 
 ArsResult train_ars(const EnvironmentFactory& training, const EnvironmentFactory& evaluation,
                     const ArsConfig& config,
@@ -59,7 +49,9 @@ ArsResult train_ars(const EnvironmentFactory& training, const EnvironmentFactory
   if (current.weights.rows() != act_dim || current.weights.cols() != obs_dim ||
       current.mean.size() != obs_dim || current.stddev.size() != obs_dim)
     throw InputError("ARS: the initial policy's dimensions do not match the environment");
-  RunningStats stats(obs_dim);
+  ObservationStatistics stats = config.statistics.value_or(ObservationStatistics(obs_dim));
+  if (stats.mean.size() != obs_dim || stats.m2.size() != obs_dim)
+    throw InputError("ARS: the running statistics' dimension does not match the environment");
   ArsResult result;
   result.best = current;
   result.best_return = -HUGE_VAL;
@@ -149,6 +141,7 @@ ArsResult train_ars(const EnvironmentFactory& training, const EnvironmentFactory
     if (last) break;
   }
   result.last = current;
+  result.statistics = std::move(stats);
   result.seconds = elapsed();
   return result;
 }

@@ -46,14 +46,24 @@ int FeatureMap::dim() const {
       return static_cast<int>(mean.size() + 1 + phase.size());
     case FeatureKind::bounded_fourier:
       return static_cast<int>(1 + phase.size());
+    case FeatureKind::saturated_fourier:
+      return static_cast<int>(1 + mean.size() + phase.size());
   }
   return 0;
 }
 
 Eigen::VectorXd FeatureMap::operator()(const Eigen::VectorXd& obs) const {
   Eigen::VectorXd phi(dim());
-  const auto d = kind == FeatureKind::bounded_fourier ? 0 : mean.size();
   const Eigen::VectorXd z = (obs - mean).cwiseQuotient(stddev);
+  if (kind == FeatureKind::saturated_fourier) {
+    phi[0] = 1.0;
+    phi.segment(1, z.size()) =
+        (z.array() / 3.0).tanh().matrix() / std::sqrt(static_cast<double>(z.size()));
+    const double scale = std::sqrt(2.0 / static_cast<double>(phase.size()));
+    phi.tail(phase.size()) = scale * (omega * z + phase).array().cos().matrix();
+    return phi;
+  }
+  const auto d = kind == FeatureKind::bounded_fourier ? 0 : mean.size();
   phi.head(d) = z;
   phi[d] = 1.0;
   if (kind != FeatureKind::linear) {

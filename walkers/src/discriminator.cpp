@@ -13,12 +13,14 @@ Eigen::VectorXd concat(const Eigen::VectorXd& obs, const Eigen::VectorXd& action
 }  // namespace
 
 MomentFeatures MomentFeatures::fit(const WeightedSample& sample, int n_features, double lengthscale,
-                                   std::uint64_t seed) {
+                                   std::uint64_t seed, FeatureKind kind) {
   if (n_features < 1) throw InputError("the discriminator needs at least one Fourier feature");
+  if (kind != FeatureKind::bounded_fourier && kind != FeatureKind::saturated_fourier)
+    throw InputError("the discriminator's features must be bounded");
   Eigen::MatrixXd pairs(sample.observations.rows() + sample.actions.rows(),
                         sample.observations.cols());
   pairs << sample.observations, sample.actions;
-  return {FeatureMap::fit(FeatureKind::bounded_fourier, pairs, n_features, lengthscale, seed)};
+  return {FeatureMap::fit(kind, pairs, n_features, lengthscale, seed)};
 }
 
 Eigen::VectorXd MomentFeatures::operator()(const Eigen::VectorXd& obs,

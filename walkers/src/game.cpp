@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
+#include <string>
 
 #include "ilgap/errors.hpp"
 #include "ilgap/walkers/environment_maps.hpp"
@@ -19,7 +21,36 @@ struct Measurement {
 
 }  // namespace
 
-GameResult play_moment_game(const EnvironmentFactory& env, const RidgeRegressor& start,
+std::string_view game_start_name(GameStart start) {
+  return start == GameStart::bc ? "bc" : "scratch";
+}
+
+GameStart parse_game_start(std::string_view name) {
+  if (name == "bc") return GameStart::bc;
+  if (name == "scratch") return GameStart::scratch;
+  throw InputError("unknown game start '" + std::string(name) + "' (scratch, bc)");
+}
+
+std::string_view game_output_name(GameOutput output) {
+  switch (output) {
+    case GameOutput::automatic:
+      return "auto";
+    case GameOutput::final_iterate:
+      return "final";
+    case GameOutput::min_distance:
+      return "min_ipm";
+  }
+  return "auto";
+}
+
+GameOutput parse_game_output(std::string_view name) {
+  if (name == "auto") return GameOutput::automatic;
+  if (name == "final") return GameOutput::final_iterate;
+  if (name == "min_ipm") return GameOutput::min_distance;
+  throw InputError("unknown game output '" + std::string(name) + "' (auto, final, min_ipm)");
+}
+
+GameResult play_moment_game(const EnvironmentFactory& env, const RidgeRegressor& bc,
                             const WeightedSample& target, const GameConfig& config) {
   if (config.rounds < 0 || config.ars_iterations < 1 || config.rollouts < 1)
     throw InputError("moment game: needs rounds >= 0, ars_iterations >= 1, rollouts >= 1");
@@ -27,40 +58,61 @@ GameResult play_moment_game(const EnvironmentFactory& env, const RidgeRegressor&
   const int horizon = env.max_steps();
   const MomentFeatures features =
       MomentFeatures::fit(target, config.n_features, config.lengthscale,
-                          stream_seed(config.seed, Stream::game_features, 0));
+                          stream_seed(config.seed, Stream::game_features, 0), config.discriminator);
   const Eigen::VectorXd target_moments = feature_moments(features, target);
 
   // The current policy's rollouts (the same seeds every round: common random
   // numbers make the rounds' IPM values comparable).
-  const auto measure = [&](const RidgeRegressor& policy) {
-    const auto episodes =
-        rollout_batch(env, policy.as_policy(), config.rollouts,
-                      stream_seed(config.seed, Stream::game_rollouts, 0), config.threads, true);
+  const auto measure = [&](const ContinuousPolicy& policy) {
+    const auto episodes = rollout_batch(env, policy, config.rollouts,
+                                        stream_seed(config.seed, Stream::game_rollouts, 0),
+                                        config.threads, true);
     return Measurement{
         feature_moments(features, empirical_sample(episodes, horizon)) - target_moments,
         return_stats(episodes).mean};
   };
 
-  GameResult result;
-  result.policy = start;
-  result.last = start;
-  BallAscent discriminator(Eigen::VectorXd::Zero(features.dim()), 0.0, config.optimistic);
-  const int p = start.features.dim();
-  const ObservationFeatures player_features = [&start](const Eigen::VectorXd& s) {
-    return start.features(s);
+  // The player's observations: BC's features from BC, the task's own from scratch.
+  const bool from_bc = config.start == GameStart::bc;
+  const bool pick_smallest = config.output == GameOutput::min_distance ||
+                             (config.output == GameOutput::automatic && from_bc);
+  const ObservationFeatures player_features =
+      from_bc ? ObservationFeatures([map = std::make_shared<const FeatureMap>(bc.features)](
+                                        const Eigen::VectorXd& s) { return (*map)(s); })
+              : ObservationFeatures([](const Eigen::VectorXd& s) { return s; });
+  const int p = from_bc ? bc.features.dim() : env.obs_dim();
+  LinearPolicy player = from_bc ? LinearPolicy{Eigen::VectorXd::Zero(p),
+                                               Eigen::VectorXd::Ones(p), bc.coef}
+                                : LinearPolicy::zeros(p, env.act_dim());
+  ObservationStatistics statistics(p);
+  // From BC the player's policy is BC's regressor with the player's
+  // coefficients (exactly the computation of the BC-start presets).
+  const auto as_policy = [&](const LinearPolicy& iterate) {
+    return from_bc ? RidgeRegressor{bc.features, iterate.weights}.as_policy()
+                   : iterate.as_policy();
   };
-  LinearPolicy player{Eigen::VectorXd::Zero(p), Eigen::VectorXd::Ones(p), start.coef};
+
+  GameResult result;
+  result.policy = as_policy(player);
+  result.last = player;
+  Eigen::MatrixXd sum_gain = Eigen::MatrixXd::Zero(env.act_dim(), p);
+  Eigen::VectorXd sum_offset = Eigen::VectorXd::Zero(env.act_dim());
+  BallAscent discriminator(Eigen::VectorXd::Zero(features.dim()), 0.0, config.optimistic);
   long long env_steps = 0;
   double best_distance = HUGE_VAL;
+  int played = 0;  // the player's rounds (the average's denominator)
   for (int round = 0; round <= config.rounds; ++round) {
+    if (round > 0 && config.max_env_steps > 0 && env_steps >= config.max_env_steps) break;
     const Eigen::VectorXd w = discriminator.play();
     if (round > 0) {
-      // The policy player: ARS on -w . phi from the current iterate, in BC's class.
+      // The policy player: K iterations of ARS on -w . phi from the current iterate.
       const RewardMap game_env(env,
                                [&features, w](const Eigen::VectorXd& s, const Eigen::VectorXd& a) {
                                  return -w.dot(features(s, a));
                                });
-      const ObservationMap player_env(game_env, player_features, p);
+      const ObservationMap bc_env(game_env, player_features, p);
+      const EnvironmentFactory& player_env =
+          from_bc ? static_cast<const EnvironmentFactory&>(bc_env) : game_env;
       ArsConfig ars;
       ars.iterations = config.ars_iterations;
       ars.directions = config.directions;
@@ -72,23 +124,43 @@ GameResult play_moment_game(const EnvironmentFactory& env, const RidgeRegressor&
       ars.threads = config.threads;
       ars.seed = stream_seed(config.seed, Stream::game_ars, round);
       ars.initial = player;
-      ars.normalise = false;
-      const ArsResult trained = train_ars(player_env, player_env, ars);
-      player = trained.last;
+      // From BC: V1, BC's normalisation fixed. From scratch: V2, the running
+      // statistics carried over the whole game.
+      ars.normalise = !from_bc;
+      if (!from_bc) ars.statistics = statistics;
+      ArsResult trained = train_ars(player_env, player_env, ars);
+      player = std::move(trained.last);
+      statistics = std::move(trained.statistics);
       env_steps += trained.env_steps;
-      result.last.coef = player.weights;
+      result.last = player;
+      const Eigen::MatrixXd gain = player.weights * player.stddev.cwiseInverse().asDiagonal();
+      sum_gain += gain;
+      sum_offset -= gain * player.mean;
+      ++played;
     }
-    const Measurement m = measure(result.last);
+    const ContinuousPolicy current = as_policy(player);
+    const Measurement m = measure(current);
     const double distance = m.gap.norm();  // the IPM over the discriminator ball
     if (round == 0) discriminator.set_step(config.discriminator_step / std::max(distance, 1e-12));
     discriminator.update(m.gap);
     result.curve.push_back({round, env_steps, distance, m.true_return, w.norm()});
-    if (distance < best_distance) {
+    const bool candidate = from_bc || round > 0;
+    if (!pick_smallest || (candidate && distance < best_distance)) {
       best_distance = distance;
-      result.policy = result.last;
+      result.policy = current;
       result.policy_round = round;
     }
   }
+  if (played == 0) {
+    result.average = as_policy(player);
+  } else {
+    auto gain = std::make_shared<const Eigen::MatrixXd>(sum_gain / played);
+    auto offset = std::make_shared<const Eigen::VectorXd>(sum_offset / played);
+    result.average = [player_features, gain, offset](const Eigen::VectorXd& s) {
+      return Eigen::VectorXd(((*gain) * player_features(s) + *offset).cwiseMax(-1.0).cwiseMin(1.0));
+    };
+  }
+  result.average_distance = measure(result.average).gap.norm();
   return result;
 }
 

@@ -305,28 +305,31 @@ WalkerBench bench_walker(const MujocoVariant& setup, int episodes, std::uint64_t
 WalkerGridSetup make_walker_grid(const WalkerPreset& p, const std::string& preset_name,
                                  double shift_sigma, std::uint64_t seed) {
   WalkerGridSetup g;
-  for (const auto& env : p.envs) {
-    const w::Task task = w::parse_task(env);
-    for (const auto& name : p.variants) {
-      g.variants.push_back(make_mujoco_variant(task, {name, shift_sigma}, p.horizon));
-      const MujocoVariant& v = g.variants.back();
-      WalkerGridCell cell{env, name, {}};
-      WalkerExperiment& e = cell.experiment;
-      e.expert_env = v.expert_env.get();
-      e.learner_env = v.learner_env.get();
-      e.expert = v.expert;
-      for (const auto kind : w::kAllOracles)
-        e.oracles[static_cast<std::size_t>(kind)] = w::paper_oracle_params(task, kind);
-      copy_shared_fields(p, e);
-      for (const int n : p.ns) {
-        if (n < 2)
-          throw InputError(fmt::format("--ns: N = {} (need N >= 2 to split D into D1 and D2)", n));
-        e.d1_sizes[n] = std::min(default_d1(n, task, name), n - 1);
-      }
-      e.base_seed = seed;
-      e.game = p.game;
-      g.cells.push_back(std::move(cell));
+  for (const WalkerCellSpec& spec : p.grid()) {
+    const w::Task task = w::parse_task(spec.env);
+    g.variants.push_back(make_mujoco_variant(task, {spec.variant, shift_sigma}, p.horizon));
+    const MujocoVariant& v = g.variants.back();
+    WalkerGridCell cell{spec.env, spec.variant, {}};
+    WalkerExperiment& e = cell.experiment;
+    e.expert_env = v.expert_env.get();
+    e.learner_env = v.learner_env.get();
+    e.expert = v.expert;
+    for (const auto kind : w::kAllOracles)
+      e.oracles[static_cast<std::size_t>(kind)] = w::paper_oracle_params(task, kind);
+    copy_shared_fields(p, e);
+    e.ns = spec.ns;
+    e.seeds = spec.seeds;
+    for (const int n : spec.ns) {
+      if (n < 2)
+        throw InputError(fmt::format("--ns: N = {} (need N >= 2 to split D into D1 and D2)", n));
+      e.d1_sizes[n] = std::min(default_d1(n, task, spec.variant), n - 1);
     }
+    e.base_seed = seed;
+    e.game = p.game_for(spec.env);
+    e.games = p.games;
+    e.code_d1 = p.code_d1;
+    e.calibration = p.calibration;
+    g.cells.push_back(std::move(cell));
   }
   json d1 = json::object();
   for (const auto& cell : g.cells)
@@ -360,6 +363,27 @@ WalkerGridSetup make_walker_grid(const WalkerPreset& p, const std::string& prese
                 {"ridge", p.bc.ridge}}},
               {"oracles", oracles},
               {"game", game_config_json(p.game)}};
+  // Recorded where they differ from the BC-start presets, whose record stays as it was.
+  std::vector<std::string> games;
+  bool code = false;
+  for (const GameSpec& game : p.games) {
+    games.push_back(game_name(game));
+    code = code || (game.replay && game.target == w::ReplayTarget::code);
+  }
+  std::vector<std::string> default_names;
+  for (const GameSpec& game : default_games()) default_names.push_back(game_name(game));
+  if (games != default_names) g.config["games"] = games;
+  if (code) g.config["code_d1"] = p.code_d1;
+  for (const auto& [env, game] : p.env_games) g.config["game_by_env"][env] = game_config_json(game);
+  for (const auto& c : p.cells)
+    g.config["cells"].push_back(
+        {{"env", c.env}, {"variant", c.variant}, {"ns", c.ns}, {"seeds", c.seeds}});
+  if (p.calibration)
+    g.config["oracle_calibration"] = {{"quantile", p.calibration->quantile},
+                                      {"beta_fraction", p.calibration->beta_fraction},
+                                      {"rule",
+                                       "mu = quantile of the distances on held-out demonstration "
+                                       "states, beta = beta_fraction x their IQR"}};
   return g;
 }
 

@@ -91,6 +91,52 @@ w::ReturnStats expert_return_stats(const WalkerExperiment& e) {
                                           stream(e, Stream::truth, 0), e.threads, false));
 }
 
+namespace {
+
+// One replay target's D1 and D2, learners, replay rollouts and oracle parameters.
+struct ReplaySide {
+  std::vector<w::Trajectory> d1, d2, heldout, replay;
+  Learners learners;
+  std::array<w::OracleParams, 4> params{};
+  w::OracleModels models(const WalkerExperiment& e) const {
+    return {&learners.ensemble, &learners.rnd, &e.expert};
+  }
+};
+
+// The paper's side: D1 the first n1 demonstrations (Table datasplit), D2 the
+// rest; the code's: D1 the first code_d1, D2 all of D. Held out from the
+// ensemble (for the calibration): D minus D1.
+ReplaySide replay_side(const WalkerExperiment& e, const std::vector<w::Trajectory>& d, int n1,
+                       w::ReplayTarget target, int seed, int n) {
+  const bool paper = target == w::ReplayTarget::paper;
+  ReplaySide side;
+  side.d1.assign(d.begin(), d.begin() + n1);
+  side.heldout.assign(d.begin() + n1, d.end());
+  side.d2 = paper ? side.heldout : d;
+  if (paper) {
+    side.learners = train_learners(e, side.d1, seed, n);
+  } else {
+    side.learners.ensemble =
+        w::train_ensemble(side.d1, e.bc, e.ensemble, stream(e, Stream::code_ensemble, seed, n));
+    side.learners.rnd =
+        w::train_rnd(side.learners.ensemble, side.d1, e.bc, stream(e, Stream::code_rnd, seed, n));
+  }
+  side.replay = w::rollout_batch(*e.learner_env, side.learners.ensemble.bc().as_policy(), e.n_rep,
+                                 stream(e, paper ? Stream::replay : Stream::code_replay, seed, n),
+                                 1, true);
+  const w::OracleModels models = side.models(e);
+  for (const w::OracleKind kind : w::kAllOracles) {
+    const auto i = static_cast<std::size_t>(kind);
+    side.params[i] = e.oracles[i];
+    if (e.calibration)
+      side.params[i] = w::calibrate_on_demonstrations(
+          w::oracle_distances(kind, models, w::stack_observations(side.heldout)), *e.calibration);
+  }
+  return side;
+}
+
+}  // namespace
+
 WalkerTrial run_walker_trial(const WalkerExperiment& e, int seed, int n) {
   const int horizon = e.learner_env->max_steps();
   WalkerTrial trial;
@@ -99,27 +145,21 @@ WalkerTrial run_walker_trial(const WalkerExperiment& e, int seed, int n) {
   trial.n1 = d1_size(e, n);
   const auto d =
       w::rollout_batch(*e.expert_env, e.expert, n, stream(e, Stream::demos, seed), 1, true);
-  const std::vector<w::Trajectory> d1(d.begin(), d.begin() + trial.n1),
-      d2(d.begin() + trial.n1, d.end());
   const w::RidgeRegressor bc = fit_bc(e, d, seed, n);
-  const auto evaluate = [&](const w::RidgeRegressor& policy) {
-    return mean_return(w::rollout_batch(*e.learner_env, policy.as_policy(), e.eval_episodes,
+  const auto evaluate = [&](const w::ContinuousPolicy& policy) {
+    return mean_return(w::rollout_batch(*e.learner_env, policy, e.eval_episodes,
                                         stream(e, Stream::eval, seed, n), 1, false));
   };
-  trial.bc_return = evaluate(bc);
-  const Learners l = train_learners(e, d1, seed, n);
-  const w::OracleModels models{&l.ensemble, &l.rnd, &e.expert};
-  const auto replay = w::rollout_batch(*e.learner_env, l.ensemble.bc().as_policy(), e.n_rep,
-                                       stream(e, Stream::replay, seed, n), 1, true);
-  trial.bc_d1_return = mean_return(replay);
+  trial.bc_return = evaluate(bc.as_policy());
+  const ReplaySide paper = replay_side(e, d, trial.n1, w::ReplayTarget::paper, seed, n);
+  const w::OracleModels models = paper.models(e);
+  trial.bc_d1_return = mean_return(paper.replay);
   trial.value_d = mean_return(d);
-  trial.value_d2 = mean_return(d2);
-  std::array<w::WeightedSample, kGameCount> targets;
-  targets[0] = w::empirical_sample(d, horizon);
+  trial.value_d2 = mean_return(paper.d2);
   for (const w::OracleKind kind : w::kAllOracles) {
     const auto i = static_cast<std::size_t>(kind);
-    const w::WeightedSample& sample = targets[1 + i] =
-        w::replay_estimate(replay, d2, models, {kind, e.oracles[i], e.rule, horizon});
+    const w::WeightedSample sample = w::replay_estimate(
+        paper.replay, paper.d2, models, {kind, paper.params[i], e.rule, horizon});
     trial.value_re[i] = w::estimated_return(sample, horizon);
     double total = 0;
     Eigen::Index count = 0;
@@ -127,15 +167,35 @@ WalkerTrial run_walker_trial(const WalkerExperiment& e, int seed, int n) {
       if (sample.source[j] == 0) total += sample.weights[j], ++count;
     trial.prefix_mean[i] = count > 0 ? total * e.n_rep * horizon / static_cast<double>(count) : 0;
   }
-  if (e.game)
-    for (std::size_t g = 0; g < kGameCount; ++g) {
-      const w::GameResult r = play_game(e, bc, targets[g], seed, n);
-      trial.game_return[g] = evaluate(r.policy);
-      trial.game_moment_distance[g] =
-          r.curve[static_cast<std::size_t>(r.policy_round)].moment_distance;
-      trial.bc_moment_distance[g] = r.curve.front().moment_distance;
-      trial.curves[g] = r.curve;
+  if (!e.game) return trial;
+  // From BC the trials keep the columns (and cost) they had before the average iterate.
+  const bool scratch = e.game->start == w::GameStart::scratch;
+  std::optional<ReplaySide> code;
+  for (const GameSpec& spec : e.games) {
+    w::WeightedSample target;
+    w::OracleParams params;
+    if (!spec.replay) {
+      target = w::empirical_sample(d, horizon);
+    } else {
+      const auto i = static_cast<std::size_t>(spec.oracle);
+      const bool is_paper = spec.target == w::ReplayTarget::paper;
+      if (!is_paper && !code)
+        code = replay_side(e, d, std::clamp(e.code_d1, 1, n - 1), spec.target, seed, n);
+      const ReplaySide& side = is_paper ? paper : *code;
+      params = side.params[i];
+      target = w::replay_estimate(side.replay, side.d2, side.models(e),
+                                  {spec.oracle, params, e.rule, horizon, spec.target});
     }
+    const w::GameResult r = play_game(e, bc, target, seed, n);
+    trial.game_return.push_back(evaluate(r.policy));
+    trial.game_moment_distance.push_back(
+        r.curve[static_cast<std::size_t>(r.policy_round)].moment_distance);
+    trial.start_moment_distance.push_back(r.curve.front().moment_distance);
+    trial.average_return.push_back(scratch ? evaluate(r.average) : 0.0);
+    trial.average_moment_distance.push_back(r.average_distance);
+    trial.game_oracle.push_back(params);
+    trial.curves.push_back(r.curve);
+  }
   return trial;
 }
 
@@ -181,15 +241,44 @@ PhaseData phase_data(const WalkerExperiment& e, int n, int seed, w::OracleKind o
     const w::WeightedSample target =
         w::replay_estimate(p.bc_rollouts, p.d2, models, {oracle, e.oracles[i], e.rule, horizon});
     const w::GameResult r = play_game(e, fit_bc(e, demos, seed, n), target, seed, n);
-    p.re_rollouts = w::rollout_batch(*e.learner_env, r.policy.as_policy(), e.eval_episodes,
+    p.re_rollouts = w::rollout_batch(*e.learner_env, r.policy, e.eval_episodes,
                                      stream(e, Stream::eval, seed, n), 1, true);
   }
   return p;
 }
 
-std::string game_name(int game) {
-  return game == 0 ? "mm"
-                   : fmt::format("re_{}", w::oracle_name(static_cast<w::OracleKind>(game - 1)));
+std::string game_name(const GameSpec& game) {
+  if (!game.replay) return "mm";
+  return fmt::format("re_{}{}", w::oracle_name(game.oracle),
+                     game.target == w::ReplayTarget::code ? "_code" : "");
+}
+
+GameSpec parse_game_name(std::string_view name) {
+  if (name == "mm") return {};
+  std::string_view rest = name;
+  GameSpec spec{true, w::OracleKind::max, w::ReplayTarget::paper};
+  const auto fail = [&] {
+    return InputError(fmt::format(
+        "unknown game '{}' (mm, or re_<exp|rnd|var|max> with an optional _code suffix)", name));
+  };
+  if (rest.substr(0, 3) != "re_") throw fail();
+  rest.remove_prefix(3);
+  if (rest.size() > 5 && rest.substr(rest.size() - 5) == "_code") {
+    spec.target = w::ReplayTarget::code;
+    rest.remove_suffix(5);
+  }
+  try {
+    spec.oracle = w::parse_oracle(rest);
+  } catch (const InputError&) {
+    throw fail();
+  }
+  return spec;
+}
+
+std::vector<GameSpec> default_games() {
+  std::vector<GameSpec> games{GameSpec{}};
+  for (const auto kind : w::kAllOracles) games.push_back({true, kind, w::ReplayTarget::paper});
+  return games;
 }
 
 namespace {
@@ -217,10 +306,9 @@ std::vector<Metric> metrics(const WalkerExperiment& e, double expert_return) {
          [=](const WalkerTrial& t) { return std::abs(t.value_re[i] - expert_return); }});
   }
   if (e.game)
-    for (int g = 0; g < kGameCount; ++g) {
-      const auto k = static_cast<std::size_t>(g);
-      m.push_back({game_name(g) + "_gap",
-                   fmt::format("J(pi^E) - J({} game's policy)", game_name(g)),
+    for (std::size_t k = 0; k < e.games.size(); ++k) {
+      const std::string name = game_name(e.games[k]);
+      m.push_back({name + "_gap", fmt::format("J(pi^E) - J({} game's policy)", name),
                    [=](const WalkerTrial& t) { return expert_return - t.game_return[k]; }});
     }
   return m;
@@ -232,9 +320,16 @@ std::string walker_trials_header(const WalkerExperiment& e) {
   std::string h = "n,n1,seed,bc_return,bc_d1_return,value_d,value_d2";
   for (const auto kind : w::kAllOracles) h += fmt::format(",value_re_{}", w::oracle_name(kind));
   for (const auto kind : w::kAllOracles) h += fmt::format(",prefix_mean_{}", w::oracle_name(kind));
-  if (e.game)
-    for (int g = 0; g < kGameCount; ++g)
+  if (!e.game) return h;
+  const bool scratch = e.game->start == w::GameStart::scratch;
+  for (const GameSpec& g : e.games) {
+    if (!scratch) {
       h += fmt::format(",{0}_return,{0}_ipm,{0}_bc_ipm", game_name(g));
+      continue;
+    }
+    h += fmt::format(",{0}_return,{0}_ipm,{0}_avg_return,{0}_avg_ipm,{0}_start_ipm", game_name(g));
+    if (g.replay) h += fmt::format(",{0}_mu,{0}_beta", game_name(g));
+  }
   return h;
 }
 
@@ -243,19 +338,31 @@ std::string walker_trial_fields(const WalkerExperiment& e, const WalkerTrial& t)
                                 t.bc_return, t.bc_d1_return, t.value_d, t.value_d2);
   for (const double v : t.value_re) row += fmt::format(",{:.17g}", v);
   for (const double v : t.prefix_mean) row += fmt::format(",{:.17g}", v);
-  if (e.game)
-    for (std::size_t g = 0; g < kGameCount; ++g)
+  if (!e.game) return row;
+  const bool scratch = e.game->start == w::GameStart::scratch;
+  for (std::size_t g = 0; g < e.games.size(); ++g) {
+    if (!scratch) {
       row += fmt::format(",{:.17g},{:.17g},{:.17g}", t.game_return[g], t.game_moment_distance[g],
-                         t.bc_moment_distance[g]);
+                         t.start_moment_distance[g]);
+      continue;
+    }
+    row += fmt::format(",{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}", t.game_return[g],
+                       t.game_moment_distance[g], t.average_return[g],
+                       t.average_moment_distance[g], t.start_moment_distance[g]);
+    if (e.games[g].replay)
+      row += fmt::format(",{:.17g},{:.17g}", t.game_oracle[g].mu, t.game_oracle[g].beta);
+  }
   return row;
 }
 
-std::string walker_curve_rows(const WalkerTrial& t, const std::string& prefix) {
+std::string walker_curve_rows(const WalkerExperiment& e, const WalkerTrial& t,
+                              const std::string& prefix) {
   std::string rows;
-  for (int g = 0; g < kGameCount; ++g)
-    for (const w::GameRound& c : t.curves[static_cast<std::size_t>(g)])
-      rows += fmt::format("{}{},{},{},{},{},{:.17g},{:.17g}\n", prefix, t.n, t.seed, game_name(g),
-                          c.round, c.env_steps, c.moment_distance, c.true_return);
+  for (std::size_t g = 0; g < t.curves.size(); ++g)
+    for (const w::GameRound& c : t.curves[g])
+      rows += fmt::format("{}{},{},{},{},{},{:.17g},{:.17g}\n", prefix, t.n, t.seed,
+                          game_name(e.games[g]), c.round, c.env_steps, c.moment_distance,
+                          c.true_return);
   return rows;
 }
 
@@ -267,7 +374,7 @@ json write_walker_results(const WalkerExperiment& e, const WalkerExperimentResul
   write_checked_file(out_dir / "trials.csv", csv);
   if (e.game) {
     std::string curves = std::string(kWalkerCurvesHeader) + "\n";
-    for (const auto& t : r.trials) curves += walker_curve_rows(t, "");
+    for (const auto& t : r.trials) curves += walker_curve_rows(e, t, "");
     write_file_atomically(out_dir / "curves.csv", curves);
   }
 

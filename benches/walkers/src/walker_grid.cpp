@@ -77,7 +77,7 @@ json summarise(const std::vector<WalkerGridCell>& cells,
       returns;
   const bool games = cells.front().experiment.game.has_value();
   const std::vector<std::string> estimators =
-      games ? walker_grid_estimators() : std::vector<std::string>{"bc"};
+      games ? walker_grid_estimators(cells.front().experiment) : std::vector<std::string>{"bc"};
   for (const CsvRecord& record : trials.records) {
     const auto& f = record.fields;
     for (const auto& est : estimators)
@@ -119,12 +119,19 @@ json summarise(const std::vector<WalkerGridCell>& cells,
   return summary;
 }
 
-std::string estimator_text(const std::string& est) {
-  if (est == "bc") return "BC";
-  if (est == "mm") return "MM";
+// bc -> BC, mm -> MM, re_max -> RE-MAX, re_max_code -> RE-MAX (code), mm_avg -> MM avg.
+std::string estimator_text(std::string est) {
+  std::string suffix;
+  for (const auto& [tail, text] : {std::pair{"_avg", " avg"}, std::pair{"_code", " (code)"}})
+    if (const std::string t = tail; est.size() > t.size() && est.ends_with(t)) {
+      est.resize(est.size() - t.size());
+      suffix = text + suffix;
+    }
+  if (est == "bc") return "BC" + suffix;
+  if (est == "mm") return "MM" + suffix;
   std::string oracle = est.substr(3);
   for (char& ch : oracle) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-  return "RE-" + oracle;
+  return "RE-" + oracle + suffix;
 }
 
 std::string summary_markdown(const json& summary, const WalkerGridReport& report) {
@@ -163,9 +170,14 @@ std::string walker_grid_curves_header() {
   return std::string(kWalkerGridColumns) + ',' + kWalkerCurvesHeader;
 }
 
-std::vector<std::string> walker_grid_estimators() {
+std::vector<std::string> walker_grid_estimators(const WalkerExperiment& experiment) {
   std::vector<std::string> names{"bc"};
-  for (int g = 0; g < kGameCount; ++g) names.push_back(game_name(g));
+  const bool scratch =
+      experiment.game && experiment.game->start == walkers::GameStart::scratch;
+  for (const GameSpec& g : experiment.games) {
+    names.push_back(game_name(g));
+    if (scratch) names.push_back(game_name(g) + "_avg");
+  }
   return names;
 }
 
@@ -256,7 +268,7 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
         const WalkerGridCell& cell = cells[tasks[i].cell];
         const std::string prefix = cell.env + ',' + cell.variant + ',';
         // Curves first: a trial counts as done once its trials row is written.
-        if (curves_file) curves_file->append(walker_curve_rows(result.trial, prefix));
+        if (curves_file) curves_file->append(walker_curve_rows(cell.experiment, result.trial, prefix));
         trials_file.append(prefix + walker_trial_fields(cell.experiment, result.trial) + "\n");
         timings_file.append(fmt::format("{}{},{},{:.3f},{:.3f}\n", prefix, tasks[i].n,
                                         tasks[i].seed, result.seconds, result.cpu_seconds));

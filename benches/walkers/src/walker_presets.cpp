@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/json_fields.hpp"
@@ -72,14 +75,38 @@ w::BcConfig parse_bc(const json& value, const JsonLocation& where) {
   return bc;
 }
 
+w::FeatureKind parse_discriminator(std::string_view name) {
+  if (name == "fourier") return w::FeatureKind::bounded_fourier;
+  if (name == "saturated") return w::FeatureKind::saturated_fourier;
+  throw InputError("unknown discriminator '" + std::string(name) + "' (fourier, saturated)");
+}
+
 // Every member optional: absent ones keep GameConfig's defaults.
 w::GameConfig parse_game(const json& value, const JsonLocation& where) {
   json_object(value, where);
   json_reject_unknown(value,
-                      {"rounds", "ars_iterations", "directions", "top", "step_size", "noise",
-                       "discriminator_step", "optimistic", "n_features", "lengthscale", "rollouts"},
+                      {"start", "output", "discriminator", "max_env_steps", "rounds", "ars_iterations", "directions", "top",
+                       "step_size", "noise", "discriminator_step", "optimistic", "n_features",
+                       "lengthscale", "rollouts"},
                       where);
   w::GameConfig g;
+  const auto named = [&](std::string_view key, auto parse, auto& field) {
+    if (!value.contains(key)) return;
+    try {
+      field = parse(json_string(value[std::string(key)], where.member(key)));
+    } catch (const InputError& e) {
+      where.member(key).fail(e.what());
+    }
+  };
+  named("start", w::parse_game_start, g.start);
+  named("output", w::parse_game_output, g.output);
+  named("discriminator", parse_discriminator, g.discriminator);
+  if (value.contains("max_env_steps")) {
+    const double steps = json_number(value["max_env_steps"], where.member("max_env_steps"));
+    if (!(steps >= 0 && steps <= 1e12 && steps == std::floor(steps)))
+      where.member("max_env_steps").fail("must be a whole number of steps (0: no budget)");
+    g.max_env_steps = static_cast<long long>(steps);
+  }
   optional_int(value, "rounds", where, 0, g.rounds);
   optional_int(value, "ars_iterations", where, 1, g.ars_iterations);
   optional_int(value, "directions", where, 1, g.directions);
@@ -133,7 +160,8 @@ WalkerPreset parse_walker_preset(const json& document, const std::string& source
   json_object(document, root);
   json_reject_unknown(document,
                       {"name", "description", "envs", "variants", "ns", "seeds", "horizon",
-                       "ensemble", "n_rep", "eval_episodes", "truth_episodes", "bc", "game"},
+                       "ensemble", "n_rep", "eval_episodes", "truth_episodes", "bc", "game",
+                       "game_by_env", "games", "code_d1", "oracle_calibration", "cells"},
                       root);
   WalkerPreset p;
   p.envs = names_of(document, "envs", root, [](const std::string& name) { w::parse_task(name); });
@@ -141,6 +169,68 @@ WalkerPreset parse_walker_preset(const json& document, const std::string& source
       names_of(document, "variants", root, [](const std::string& name) { check_variant(name); });
   p.horizon = at_least(document, "horizon", root, 1);
   parse_shared_fields(document, root, p);
+  if (document.contains("game_by_env")) {
+    // Each environment's members replace those of "game" (e.g. ARS's step size).
+    const auto here = root.member("game_by_env");
+    const json& by_env = document["game_by_env"];
+    json_object(by_env, here);
+    for (const auto& [env, members] : by_env.items()) {
+      try {
+        w::parse_task(env);
+      } catch (const InputError& e) {
+        here.member(env).fail(e.what());
+      }
+      json_object(members, here.member(env));
+      json merged = document["game"];
+      merged.update(members);
+      p.env_games[env] = parse_game(merged, here.member(env));
+    }
+  }
+  if (document.contains("games")) {
+    p.games.clear();
+    for (const auto& name : names_of(document, "games", root, [](const std::string& name) {
+           parse_game_name(name);
+         }))
+      p.games.push_back(parse_game_name(name));
+  }
+  optional_int(document, "code_d1", root, 1, p.code_d1);
+  if (document.contains("cells")) {
+    const auto here = root.member("cells");
+    const auto& cells = json_array(document["cells"], here, "a list of cells");
+    if (cells.empty()) here.fail("expected at least one cell");
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      const auto at = here[i];
+      json_object(cells[i], at);
+      json_reject_unknown(cells[i], {"env", "variant", "ns", "seeds"}, at);
+      WalkerCellSpec c;
+      c.env = json_string(json_required(cells[i], "env", at), at.member("env"));
+      c.variant = json_string(json_required(cells[i], "variant", at), at.member("variant"));
+      if (std::find(p.envs.begin(), p.envs.end(), c.env) == p.envs.end())
+        at.member("env").fail("not one of the preset's envs");
+      if (std::find(p.variants.begin(), p.variants.end(), c.variant) == p.variants.end())
+        at.member("variant").fail("not one of the preset's variants");
+      c.ns = cells[i].contains("ns")
+                 ? json_int_list(cells[i]["ns"], at.member("ns"), 2,
+                                 " (need N >= 2 to split D into D1 and D2)")
+                 : p.ns;
+      c.seeds = p.seeds;
+      optional_int(cells[i], "seeds", at, 1, c.seeds);
+      for (const auto& other : p.cells)
+        if (other.env == c.env && other.variant == c.variant) at.fail("a repeated cell");
+      p.cells.push_back(c);
+    }
+  }
+  if (document.contains("oracle_calibration")) {
+    const auto here = root.member("oracle_calibration");
+    const json& c = document["oracle_calibration"];
+    json_object(c, here);
+    json_reject_unknown(c, {"quantile", "beta_fraction"}, here);
+    w::OracleCalibration rule;
+    rule.quantile = positive(c, "quantile", here);
+    if (rule.quantile >= 1) here.member("quantile").fail(fmt::format("{} must be below 1", rule.quantile));
+    rule.beta_fraction = positive(c, "beta_fraction", here);
+    p.calibration = rule;
+  }
   return p;
 }
 
@@ -194,32 +284,78 @@ void check_override_lists(const PresetOverrides& o) {
 
 }  // namespace
 
+namespace {
+
+void apply_game_overrides(w::GameConfig& g, const PresetOverrides& o) {
+  if (o.rounds) g.rounds = *o.rounds;
+  if (o.rollouts) g.rollouts = *o.rollouts;
+  if (o.ars_iterations) g.ars_iterations = *o.ars_iterations;
+  if (o.step_size) g.step_size = *o.step_size;
+  if (o.start) g.start = w::parse_game_start(*o.start);
+  if (o.output) g.output = w::parse_game_output(*o.output);
+}
+
+}  // namespace
+
 void apply_overrides(WalkerPreset& p, const PresetOverrides& o) {
   check_override_lists(o);
   if (!o.envs.empty()) p.envs = o.envs;
   if (!o.variants.empty()) p.variants = o.variants;
   if (!o.ns.empty()) p.ns = o.ns;
   if (o.seeds) p.seeds = *o.seeds;
-  if (o.rounds) p.game.rounds = *o.rounds;
-  if (o.rollouts) p.game.rollouts = *o.rollouts;
-  if (o.ars_iterations) p.game.ars_iterations = *o.ars_iterations;
-  if (o.step_size) p.game.step_size = *o.step_size;
+  // Listed cells keep those of the chosen envs and variants, with the overridden ns and seeds.
+  std::vector<WalkerCellSpec> kept;
+  for (WalkerCellSpec c : p.cells) {
+    if (std::find(p.envs.begin(), p.envs.end(), c.env) == p.envs.end() ||
+        std::find(p.variants.begin(), p.variants.end(), c.variant) == p.variants.end())
+      continue;
+    if (!o.ns.empty()) c.ns = o.ns;
+    if (o.seeds) c.seeds = *o.seeds;
+    kept.push_back(c);
+  }
+  if (!p.cells.empty() && kept.empty())
+    throw InputError("--envs/--variants: none of the preset's cells is left");
+  p.cells = kept;
+  apply_game_overrides(p.game, o);
+  for (auto& [env, game] : p.env_games) apply_game_overrides(game, o);
+  if (o.re_target) {
+    // Every RE game plays against that target (duplicates dropped, order kept).
+    const w::ReplayTarget target = w::parse_replay_target(*o.re_target);
+    std::vector<GameSpec> games;
+    for (GameSpec g : p.games) {
+      if (g.replay) g.target = target;
+      if (std::none_of(games.begin(), games.end(),
+                       [&](const GameSpec& h) { return game_name(h) == game_name(g); }))
+        games.push_back(g);
+    }
+    p.games = games;
+  }
+}
+
+std::vector<WalkerCellSpec> WalkerPreset::grid() const {
+  if (!cells.empty()) return cells;
+  std::vector<WalkerCellSpec> all;
+  for (const auto& env : envs)
+    for (const auto& variant : variants) all.push_back({env, variant, ns, seeds});
+  return all;
+}
+
+const w::GameConfig& WalkerPreset::game_for(const std::string& env) const {
+  const auto it = env_games.find(env);
+  return it == env_games.end() ? game : it->second;
 }
 
 void apply_overrides(CompassPreset& p, const PresetOverrides& o) {
   check_override_lists(o);
   if (!o.ns.empty()) p.ns = o.ns;
   if (o.seeds) p.seeds = *o.seeds;
-  if (o.rounds) p.game.rounds = *o.rounds;
-  if (o.rollouts) p.game.rollouts = *o.rollouts;
-  if (o.ars_iterations) p.game.ars_iterations = *o.ars_iterations;
-  if (o.step_size) p.game.step_size = *o.step_size;
+  apply_game_overrides(p.game, o);
   if (o.variant) p.variant = *o.variant;
   if (o.bc_features) p.bc.features = parse_bc_features(*o.bc_features);
 }
 
 json game_config_json(const w::GameConfig& g) {
-  return {{"rounds", g.rounds},
+  json j = {{"rounds", g.rounds},
           {"ars_iterations", g.ars_iterations},
           {"directions", g.directions},
           {"top", g.top},
@@ -229,6 +365,17 @@ json game_config_json(const w::GameConfig& g) {
           {"optimistic", g.optimistic},
           {"n_features", g.n_features},
           {"rollouts", g.rollouts}};
+  // From BC with the automatic output the record is the one the BC-start
+  // runs already hold, so that they still resume.
+  if (g.start != w::GameStart::bc || g.output != w::GameOutput::automatic ||
+      g.discriminator != w::FeatureKind::bounded_fourier) {
+    j["start"] = w::game_start_name(g.start);
+    j["output"] = w::game_output_name(g.output);
+    j["discriminator"] = g.discriminator == w::FeatureKind::bounded_fourier ? "fourier" : "saturated";
+    j["lengthscale"] = g.lengthscale;
+    j["max_env_steps"] = g.max_env_steps;
+  }
+  return j;
 }
 
 }  // namespace ilgap

@@ -14,6 +14,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -23,9 +24,23 @@
 #include "ilgap/walkers/environment.hpp"
 #include "ilgap/walkers/game.hpp"
 #include "ilgap/walkers/oracles.hpp"
+#include "ilgap/walkers/replay.hpp"
 #include "ilgap/walkers/rollout.hpp"
 
 namespace ilgap {
+
+// One moment-matching game of a trial: MM (target D) or RE with an oracle and
+// a replay target (walkers/replay.hpp: the paper's, or its released code's).
+struct GameSpec {
+  bool replay = false;
+  walkers::OracleKind oracle = walkers::OracleKind::max;
+  walkers::ReplayTarget target = walkers::ReplayTarget::paper;
+};
+// "mm", "re_<oracle>" (the paper's target) or "re_<oracle>_code".
+std::string game_name(const GameSpec& game);
+GameSpec parse_game_name(std::string_view name);  // InputError otherwise
+// MM and RE with each oracle, the paper's target: the games of the BC-start presets.
+std::vector<GameSpec> default_games();
 
 struct WalkerExperiment {
   const walkers::EnvironmentFactory* expert_env = nullptr;   // demonstrations
@@ -45,14 +60,17 @@ struct WalkerExperiment {
   std::uint64_t base_seed = 0;
   int threads = 1;
   int bootstrap = 2000;  // replicates of the exponent fits
-  // MM and RE games, all started from BC on D (the game's seed and threads are
-  // set per trial); none: BC and the value estimates only.
+  // MM and RE games, started from BC on D or from scratch (the game's seed
+  // and threads are set per trial); none: BC and the value estimates only.
   std::optional<walkers::GameConfig> game;
+  std::vector<GameSpec> games = default_games();
+  // The code target's D1: its first code_d1 demonstrations (the released
+  // code's 2); its D2 is all of D.
+  int code_d1 = 2;
+  // Each trial's (mu, beta) calibrated on its own ensemble (oracles.hpp);
+  // none: `oracles` as given.
+  std::optional<walkers::OracleCalibration> calibration;
 };
-
-// The games of one trial: index 0 is MM, 1 + OracleKind is RE with that oracle.
-constexpr int kGameCount = 5;
-std::string game_name(int game);  // "mm", "re_exp", ...
 
 struct WalkerTrial {
   int n = 0, n1 = 0, seed = 0;
@@ -62,11 +80,15 @@ struct WalkerTrial {
   double value_d2 = 0;      // mean return of D2
   std::array<double, 4> value_re{};     // H sum_i w_i r_i of the replay estimate, per oracle
   std::array<double, 4> prefix_mean{};  // mean prefix weight on the BC rollouts, per oracle
-  // With a game: the returned policy's mean return over eval_episodes (the
-  // same episode seeds as BC's), its measured moment distance to the target
-  // (the IPM of game.hpp; trials.csv calls it <game>_ipm), and the learning curve.
-  std::array<double, kGameCount> game_return{}, game_moment_distance{}, bc_moment_distance{};
-  std::array<std::vector<walkers::GameRound>, kGameCount> curves;
+  // Per game (in `games` order): the returned policy's mean return over
+  // eval_episodes (the same episode seeds as BC's), its measured moment
+  // distance to the target (the IPM of game.hpp; trials.csv calls it
+  // <game>_ipm), the start's (round 0), the average iterate's return and
+  // distance, the oracle's (mu, beta) (RE games), and the learning curve.
+  std::vector<double> game_return, game_moment_distance, start_moment_distance;
+  std::vector<double> average_return, average_moment_distance;
+  std::vector<walkers::OracleParams> game_oracle;
+  std::vector<std::vector<walkers::GameRound>> curves;
 };
 
 struct WalkerExperimentResult {
@@ -92,7 +114,8 @@ std::string walker_trials_header(const WalkerExperiment& experiment);
 std::string walker_trial_fields(const WalkerExperiment& experiment, const WalkerTrial& trial);
 inline constexpr const char* kWalkerCurvesHeader =
     "n,seed,estimator,round,env_steps,ipm,true_return";
-std::string walker_curve_rows(const WalkerTrial& trial, const std::string& prefix);
+std::string walker_curve_rows(const WalkerExperiment& experiment, const WalkerTrial& trial,
+                              const std::string& prefix);
 
 // One seed's data for the phase portrait: the demonstrations, BC's rollouts
 // (BC on D1) with their prefix weights under `oracle`, the replay estimate's

@@ -48,8 +48,9 @@ inline constexpr const char* kWalkerGridColumns = "env,variant";
 // The header of a grid's curves.csv: kWalkerGridColumns, then kWalkerCurvesHeader.
 std::string walker_grid_curves_header();
 
-// The estimators of summary.json, in order: "bc", then game_name(0..4).
-std::vector<std::string> walker_grid_estimators();
+// The estimators of summary.json, in order: "bc", then each game's name
+// (from scratch, each followed by "<name>_avg", its average iterate).
+std::vector<std::string> walker_grid_estimators(const WalkerExperiment& experiment);
 
 // `config` is stamped into sweep.json and summary.json. InputError for an
 // existing directory without `resume`, another configuration, or a row that

@@ -7,18 +7,28 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "ilgap/walker_experiment.hpp"
 #include "ilgap/walkers/bc.hpp"
 #include "ilgap/walkers/game.hpp"
 
 namespace ilgap {
 
-// The MuJoCo grid (walker_grid.hpp): environments x variants, each over ns x seeds.
+// One (environment, variant) cell of a MuJoCo grid with its own N values and seeds.
+struct WalkerCellSpec {
+  std::string env, variant;
+  std::vector<int> ns;
+  int seeds = 0;
+};
+
+// The MuJoCo grid (walker_grid.hpp): environments x variants, each over ns x
+// seeds, or the listed cells ("cells": a subset with their own ns and seeds).
 struct WalkerPreset {
   std::vector<std::string> envs, variants;
   std::vector<int> ns;
@@ -27,6 +37,15 @@ struct WalkerPreset {
   int ensemble = 5, n_rep = 20, eval_episodes = 10, truth_episodes = 50;
   walkers::BcConfig bc;
   walkers::GameConfig game;
+  // "game_by_env": an environment's own game (its members over "game"'s).
+  std::map<std::string, walkers::GameConfig> env_games;
+  std::vector<GameSpec> games = default_games();  // "games": names as game_name's
+  int code_d1 = 2;                                // |D1| of the code target
+  std::optional<walkers::OracleCalibration> calibration;  // "oracle_calibration"
+  const walkers::GameConfig& game_for(const std::string& env) const;
+  // The grid's cells in order: "cells" if given, else envs x variants.
+  std::vector<WalkerCellSpec> cells;
+  std::vector<WalkerCellSpec> grid() const;
 };
 
 // The compass rate experiment (walker_experiment.hpp) on one variant.
@@ -56,6 +75,8 @@ struct PresetOverrides {
   std::optional<int> seeds, rounds, rollouts, ars_iterations;
   std::optional<double> step_size;
   std::optional<std::string> variant, bc_features;  // compass presets only
+  std::optional<std::string> start, output;          // the games' GameStart, GameOutput
+  std::optional<std::string> re_target;              // walker presets: every RE game's target
 };
 void apply_overrides(WalkerPreset& preset, const PresetOverrides& overrides);
 void apply_overrides(CompassPreset& preset, const PresetOverrides& overrides);

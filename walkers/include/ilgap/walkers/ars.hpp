@@ -15,6 +15,18 @@
 
 namespace ilgap::walkers {
 
+// Running mean / variance of the visited observations (Welford, merged in a
+// fixed order): ARS V2's normalisation. A policy player that runs ARS a few
+// iterations at a time carries it from one call to the next.
+struct ObservationStatistics {
+  double count = 0;
+  Eigen::VectorXd mean, m2;
+  explicit ObservationStatistics(int dim = 0)
+      : mean(Eigen::VectorXd::Zero(dim)), m2(Eigen::VectorXd::Zero(dim)) {}
+  void add_columns(const Eigen::MatrixXd& x);
+  Eigen::VectorXd stddev() const;  // 1 where the variance is (near) zero
+};
+
 struct ArsConfig {
   int iterations = 1000;
   int directions = 8;               // N
@@ -34,6 +46,9 @@ struct ArsConfig {
   // replace the initial normalisation after the first iteration. V1 (false):
   // keep the initial normalisation fixed.
   bool normalise = true;
+  // V2 continued: the running statistics start from these (their dimension
+  // must be the observations'); none: from no states.
+  std::optional<ObservationStatistics> statistics;
 };
 
 struct ArsLogEntry {
@@ -53,6 +68,7 @@ struct ArsResult {
   long long env_steps = 0;
   double seconds = 0;
   std::vector<ArsLogEntry> log;
+  ObservationStatistics statistics;  // of every training state seen, including config's
 };
 
 // Trains in `training`; evaluates (and picks the best policy) in `evaluation`,

@@ -15,6 +15,10 @@ enum class FeatureKind {
   linear,           // (z, 1) with z = (s - mean) / std
   fourier,          // (z, 1, sqrt(2/D) cos(Omega z + b)): linear plus D random Fourier features
   bounded_fourier,  // (1, sqrt(2/D) cos(Omega z + b)): |phi|^2 <= 3 (the game's discriminator)
+  // (1, tanh(z / 3) / sqrt(d), sqrt(2/D) cos(Omega z + b)): |phi|^2 <= 4; the
+  // saturated linear part gives the discriminator a slope far from the data,
+  // where the Fourier part is flat (a discriminator for games from scratch).
+  saturated_fourier,
 };
 
 // Observation -> feature vector; the normalisation is fitted on training states.

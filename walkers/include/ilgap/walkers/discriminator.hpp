@@ -20,12 +20,14 @@
 
 namespace ilgap::walkers {
 
-// phi(s, a) = (1, sqrt(2/D) cos(Omega z + b)), z the (s, a) normalised by the
-// mean and std of `sample`'s pairs (unweighted), Omega ~ N(0, I / lengthscale^2).
+// phi(s, a) = (1, sqrt(2/D) cos(Omega z + b)) (bounded_fourier) or with a
+// saturated linear part (saturated_fourier, bc.hpp), z the (s, a) normalised
+// by the mean and std of `sample`'s pairs (unweighted), Omega ~ N(0, I / lengthscale^2).
 struct MomentFeatures {
   FeatureMap map;
   static MomentFeatures fit(const WeightedSample& sample, int n_features, double lengthscale,
-                            std::uint64_t seed);
+                            std::uint64_t seed,
+                            FeatureKind kind = FeatureKind::bounded_fourier);
   int dim() const { return map.dim(); }
   Eigen::VectorXd operator()(const Eigen::VectorXd& obs, const Eigen::VectorXd& action) const;
 };

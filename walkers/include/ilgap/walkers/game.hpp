@@ -6,15 +6,18 @@
 // moment matching over the class {w . phi : |w| <= 1}: the moment distance
 // |mu_pi - mu^|_2 (not the staircase interior-point method of core/).
 // between the discriminator of discriminator.hpp (optimistic projected
-// gradient ascent on the ball) and a policy player that improves a policy of
-// BC's class, a = clip(C phi_BC(s)), by ARS (ars.hpp) on the reward
-// -w . phi(s, a), started from BC. The target mu^ is a weighted sample of
+// gradient ascent on the ball) and a policy player that runs ARS (ars.hpp) on
+// the reward -w . phi(s, a): either from BC in BC's class a = clip(C phi_BC(s))
+// (GameStart::bc), or from the zero policy in ARS's own class, a linear policy
+// on observations normalised by the running statistics of the visited states
+// (GameStart::scratch, as the paper trains MM and RE). The target mu^ is a weighted sample of
 // (s, a): the demonstrations (empirical_sample: MM) or the replay estimate
 // (replay_estimate: RE). Generic over the environment interface. Every
 // random stream is a function of (seed, round), so a game is bit-identical
 // for any thread count.
 
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 #include "ilgap/walkers/ars.hpp"
@@ -24,9 +27,27 @@
 
 namespace ilgap::walkers {
 
+// Where the policy player starts, and in which class it plays (see above).
+enum class GameStart { bc, scratch };
+std::string_view game_start_name(GameStart start);  // "bc", "scratch"
+GameStart parse_game_start(std::string_view name);  // InputError otherwise
+
+// Which iterate the game returns: the last one, or the one with the smallest
+// measured moment distance (round 0 a candidate only when it is BC);
+// automatic: the last from scratch, the smallest distance from BC (the rule
+// of the BC-start presets, kept so that their results stay the same).
+enum class GameOutput { automatic, final_iterate, min_distance };
+std::string_view game_output_name(GameOutput output);  // "auto", "final", "min_ipm"
+GameOutput parse_game_output(std::string_view name);   // InputError otherwise
+
 struct GameConfig {
-  int rounds = 20;              // discriminator updates after the one at BC
-  int ars_iterations = 2;       // ARS iterations of the policy player per round
+  GameStart start = GameStart::bc;
+  GameOutput output = GameOutput::automatic;
+  int rounds = 20;              // discriminator updates after the one at the start
+  // The player's step budget: the game ends after the round in which its ARS
+  // steps reach it (0: no budget, `rounds` rounds).
+  long long max_env_steps = 0;
+  int ars_iterations = 2;       // K: ARS iterations of the policy player per round
   int directions = 8, top = 4;  // ARS's N and b
   // ARS's alpha and nu, in units of BC's coefficients: the player starts at
   // BC, near the equilibrium, and larger steps overshoot (docs/walkers.md).
@@ -34,6 +55,8 @@ struct GameConfig {
   double discriminator_step = 1.0;  // eta |mu_BC - mu^| (the step in units of the gap at BC)
   bool optimistic = true;
   int n_features = 64;     // D of the discriminator's Fourier features
+  // bounded_fourier, or saturated_fourier (with a saturated linear part)
+  FeatureKind discriminator = FeatureKind::bounded_fourier;
   double lengthscale = 0;  // 0: sqrt(obs_dim + act_dim) in normalised units
   int rollouts = 10;       // episodes of the current policy per round: mu_pi, moment distance, J
   int threads = 1;
@@ -41,7 +64,7 @@ struct GameConfig {
 };
 
 struct GameRound {
-  int round = 0;                  // 0: BC
+  int round = 0;                  // 0: the start (BC or the zero policy)
   long long env_steps = 0;        // the player's ARS steps so far
   double moment_distance = 0;     // the IPM |mu_pi - mu^|_2 from this round's rollouts
   double true_return = 0;         // mean task return of the same rollouts
@@ -49,15 +72,20 @@ struct GameRound {
 };
 
 struct GameResult {
-  RidgeRegressor policy;  // the iterate with the smallest measured moment distance
+  ContinuousPolicy policy;  // the output (config.output)
   int policy_round = 0;
-  RidgeRegressor last;  // the last iterate
+  LinearPolicy last;  // the player's last iterate, on the player's observations
+  // The player's iterates of rounds 1..R averaged as affine maps of its
+  // observations, clip(mean_k A_k x + mean_k b_k) with A_k = W_k diag(1/std_k),
+  // b_k = -A_k mean_k (the start itself when rounds = 0).
+  ContinuousPolicy average;
+  double average_distance = 0;  // its moment distance, measured as the rounds' are
   std::vector<GameRound> curve;
 };
 
-// env: the learner's task; start: BC (its feature map is the player's class);
-// target: mu^'s weighted sample.
-GameResult play_moment_game(const EnvironmentFactory& env, const RidgeRegressor& start,
+// env: the learner's task; bc: BC, the start and the player's class with
+// GameStart::bc (unused from scratch); target: mu^'s weighted sample.
+GameResult play_moment_game(const EnvironmentFactory& env, const RidgeRegressor& bc,
                             const WeightedSample& target, const GameConfig& config);
 
 }  // namespace ilgap::walkers

@@ -28,6 +28,9 @@ enum class Stream : std::uint64_t {
   ars_eval = 0x6576616c,     // "eval": one ARS evaluation
   bootstrap = 0xb007,        // a BC member's bootstrap resample (xor with its seed)
   exponent_fit = 0xf17,      // the bootstrap of the exponent fits (xor with the base seed)
+  code_ensemble = 0xc0de25,  // the code target's BC ensemble on its D1
+  code_rnd = 0xc0de2d,       // the code target's RND regressor
+  code_replay = 0xc0de4e9,   // the code target's BC rollouts
 };
 
 // mix_seed(seed, {tag, indices...}).
