@@ -8,6 +8,7 @@
 #include <complex>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <vector>
 
 #include "../support/run.hpp"
@@ -209,6 +210,41 @@ TEST_CASE("compass walker: passive walking, the expert, failure rules", "[compas
   CompassOptions bad;
   bad.control_period = 0;
   CHECK_THROWS_AS(CompassWalker(model, bad), ilgap::InputError);
+}
+
+TEST_CASE("the from-scratch testbed: under the noisy variant zero torque and random policies fall "
+          "far short of the expert",
+          "[compass]") {
+  // The noisy variant's sigma = 0.5 (instances/walkers/compass.json): a game
+  // from scratch starts at the zero policy, so imitation must learn feedback.
+  CompassOptions options;
+  options.action_noise_sigma = 0.5;
+  const CompassWalker noisy(default_model(), options);
+  const auto mean_return = [&](const ContinuousPolicy& policy) {
+    return return_stats(rollout_batch(noisy, policy, 50, 23, 2)).mean;
+  };
+  const double expert = mean_return(
+      make_tracking_expert(default_model(), TrackingGains{}, options.torque_limit).as_policy());
+  CHECK(expert > 6.5);  // measured 7.15 over 200 episodes, none falling
+  const double zero =
+      mean_return([](const Eigen::VectorXd&) { return Eigen::VectorXd::Zero(1); });
+  CHECK(zero < 0.5 * expert);  // measured 2.45: 199 of 200 episodes fall
+  // Random linear policies on the cycle-normalised state, a = clip(W (s - s*) / 0.1).
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const Eigen::Vector4d centre(default_model().limit_cycle().fixed_point[0],
+                               default_model().limit_cycle().fixed_point[1],
+                               default_model().limit_cycle().fixed_point[2],
+                               default_model().limit_cycle().fixed_point[3]);
+  for (int k = 0; k < 5; ++k) {
+    Eigen::RowVector4d w;
+    for (auto& v : w) v = gauss(rng);
+    const double random = mean_return([w, centre](const Eigen::VectorXd& s) {
+      return Eigen::VectorXd::Constant(1, std::clamp(w.dot(s - centre) / 0.1, -1.0, 1.0));
+    });
+    INFO("random policy " << k << ": " << random << " against the expert's " << expert);
+    CHECK(random < 0.5 * expert);
+  }
 }
 
 TEST_CASE("compass rollouts are bit-identical per seed for any thread count", "[compass]") {
