@@ -225,7 +225,7 @@ std::string scratch_quick(const std::filesystem::path& out, const std::string& f
 }  // namespace
 
 TEST_CASE(
-    "games from scratch: same files for 1 and 2 threads and after a kill and --resume; the "
+    "games from scratch: same files for 1 and 2 threads and after a kill and --resume, with the "
     "final iterate, the average and the calibrated oracle in trials.csv",
     "[walkers][cli][mujoco]") {
   TempDir dir("walker-scratch");
