@@ -303,6 +303,8 @@ void apply_overrides(WalkerPreset& p, const PresetOverrides& o) {
   if (!o.variants.empty()) p.variants = o.variants;
   if (!o.ns.empty()) p.ns = o.ns;
   if (o.seeds) p.seeds = *o.seeds;
+  for (const auto& env : o.envs) w::parse_task(env);
+  for (const auto& variant : o.variants) check_variant(variant);
   // Listed cells keep those of the chosen envs and variants, with the overridden ns and seeds.
   std::vector<WalkerCellSpec> kept;
   for (WalkerCellSpec c : p.cells) {
