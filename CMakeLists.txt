@@ -49,6 +49,7 @@ file(CREATE_LINK ${PROJECT_SOURCE_DIR}/instances/walkers ${PROJECT_BINARY_DIR}/s
      SYMBOLIC)
 
 add_subdirectory(core)
+add_subdirectory(nn)
 add_subdirectory(stats)
 add_subdirectory(walkers)
 add_subdirectory(instances)

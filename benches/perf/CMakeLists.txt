@@ -10,3 +10,6 @@ add_executable(ilgap_perf_driver perf_driver.cpp)
 target_link_libraries(ilgap_perf_driver PRIVATE ilgap_stats ilgap_bounds ilgap_instances ilgap_core CLI11::CLI11)
 set_target_properties(ilgap_perf_bench ilgap_perf_driver PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/perf)
+add_executable(ilgap_nn_bench nn_bench.cpp)
+target_link_libraries(ilgap_nn_bench PRIVATE ilgap_nn CLI11::CLI11)
+set_target_properties(ilgap_nn_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/perf)
