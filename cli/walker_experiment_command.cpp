@@ -57,6 +57,12 @@ void add_walker_experiment_command(CLI::App& walker) {
   c->add_option("--rounds", ov.rounds, "Override the games' number of rounds")->check(non_negative);
   c->add_option("--rollouts", ov.rollouts, "Override the games' measurement rollouts per round")
       ->check(positive);
+  c->add_option("--bc", ov.bc_learner,
+                "BC learner of the BC row, the ensemble and RND: ridge (the preset's default) or "
+                "mlp (docs/walkers.md); the games start from ridge BC either way")
+      ->check(CLI::IsMember({"ridge", "mlp"}));
+  c->add_option("--bc-steps", ov.bc_steps, "Training steps of each MLP (default 100000)")
+      ->check(positive);
   c->add_option("--shift-sigma", o->shift_sigma, "Initial-velocity shift of the shifted variant")
       ->default_val(0.1)
       ->check(non_negative);

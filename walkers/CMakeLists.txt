@@ -10,7 +10,7 @@ list(REMOVE_ITEM ILGAP_WALKERS_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/mujoco_en
 add_library(ilgap_walkers STATIC ${ILGAP_WALKERS_SOURCES})
 ilgap_export_library(ilgap_walkers walkers ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ilgap_walkers
-  PUBLIC ilgap_stats ilgap_core Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Boost::headers
+  PUBLIC ilgap_stats ilgap_nn ilgap_core Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Boost::headers
   PRIVATE Threads::Threads)
 
 if(ILGAP_WITH_MUJOCO)

@@ -243,7 +243,7 @@ TEST_CASE("BC, the oracles and the replay estimate run on the compass walker", "
   config.n_fourier = 32;
   config.ridge = 1e-5;  // the actions are O(0.3): 1e-3 over-regularises
   const BcEnsemble ensemble = train_ensemble(d1, config, 3, 9);
-  const RidgeRegressor rnd = train_rnd(ensemble, d1, config, 10);
+  const Regressor rnd = train_rnd(ensemble, d1, config, 10);
   const OracleModels models{&ensemble, &rnd, &expert};
   const auto replay = rollout_batch(walker, ensemble.bc().as_policy(), 5, 7, 2);
   for (const OracleKind kind : kAllOracles) {

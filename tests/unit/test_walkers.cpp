@@ -266,7 +266,7 @@ TEST_CASE("membership oracles on constructed cases", "[walkers]") {
   BcEnsemble same;
   for (int i = 0; i < 5; ++i) same.members.push_back(constant_regressor(11, out));
   const ContinuousPolicy expert = same.bc().as_policy();
-  const RidgeRegressor rnd = constant_regressor(11, out);
+  const Regressor rnd = constant_regressor(11, out);
   const OracleModels models{&same, &rnd, &expert};
   const double top = sigmoid(params.mu / params.beta);
   for (const OracleKind kind : kAllOracles) {

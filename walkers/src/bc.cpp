@@ -87,6 +87,21 @@ ContinuousPolicy RidgeRegressor::as_policy() const {
   return [shared](const Eigen::VectorXd& obs) { return shared->predict(obs); };
 }
 
+Eigen::VectorXd Regressor::predict(const Eigen::VectorXd& obs) const {
+  return std::visit([&](const auto& model) { return model.predict(obs); }, model_);
+}
+
+ContinuousPolicy Regressor::as_policy() const {
+  auto shared = std::make_shared<const Regressor>(*this);
+  return [shared](const Eigen::VectorXd& obs) { return shared->predict(obs); };
+}
+
+Regressor fit_regressor(const Eigen::MatrixXd& states, const Eigen::MatrixXd& targets,
+                        const BcConfig& config, std::uint64_t seed) {
+  if (config.learner == BcLearner::mlp) return MlpRegressor::fit(states, targets, config.mlp, seed);
+  return RidgeRegressor::fit(states, targets, config, seed);
+}
+
 namespace {
 template <class Member>
 Eigen::MatrixXd stack(std::span<const Trajectory> trajectories, Member member) {
@@ -131,8 +146,8 @@ BcEnsemble train_ensemble(std::span<const Trajectory> d1, const BcConfig& config
         sample.push_back(
             d1[static_cast<std::size_t>(uniform01(rng) * static_cast<double>(d1.size()))]);
     }
-    ensemble.members.push_back(RidgeRegressor::fit(stack_observations(sample),
-                                                   stack_actions(sample), config, member_seed));
+    ensemble.members.push_back(
+        fit_regressor(stack_observations(sample), stack_actions(sample), config, member_seed));
   }
   return ensemble;
 }

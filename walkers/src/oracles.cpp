@@ -63,13 +63,14 @@ double membership(double distance, OracleParams params) {
   return sigmoid((params.mu - distance) / params.beta);
 }
 
-RidgeRegressor train_rnd(const BcEnsemble& ensemble, std::span<const Trajectory> d1,
-                         const BcConfig& config, std::uint64_t seed) {
+Regressor train_rnd(const BcEnsemble& ensemble, std::span<const Trajectory> d1,
+                    const BcConfig& config, std::uint64_t seed) {
+  if (d1.empty()) throw InputError("the RND regressor needs D1");
   const Eigen::MatrixXd states = stack_observations(d1);
-  Eigen::MatrixXd targets(ensemble.bc().coef.rows(), states.cols());
+  Eigen::MatrixXd targets(d1.front().actions.rows(), states.cols());
   for (Eigen::Index j = 0; j < states.cols(); ++j)
     targets.col(j) = ensemble.bc().predict(states.col(j));
-  return RidgeRegressor::fit(states, targets, config, seed);
+  return fit_regressor(states, targets, config, seed);
 }
 
 double oracle_distance(OracleKind kind, const OracleModels& models, const Eigen::VectorXd& obs) {

@@ -162,8 +162,7 @@ ReplayStudy run_replay_study(const MujocoVariant& setup, const ReplayStudyOption
   const std::vector<w::Trajectory> d2(demos.begin() + study.n1, demos.end());
   const w::BcEnsemble ensemble =
       w::train_ensemble(d1, o.bc, o.k, w::stream_seed(o.seed, Stream::bc));
-  const w::RidgeRegressor rnd =
-      w::train_rnd(ensemble, d1, o.bc, w::stream_seed(o.seed, Stream::rnd));
+  const w::Regressor rnd = w::train_rnd(ensemble, d1, o.bc, w::stream_seed(o.seed, Stream::rnd));
   const w::OracleModels models{&ensemble, &rnd, &setup.expert};
   const auto replay = w::rollout_batch(*setup.learner_env, ensemble.bc().as_policy(), o.n_rep,
                                        w::stream_seed(o.seed, Stream::replay), o.threads, true);
@@ -354,10 +353,7 @@ WalkerGridSetup make_walker_grid(const WalkerPreset& p, const std::string& prese
               {"eval_episodes", p.eval_episodes},
               {"truth_episodes", p.truth_episodes},
               {"rule", "average"},
-              {"bc",
-               {{"features", bc_features_name(p.bc.features)},
-                {"n_fourier", p.bc.n_fourier},
-                {"ridge", p.bc.ridge}}},
+              {"bc", bc_config_json(p.bc)},
               {"oracles", oracles},
               {"game", game_config_json(p.game)}};
   return g;
@@ -413,10 +409,7 @@ CompassExperimentReport run_compass_experiment(const CompassExperimentOptions& o
       {"eval_episodes", e.eval_episodes},
       {"truth_episodes", e.truth_episodes},
       {"rule", w::prefix_rule_name(e.rule)},
-      {"bc",
-       {{"features", bc_features_name(e.bc.features)},
-        {"n_fourier", e.bc.n_fourier},
-        {"ridge", e.bc.ridge}}},
+      {"bc", bc_config_json(e.bc)},
       {"limit_cycle", limit_cycle_json(s.model->limit_cycle())}};
   if (e.game) config["game"] = game_config_json(*e.game);
   for (const auto kind : w::kAllOracles)

@@ -52,7 +52,8 @@ void check(const WalkerExperiment& e) {
     throw InputError("walker experiment: needs ensemble >= 2, n_rep, eval and truth episodes >= 1");
 }
 
-// BC on all of D: the BC row of the results and every game's start.
+// Ridge BC on all of D: every game's start (the policy player's own class)
+// and, with the ridge learner, the BC row of the results.
 w::RidgeRegressor fit_bc(const WalkerExperiment& e, const std::vector<w::Trajectory>& d, int seed,
                          int n) {
   return w::RidgeRegressor::fit(w::stack_observations(d), w::stack_actions(d), e.bc,
@@ -72,7 +73,7 @@ w::GameResult play_game(const WalkerExperiment& e, const w::RidgeRegressor& bc,
 // The BC ensemble, RND regressor and oracle models of one (seed, N).
 struct Learners {
   w::BcEnsemble ensemble;
-  w::RidgeRegressor rnd;
+  w::Regressor rnd;
 };
 
 Learners train_learners(const WalkerExperiment& e, const std::vector<w::Trajectory>& d1, int seed,
@@ -102,11 +103,15 @@ WalkerTrial run_walker_trial(const WalkerExperiment& e, int seed, int n) {
   const std::vector<w::Trajectory> d1(d.begin(), d.begin() + trial.n1),
       d2(d.begin() + trial.n1, d.end());
   const w::RidgeRegressor bc = fit_bc(e, d, seed, n);
-  const auto evaluate = [&](const w::RidgeRegressor& policy) {
+  const auto evaluate = [&](const auto& policy) {
     return mean_return(w::rollout_batch(*e.learner_env, policy.as_policy(), e.eval_episodes,
                                         stream(e, Stream::eval, seed, n), 1, false));
   };
-  trial.bc_return = evaluate(bc);
+  // The BC row: the MLP learner on D with BC's stream, else the ridge BC itself.
+  trial.bc_return = e.bc.learner == w::BcLearner::ridge
+                        ? evaluate(bc)
+                        : evaluate(w::fit_regressor(w::stack_observations(d), w::stack_actions(d),
+                                                    e.bc, stream(e, Stream::bc, seed, n)));
   const Learners l = train_learners(e, d1, seed, n);
   const w::OracleModels models{&l.ensemble, &l.rnd, &e.expert};
   const auto replay = w::rollout_batch(*e.learner_env, l.ensemble.bc().as_policy(), e.n_rep,

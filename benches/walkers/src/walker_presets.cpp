@@ -59,8 +59,26 @@ std::vector<std::string> names_of(const json& object, std::string_view key,
 
 w::BcConfig parse_bc(const json& value, const JsonLocation& where) {
   json_object(value, where);
-  json_reject_unknown(value, {"features", "n_fourier", "ridge"}, where);
+  json_reject_unknown(value, {"learner", "features", "n_fourier", "ridge", "mlp"}, where);
   w::BcConfig bc;
+  if (value.contains("learner")) {
+    try {
+      bc.learner = parse_bc_learner(json_string(value["learner"], where.member("learner")));
+    } catch (const InputError& e) {
+      where.member("learner").fail(e.what());
+    }
+  }
+  if (value.contains("mlp")) {
+    const auto here = where.member("mlp");
+    const json& mlp = value["mlp"];
+    json_object(mlp, here);
+    json_reject_unknown(mlp, {"width", "depth", "steps", "batch", "learning_rate"}, here);
+    optional_int(mlp, "width", here, 1, bc.mlp.width);
+    optional_int(mlp, "depth", here, 0, bc.mlp.depth);
+    optional_int(mlp, "steps", here, 0, bc.mlp.steps);
+    optional_int(mlp, "batch", here, 1, bc.mlp.batch);
+    optional_positive(mlp, "learning_rate", here, bc.mlp.learning_rate);
+  }
   try {
     bc.features = parse_bc_features(
         json_string(json_required(value, "features", where), where.member("features")));
@@ -204,6 +222,8 @@ void apply_overrides(WalkerPreset& p, const PresetOverrides& o) {
   if (o.rollouts) p.game.rollouts = *o.rollouts;
   if (o.ars_iterations) p.game.ars_iterations = *o.ars_iterations;
   if (o.step_size) p.game.step_size = *o.step_size;
+  if (o.bc_learner) p.bc.learner = parse_bc_learner(*o.bc_learner);
+  if (o.bc_steps) p.bc.mlp.steps = *o.bc_steps;
 }
 
 void apply_overrides(CompassPreset& p, const PresetOverrides& o) {
@@ -216,6 +236,8 @@ void apply_overrides(CompassPreset& p, const PresetOverrides& o) {
   if (o.step_size) p.game.step_size = *o.step_size;
   if (o.variant) p.variant = *o.variant;
   if (o.bc_features) p.bc.features = parse_bc_features(*o.bc_features);
+  if (o.bc_learner) p.bc.learner = parse_bc_learner(*o.bc_learner);
+  if (o.bc_steps) p.bc.mlp.steps = *o.bc_steps;
 }
 
 json game_config_json(const w::GameConfig& g) {

@@ -49,6 +49,31 @@ w::BcConfig bc_config(std::string_view features, int n_fourier, double ridge) {
   return c;
 }
 
+w::BcLearner parse_bc_learner(std::string_view learner) {
+  if (learner == "ridge") return w::BcLearner::ridge;
+  if (learner == "mlp") return w::BcLearner::mlp;
+  throw InputError("unknown BC learner '" + std::string(learner) + "' (ridge, mlp)");
+}
+
+std::string_view bc_learner_name(w::BcLearner learner) {
+  return learner == w::BcLearner::ridge ? "ridge" : "mlp";
+}
+
+nlohmann::json bc_config_json(const w::BcConfig& bc) {
+  nlohmann::json j = {{"features", bc_features_name(bc.features)},
+                      {"n_fourier", bc.n_fourier},
+                      {"ridge", bc.ridge}};
+  if (bc.learner == w::BcLearner::mlp) {
+    j["learner"] = bc_learner_name(bc.learner);
+    j["mlp"] = {{"width", bc.mlp.width},
+                {"depth", bc.mlp.depth},
+                {"steps", bc.mlp.steps},
+                {"batch", bc.mlp.batch},
+                {"learning_rate", bc.mlp.learning_rate}};
+  }
+  return j;
+}
+
 MujocoVariant make_mujoco_variant(w::Task task, const Variant& variant, int max_steps,
                                   const std::filesystem::path& expert_file) {
   check_variant(variant.name);

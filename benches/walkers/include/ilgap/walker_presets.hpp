@@ -56,6 +56,9 @@ struct PresetOverrides {
   std::optional<int> seeds, rounds, rollouts, ars_iterations;
   std::optional<double> step_size;
   std::optional<std::string> variant, bc_features;  // compass presets only
+  std::optional<std::string> bc_learner;            // ridge or mlp
+  std::optional<int> bc_steps;                      // the MLP learner's training steps
+  std::optional<std::string> discriminator;         // the games' discriminator: rff or mlp
 };
 void apply_overrides(WalkerPreset& preset, const PresetOverrides& overrides);
 void apply_overrides(CompassPreset& preset, const PresetOverrides& overrides);

@@ -8,6 +8,8 @@
 #include <string>
 #include <string_view>
 
+#include <nlohmann/json.hpp>
+
 #include "ilgap/walkers/bc.hpp"
 #include "ilgap/walkers/compass_env.hpp"
 #include "ilgap/walkers/compass_expert.hpp"
@@ -35,6 +37,11 @@ int default_d1(int n, walkers::Task task, std::string_view variant);
 walkers::FeatureKind parse_bc_features(std::string_view features);
 std::string_view bc_features_name(walkers::FeatureKind features);
 walkers::BcConfig bc_config(std::string_view features, int n_fourier, double ridge);
+// learner: ridge or mlp (InputError otherwise).
+walkers::BcLearner parse_bc_learner(std::string_view learner);
+std::string_view bc_learner_name(walkers::BcLearner learner);
+// BC's configuration as the result files record it (the MLP's fields only for mlp).
+nlohmann::json bc_config_json(const walkers::BcConfig& bc);
 
 // One MuJoCo task variant: its model, the demonstrations' and the learner's
 // environments (which point into the model) and the expert.

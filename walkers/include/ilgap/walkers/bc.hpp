@@ -1,12 +1,15 @@
 #pragma once
 // Behaviour cloning for the walkers: ridge regression (Eigen) from normalised
-// observation features to actions, and ensembles of such regressors.
+// observation features to actions or an MLP (mlp_bc.hpp), and ensembles of
+// either.
 
 #include <Eigen/Core>
 #include <cstdint>
 #include <span>
+#include <variant>
 #include <vector>
 
+#include "ilgap/walkers/mlp_bc.hpp"
 #include "ilgap/walkers/rollout.hpp"
 
 namespace ilgap::walkers {
@@ -30,7 +33,11 @@ struct FeatureMap {
   Eigen::VectorXd operator()(const Eigen::VectorXd& obs) const;
 };
 
+enum class BcLearner { ridge, mlp };
+
 struct BcConfig {
+  BcLearner learner = BcLearner::ridge;
+  MlpBcConfig mlp;  // the mlp learner's network and training
   FeatureKind features = FeatureKind::fourier;
   int n_fourier = 256;
   double lengthscale = 0;  // 0: sqrt(obs_dim) in normalised units
@@ -49,16 +56,33 @@ struct RidgeRegressor {
   ContinuousPolicy as_policy() const;
 };
 
+// A trained BC regressor of either kind, as the oracles and rollouts read it.
+class Regressor {
+ public:
+  Regressor() = default;
+  Regressor(RidgeRegressor ridge) : model_(std::move(ridge)) {}  // NOLINT: implicit on purpose
+  Regressor(MlpRegressor mlp) : model_(std::move(mlp)) {}        // NOLINT
+  Eigen::VectorXd predict(const Eigen::VectorXd& obs) const;
+  ContinuousPolicy as_policy() const;
+
+ private:
+  std::variant<RidgeRegressor, MlpRegressor> model_;
+};
+
+// RidgeRegressor::fit or MlpRegressor::fit, as config.learner says.
+Regressor fit_regressor(const Eigen::MatrixXd& states, const Eigen::MatrixXd& targets,
+                        const BcConfig& config, std::uint64_t seed);
+
 // Columns of all trajectories' observations / actions, in order.
 Eigen::MatrixXd stack_observations(std::span<const Trajectory> trajectories);
 Eigen::MatrixXd stack_actions(std::span<const Trajectory> trajectories);
 
-// k members; member 0 is trained on all of D1 (it is pi^BC, the policy that
-// rolls out in the replay estimate); members 1..k-1 on bootstrap resamples of
-// D1's trajectories. Member i uses feature seed ensemble_member_seed(seed, i).
+// k members of config.learner's kind; member 0 is trained on all of D1 (it is pi^BC, the policy
+// that rolls out in the replay estimate); members 1..k-1 on bootstrap resamples of D1's
+// trajectories. Member i uses feature seed ensemble_member_seed(seed, i).
 struct BcEnsemble {
-  std::vector<RidgeRegressor> members;
-  const RidgeRegressor& bc() const { return members.front(); }
+  std::vector<Regressor> members;
+  const Regressor& bc() const { return members.front(); }
 };
 std::uint64_t ensemble_member_seed(std::uint64_t seed, int i);
 BcEnsemble train_ensemble(std::span<const Trajectory> d1, const BcConfig& config, int k,

@@ -34,13 +34,14 @@ double membership(double distance, OracleParams params);
 // and the expert (only M_EXP queries it).
 struct OracleModels {
   const BcEnsemble* ensemble = nullptr;
-  const RidgeRegressor* rnd = nullptr;
+  const Regressor* rnd = nullptr;
   const ContinuousPolicy* expert = nullptr;
 };
 
-// RND regressor: BC's outputs on D1's states as targets, features seeded with `seed`.
-RidgeRegressor train_rnd(const BcEnsemble& ensemble, std::span<const Trajectory> d1,
-                         const BcConfig& config, std::uint64_t seed);
+// RND regressor (config.learner's kind): BC's outputs on D1's states as
+// targets, features or network seeded with `seed`.
+Regressor train_rnd(const BcEnsemble& ensemble, std::span<const Trajectory> d1,
+                    const BcConfig& config, std::uint64_t seed);
 
 // The distance inside each oracle's sigmoid at one observation:
 //   exp: |pi^BC(s) - pi^E(s)|_2            rnd: |pi^BC(s) - pihat^BC(s)|_2

@@ -1,0 +1,147 @@
+// The walkers' neural learners: MLP BC and its ensembles in the membership
+// oracles, and their selection in the walker experiment (--bc mlp).
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <fstream>
+#include <random>
+
+#include "../support/run.hpp"
+#include "ilgap/errors.hpp"
+#include "ilgap/walkers/bc.hpp"
+#include "ilgap/walkers/mlp_bc.hpp"
+#include "ilgap/walkers/oracles.hpp"
+
+namespace {
+
+using namespace ilgap::walkers;
+using namespace ilgap::test;
+
+Eigen::MatrixXd gaussian(Eigen::Index rows, Eigen::Index cols, std::uint64_t seed,
+                         double mean = 0) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(mean, 1.0);
+  Eigen::MatrixXd m(rows, cols);
+  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = g(rng);
+  return m;
+}
+
+// a = 0.8 tanh(A s): a smooth expert no linear map reproduces.
+Eigen::MatrixXd expert_actions(const Eigen::MatrixXd& states) {
+  Eigen::MatrixXd a(2, 3);
+  a << 1.5, -1.0, 0.5, 0.3, 2.0, -1.2;
+  return 0.8 * (a * states).array().tanh().matrix();
+}
+
+double mse(const MlpRegressor& r, const Eigen::MatrixXd& states, const Eigen::MatrixXd& targets) {
+  double total = 0;
+  for (Eigen::Index j = 0; j < states.cols(); ++j)
+    total += (r.predict(states.col(j)) - targets.col(j)).squaredNorm();
+  return total / static_cast<double>(states.size() / states.rows() * targets.rows());
+}
+
+TEST_CASE("MLP BC fits a nonlinear expert, bit-identically per seed", "[walkers][nn]") {
+  const Eigen::MatrixXd s = gaussian(3, 400, 1), a = expert_actions(s);
+  const Eigen::MatrixXd s_test = gaussian(3, 200, 2), a_test = expert_actions(s_test);
+  MlpBcConfig config{.width = 64, .depth = 2, .steps = 3000, .batch = 32, .learning_rate = 1e-3};
+  const MlpRegressor r = MlpRegressor::fit(s, a, config, 5);
+  const double variance = (a_test.array() - a_test.mean()).square().mean();
+  CHECK(mse(r, s_test, a_test) < 0.02 * variance);
+  // Ridge on linear features leaves the curvature unexplained.
+  BcConfig linear;
+  linear.features = FeatureKind::linear;
+  const RidgeRegressor ridge = RidgeRegressor::fit(s, a, linear, 5);
+  double ridge_mse = 0;
+  for (Eigen::Index j = 0; j < s_test.cols(); ++j)
+    ridge_mse += (ridge.predict(s_test.col(j)) - a_test.col(j)).squaredNorm() / a_test.size();
+  CHECK(mse(r, s_test, a_test) < 0.2 * ridge_mse);
+  CHECK(MlpRegressor::fit(s, a, config, 5).net.parameters == r.net.parameters);
+  CHECK(MlpRegressor::fit(s, a, config, 6).net.parameters != r.net.parameters);
+  config.steps = 0;  // an untrained network is far off
+  CHECK(mse(MlpRegressor::fit(s, a, config, 5), s_test, a_test) > 10 * mse(r, s_test, a_test));
+}
+
+TEST_CASE("an MLP ensemble feeds the oracles: members disagree off the data", "[walkers][nn]") {
+  std::vector<Trajectory> d1;
+  for (int i = 0; i < 4; ++i) {
+    Trajectory t;
+    t.observations = gaussian(3, 50, 10 + i);
+    t.actions = expert_actions(t.observations);
+    t.rewards = Eigen::VectorXd::Ones(50);
+    d1.push_back(t);
+  }
+  BcConfig config;
+  config.learner = BcLearner::mlp;
+  config.mlp = {.width = 32, .depth = 2, .steps = 2000, .batch = 32, .learning_rate = 1e-3};
+  const BcEnsemble ensemble = train_ensemble(d1, config, 3, 7);
+  REQUIRE(ensemble.members.size() == 3);
+  const Regressor rnd = train_rnd(ensemble, d1, config, 8);
+  const ContinuousPolicy expert = [](const Eigen::VectorXd& s) {
+    return Eigen::VectorXd(expert_actions(s));
+  };
+  const OracleModels models{&ensemble, &rnd, &expert};
+  // Mean distances on D1's states against states four standard deviations out
+  // (random directions): the members agree where they were trained (VAR,
+  // MAX); EXP and RND are finite everywhere.
+  const Eigen::MatrixXd near = d1[0].observations;
+  Eigen::MatrixXd far = gaussian(3, 50, 99);
+  for (Eigen::Index j = 0; j < far.cols(); ++j) far.col(j) *= 4.0 / far.col(j).norm();
+  for (const OracleKind kind : kAllOracles) {
+    const double on_data = oracle_distances(kind, models, near).mean();
+    const double off_data = oracle_distances(kind, models, far).mean();
+    CHECK(on_data >= 0);
+    CHECK(std::isfinite(off_data));
+    if (kind == OracleKind::var || kind == OracleKind::max) CHECK(off_data > 2 * on_data);
+  }
+  // Member 0 is BC on all of D1 with member 0's seed.
+  const MlpRegressor bc = MlpRegressor::fit(stack_observations(d1), stack_actions(d1), config.mlp,
+                                            ensemble_member_seed(7, 0));
+  CHECK(ensemble.bc().predict(far.col(0)) == bc.predict(far.col(0)));
+}
+
+// A quick-preset file with small networks, so that the run takes seconds.
+std::filesystem::path small_preset(const std::filesystem::path& dir, const std::string& extra) {
+  const auto path = dir / "preset.json";
+  std::ofstream(path) << R"({"name": "neural", "description": "test", "envs": ["hopper"],
+    "variants": ["standard"], "ns": [4], "seeds": 2, "horizon": 40, "ensemble": 2, "n_rep": 2,
+    "eval_episodes": 2, "truth_episodes": 4,
+    "bc": {"features": "fourier", "n_fourier": 16, "ridge": 0.001,
+           "mlp": {"width": 16, "steps": 200}},
+    "game": {"rounds": 1, "ars_iterations": 1, "directions": 1, "top": 1, "n_features": 8,
+             "rollouts": 2)"
+                      << extra << "}}";
+  return path;
+}
+
+std::string experiment(const std::filesystem::path& preset, const std::filesystem::path& out,
+                       const std::string& flags) {
+  return "walker experiment " + quoted(preset) + " --no-plot --quiet " + flags + " --out " +
+         quoted(out);
+}
+
+TEST_CASE("--bc mlp: other results, the same for 1 and 2 threads",
+          "[walkers][cli][mujoco][nn]") {
+  TempDir dir("neural-experiment");
+  const auto preset = small_preset(dir.path(), "");
+  REQUIRE(run_ilgap(experiment(preset, dir / "ridge", "")).exit_code == 0);
+  REQUIRE(run_ilgap(experiment(preset, dir / "one", "--bc mlp --threads 1"))
+              .exit_code == 0);
+  REQUIRE(run_ilgap(experiment(preset, dir / "two", "--bc mlp --threads 2"))
+              .exit_code == 0);
+  const std::string ridge = slurp(dir / "ridge" / "trials.csv"),
+                    one = slurp(dir / "one" / "trials.csv");
+  CHECK(one != ridge);
+  CHECK(slurp(dir / "two" / "trials.csv") == one);
+  CHECK(slurp(dir / "two" / "curves.csv") == slurp(dir / "one" / "curves.csv"));
+  const std::string config = slurp(dir / "one" / "sweep.json");
+  CHECK_THAT(config, Catch::Contains("\"learner\""));
+  CHECK_THAT(slurp(dir / "ridge" / "sweep.json"), !Catch::Contains("\"learner\""));
+  // Bad values name the field.
+  const auto bad = run_ilgap(
+      experiment(small_preset(dir.path(), R"(, "bogus": 1)"), dir / "bad", ""));
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.err, Catch::Contains("bogus"));
+  CHECK(run_ilgap(experiment(preset, dir / "bad2", "--bc deep")).exit_code != 0);
+}
+
+}  // namespace
