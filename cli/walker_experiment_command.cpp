@@ -63,6 +63,10 @@ void add_walker_experiment_command(CLI::App& walker) {
       ->check(CLI::IsMember({"ridge", "mlp"}));
   c->add_option("--bc-steps", ov.bc_steps, "Training steps of each MLP (default 100000)")
       ->check(positive);
+  c->add_option("--discriminator", ov.discriminator,
+                "The games' discriminator: rff (the Fourier-feature ball, the default) or mlp "
+                "(the paper's network with a gradient penalty)")
+      ->check(CLI::IsMember({"rff", "mlp"}));
   c->add_option("--shift-sigma", o->shift_sigma, "Initial-velocity shift of the shifted variant")
       ->default_val(0.1)
       ->check(non_negative);

@@ -1,5 +1,6 @@
 // The walkers' neural learners: MLP BC and its ensembles in the membership
-// oracles, and their selection in the walker experiment (--bc mlp).
+// oracles, the MLP discriminator with its gradient penalty, and their
+// selection in the walker experiment (--bc mlp, --discriminator mlp).
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include "ilgap/errors.hpp"
 #include "ilgap/walkers/bc.hpp"
 #include "ilgap/walkers/mlp_bc.hpp"
+#include "ilgap/walkers/mlp_discriminator.hpp"
 #include "ilgap/walkers/oracles.hpp"
 
 namespace {
@@ -99,6 +101,49 @@ TEST_CASE("an MLP ensemble feeds the oracles: members disagree off the data", "[
   CHECK(ensemble.bc().predict(far.col(0)) == bc.predict(far.col(0)));
 }
 
+TEST_CASE("the MLP discriminator separates learner from target under its gradient penalty",
+          "[walkers][nn]") {
+  // 2-d "observations" and 1-d "actions"; the learner is shifted by 1.5.
+  WeightedSample target, learner;
+  const auto fill = [](WeightedSample& w, std::uint64_t seed, double shift) {
+    const Eigen::MatrixXd x = gaussian(3, 500, seed, shift);
+    w.observations = x.topRows(2);
+    w.actions = x.bottomRows(1);
+    w.weights = Eigen::VectorXd::Constant(500, 1.0 / 500);
+  };
+  fill(target, 1, 0.0);
+  fill(learner, 2, 1.5);
+  MlpDiscriminatorConfig config{
+      .width = 32, .depth = 2, .steps = 300, .batch = 256, .learning_rate = 3e-3};
+  MlpDiscriminator f(Eigen::VectorXd::Zero(3), Eigen::VectorXd::Ones(3), config, 4);
+  const auto gap = [&] {
+    double g = 0;
+    for (Eigen::Index i = 0; i < 500; ++i)
+      g += (f(learner.observations.col(i), learner.actions.col(i)) -
+            f(target.observations.col(i), target.actions.col(i))) /
+           500;
+    return g;
+  };
+  const double before = gap();
+  f.update(learner, target, config.learning_rate, 9);
+  const double after = gap();
+  CHECK(after > before + 0.5);
+  // The penalty holds |grad f| near 0.4 on the interpolates: f cannot exceed
+  // ~0.4 x the distance between the means (1.5 sqrt 3 = 2.6) by much.
+  CHECK(after < 2.0);
+  CHECK(f.last_penalty() < 0.05);
+  // Without the penalty the same steps run far past it.
+  config.penalty_weight = 0;
+  MlpDiscriminator free(Eigen::VectorXd::Zero(3), Eigen::VectorXd::Ones(3), config, 4);
+  free.update(learner, target, config.learning_rate, 9);
+  double free_gap = 0;
+  for (Eigen::Index i = 0; i < 500; ++i)
+    free_gap += (free(learner.observations.col(i), learner.actions.col(i)) -
+                 free(target.observations.col(i), target.actions.col(i))) /
+                500;
+  CHECK(free_gap > 2 * after);
+}
+
 // A quick-preset file with small networks, so that the run takes seconds.
 std::filesystem::path small_preset(const std::filesystem::path& dir, const std::string& extra) {
   const auto path = dir / "preset.json";
@@ -108,7 +153,7 @@ std::filesystem::path small_preset(const std::filesystem::path& dir, const std::
     "bc": {"features": "fourier", "n_fourier": 16, "ridge": 0.001,
            "mlp": {"width": 16, "steps": 200}},
     "game": {"rounds": 1, "ars_iterations": 1, "directions": 1, "top": 1, "n_features": 8,
-             "rollouts": 2)"
+             "rollouts": 2, "mlp": {"width": 16, "steps": 3, "batch": 64})"
                       << extra << "}}";
   return path;
 }
@@ -119,14 +164,14 @@ std::string experiment(const std::filesystem::path& preset, const std::filesyste
          quoted(out);
 }
 
-TEST_CASE("--bc mlp: other results, the same for 1 and 2 threads",
+TEST_CASE("--bc mlp and --discriminator mlp: other results, the same for 1 and 2 threads",
           "[walkers][cli][mujoco][nn]") {
   TempDir dir("neural-experiment");
   const auto preset = small_preset(dir.path(), "");
   REQUIRE(run_ilgap(experiment(preset, dir / "ridge", "")).exit_code == 0);
-  REQUIRE(run_ilgap(experiment(preset, dir / "one", "--bc mlp --threads 1"))
+  REQUIRE(run_ilgap(experiment(preset, dir / "one", "--bc mlp --discriminator mlp --threads 1"))
               .exit_code == 0);
-  REQUIRE(run_ilgap(experiment(preset, dir / "two", "--bc mlp --threads 2"))
+  REQUIRE(run_ilgap(experiment(preset, dir / "two", "--bc mlp --discriminator mlp --threads 2"))
               .exit_code == 0);
   const std::string ridge = slurp(dir / "ridge" / "trials.csv"),
                     one = slurp(dir / "one" / "trials.csv");
@@ -134,13 +179,13 @@ TEST_CASE("--bc mlp: other results, the same for 1 and 2 threads",
   CHECK(slurp(dir / "two" / "trials.csv") == one);
   CHECK(slurp(dir / "two" / "curves.csv") == slurp(dir / "one" / "curves.csv"));
   const std::string config = slurp(dir / "one" / "sweep.json");
-  CHECK_THAT(config, Catch::Contains("\"learner\""));
+  CHECK_THAT(config, Catch::Contains("\"learner\"") && Catch::Contains("\"discriminator\""));
   CHECK_THAT(slurp(dir / "ridge" / "sweep.json"), !Catch::Contains("\"learner\""));
   // Bad values name the field.
   const auto bad = run_ilgap(
-      experiment(small_preset(dir.path(), R"(, "bogus": 1)"), dir / "bad", ""));
+      experiment(small_preset(dir.path(), R"(, "discriminator": "svm")"), dir / "bad", ""));
   CHECK(bad.exit_code == 2);
-  CHECK_THAT(bad.err, Catch::Contains("bogus"));
+  CHECK_THAT(bad.err, Catch::Contains("game.discriminator") && Catch::Contains("svm"));
   CHECK(run_ilgap(experiment(preset, dir / "bad2", "--bc deep")).exit_code != 0);
 }
 

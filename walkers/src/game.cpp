@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 
 #include "ilgap/errors.hpp"
 #include "ilgap/walkers/environment_maps.hpp"
@@ -15,6 +16,7 @@ namespace {
 struct Measurement {
   Eigen::VectorXd gap;  // mu_pi - mu^
   double true_return = 0;
+  WeightedSample sample;  // the rollouts' (s, a), for the MLP discriminator
 };
 
 }  // namespace
@@ -36,10 +38,14 @@ GameResult play_moment_game(const EnvironmentFactory& env, const RidgeRegressor&
     const auto episodes =
         rollout_batch(env, policy.as_policy(), config.rollouts,
                       stream_seed(config.seed, Stream::game_rollouts, 0), config.threads, true);
-    return Measurement{
-        feature_moments(features, empirical_sample(episodes, horizon)) - target_moments,
-        return_stats(episodes).mean};
+    WeightedSample sample = empirical_sample(episodes, horizon);
+    return Measurement{feature_moments(features, sample) - target_moments,
+                       return_stats(episodes).mean, std::move(sample)};
   };
+  std::optional<MlpDiscriminator> mlp;
+  if (config.discriminator == DiscriminatorKind::mlp)
+    mlp.emplace(features.map.mean, features.map.stddev, config.mlp,
+                stream_seed(config.seed, Stream::game_mlp));
 
   GameResult result;
   result.policy = start;
@@ -56,10 +62,10 @@ GameResult play_moment_game(const EnvironmentFactory& env, const RidgeRegressor&
     const Eigen::VectorXd w = discriminator.play();
     if (round > 0) {
       // The policy player: ARS on -w . phi from the current iterate, in BC's class.
-      const RewardMap game_env(env,
-                               [&features, w](const Eigen::VectorXd& s, const Eigen::VectorXd& a) {
-                                 return -w.dot(features(s, a));
-                               });
+      const RewardMap game_env(
+          env, [&features, &mlp, w](const Eigen::VectorXd& s, const Eigen::VectorXd& a) {
+            return mlp ? -(*mlp)(s, a) : -w.dot(features(s, a));
+          });
       const ObservationMap player_env(game_env, player_features, p);
       ArsConfig ars;
       ars.iterations = config.ars_iterations;
@@ -81,8 +87,15 @@ GameResult play_moment_game(const EnvironmentFactory& env, const RidgeRegressor&
     const Measurement m = measure(result.last);
     const double distance = m.gap.norm();  // the IPM over the discriminator ball
     if (round == 0) discriminator.set_step(config.discriminator_step / std::max(distance, 1e-12));
-    discriminator.update(m.gap);
-    result.curve.push_back({round, env_steps, distance, m.true_return, w.norm()});
+    const double played_norm = mlp ? mlp->network().parameters.norm() : w.norm();
+    if (mlp) {
+      // Step eta_0 / k in round k >= 1, as the released learner's outer loop.
+      mlp->update(m.sample, target, config.mlp.learning_rate / std::max(round, 1),
+                  stream_seed(config.seed, Stream::game_mlp, round));
+    } else {
+      discriminator.update(m.gap);
+    }
+    result.curve.push_back({round, env_steps, distance, m.true_return, played_norm});
     if (distance < best_distance) {
       best_distance = distance;
       result.policy = result.last;

@@ -93,11 +93,36 @@ w::BcConfig parse_bc(const json& value, const JsonLocation& where) {
 // Every member optional: absent ones keep GameConfig's defaults.
 w::GameConfig parse_game(const json& value, const JsonLocation& where) {
   json_object(value, where);
-  json_reject_unknown(value,
-                      {"rounds", "ars_iterations", "directions", "top", "step_size", "noise",
-                       "discriminator_step", "optimistic", "n_features", "lengthscale", "rollouts"},
-                      where);
+  json_reject_unknown(
+      value,
+      {"rounds", "ars_iterations", "directions", "top", "step_size", "noise", "discriminator_step",
+       "optimistic", "n_features", "lengthscale", "rollouts", "discriminator", "mlp"},
+      where);
   w::GameConfig g;
+  if (value.contains("discriminator")) {
+    try {
+      g.discriminator =
+          parse_discriminator(json_string(value["discriminator"], where.member("discriminator")));
+    } catch (const InputError& e) {
+      where.member("discriminator").fail(e.what());
+    }
+  }
+  if (value.contains("mlp")) {
+    const auto here = where.member("mlp");
+    const json& mlp = value["mlp"];
+    json_object(mlp, here);
+    json_reject_unknown(
+        mlp,
+        {"width", "depth", "steps", "batch", "learning_rate", "penalty_weight", "penalty_target"},
+        here);
+    optional_int(mlp, "width", here, 1, g.mlp.width);
+    optional_int(mlp, "depth", here, 0, g.mlp.depth);
+    optional_int(mlp, "steps", here, 0, g.mlp.steps);
+    optional_int(mlp, "batch", here, 1, g.mlp.batch);
+    optional_positive(mlp, "learning_rate", here, g.mlp.learning_rate);
+    optional_positive(mlp, "penalty_weight", here, g.mlp.penalty_weight);
+    optional_positive(mlp, "penalty_target", here, g.mlp.penalty_target);
+  }
   optional_int(value, "rounds", where, 0, g.rounds);
   optional_int(value, "ars_iterations", where, 1, g.ars_iterations);
   optional_int(value, "directions", where, 1, g.directions);
@@ -224,6 +249,7 @@ void apply_overrides(WalkerPreset& p, const PresetOverrides& o) {
   if (o.step_size) p.game.step_size = *o.step_size;
   if (o.bc_learner) p.bc.learner = parse_bc_learner(*o.bc_learner);
   if (o.bc_steps) p.bc.mlp.steps = *o.bc_steps;
+  if (o.discriminator) p.game.discriminator = parse_discriminator(*o.discriminator);
 }
 
 void apply_overrides(CompassPreset& p, const PresetOverrides& o) {
@@ -238,19 +264,38 @@ void apply_overrides(CompassPreset& p, const PresetOverrides& o) {
   if (o.bc_features) p.bc.features = parse_bc_features(*o.bc_features);
   if (o.bc_learner) p.bc.learner = parse_bc_learner(*o.bc_learner);
   if (o.bc_steps) p.bc.mlp.steps = *o.bc_steps;
+  if (o.discriminator) p.game.discriminator = parse_discriminator(*o.discriminator);
 }
 
 json game_config_json(const w::GameConfig& g) {
-  return {{"rounds", g.rounds},
-          {"ars_iterations", g.ars_iterations},
-          {"directions", g.directions},
-          {"top", g.top},
-          {"step_size", g.step_size},
-          {"noise", g.noise},
-          {"discriminator_step", g.discriminator_step},
-          {"optimistic", g.optimistic},
-          {"n_features", g.n_features},
-          {"rollouts", g.rollouts}};
+  json j = {{"rounds", g.rounds},
+            {"ars_iterations", g.ars_iterations},
+            {"directions", g.directions},
+            {"top", g.top},
+            {"step_size", g.step_size},
+            {"noise", g.noise},
+            {"discriminator_step", g.discriminator_step},
+            {"optimistic", g.optimistic},
+            {"n_features", g.n_features},
+            {"rollouts", g.rollouts}};
+  // Recorded only when not the default, so that earlier runs' files still match.
+  if (g.discriminator == w::DiscriminatorKind::mlp) {
+    j["discriminator"] = "mlp";
+    j["mlp"] = {{"width", g.mlp.width},
+                {"depth", g.mlp.depth},
+                {"steps", g.mlp.steps},
+                {"batch", g.mlp.batch},
+                {"learning_rate", g.mlp.learning_rate},
+                {"penalty_weight", g.mlp.penalty_weight},
+                {"penalty_target", g.mlp.penalty_target}};
+  }
+  return j;
+}
+
+w::DiscriminatorKind parse_discriminator(std::string_view name) {
+  if (name == "rff") return w::DiscriminatorKind::rff;
+  if (name == "mlp") return w::DiscriminatorKind::mlp;
+  throw InputError("unknown discriminator '" + std::string(name) + "' (rff, mlp)");
 }
 
 }  // namespace ilgap

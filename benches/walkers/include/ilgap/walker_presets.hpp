@@ -65,5 +65,7 @@ void apply_overrides(CompassPreset& preset, const PresetOverrides& overrides);
 
 // The game's configuration as the result files record it.
 nlohmann::json game_config_json(const walkers::GameConfig& game);
+// rff or mlp (InputError otherwise).
+walkers::DiscriminatorKind parse_discriminator(std::string_view name);
 
 }  // namespace ilgap

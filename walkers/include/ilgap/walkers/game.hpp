@@ -20,11 +20,19 @@
 #include "ilgap/walkers/ars.hpp"
 #include "ilgap/walkers/bc.hpp"
 #include "ilgap/walkers/discriminator.hpp"
+#include "ilgap/walkers/mlp_discriminator.hpp"
 #include "ilgap/walkers/replay.hpp"
 
 namespace ilgap::walkers {
 
+// rff: the ball {w . phi : |w| <= 1} of discriminator.hpp; mlp: the paper's
+// network with a gradient penalty (mlp_discriminator.hpp). Either way the
+// rounds are measured, and the output chosen, by the ball's moment distance.
+enum class DiscriminatorKind { rff, mlp };
+
 struct GameConfig {
+  DiscriminatorKind discriminator = DiscriminatorKind::rff;
+  MlpDiscriminatorConfig mlp;
   int rounds = 20;              // discriminator updates after the one at BC
   int ars_iterations = 2;       // ARS iterations of the policy player per round
   int directions = 8, top = 4;  // ARS's N and b
@@ -45,7 +53,7 @@ struct GameRound {
   long long env_steps = 0;        // the player's ARS steps so far
   double moment_distance = 0;     // the IPM |mu_pi - mu^|_2 from this round's rollouts
   double true_return = 0;         // mean task return of the same rollouts
-  double discriminator_norm = 0;  // |w| played against this round's policy player
+  double discriminator_norm = 0;  // |w| (rff) or |theta|_2 (mlp) played against this round's player
 };
 
 struct GameResult {
