@@ -11,5 +11,5 @@ target_link_libraries(ilgap_perf_driver PRIVATE ilgap_stats ilgap_bounds ilgap_i
 set_target_properties(ilgap_perf_bench ilgap_perf_driver PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/perf)
 add_executable(ilgap_nn_bench nn_bench.cpp)
-target_link_libraries(ilgap_nn_bench PRIVATE ilgap_nn CLI11::CLI11)
+target_link_libraries(ilgap_nn_bench PRIVATE ilgap_mujoco_walkers ilgap_walkers ilgap_nn CLI11::CLI11)
 set_target_properties(ilgap_nn_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/perf)

@@ -6,6 +6,11 @@
 // critics forward and backward on (s, a), the actor forward, both critics
 // forward and backward to the action, the actor backward, three Adam steps
 // and two soft target updates. Prints one JSON object.
+//   ilgap_nn_bench sac --env hopper --steps 20000 [--threads 2] [--eval-every N]
+// SAC (walkers/sac.hpp) in a MuJoCo task: one JSON line per evaluation, then
+// environment steps/s inside training (stepping, including the actor's
+// forward pass, against the bare env.step rate measured on the same process)
+// and updates/s of the real update.
 #include <algorithm>
 #include <chrono>
 #include <iostream>
@@ -17,6 +22,8 @@
 
 #include "ilgap/nn/adam.hpp"
 #include "ilgap/nn/mlp.hpp"
+#include "ilgap/walkers/mujoco_env.hpp"
+#include "ilgap/walkers/sac.hpp"
 
 namespace {
 
@@ -125,6 +132,67 @@ nlohmann::json update_bench(int width, int depth, int batch, int obs, int act, d
           {"fraction_of_gemm", rate * flops / gemm}};
 }
 
+// Bare env.step rate: uniform random actions, resets outside the timed region.
+double bare_steps_per_second(const ilgap::walkers::EnvironmentFactory& env, long long steps) {
+  auto e = env.make();
+  ilgap::Rng rng(1);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  Eigen::VectorXd action(env.act_dim());
+  e->reset(rng);
+  double timed = 0;
+  for (long long i = 0; i < steps; ++i) {
+    for (Eigen::Index k = 0; k < action.size(); ++k) action[k] = uniform(rng);
+    const auto t0 = Clock::now();
+    const auto r = e->step(action, rng);
+    timed += seconds_since(t0);
+    if (r.terminated || r.truncated || r.diverged) e->reset(rng);
+  }
+  return static_cast<double>(steps) / timed;
+}
+
+nlohmann::json sac_bench(const std::string& env_name, const ilgap::walkers::SacConfig& config) {
+  namespace w = ilgap::walkers;
+  const w::Task task = w::parse_task(env_name);
+  const w::WalkerModel model(task);
+  const w::MujocoWalker env(model, w::EnvOptions{});
+  const auto result = w::train_sac(env, config, [](const w::SacPoint& p) {
+    std::cout << nlohmann::json{{"env_steps", p.env_steps},
+                                {"updates", p.updates},
+                                {"eval_return", p.eval_return},
+                                {"alpha", p.alpha},
+                                {"seconds", p.seconds}}
+                     .dump()
+              << std::endl;
+  });
+  const double in_training = static_cast<double>(result.env_steps) / result.env_seconds;
+  const double bare = bare_steps_per_second(env, std::min<long long>(result.env_steps, 50000));
+  const double updates =
+      static_cast<double>(result.updates) / std::max(result.update_seconds, 1e-9);
+  const MlpShape actor = mlp_shape(env.obs_dim(), config.width, config.depth, 2 * env.act_dim());
+  const MlpShape critic = mlp_shape(env.obs_dim() + env.act_dim(), config.width, config.depth, 1);
+  // Per update: actor forward on s and s' and backward (2); target critics
+  // forward (2); critics forward + backward (2 x 3); critics forward +
+  // backward with input gradients for the actor (2 x 3).
+  const double flops =
+      config.batch * (forward_flops_per_sample(actor) * 4 + forward_flops_per_sample(critic) * 14);
+  const double gemm = gemm_flops_per_second<float>(256, 2.0);
+  return {{"env", env_name},
+          {"env_steps", result.env_steps},
+          {"updates", result.updates},
+          {"env_seconds", result.env_seconds},
+          {"update_seconds", result.update_seconds},
+          {"env_steps_per_second_in_training", in_training},
+          {"bare_env_steps_per_second", bare},
+          {"fraction_of_bare", in_training / bare},
+          {"updates_per_second", updates},
+          {"update_gflops", updates * flops * 1e-9},
+          {"gemm256_gflops", gemm * 1e-9},
+          {"fraction_of_gemm", updates * flops / gemm},
+          {"wall_seconds_per_100k_steps", (result.env_seconds + result.update_seconds) * 1e5 /
+                                              static_cast<double>(result.env_steps)},
+          {"final_eval_return", result.curve.empty() ? 0.0 : result.curve.back().eval_return}};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -140,8 +208,26 @@ int main(int argc, char** argv) {
   update->add_option("--act", act);
   update->add_option("--seconds", seconds);
   update->add_flag("--double", use_double);
+  ilgap::walkers::SacConfig sac_config;
+  sac_config.eval_every = 0;
+  std::string env_name = "hopper";
+  auto* sac = app.add_subcommand("sac", "SAC in a MuJoCo task: steps/s and updates/s");
+  sac->add_option("--env", env_name);
+  sac->add_option("--steps", sac_config.total_steps);
+  sac->add_option("--learning-starts", sac_config.learning_starts);
+  sac->add_option("--eval-every", sac_config.eval_every);
+  sac->add_option("--eval-episodes", sac_config.eval_episodes);
+  sac->add_option("--threads", sac_config.threads);
+  sac->add_option("--seed", sac_config.seed);
+  sac->add_option("--width", sac_config.width);
+  sac->add_option("--train-freq", sac_config.train_freq);
+  sac->add_option("--gradient-steps", sac_config.gradient_steps);
   app.require_subcommand(1);
   CLI11_PARSE(app, argc, argv);
+  if (sac->parsed()) {
+    std::cout << sac_bench(env_name, sac_config).dump() << "\n";
+    return 0;
+  }
   const auto result = use_double ? update_bench<double>(width, depth, batch, obs, act, seconds)
                                  : update_bench<float>(width, depth, batch, obs, act, seconds);
   std::cout << result.dump() << "\n";

@@ -1,0 +1,63 @@
+#pragma once
+// Soft actor-critic (Haarnoja et al. 2018; the paper's RL player, table
+// sacparams) on any EnvironmentFactory: a squashed Gaussian actor
+// a = tanh(mu(s) + sigma(s) eps), twin critics with Polyak-averaged target
+// networks, the temperature alpha tuned to the target entropy -act_dim, and
+// a replay buffer. Every `train_freq` environment steps it takes
+// `gradient_steps` updates (the update-to-data ratio is their quotient) on
+// minibatches drawn with replacement. Defaults: the paper's gamma 0.98,
+// tau 0.02, 64 / 64, 256 x 2 ReLU, learning rate 7.3e-4 decayed linearly to
+// 0; batch 256 and 10 000 uniform random steps before learning as the
+// rl-zoo settings the paper starts from. docs/walkers.md lists the
+// deviations. Training is sequential except for the two critics, which may
+// run on two threads; results do not depend on `threads`.
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "ilgap/nn/mlp.hpp"
+#include "ilgap/walkers/environment.hpp"
+#include "ilgap/walkers/rollout.hpp"
+
+namespace ilgap::walkers {
+
+struct SacConfig {
+  int width = 256, depth = 2;
+  double gamma = 0.98, tau = 0.02;
+  int train_freq = 64, gradient_steps = 64;
+  int batch = 256;
+  double learning_rate = 7.3e-4;
+  bool linear_schedule = true;  // learning rate x (1 - progress)
+  bool optimistic = false;      // OAdam for actor, critics and temperature
+  long long total_steps = 100000;
+  long long learning_starts = 10000;  // uniform random actions before the first update
+  long long buffer_size = 1000000;
+  double initial_alpha = 1.0;
+  long long eval_every = 10000;  // environment steps between evaluations (0: none)
+  int eval_episodes = 5;
+  int threads = 1;
+  std::uint64_t seed = 0;
+};
+
+struct SacPoint {
+  long long env_steps = 0, updates = 0;
+  double eval_return = 0;  // mean return of the deterministic policy tanh(mu(s))
+  double alpha = 0;
+  double seconds = 0;
+};
+
+struct SacResult {
+  nn::Mlp<float> actor;  // outputs (mu, log sigma), 2 act_dim
+  std::vector<SacPoint> curve;
+  long long env_steps = 0, updates = 0;
+  double env_seconds = 0, update_seconds = 0;  // wall time stepping / updating
+  // The deterministic policy tanh(mu(s)).
+  ContinuousPolicy policy() const;
+};
+
+// on_point (may be empty) is called after each evaluation, e.g. to log a curve.
+SacResult train_sac(const EnvironmentFactory& env, const SacConfig& config,
+                    const std::function<void(const SacPoint&)>& on_point = {});
+
+}  // namespace ilgap::walkers
