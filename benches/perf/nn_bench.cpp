@@ -1,5 +1,6 @@
 // Throughput of the dense networks (nn/) on SAC-sized work, against a plain
-// Eigen GEMM of the same precision (the FLOP rate the kernels could reach):
+// Eigen GEMM of the same precision and the hidden layer's shape (the FLOP
+// rate the kernels could reach), both in CPU time:
 //   ilgap_nn_bench update --width 256 --batch 256 --obs 17 --act 6 [--double]
 // One "update" is the network work of one SAC gradient step with twin
 // critics: the target actor and both target critics forward on s', both
@@ -12,7 +13,7 @@
 // forward pass, against the bare env.step rate measured on the same process)
 // and updates/s of the real update.
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <iostream>
 #include <random>
 #include <string>
@@ -22,35 +23,34 @@
 
 #include "ilgap/nn/adam.hpp"
 #include "ilgap/nn/mlp.hpp"
+#include "ilgap/ordered_pool.hpp"
 #include "ilgap/walkers/mujoco_env.hpp"
 #include "ilgap/walkers/sac.hpp"
 
 namespace {
 
 using namespace ilgap::nn;
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 template <class Scalar>
 Matrix<Scalar> filled(Eigen::Index rows, Eigen::Index cols, double value) {
   return Matrix<Scalar>::Constant(rows, cols, static_cast<Scalar>(value));
 }
 
-// Rate of C = A B for n x n matrices, repeated for `seconds`.
+// Rate of C = A B, A width x width and B width x batch (the hidden layer's
+// product), repeated for `seconds` of CPU time.
 template <class Scalar>
-double gemm_flops_per_second(int n, double seconds) {
-  Matrix<Scalar> a = Matrix<Scalar>::Random(n, n), b = Matrix<Scalar>::Random(n, n), c(n, n);
+double gemm_flops_per_second(int width, int batch, double seconds) {
+  Matrix<Scalar> a = Matrix<Scalar>::Random(width, width), b = Matrix<Scalar>::Random(width, batch),
+                 c(width, batch);
   long reps = 0;
-  const auto start = Clock::now();
+  const double start = ilgap::thread_cpu_seconds();
   do {
     c.noalias() = a * b;
     a(0, 0) += c(0, 0) * Scalar(1e-30);  // keep the product live
     ++reps;
-  } while (seconds_since(start) < seconds);
-  return 2.0 * n * n * n * static_cast<double>(reps) / seconds_since(start);
+  } while (ilgap::thread_cpu_seconds() - start < seconds);
+  return 2.0 * width * width * batch * static_cast<double>(reps) /
+         (ilgap::thread_cpu_seconds() - start);
 }
 
 template <class Scalar>
@@ -106,19 +106,40 @@ nlohmann::json update_bench(int width, int depth, int batch, int obs, int act, d
     soft_update(t2.parameters, q2.parameters, 0.02);
   };
   one_update();  // allocate the tapes
-  long updates = 0;
-  const auto start = Clock::now();
-  do {
-    one_update();
-    ++updates;
-  } while (seconds_since(start) < seconds);
-  const double elapsed = seconds_since(start);
+  // The update and the GEMM alternate in blocks of 0.25 CPU seconds, and each
+  // side's best block counts: alternating exposes both sides to the same
+  // load, and the best block is the one least disturbed by it.
+  // The reference: the hidden layer's product, W (width x width) times a
+  // batch (width x batch), repeated.
+  Matrix<Scalar> ga_ = Matrix<Scalar>::Random(width, width),
+                 gb_ = Matrix<Scalar>::Random(width, batch), gc_(width, batch);
+  double best_update = 0, best_gemm = 0;
+  const int blocks = std::max(2, static_cast<int>(seconds / 0.5));
+  for (int block = 0; block < blocks; ++block) {
+    long updates = 0;
+    double start = ilgap::thread_cpu_seconds();
+    do {
+      one_update();
+      ++updates;
+    } while ((ilgap::thread_cpu_seconds() - start) < 0.25);
+    best_update =
+        std::max(best_update, static_cast<double>(updates) / (ilgap::thread_cpu_seconds() - start));
+    long reps = 0;
+    start = ilgap::thread_cpu_seconds();
+    do {
+      gc_.noalias() = ga_ * gb_;
+      ga_(0, 0) += gc_(0, 0) * Scalar(1e-30);
+      ++reps;
+    } while ((ilgap::thread_cpu_seconds() - start) < 0.25);
+    best_gemm = std::max(best_gemm, 2.0 * width * width * batch * static_cast<double>(reps) /
+                                        (ilgap::thread_cpu_seconds() - start));
+  }
   // FLOPs: forward = 1, backward with input gradient = 2 forwards' worth.
   const double actor_f = forward_flops_per_sample(actor_shape) * batch,
                critic_f = forward_flops_per_sample(critic_shape) * batch;
   const double flops = actor_f * (1 + 1 + 2) + critic_f * (2 + 2 * 3 + 2 * 3);
-  const double rate = static_cast<double>(updates) / elapsed;
-  const double gemm = gemm_flops_per_second<Scalar>(256, seconds);
+  const double rate = best_update;
+  const double gemm = best_gemm;
   return {{"width", width},
           {"depth", depth},
           {"batch", batch},
@@ -128,11 +149,12 @@ nlohmann::json update_bench(int width, int depth, int batch, int obs, int act, d
           {"updates_per_second", rate},
           {"flops_per_update", flops},
           {"update_gflops", rate * flops * 1e-9},
-          {"gemm256_gflops", gemm * 1e-9},
+          {"gemm_gflops", gemm * 1e-9},
           {"fraction_of_gemm", rate * flops / gemm}};
 }
 
-// Bare env.step rate: uniform random actions, resets outside the timed region.
+// Bare env.step rate in CPU time: uniform random actions, resets outside the
+// timed region.
 double bare_steps_per_second(const ilgap::walkers::EnvironmentFactory& env, long long steps) {
   auto e = env.make();
   ilgap::Rng rng(1);
@@ -142,9 +164,9 @@ double bare_steps_per_second(const ilgap::walkers::EnvironmentFactory& env, long
   double timed = 0;
   for (long long i = 0; i < steps; ++i) {
     for (Eigen::Index k = 0; k < action.size(); ++k) action[k] = uniform(rng);
-    const auto t0 = Clock::now();
+    const double t0 = ilgap::thread_cpu_seconds();
     const auto r = e->step(action, rng);
-    timed += seconds_since(t0);
+    timed += ilgap::thread_cpu_seconds() - t0;
     if (r.terminated || r.truncated || r.diverged) e->reset(rng);
   }
   return static_cast<double>(steps) / timed;
@@ -175,7 +197,7 @@ nlohmann::json sac_bench(const std::string& env_name, const ilgap::walkers::SacC
   // backward with input gradients for the actor (2 x 3).
   const double flops =
       config.batch * (forward_flops_per_sample(actor) * 4 + forward_flops_per_sample(critic) * 14);
-  const double gemm = gemm_flops_per_second<float>(256, 2.0);
+  const double gemm = gemm_flops_per_second<float>(config.width, config.batch, 2.0);
   return {{"env", env_name},
           {"env_steps", result.env_steps},
           {"updates", result.updates},
@@ -186,10 +208,10 @@ nlohmann::json sac_bench(const std::string& env_name, const ilgap::walkers::SacC
           {"fraction_of_bare", in_training / bare},
           {"updates_per_second", updates},
           {"update_gflops", updates * flops * 1e-9},
-          {"gemm256_gflops", gemm * 1e-9},
+          {"gemm_gflops", gemm * 1e-9},
           {"fraction_of_gemm", updates * flops / gemm},
-          {"wall_seconds_per_100k_steps", (result.env_seconds + result.update_seconds) * 1e5 /
-                                              static_cast<double>(result.env_steps)},
+          {"cpu_seconds_per_100k_steps", (result.env_seconds + result.update_seconds) * 1e5 /
+                                             static_cast<double>(result.env_steps)},
           {"final_eval_return", result.curve.empty() ? 0.0 : result.curve.back().eval_return}};
 }
 

@@ -55,7 +55,8 @@ TEST_CASE("MLP BC fits a nonlinear expert, bit-identically per seed", "[walkers]
   const RidgeRegressor ridge = RidgeRegressor::fit(s, a, linear, 5);
   double ridge_mse = 0;
   for (Eigen::Index j = 0; j < s_test.cols(); ++j)
-    ridge_mse += (ridge.predict(s_test.col(j)) - a_test.col(j)).squaredNorm() / a_test.size();
+    ridge_mse += (ridge.predict(s_test.col(j)) - a_test.col(j)).squaredNorm() /
+                 static_cast<double>(a_test.size());
   CHECK(mse(r, s_test, a_test) < 0.2 * ridge_mse);
   CHECK(MlpRegressor::fit(s, a, config, 5).net.parameters == r.net.parameters);
   CHECK(MlpRegressor::fit(s, a, config, 6).net.parameters != r.net.parameters);

@@ -97,7 +97,8 @@ TEST_CASE("gradient penalty: input gradients and their parameter gradient match 
     // P itself, from the finite-difference input gradients' norms.
     double direct = 0;
     for (Eigen::Index j = 0; j < x.cols(); ++j)
-      direct += std::pow(std::sqrt(g.col(j).squaredNorm() + 1e-12) - target, 2) / x.cols();
+      direct += std::pow(std::sqrt(g.col(j).squaredNorm() + 1e-12) - target, 2) /
+                static_cast<double>(x.cols());
     CHECK(p == Approx(direct).epsilon(1e-12));
     CHECK(p > 0);
     // weight * dP/dtheta against finite differences of P (second derivatives).

@@ -9,6 +9,7 @@
 
 #include "ilgap/errors.hpp"
 #include "ilgap/nn/adam.hpp"
+#include "ilgap/ordered_pool.hpp"
 #include "ilgap/rng.hpp"
 
 namespace ilgap::walkers {
@@ -242,7 +243,7 @@ SacResult train_sac(const EnvironmentFactory& env, const SacConfig& c,
   const auto start = Clock::now();
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   for (long long step = 0; step < c.total_steps; ++step) {
-    const auto t0 = Clock::now();
+    const double t0 = thread_cpu_seconds();
     if (step < c.learning_starts) {
       for (int k = 0; k < act; ++k) action[k] = uniform(explore);
     } else {
@@ -260,19 +261,20 @@ SacResult train_sac(const EnvironmentFactory& env, const SacConfig& c,
     } else {
       state = next_state;
     }
-    result.env_seconds += seconds_since(t0);
+    result.env_seconds += thread_cpu_seconds() - t0;
     ++result.env_steps;
     if ((step + 1) % c.train_freq == 0 && step + 1 >= c.learning_starts) {
-      const auto t1 = Clock::now();
+      const double t1 = thread_cpu_seconds();
       if (c.linear_schedule) {
-        const double lr = c.learning_rate * (1.0 - static_cast<double>(step) / c.total_steps);
+        const double lr = c.learning_rate *
+                          (1.0 - static_cast<double>(step) / static_cast<double>(c.total_steps));
         actor_opt.set_learning_rate(lr);
         alpha_opt.set_learning_rate(lr);
         for (auto& o : q_opt) o.set_learning_rate(lr);
       }
       for (int u = 0; u < c.gradient_steps; ++u) update();
       result.updates += c.gradient_steps;
-      result.update_seconds += seconds_since(t1);
+      result.update_seconds += thread_cpu_seconds() - t1;
     }
     if (c.eval_every > 0 && (step + 1) % c.eval_every == 0) {
       const auto episodes = rollout_batch(env, result.policy(), c.eval_episodes,

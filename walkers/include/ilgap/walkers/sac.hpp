@@ -7,9 +7,9 @@
 // `gradient_steps` updates (the update-to-data ratio is their quotient) on
 // minibatches drawn with replacement. Defaults: the paper's gamma 0.98,
 // tau 0.02, 64 / 64, 256 x 2 ReLU, learning rate 7.3e-4 decayed linearly to
-// 0; batch 256 and 10 000 uniform random steps before learning as the
-// rl-zoo settings the paper starts from. docs/walkers.md lists the
-// deviations. Training is sequential except for the two critics, which may
+// 0; the rest as Stable Baselines 3's defaults, which the paper's released
+// learner keeps (batch 256, 100 uniform random steps before learning, a
+// buffer of 10^6, alpha from 1). docs/walkers.md lists the deviations. Training is sequential except for the two critics, which may
 // run on two threads; results do not depend on `threads`.
 
 #include <cstdint>
@@ -31,7 +31,7 @@ struct SacConfig {
   bool linear_schedule = true;  // learning rate x (1 - progress)
   bool optimistic = false;      // OAdam for actor, critics and temperature
   long long total_steps = 100000;
-  long long learning_starts = 10000;  // uniform random actions before the first update
+  long long learning_starts = 100;  // uniform random actions before the first update
   long long buffer_size = 1000000;
   double initial_alpha = 1.0;
   long long eval_every = 10000;  // environment steps between evaluations (0: none)
@@ -51,7 +51,9 @@ struct SacResult {
   nn::Mlp<float> actor;  // outputs (mu, log sigma), 2 act_dim
   std::vector<SacPoint> curve;
   long long env_steps = 0, updates = 0;
-  double env_seconds = 0, update_seconds = 0;  // wall time stepping / updating
+  // CPU seconds of the calling thread stepping (with the actor's forward pass)
+  // and updating (with threads = 2, the second critic's thread is not counted).
+  double env_seconds = 0, update_seconds = 0;
   // The deterministic policy tanh(mu(s)).
   ContinuousPolicy policy() const;
 };
