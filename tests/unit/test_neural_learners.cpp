@@ -165,8 +165,10 @@ std::string experiment(const std::filesystem::path& preset, const std::filesyste
          quoted(out);
 }
 
-TEST_CASE("--bc mlp and --discriminator mlp: other results, the same for 1 and 2 threads",
-          "[walkers][cli][mujoco][nn]") {
+TEST_CASE(
+    "walker experiment with --bc mlp and --discriminator mlp: other results, the same for 1 and 2 "
+    "threads",
+    "[walkers][cli][mujoco][nn]") {
   TempDir dir("neural-experiment");
   const auto preset = small_preset(dir.path(), "");
   REQUIRE(run_ilgap(experiment(preset, dir / "ridge", "")).exit_code == 0);

@@ -121,7 +121,7 @@ TEST_CASE("gradient penalty: input gradients and their parameter gradient match 
   }
 }
 
-TEST_CASE("float32 and float64 networks agree; passes are deterministic", "[nn]") {
+TEST_CASE("float32 and float64 networks agree, and passes are deterministic", "[nn]") {
   const MlpShape shape = mlp_shape(17, 64, 2, 6);
   const Mlp<double> net = Mlp<double>::orthogonal(shape, 5);
   const Mlp<float> single{shape, net.parameters.cast<float>()};
