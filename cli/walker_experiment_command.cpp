@@ -69,6 +69,17 @@ void add_walker_experiment_command(CLI::App& walker) {
                 "Every RE game's target: paper (prefix weights, D1/D2 of Table datasplit) or code "
                 "(the released code's per-state weights, D1 = 2 trajectories, D2 = D)")
       ->check(CLI::IsMember({"paper", "code"}));
+  c->add_option("--bc", ov.bc_learner,
+                "BC learner of the BC row, the ensemble and RND: ridge (the preset's default) or "
+                "mlp (docs/walkers.md); the games start from ridge BC either way")
+      ->check(CLI::IsMember({"ridge", "mlp"}));
+  c->add_option("--bc-steps", ov.bc_steps, "Training steps of each MLP (default 100000)")
+      ->check(positive);
+  c->add_option("--discriminator", ov.discriminator,
+                "The games' discriminator: fourier (the ball over Fourier features), saturated "
+                "(the same ball with a saturated linear part) or mlp (the paper's network with "
+                "a gradient penalty); default: the preset's")
+      ->check(CLI::IsMember({"fourier", "saturated", "mlp"}));
   c->add_option("--shift-sigma", o->shift_sigma, "Initial-velocity shift of the shifted variant")
       ->default_val(0.1)
       ->check(non_negative);

@@ -210,7 +210,7 @@ TEST_CASE("MM from scratch on the noisy compass walker lowers the IPM on fresh r
   const WeightedSample target = empirical_sample(demos, options.max_steps);
   GameConfig config;
   config.start = GameStart::scratch;
-  config.discriminator = FeatureKind::saturated_fourier;
+  config.features = FeatureKind::saturated_fourier;
   config.rounds = 12;
   config.ars_iterations = 1;
   config.directions = 8;

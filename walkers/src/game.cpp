@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "ilgap/errors.hpp"
@@ -17,6 +18,7 @@ namespace {
 struct Measurement {
   Eigen::VectorXd gap;  // mu_pi - mu^
   double true_return = 0;
+  WeightedSample sample;  // the rollouts' (s, a), for the MLP discriminator
 };
 
 }  // namespace
@@ -58,7 +60,7 @@ GameResult play_moment_game(const EnvironmentFactory& env, const RidgeRegressor&
   const int horizon = env.max_steps();
   const MomentFeatures features =
       MomentFeatures::fit(target, config.n_features, config.lengthscale,
-                          stream_seed(config.seed, Stream::game_features, 0), config.discriminator);
+                          stream_seed(config.seed, Stream::game_features, 0), config.features);
   const Eigen::VectorXd target_moments = feature_moments(features, target);
 
   // The current policy's rollouts (the same seeds every round: common random
@@ -67,10 +69,14 @@ GameResult play_moment_game(const EnvironmentFactory& env, const RidgeRegressor&
     const auto episodes = rollout_batch(env, policy, config.rollouts,
                                         stream_seed(config.seed, Stream::game_rollouts, 0),
                                         config.threads, true);
-    return Measurement{
-        feature_moments(features, empirical_sample(episodes, horizon)) - target_moments,
-        return_stats(episodes).mean};
+    WeightedSample sample = empirical_sample(episodes, horizon);
+    return Measurement{feature_moments(features, sample) - target_moments,
+                       return_stats(episodes).mean, std::move(sample)};
   };
+  std::optional<MlpDiscriminator> mlp;
+  if (config.discriminator == DiscriminatorKind::mlp)
+    mlp.emplace(features.map.mean, features.map.stddev, config.mlp,
+                stream_seed(config.seed, Stream::game_mlp));
 
   // The player's observations: BC's features from BC, the task's own from scratch.
   const bool from_bc = config.start == GameStart::bc;
@@ -105,11 +111,11 @@ GameResult play_moment_game(const EnvironmentFactory& env, const RidgeRegressor&
     if (round > 0 && config.max_env_steps > 0 && env_steps >= config.max_env_steps) break;
     const Eigen::VectorXd w = discriminator.play();
     if (round > 0) {
-      // The policy player: K iterations of ARS on -w . phi from the current iterate.
-      const RewardMap game_env(env,
-                               [&features, w](const Eigen::VectorXd& s, const Eigen::VectorXd& a) {
-                                 return -w.dot(features(s, a));
-                               });
+      // The policy player: K iterations of ARS on -w . phi (or -f) from the current iterate.
+      const RewardMap game_env(
+          env, [&features, &mlp, w](const Eigen::VectorXd& s, const Eigen::VectorXd& a) {
+            return mlp ? -(*mlp)(s, a) : -w.dot(features(s, a));
+          });
       const ObservationMap bc_env(game_env, player_features, p);
       const EnvironmentFactory& player_env =
           from_bc ? static_cast<const EnvironmentFactory&>(bc_env) : game_env;
@@ -142,8 +148,15 @@ GameResult play_moment_game(const EnvironmentFactory& env, const RidgeRegressor&
     const Measurement m = measure(current);
     const double distance = m.gap.norm();  // the IPM over the discriminator ball
     if (round == 0) discriminator.set_step(config.discriminator_step / std::max(distance, 1e-12));
-    discriminator.update(m.gap);
-    result.curve.push_back({round, env_steps, distance, m.true_return, w.norm()});
+    const double played_norm = mlp ? mlp->network().parameters.norm() : w.norm();
+    if (mlp) {
+      // Step eta_0 / k in round k >= 1, as the released learner's outer loop.
+      mlp->update(m.sample, target, config.mlp.learning_rate / std::max(round, 1),
+                  stream_seed(config.seed, Stream::game_mlp, round));
+    } else {
+      discriminator.update(m.gap);
+    }
+    result.curve.push_back({round, env_steps, distance, m.true_return, played_norm});
     const bool candidate = from_bc || round > 0;
     if (!pick_smallest || (candidate && distance < best_distance)) {
       best_distance = distance;

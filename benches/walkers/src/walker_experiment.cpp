@@ -52,7 +52,8 @@ void check(const WalkerExperiment& e) {
     throw InputError("walker experiment: needs ensemble >= 2, n_rep, eval and truth episodes >= 1");
 }
 
-// BC on all of D: the BC row of the results and every game's start.
+// Ridge BC on all of D: every game's start (the policy player's own class)
+// and, with the ridge learner, the BC row of the results.
 w::RidgeRegressor fit_bc(const WalkerExperiment& e, const std::vector<w::Trajectory>& d, int seed,
                          int n) {
   return w::RidgeRegressor::fit(w::stack_observations(d), w::stack_actions(d), e.bc,
@@ -72,7 +73,7 @@ w::GameResult play_game(const WalkerExperiment& e, const w::RidgeRegressor& bc,
 // The BC ensemble, RND regressor and oracle models of one (seed, N).
 struct Learners {
   w::BcEnsemble ensemble;
-  w::RidgeRegressor rnd;
+  w::Regressor rnd;
 };
 
 Learners train_learners(const WalkerExperiment& e, const std::vector<w::Trajectory>& d1, int seed,
@@ -150,7 +151,12 @@ WalkerTrial run_walker_trial(const WalkerExperiment& e, int seed, int n) {
     return mean_return(w::rollout_batch(*e.learner_env, policy, e.eval_episodes,
                                         stream(e, Stream::eval, seed, n), 1, false));
   };
-  trial.bc_return = evaluate(bc.as_policy());
+  // The BC row: the MLP learner on D with BC's stream, else the ridge BC itself.
+  trial.bc_return = e.bc.learner == w::BcLearner::ridge
+                        ? evaluate(bc.as_policy())
+                        : evaluate(w::fit_regressor(w::stack_observations(d), w::stack_actions(d),
+                                                    e.bc, stream(e, Stream::bc, seed, n))
+                                       .as_policy());
   const ReplaySide paper = replay_side(e, d, trial.n1, w::ReplayTarget::paper, seed, n);
   const w::OracleModels models = paper.models(e);
   trial.bc_d1_return = mean_return(paper.replay);

@@ -62,8 +62,26 @@ std::vector<std::string> names_of(const json& object, std::string_view key,
 
 w::BcConfig parse_bc(const json& value, const JsonLocation& where) {
   json_object(value, where);
-  json_reject_unknown(value, {"features", "n_fourier", "ridge"}, where);
+  json_reject_unknown(value, {"learner", "features", "n_fourier", "ridge", "mlp"}, where);
   w::BcConfig bc;
+  if (value.contains("learner")) {
+    try {
+      bc.learner = parse_bc_learner(json_string(value["learner"], where.member("learner")));
+    } catch (const InputError& e) {
+      where.member("learner").fail(e.what());
+    }
+  }
+  if (value.contains("mlp")) {
+    const auto here = where.member("mlp");
+    const json& mlp = value["mlp"];
+    json_object(mlp, here);
+    json_reject_unknown(mlp, {"width", "depth", "steps", "batch", "learning_rate"}, here);
+    optional_int(mlp, "width", here, 1, bc.mlp.width);
+    optional_int(mlp, "depth", here, 0, bc.mlp.depth);
+    optional_int(mlp, "steps", here, 0, bc.mlp.steps);
+    optional_int(mlp, "batch", here, 1, bc.mlp.batch);
+    optional_positive(mlp, "learning_rate", here, bc.mlp.learning_rate);
+  }
   try {
     bc.features = parse_bc_features(
         json_string(json_required(value, "features", where), where.member("features")));
@@ -75,37 +93,48 @@ w::BcConfig parse_bc(const json& value, const JsonLocation& where) {
   return bc;
 }
 
-w::FeatureKind parse_discriminator(std::string_view name) {
-  if (name == "fourier") return w::FeatureKind::bounded_fourier;
-  if (name == "saturated") return w::FeatureKind::saturated_fourier;
-  throw InputError("unknown discriminator '" + std::string(name) + "' (fourier, saturated)");
-}
-
 // Every member optional: absent ones keep GameConfig's defaults.
 w::GameConfig parse_game(const json& value, const JsonLocation& where) {
   json_object(value, where);
   json_reject_unknown(value,
-                      {"start", "output", "discriminator", "max_env_steps", "rounds", "ars_iterations", "directions", "top",
-                       "step_size", "noise", "discriminator_step", "optimistic", "n_features",
-                       "lengthscale", "rollouts"},
+                      {"start", "output", "discriminator", "mlp", "max_env_steps", "rounds",
+                       "ars_iterations", "directions", "top", "step_size", "noise",
+                       "discriminator_step", "optimistic", "n_features", "lengthscale",
+                       "rollouts"},
                       where);
   w::GameConfig g;
-  const auto named = [&](std::string_view key, auto parse, auto& field) {
+  const auto named = [&](std::string_view key, auto set) {
     if (!value.contains(key)) return;
     try {
-      field = parse(json_string(value[std::string(key)], where.member(key)));
+      set(json_string(value[std::string(key)], where.member(key)));
     } catch (const InputError& e) {
       where.member(key).fail(e.what());
     }
   };
-  named("start", w::parse_game_start, g.start);
-  named("output", w::parse_game_output, g.output);
-  named("discriminator", parse_discriminator, g.discriminator);
+  named("start", [&](const std::string& name) { g.start = w::parse_game_start(name); });
+  named("output", [&](const std::string& name) { g.output = w::parse_game_output(name); });
+  named("discriminator", [&](const std::string& name) { set_discriminator(g, name); });
   if (value.contains("max_env_steps")) {
     const double steps = json_number(value["max_env_steps"], where.member("max_env_steps"));
     if (!(steps >= 0 && steps <= 1e12 && steps == std::floor(steps)))
       where.member("max_env_steps").fail("must be a whole number of steps (0: no budget)");
     g.max_env_steps = static_cast<long long>(steps);
+  }
+  if (value.contains("mlp")) {
+    const auto here = where.member("mlp");
+    const json& mlp = value["mlp"];
+    json_object(mlp, here);
+    json_reject_unknown(
+        mlp,
+        {"width", "depth", "steps", "batch", "learning_rate", "penalty_weight", "penalty_target"},
+        here);
+    optional_int(mlp, "width", here, 1, g.mlp.width);
+    optional_int(mlp, "depth", here, 0, g.mlp.depth);
+    optional_int(mlp, "steps", here, 0, g.mlp.steps);
+    optional_int(mlp, "batch", here, 1, g.mlp.batch);
+    optional_positive(mlp, "learning_rate", here, g.mlp.learning_rate);
+    optional_positive(mlp, "penalty_weight", here, g.mlp.penalty_weight);
+    optional_positive(mlp, "penalty_target", here, g.mlp.penalty_target);
   }
   optional_int(value, "rounds", where, 0, g.rounds);
   optional_int(value, "ars_iterations", where, 1, g.ars_iterations);
@@ -293,6 +322,7 @@ void apply_game_overrides(w::GameConfig& g, const PresetOverrides& o) {
   if (o.step_size) g.step_size = *o.step_size;
   if (o.start) g.start = w::parse_game_start(*o.start);
   if (o.output) g.output = w::parse_game_output(*o.output);
+  if (o.discriminator) set_discriminator(g, *o.discriminator);
 }
 
 }  // namespace
@@ -319,6 +349,8 @@ void apply_overrides(WalkerPreset& p, const PresetOverrides& o) {
     throw InputError("--envs/--variants: none of the preset's cells is left");
   p.cells = kept;
   apply_game_overrides(p.game, o);
+  if (o.bc_learner) p.bc.learner = parse_bc_learner(*o.bc_learner);
+  if (o.bc_steps) p.bc.mlp.steps = *o.bc_steps;
   for (auto& [env, game] : p.env_games) apply_game_overrides(game, o);
   if (o.re_target) {
     // Every RE game plays against that target (duplicates dropped, order kept).
@@ -354,6 +386,8 @@ void apply_overrides(CompassPreset& p, const PresetOverrides& o) {
   apply_game_overrides(p.game, o);
   if (o.variant) p.variant = *o.variant;
   if (o.bc_features) p.bc.features = parse_bc_features(*o.bc_features);
+  if (o.bc_learner) p.bc.learner = parse_bc_learner(*o.bc_learner);
+  if (o.bc_steps) p.bc.mlp.steps = *o.bc_steps;
 }
 
 json game_config_json(const w::GameConfig& g) {
@@ -367,17 +401,37 @@ json game_config_json(const w::GameConfig& g) {
           {"optimistic", g.optimistic},
           {"n_features", g.n_features},
           {"rollouts", g.rollouts}};
-  // From BC with the automatic output the record is the one the BC-start
-  // runs already hold, so that they still resume.
+  // Recorded only where not the BC-start presets' defaults, so that their
+  // runs' files still match and resume.
   if (g.start != w::GameStart::bc || g.output != w::GameOutput::automatic ||
-      g.discriminator != w::FeatureKind::bounded_fourier) {
+      g.features != w::FeatureKind::bounded_fourier) {
     j["start"] = w::game_start_name(g.start);
     j["output"] = w::game_output_name(g.output);
-    j["discriminator"] = g.discriminator == w::FeatureKind::bounded_fourier ? "fourier" : "saturated";
+    j["discriminator"] = g.features == w::FeatureKind::bounded_fourier ? "fourier" : "saturated";
     j["lengthscale"] = g.lengthscale;
     j["max_env_steps"] = g.max_env_steps;
   }
+  if (g.discriminator == w::DiscriminatorKind::mlp) {
+    j["discriminator"] = "mlp";
+    j["mlp"] = {{"width", g.mlp.width},
+                {"depth", g.mlp.depth},
+                {"steps", g.mlp.steps},
+                {"batch", g.mlp.batch},
+                {"learning_rate", g.mlp.learning_rate},
+                {"penalty_weight", g.mlp.penalty_weight},
+                {"penalty_target", g.mlp.penalty_target}};
+  }
   return j;
+}
+
+void set_discriminator(w::GameConfig& game, std::string_view name) {
+  if (name == "fourier" || name == "saturated" || name == "mlp") {
+    game.discriminator = name == "mlp" ? w::DiscriminatorKind::mlp : w::DiscriminatorKind::ball;
+    game.features =
+        name == "saturated" ? w::FeatureKind::saturated_fourier : w::FeatureKind::bounded_fourier;
+    return;
+  }
+  throw InputError("unknown discriminator '" + std::string(name) + "' (fourier, saturated, mlp)");
 }
 
 }  // namespace ilgap

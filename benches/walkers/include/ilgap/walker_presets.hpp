@@ -77,11 +77,19 @@ struct PresetOverrides {
   std::optional<std::string> variant, bc_features;  // compass presets only
   std::optional<std::string> start, output;          // the games' GameStart, GameOutput
   std::optional<std::string> re_target;              // walker presets: every RE game's target
+  std::optional<std::string> bc_learner;             // ridge or mlp
+  std::optional<int> bc_steps;                       // the MLP learner's training steps
+  std::optional<std::string> discriminator;          // the games' discriminator (set_discriminator)
 };
 void apply_overrides(WalkerPreset& preset, const PresetOverrides& overrides);
 void apply_overrides(CompassPreset& preset, const PresetOverrides& overrides);
 
 // The game's configuration as the result files record it.
 nlohmann::json game_config_json(const walkers::GameConfig& game);
+// A game's discriminator by name: "fourier" (the ball over bounded Fourier
+// features), "saturated" (the ball over features with a saturated linear
+// part) or "mlp" (the paper's network; rounds measured on the Fourier ball).
+// InputError otherwise.
+void set_discriminator(walkers::GameConfig& game, std::string_view name);
 
 }  // namespace ilgap

@@ -23,6 +23,7 @@
 #include "ilgap/walkers/ars.hpp"
 #include "ilgap/walkers/bc.hpp"
 #include "ilgap/walkers/discriminator.hpp"
+#include "ilgap/walkers/mlp_discriminator.hpp"
 #include "ilgap/walkers/replay.hpp"
 
 namespace ilgap::walkers {
@@ -40,8 +41,16 @@ enum class GameOutput { automatic, final_iterate, min_distance };
 std::string_view game_output_name(GameOutput output);  // "auto", "final", "min_ipm"
 GameOutput parse_game_output(std::string_view name);   // InputError otherwise
 
+// ball: the ball {w . phi : |w| <= 1} of discriminator.hpp over `features`;
+// mlp: the paper's network with a gradient penalty (mlp_discriminator.hpp).
+// Either way the rounds are measured, and the output chosen, by the ball's
+// moment distance.
+enum class DiscriminatorKind { ball, mlp };
+
 struct GameConfig {
   GameStart start = GameStart::bc;
+  DiscriminatorKind discriminator = DiscriminatorKind::ball;
+  MlpDiscriminatorConfig mlp;
   GameOutput output = GameOutput::automatic;
   int rounds = 20;              // discriminator updates after the one at the start
   // The player's step budget: the game ends after the round in which its ARS
@@ -55,8 +64,8 @@ struct GameConfig {
   double discriminator_step = 1.0;  // eta |mu_BC - mu^| (the step in units of the gap at BC)
   bool optimistic = true;
   int n_features = 64;     // D of the discriminator's Fourier features
-  // bounded_fourier, or saturated_fourier (with a saturated linear part)
-  FeatureKind discriminator = FeatureKind::bounded_fourier;
+  // The ball's features: bounded_fourier, or saturated_fourier (with a saturated linear part)
+  FeatureKind features = FeatureKind::bounded_fourier;
   double lengthscale = 0;  // 0: sqrt(obs_dim + act_dim) in normalised units
   int rollouts = 10;       // episodes of the current policy per round: mu_pi, moment distance, J
   int threads = 1;
@@ -68,7 +77,7 @@ struct GameRound {
   long long env_steps = 0;        // the player's ARS steps so far
   double moment_distance = 0;     // the IPM |mu_pi - mu^|_2 from this round's rollouts
   double true_return = 0;         // mean task return of the same rollouts
-  double discriminator_norm = 0;  // |w| played against this round's policy player
+  double discriminator_norm = 0;  // |w| (ball) or |theta|_2 (mlp) played against this round's player
 };
 
 struct GameResult {
