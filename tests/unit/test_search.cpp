@@ -257,7 +257,7 @@ TEST_CASE("sweep grids name family points by parameter", "[search][sweep]") {
   const auto parsed = ilgap::parse_sweep_config(config(grid), "families.json");
   CHECK(parsed.grids[0].theta == ilgap::reference_point(family));
   // The family point at a cell is re-lower-bound but for its name.
-  CHECK(body(ilgap::grid_instance(parsed.grids[0], 40, 5)) ==
+  CHECK(body(ilgap::grid_instance(parsed.grids[0], {40, 5})) ==
         body(ilgap::re_lower_bound(params(40, 5))));
   auto rejects = [&](json bad, const std::string& message) {
     INFO(bad.dump());

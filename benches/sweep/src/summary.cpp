@@ -89,6 +89,10 @@ Grouped group(const std::vector<TrialRow>& rows) {
 
 json interval_json(const Interval& i) { return json::array({i.lower, i.upper}); }
 
+std::string ci_text(const json& ci) {
+  return fmt::format("[{:.3f}, {:.3f}]", ci[0].get<double>(), ci[1].get<double>());
+}
+
 std::string exponent_verdict(const ExponentFit& fit, double alpha, double beta) {
   auto misses = [](double estimate, const Interval& ci, double theory) {
     return !(theory >= ci.lower && theory <= ci.upper) &&
@@ -113,6 +117,12 @@ json fit_json(const ExponentFit& fit) {
               {"bootstrap_replicates", fit.bootstrap_replicates}};
   out["beta"] = fit.beta ? json(*fit.beta) : json(nullptr);
   out["beta_ci"] = fit.beta_ci ? interval_json(*fit.beta_ci) : json(nullptr);
+  // γ only where the cells span several S (state fits), so that the per-S
+  // fits' entries keep their fields.
+  if (fit.gamma) {
+    out["gamma"] = *fit.gamma;
+    out["gamma_ci"] = interval_json(*fit.gamma_ci);
+  }
   return out;
 }
 
@@ -223,6 +233,189 @@ json constants_entry(const Family& family, Algorithm estimator, Metric metric, R
   return {{"instance", family.instance},       {"states", family.states},
           {"estimator", to_string(estimator)}, {"metric", metric_name(metric)},
           {"rate", rate_label(rate)},          {"cells", table}};
+}
+
+ClaimMetric claim_metric(Metric m) {
+  switch (m) {
+    case Metric::gap:
+      return ClaimMetric::gap;
+    case Metric::worst_case_gap:
+      return ClaimMetric::worst_case_gap;
+    case Metric::estimation_error:
+      return ClaimMetric::estimation_error;
+  }
+  return ClaimMetric::gap;
+}
+
+// The rate a state fit is judged against: RE's estimation error has its own
+// (S H^{3/2}/N), MM's is MM's H √(S/N); gaps follow the estimator.
+Rate state_fit_rate(Algorithm estimator, Metric metric) {
+  return metric == Metric::estimation_error && estimator == Algorithm::re
+             ? Rate::re_estimation
+             : estimator_rate(estimator);
+}
+
+// One (instance, A) whose rows span two or more S.
+struct StateFamily {
+  std::string instance;
+  int actions;
+  auto operator<=>(const StateFamily&) const = default;
+};
+struct StateCell {
+  int states, horizon, n;
+  const std::vector<const TrialRow*>* rows;
+};
+
+// The slope in log S that the finite-S law (S − offset)^γ has over `cells`, fitted
+// with the same regressors as the data (the rate supplies the N and H parts).
+double grid_gamma(const std::vector<CellSamples>& cells, double gamma, double offset, Rate rate) {
+  std::vector<CellSamples> law;
+  for (const auto& c : cells)
+    law.push_back({c.n,
+                   c.horizon,
+                   {std::pow(c.dimension - offset, gamma) *
+                    rate_value(rate, 1.0, c.horizon, c.n)},
+                   c.dimension});
+  const auto outcome = fit_exponents(law, 0, 0);
+  return outcome.fit && outcome.fit->gamma ? *outcome.fit->gamma : gamma;
+}
+
+json state_fit_entry(const SweepConfig& config, const StateFamily& family, Algorithm estimator,
+                     Metric metric, const std::vector<StateCell>& cells) {
+  const auto claim = state_claim_for(family.instance, estimator, claim_metric(metric));
+  const Rate rate = state_fit_rate(estimator, metric);
+  json entry = {{"instance", family.instance},   {"actions", family.actions},
+                {"estimator", to_string(estimator)}, {"metric", metric_name(metric)},
+                {"rate", rate_label(rate)}};
+  std::vector<CellSamples> samples, ratios;
+  json excluded = json::array(), table = json::array();
+  for (const auto& cell : cells) {
+    std::vector<double> values;
+    for (const auto* r : *cell.rows) values.push_back(*metric_value(*r, metric));
+    const MeanEstimate m = mean_with_ci(values);
+    const bool saturated = claim && rate_saturated(rate, cell.states, cell.horizon, cell.n);
+    table.push_back({{"states", cell.states},
+                     {"horizon", cell.horizon},
+                     {"n", cell.n},
+                     {"mean", m.mean},
+                     {"ci", interval_json(m.ci)},
+                     {"saturated", saturated}});
+    if (saturated) {
+      excluded.push_back({{"states", cell.states}, {"horizon", cell.horizon}, {"n", cell.n}});
+      continue;
+    }
+    const double r = rate_value(rate, cell.states, cell.horizon, cell.n);
+    CellSamples sample{static_cast<double>(cell.n), static_cast<double>(cell.horizon), values,
+                       static_cast<double>(cell.states)},
+        ratio = sample;
+    for (double& v : ratio.values) v /= r;
+    samples.push_back(std::move(sample));
+    ratios.push_back(std::move(ratio));
+  }
+  entry["cells"] = table;
+  entry["saturated_cells_excluded"] = excluded;
+  const std::uint64_t words[] = {fnv1a(family.instance), static_cast<std::uint64_t>(family.actions),
+                                 static_cast<std::uint64_t>(estimator),
+                                 static_cast<std::uint64_t>(metric), fnv1a("states")};
+  const auto seed = mix_seed(config.seed, words);
+  const FitOutcome outcome = fit_exponents(samples, kBootstrapReplicates, seed);
+  if (!outcome.fit || !outcome.fit->gamma) {
+    entry["fit"] = nullptr;
+    entry["fit_error"] =
+        outcome.fit ? "too few distinct S with a positive mean" : outcome.no_fit_reason;
+    if (claim) entry["verdict"] = "no fit: " + entry["fit_error"].get<std::string>();
+    return entry;
+  }
+  const ExponentFit& fit = *outcome.fit;
+  entry["fit"] = fit_json(fit);
+  if (!claim) return entry;
+  entry["statement"] = std::string(claim->statement);
+  entry["theory_gamma"] = json::array({claim->gamma_low, claim->gamma_high});
+  const double low = grid_gamma(samples, claim->gamma_low, claim->offset, rate),
+               high = grid_gamma(samples, claim->gamma_high, claim->offset, rate);
+  entry["theory_gamma_grid"] = json::array({low, high});
+  entry["offset"] = claim->offset;
+  if (claim->kind == ClaimKind::exponents) {
+    entry["theory_alpha"] = rate_alpha(rate);
+    entry["theory_beta"] = rate_beta(rate);
+    std::string verdict = exponent_verdict(fit, rate_alpha(rate), rate_beta(rate));
+    // γ misses when its CI avoids the grid's range and the estimate is off it by > tolerance.
+    const bool overlaps = fit.gamma_ci->upper >= low && fit.gamma_ci->lower <= high;
+    const double off = *fit.gamma < low ? *fit.gamma - low : *fit.gamma > high ? *fit.gamma - high : 0;
+    if (!overlaps && std::abs(off) > kExponentTolerance)
+      verdict = (verdict == "consistent" ? "inconsistent: " : verdict + "; ") +
+                fmt::format("γ misses by {:+.3f}", off);
+    entry["verdict"] = verdict;
+  } else {
+    const FitOutcome ratio_outcome = fit_exponents(ratios, kBootstrapReplicates, seed + 1);
+    if (!ratio_outcome.fit) {
+      entry["verdict"] = "no fit of metric / rate: " + ratio_outcome.no_fit_reason;
+      return entry;
+    }
+    const ExponentFit& ratio = *ratio_outcome.fit;
+    entry["ratio_fit"] = fit_json(ratio);
+    const bool grows = ratio.alpha_ci.lower > kExponentTolerance ||
+                       (ratio.beta_ci && ratio.beta_ci->lower > kExponentTolerance) ||
+                       (ratio.gamma_ci && ratio.gamma_ci->lower > kExponentTolerance);
+    entry["verdict"] = grows ? std::string("inconsistent: metric / rate grows")
+                             : std::string("consistent: metric / rate does not grow in N, H or S");
+  }
+  return entry;
+}
+
+json state_fits(const SweepConfig& config, const Grouped& grouped) {
+  std::map<StateFamily, std::set<int>> states;
+  for (const auto& [family, by_estimator] : grouped)
+    states[{family.instance, family.actions}].insert(family.states);
+  json out = json::array();
+  for (const auto& [state_family, counts] : states) {
+    if (counts.size() < 2) continue;
+    std::map<Algorithm, std::vector<StateCell>> cells;
+    for (const auto& [family, by_estimator] : grouped) {
+      if (family.instance != state_family.instance || family.actions != state_family.actions)
+        continue;
+      for (const auto& [estimator, by_cell] : by_estimator)
+        for (const auto& [key, rows] : by_cell)
+          cells[estimator].push_back({family.states, key.first, key.second, &rows});
+    }
+    for (const auto& [estimator, estimator_cells] : cells)
+      for (const Metric metric : kMetrics) {
+        if (metric == Metric::estimation_error && estimator == Algorithm::bc) continue;
+        out.push_back(state_fit_entry(config, state_family, estimator, metric, estimator_cells));
+      }
+  }
+  return out;
+}
+
+std::string state_fits_markdown(const json& fits) {
+  if (fits.empty()) return "";
+  std::string md =
+      "\n## Growth in S: log E[metric] = c + α log N + β log H + γ log S over the cells of "
+      "every S\n\ntheory γ: the exponent the derivation gives as S → ∞; on this grid: the "
+      "slope in log S of its finite-S law (S − offset)^γ over the same cells.\n\n"
+      "| instance | estimator | metric | α [CI] | β [CI] | γ [CI] | theory γ | on this grid | "
+      "verdict |\n|---|---|---|---|---|---|---|---|---|\n";
+  const auto range = [](const json& r) {
+    const double lo = r[0].get<double>(), hi = r[1].get<double>();
+    return lo == hi ? fmt::format("{:.3g}", lo) : fmt::format("{:.3g} … {:.3g}", lo, hi);
+  };
+  for (const auto& f : fits) {
+    const auto& fit = f["fit"];
+    const auto value = [&](const char* key) {
+      return fit.is_null() || fit[key].is_null()
+                 ? std::string("-")
+                 : fmt::format("{:.3f} {}", fit[key].get<double>(),
+                               ci_text(fit[std::string(key) + "_ci"]));
+    };
+    md += fmt::format("| {} (A={}) | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                      f["instance"].get<std::string>(), f["actions"].get<int>(),
+                      f["estimator"].get<std::string>(), f["metric"].get<std::string>(),
+                      value("alpha"), value("beta"), value("gamma"),
+                      f.contains("theory_gamma") ? range(f["theory_gamma"]) : "-",
+                      f.contains("theory_gamma_grid") ? range(f["theory_gamma_grid"]) : "-",
+                      f.value("verdict", std::string("-")));
+  }
+  return md;
 }
 
 // Remark bothbad / Figure samp: RE's mean gap against min(BC, MM) at every N.
@@ -345,10 +538,6 @@ std::string exact_markdown(const json& comparisons) {
   return md;
 }
 
-std::string ci_text(const json& ci) {
-  return fmt::format("[{:.3f}, {:.3f}]", ci[0].get<double>(), ci[1].get<double>());
-}
-
 }  // namespace
 
 json summarise(const SweepConfig& config, const std::vector<TrialRow>& rows) {
@@ -363,7 +552,7 @@ json summarise(const SweepConfig& config, const std::vector<TrialRow>& rows) {
         if (claim.kind != Claim::none)
           constants.push_back(constants_entry(family, estimator, metric, claim.rate, cells));
       }
-  return {{"ilgap_version", ILGAP_VERSION},
+  json summary = {{"ilgap_version", ILGAP_VERSION},
           {"config", config.document},
           {"seed", config.seed},
           {"trials_per_cell", config.trials},
@@ -372,6 +561,10 @@ json summarise(const SweepConfig& config, const std::vector<TrialRow>& rows) {
           {"constants", constants},
           {"mixture_comparison", mixture_comparison(grouped)},
           {"exact_expectations", exact_comparison(config, grouped)}};
+  // Only grids that sweep S have state fits; the other summaries keep their fields.
+  if (json by_states = state_fits(config, grouped); !by_states.empty())
+    summary["state_fits"] = std::move(by_states);
+  return summary;
 }
 
 std::string summary_markdown(const json& s) {
@@ -445,6 +638,7 @@ std::string summary_markdown(const json& s) {
                         ci_text(m["re"]["ci"]), m["verdict"].get<std::string>());
   }
   md += exact_markdown(s["exact_expectations"]);
+  if (s.contains("state_fits")) md += state_fits_markdown(s["state_fits"]);
   return md;
 }
 

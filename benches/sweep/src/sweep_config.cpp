@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -26,6 +27,22 @@ std::vector<double> parse_theta(const json& value, const InstanceFamily& family,
   } catch (const InputError& e) {
     where.fail(e.what());
   }
+}
+
+// "states": 6 or [4, 8, 16] (each ≥ 1 and listed once; 0 in the scalar form: the default).
+std::vector<int> int_or_int_list(const json& value, const JsonLocation& where) {
+  if (!value.is_array()) return {json_int(value, where)};
+  return json_int_list(value, where, 1);
+}
+
+// The grid's cells in canonical order (S, A, H, N as listed).
+std::vector<InstanceParameters> grid_cells(const SweepGrid& grid) {
+  std::vector<InstanceParameters> cells;
+  for (const int states : grid.states)
+    for (const int actions : grid.actions)
+      for (const int h : grid.horizons)
+        for (const int n : grid.n) cells.push_back({n, h, states, actions, grid.instance_seed});
+  return cells;
 }
 
 SweepGrid parse_grid(const json& value, const JsonLocation& where, std::uint64_t seed,
@@ -54,9 +71,8 @@ SweepGrid parse_grid(const json& value, const JsonLocation& where, std::uint64_t
     const auto& names = instance_names();
     if (std::find(names.begin(), names.end(), grid.instance) == names.end())
       where.member("instance").fail(fmt::format("unknown instance '{}'", grid.instance));
-    if (value.contains("states")) grid.states = json_int(value["states"], where.member("states"));
-    if (value.contains("actions"))
-      grid.actions = json_int(value["actions"], where.member("actions"));
+    for (const auto& [key, axis] : {std::pair{"states", &grid.states}, {"actions", &grid.actions}})
+      if (value.contains(key)) *axis = int_or_int_list(value[key], where.member(key));
     grid.instance_seed = seed;
     if (value.contains("instance_seed"))
       grid.instance_seed = json_seed(value["instance_seed"], where.member("instance_seed"));
@@ -65,16 +81,20 @@ SweepGrid parse_grid(const json& value, const JsonLocation& where, std::uint64_t
       json_int_list(json_required(value, "horizons", where), where.member("horizons"), 1);
   grid.n = json_int_list(json_required(value, "n", where), where.member("n"), 1);
   // Build every cell's instance once now, so a bad parameter fails before any trial runs.
-  for (const int h : grid.horizons)
-    for (const int n : grid.n) {
-      try {
-        build_mdp(grid_instance(grid, n, h));
-        require_dataset_fits("N", n, h);
-        if (options.replay_rollouts > 0) require_dataset_fits("replay", options.replay_rollouts, h);
-      } catch (const InputError& e) {
-        where.fail(fmt::format("cell H = {}, N = {}: {}", h, n, e.what()));
-      }
+  for (const auto& cell : grid_cells(grid)) {
+    const int h = cell.horizon, n = cell.n;
+    try {
+      build_mdp(grid_instance(grid, cell));
+      require_dataset_fits("N", n, h);
+      if (options.replay_rollouts > 0) require_dataset_fits("replay", options.replay_rollouts, h);
+    } catch (const InputError& e) {
+      const bool states_axis = grid.states.size() > 1, actions_axis = grid.actions.size() > 1;
+      where.fail(fmt::format("cell {}{}H = {}, N = {}: {}",
+                             states_axis ? fmt::format("S = {}, ", cell.states) : "",
+                             actions_axis ? fmt::format("A = {}, ", cell.actions) : "", h, n,
+                             e.what()));
     }
+  }
   return grid;
 }
 
@@ -125,10 +145,11 @@ EstimatorOptions parse_options(const json& value, const JsonLocation& where) {
 
 }  // namespace
 
-InstanceSpec grid_instance(const SweepGrid& grid, int n, int horizon) {
+InstanceSpec grid_instance(const SweepGrid& grid, const InstanceParameters& cell) {
   if (!grid.theta.empty())
-    return build_family_instance(find_family(grid.instance), grid.theta, n, horizon);
-  return make_instance(grid.instance, {n, horizon, grid.states, grid.actions, grid.instance_seed});
+    return build_family_instance(find_family(grid.instance), grid.theta, cell.n, cell.horizon);
+  return make_instance(grid.instance,
+                       {cell.n, cell.horizon, cell.states, cell.actions, grid.instance_seed});
 }
 
 SweepHeader read_sweep_header(const json& document, const JsonLocation& root) {
@@ -206,13 +227,9 @@ std::vector<std::string> preset_names(const std::filesystem::path& preset_dir) {
 
 std::vector<SweepCell> sweep_cells(const SweepConfig& config) {
   std::vector<SweepCell> cells;
-  for (std::size_t g = 0; g < config.grids.size(); ++g) {
-    const auto& grid = config.grids[g];
-    for (const int h : grid.horizons)
-      for (const int n : grid.n)
-        cells.push_back(
-            {static_cast<int>(g), {n, h, grid.states, grid.actions, grid.instance_seed}});
-  }
+  for (std::size_t g = 0; g < config.grids.size(); ++g)
+    for (const auto& parameters : grid_cells(config.grids[g]))
+      cells.push_back({static_cast<int>(g), parameters});
   return cells;
 }
 

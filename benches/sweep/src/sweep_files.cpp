@@ -77,9 +77,10 @@ ResumePrefix scan_trials_prefix(const std::string& text, const fs::path& path,
                                 const std::vector<CellContext>& cells,
                                 const std::vector<Task>& tasks, const SweepConfig& config,
                                 const std::set<TrialKey>& failed) {
-  const auto key = [](std::string_view instance, int horizon, int n, int trial,
-                      Algorithm estimator) {
-    return fmt::format("{},{},{},{},{}", instance, horizon, n, trial, to_string(estimator));
+  const auto key = [](std::string_view instance, int states, int actions, int horizon, int n,
+                      int trial, Algorithm estimator) {
+    return fmt::format("{},{},{},{},{},{},{}", instance, states, actions, horizon, n, trial,
+                       to_string(estimator));
   };
   std::vector<TaskRows> rows;
   for (const Task& task : tasks) {
@@ -87,13 +88,14 @@ ResumePrefix scan_trials_prefix(const std::string& text, const fs::path& path,
     if (failed.contains(task_key(cells, task))) continue;
     const auto& cell = cells[task.cell];
     for (const Algorithm estimator : config.estimators)
-      trial.keys.push_back(
-          key(cell.mdp.name(), cell.mdp.horizon(), cell.cell.parameters.n, task.trial, estimator));
+      trial.keys.push_back(key(cell.mdp.name(), cell.mdp.states(), cell.mdp.actions(),
+                               cell.mdp.horizon(), cell.cell.parameters.n, task.trial, estimator));
   }
   return scan_resume_prefix(
       text, path, kTrialsHeader, rows, [&](std::string_view line, std::size_t number) {
         const TrialRow row = parse_trial_row(line, path.string(), number);
-        return key(row.instance, row.horizon, row.n, row.trial, row.estimator);
+        return key(row.instance, row.states, row.actions, row.horizon, row.n, row.trial,
+                   row.estimator);
       });
 }
 

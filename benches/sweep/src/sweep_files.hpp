@@ -48,7 +48,7 @@ std::vector<std::pair<TrialKey, std::string>> read_failures(const std::filesyste
 // The longest prefix of `tasks` whose trials are complete in trials.csv
 // `text` (a trial's rows, one per estimator, or none for a key in `failed`),
 // read from `path`: append_file.hpp's scan, with a row's key its instance,
-// H, N, trial and estimator. Throws InputError at a row that is not the next
+// S, A, H, N, trial and estimator. Throws InputError at a row that is not the next
 // trial's (a failed trial's `ends` entry is where the previous one's end).
 ResumePrefix scan_trials_prefix(const std::string& text, const std::filesystem::path& path,
                                 const std::vector<CellContext>& cells,

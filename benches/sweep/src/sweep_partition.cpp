@@ -85,8 +85,7 @@ SweepPartition partition_sweep(const SweepConfig& config, int shards) {
   const auto cells = sweep_cells(config);
   std::vector<std::uint64_t> cell_cost;
   for (const auto& cell : cells) {
-    const auto spec = grid_instance(config.grids[static_cast<std::size_t>(cell.grid)],
-                                    cell.parameters.n, cell.parameters.horizon);
+    const auto spec = grid_instance(config.grids[static_cast<std::size_t>(cell.grid)], cell.parameters);
     cell_cost.push_back(
         predicted_trial_cost(config, spec.states, spec.actions, spec.horizon, cell.parameters.n));
   }

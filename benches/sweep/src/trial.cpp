@@ -38,8 +38,7 @@ std::optional<std::tuple<int, int, int>> injected_fault() {
 }  // namespace
 
 CellContext make_cell_context(const SweepConfig& config, const SweepCell& cell) {
-  TabularMDP mdp = build_mdp(grid_instance(config.grids[static_cast<std::size_t>(cell.grid)],
-                                           cell.parameters.n, cell.parameters.horizon));
+  TabularMDP mdp = build_mdp(grid_instance(config.grids[static_cast<std::size_t>(cell.grid)], cell.parameters));
   ExpertReference expert = expert_reference(mdp);
   std::string key = stream_key(mdp);
   return {cell, std::move(mdp), std::move(expert), std::move(key)};

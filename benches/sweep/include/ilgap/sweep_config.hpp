@@ -15,18 +15,20 @@
 
 namespace ilgap {
 
-// One grid: an instance family over horizons × numbers of trajectories.
+// One grid: an instance family over state counts × action counts × horizons ×
+// numbers of trajectories.
 struct SweepGrid {
-  std::string instance;         // a named instance, or with `theta` a family (ilgap/families.hpp)
-  int states = 0, actions = 0;  // 0: the instance's default
+  std::string instance;  // a named instance, or with `theta` a family (ilgap/families.hpp)
+  // The S and A axes ("states": 6 or [4, 8, 16]); {0}: the instance's default.
+  std::vector<int> states{0}, actions{0};
   std::uint64_t instance_seed = 0;
   std::vector<double> theta;  // the family point; empty for a named instance
   std::vector<int> horizons, n;
 };
 
-// The grid's instance at one (N, H): make_instance for a named instance,
-// build_family_instance for a family point.
-InstanceSpec grid_instance(const SweepGrid& grid, int n, int horizon);
+// The grid's instance at one cell (its S, A, H and N; the seed is the grid's):
+// make_instance for a named instance, build_family_instance for a family point.
+InstanceSpec grid_instance(const SweepGrid& grid, const InstanceParameters& cell);
 
 // The fields every sweep configuration opens with, tabular or linear.
 struct SweepHeader {
@@ -62,7 +64,7 @@ struct SweepCell {
   int grid = 0;
   InstanceParameters parameters;
 };
-// Cells in canonical order: grid, then H, then N as listed.
+// Cells in canonical order: grid, then S, A, H and N as listed.
 std::vector<SweepCell> sweep_cells(const SweepConfig& config);
 
 }  // namespace ilgap
