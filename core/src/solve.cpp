@@ -4,6 +4,7 @@
 
 #include <exception>
 #include <optional>
+#include <stdexcept>
 
 #include "ilgap/errors.hpp"
 #include "ilgap/staircase_ipm.hpp"
@@ -58,6 +59,20 @@ LpSolverKind lp_solver_kind(const std::string& name, const TabularMDP& mdp) {
       "--lp-solver: '{}' is not clp, staircase-ipm, staircase-ipm-sparse or auto", name));
 }
 
+TvMatchingSolver tv_matching_solver(const TabularMDP& mdp, LpSolverKind kind, TvMatchingLp* lp) {
+  if (kind == LpSolverKind::clp) {
+    if (lp == nullptr) throw std::logic_error("tv_matching_solver: CLP needs its kept model");
+    return [lp](const Occupancy& target, const Policy& fallback) {
+      return lp->solve(target, fallback);
+    };
+  }
+  StaircaseIpmOptions ipm;
+  if (kind == LpSolverKind::staircase_sparse) ipm.normal_equations = NormalEquations::sparse;
+  return [&mdp, ipm](const Occupancy& target, const Policy& fallback) {
+    return solve_tv_matching_staircase(mdp, target, fallback, ipm).solution;
+  };
+}
+
 std::vector<Estimate> solve_estimators(const TabularMDP& mdp, const ExpertReference& expert,
                                        const Dataset& data, const SolveSettings& settings) {
   std::vector<Algorithm> algorithms;
@@ -66,12 +81,7 @@ std::vector<Estimate> solve_estimators(const TabularMDP& mdp, const ExpertRefere
   const EstimatorOptions options = estimator_options(settings, mdp);
   std::optional<TvMatchingLp> lp;  // built only for CLP: at large H·S the model is large
   if (kind == LpSolverKind::clp) lp.emplace(mdp);
-  StaircaseIpmOptions ipm;
-  if (kind == LpSolverKind::staircase_sparse) ipm.normal_equations = NormalEquations::sparse;
-  const TvMatchingSolver solve = [&](const Occupancy& target, const Policy& fallback) {
-    if (lp) return lp->solve(target, fallback);
-    return solve_tv_matching_staircase(mdp, target, fallback, ipm).solution;
-  };
+  const TvMatchingSolver solve = tv_matching_solver(mdp, kind, lp ? &*lp : nullptr);
   std::vector<Estimate> estimates;
   for (const auto algorithm : algorithms)
     estimates.push_back(estimate(algorithm, mdp, expert, data, options, solve));

@@ -561,6 +561,19 @@ json summarise(const SweepConfig& config, const std::vector<TrialRow>& rows) {
           {"constants", constants},
           {"mixture_comparison", mixture_comparison(grouped)},
           {"exact_expectations", exact_comparison(config, grouped)}};
+  // The solver every cell's MM and RE ran with (the size rule's choice under "auto").
+  json solvers = json::array();
+  for (const auto& cell : sweep_cells(config)) {
+    const auto mdp = build_mdp(
+        grid_instance(config.grids[static_cast<std::size_t>(cell.grid)], cell.parameters));
+    solvers.push_back({{"instance", mdp.name()},
+                       {"states", mdp.states()},
+                       {"actions", mdp.actions()},
+                       {"horizon", mdp.horizon()},
+                       {"n", cell.parameters.n},
+                       {"solver", to_string(cell_lp_solver(config, mdp))}});
+  }
+  summary["lp_solver"] = {{"setting", config.lp_solver}, {"cells", solvers}};
   // Only grids that sweep S have state fits; the other summaries keep their fields.
   if (json by_states = state_fits(config, grouped); !by_states.empty())
     summary["state_fits"] = std::move(by_states);

@@ -1,6 +1,7 @@
 #include "ilgap/sweep_config.hpp"
 
 #include <algorithm>
+#include <array>
 #include <map>
 #include <utility>
 
@@ -9,6 +10,7 @@
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/json_fields.hpp"
+#include "ilgap/solve.hpp"
 
 namespace ilgap {
 namespace {
@@ -168,7 +170,9 @@ SweepConfig parse_sweep_config(const json& document, const std::string& source) 
   const JsonLocation root{source, ""};
   if (!document.is_object()) json_expected(root, "an object", document);
   json_reject_unknown(
-      document, {"name", "description", "seed", "trials", "estimators", "options", "grids"}, root);
+      document,
+      {"name", "description", "seed", "trials", "estimators", "options", "lp_solver", "grids"},
+      root);
   SweepConfig config;
   static_cast<SweepHeader&>(config) = read_sweep_header(document, root);
   const auto where_estimators = root.member("estimators");
@@ -185,6 +189,14 @@ SweepConfig parse_sweep_config(const json& document, const std::string& source) 
   json_reject_duplicates(estimators, where_estimators);
   if (document.contains("options"))
     config.options = parse_options(document["options"], root.member("options"));
+  if (document.contains("lp_solver")) {
+    config.lp_solver = json_string(document["lp_solver"], root.member("lp_solver"));
+    constexpr std::array kSolvers{"auto", "clp", "staircase-ipm", "staircase-ipm-sparse"};
+    if (std::find(kSolvers.begin(), kSolvers.end(), config.lp_solver) == kSolvers.end())
+      root.member("lp_solver")
+          .fail(fmt::format("'{}' is not auto, clp, staircase-ipm or staircase-ipm-sparse",
+                            config.lp_solver));
+  }
   const auto where_grids = root.member("grids");
   const auto& grids =
       json_array(json_required(document, "grids", root), where_grids, "a list of grids");
@@ -192,6 +204,7 @@ SweepConfig parse_sweep_config(const json& document, const std::string& source) 
   for (std::size_t i = 0; i < grids.size(); ++i)
     config.grids.push_back(parse_grid(grids[i], where_grids[i], config.seed, config.options));
   config.document = document;
+  config.document["lp_solver"] = config.lp_solver;  // stamped even where the default is taken
   return config;
 }
 
@@ -223,6 +236,10 @@ std::vector<std::string> preset_names(const std::filesystem::path& preset_dir) {
     if (entry.path().extension() == ".json") names.push_back(entry.path().stem().string());
   std::sort(names.begin(), names.end());
   return names;
+}
+
+LpSolverKind cell_lp_solver(const SweepConfig& config, const TabularMDP& mdp) {
+  return lp_solver_kind(config.lp_solver, mdp);
 }
 
 std::vector<SweepCell> sweep_cells(const SweepConfig& config) {

@@ -11,6 +11,7 @@
 #include "ilgap/errors.hpp"
 
 #include "ilgap/rates.hpp"
+#include "ilgap/solve.hpp"
 #include "ilgap/sweep.hpp"
 #include "ilgap/trial_bounds.hpp"
 
@@ -41,7 +42,8 @@ CellContext make_cell_context(const SweepConfig& config, const SweepCell& cell) 
   TabularMDP mdp = build_mdp(grid_instance(config.grids[static_cast<std::size_t>(cell.grid)], cell.parameters));
   ExpertReference expert = expert_reference(mdp);
   std::string key = stream_key(mdp);
-  return {cell, std::move(mdp), std::move(expert), std::move(key)};
+  const LpSolverKind solver = cell_lp_solver(config, mdp);
+  return {cell, std::move(mdp), std::move(expert), std::move(key), solver};
 }
 
 TrialOutput run_trial(const SweepConfig& config, const CellContext& context, int trial) {
@@ -56,7 +58,9 @@ TrialOutput run_trial(const SweepConfig& config, const CellContext& context, int
   options.replay_seed = mix_seed(seed, replay_word);
   // A fresh LP per trial: the solution must not depend on which trials a
   // thread solved before (warm starts could pick another optimal vertex).
-  TvMatchingLp lp(mdp);
+  std::optional<TvMatchingLp> lp;
+  if (context.lp_solver == LpSolverKind::clp) lp.emplace(mdp);
+  const TvMatchingSolver solve = tv_matching_solver(mdp, context.lp_solver, lp ? &*lp : nullptr);
   TrialOutput output;
   const auto fault = injected_fault();
   const bool inject = fault && *fault == std::tuple{horizon, n, trial};
@@ -65,7 +69,7 @@ TrialOutput run_trial(const SweepConfig& config, const CellContext& context, int
     try {
       if (inject && algorithm != Algorithm::bc)
         throw SolverError("injected solver fault (ILGAP_TEST_SOLVER_FAULT)");
-      e = estimate(algorithm, mdp, context.expert, data, options, lp);
+      e = estimate(algorithm, mdp, context.expert, data, options, solve);
     } catch (const SolverError& error) {
       // The sweep goes on without this trial; the failure names it.
       return {{},

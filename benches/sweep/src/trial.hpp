@@ -17,6 +17,7 @@ struct CellContext {
   TabularMDP mdp;
   ExpertReference expert;
   std::string key;  // stream_key(mdp)
+  LpSolverKind lp_solver = LpSolverKind::clp;  // cell_lp_solver(config, mdp)
 };
 
 CellContext make_cell_context(const SweepConfig& config, const SweepCell& cell);

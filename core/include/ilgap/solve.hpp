@@ -33,6 +33,11 @@ EstimatorOptions estimator_options(const SolveSettings& settings, const TabularM
 // naming --lp-solver for any other name.
 LpSolverKind lp_solver_kind(const std::string& name, const TabularMDP& mdp);
 
+// The certified TV-matching solve of `kind` on `mdp`: CLP through `lp`, the
+// kept model (required for CLP; it must outlive the solver), else the staircase
+// IPM with the normal equations `kind` names.
+TvMatchingSolver tv_matching_solver(const TabularMDP& mdp, LpSolverKind kind, TvMatchingLp* lp);
+
 // Runs every estimator of `settings` on `data` (which must fit `mdp`), in the
 // order given, with one TV-matching solver shared among them: CLP's kept
 // model, or the staircase IPM for large H·S.

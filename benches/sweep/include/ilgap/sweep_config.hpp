@@ -12,6 +12,7 @@
 #include "ilgap/families.hpp"
 #include "ilgap/instances.hpp"
 #include "ilgap/json_fields.hpp"
+#include "ilgap/staircase_ipm.hpp"
 
 namespace ilgap {
 
@@ -42,6 +43,10 @@ SweepHeader read_sweep_header(const nlohmann::json& document, const JsonLocation
 struct SweepConfig : SweepHeader {
   std::vector<Algorithm> estimators;
   EstimatorOptions options;
+  // MM and RE's LP solver, as lp_solver_kind (solve.hpp) names it: "auto"
+  // (choose_lp_solver's size rule, cell by cell), "clp", "staircase-ipm" or
+  // "staircase-ipm-sparse". The resolved document always holds it.
+  std::string lp_solver = "auto";
   std::vector<SweepGrid> grids;
   nlohmann::json document;  // the configuration as resolved (stamped on every output)
 };
@@ -64,6 +69,9 @@ struct SweepCell {
   int grid = 0;
   InstanceParameters parameters;
 };
+// The solver `config.lp_solver` stands for on one cell's MDP.
+LpSolverKind cell_lp_solver(const SweepConfig& config, const TabularMDP& mdp);
+
 // Cells in canonical order: grid, then S, A, H and N as listed.
 std::vector<SweepCell> sweep_cells(const SweepConfig& config);
 
