@@ -21,6 +21,9 @@ struct FigureSet {
 // rate-FAMILY-EST-METRIC-vs-n and -vs-h: log-log means with CIs, the summary's
 // fit and the theory slope.
 void add_rate_figures(const Results& results, FigureSet& set);
+// rate-vs-s-INSTANCE-A-EST-METRIC: a state fit's cell means against S, one line
+// per (H, N), with the claim's finite-S and S → ∞ slopes (state_figures.cpp).
+void add_state_figures(const Results& results, FigureSet& set);
 // constant-FAMILY-EST-METRIC: metric / theory rate per cell, one panel per H.
 void add_constant_figures(const Results& results, FigureSet& set);
 // samp-FAMILY-H: BC, MM, RE gaps on the mixture (Figure samp, Remark bothbad);

@@ -69,6 +69,7 @@ PlotReport plot_figures(const PlotOptions& options) {
     const plots::Results results = plots::load_results(*options.results);
     try {
       plots::add_rate_figures(results, set);
+      plots::add_state_figures(results, set);
       plots::add_constant_figures(results, set);
       plots::add_comparison_figures(results, set);
     } catch (const nlohmann::json::exception& e) {
