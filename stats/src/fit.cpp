@@ -49,19 +49,8 @@ std::optional<Coefficients> least_squares(const std::vector<LogPoint>& points, b
   return Coefficients{x(0), x(1), with_beta ? x(2) : 0.0, with_gamma ? x(cols - 1) : 0.0};
 }
 
-// Percentile of sorted values, linear interpolation between order statistics
-// (Hyndman-Fan type 7).
-double percentile(const std::vector<double>& sorted, double q) {
-  const double position = q * static_cast<double>(sorted.size() - 1);
-  const auto below = static_cast<std::size_t>(std::floor(position));
-  const std::size_t above = std::min(below + 1, sorted.size() - 1);
-  const double weight = position - static_cast<double>(below);
-  return sorted[below] + weight * (sorted[above] - sorted[below]);
-}
-
-Interval percentile_interval(std::vector<double> values, double level) {
-  std::sort(values.begin(), values.end());
-  return {percentile(values, (1.0 - level) / 2.0), percentile(values, (1.0 + level) / 2.0)};
+Interval percentile_interval(const std::vector<double>& values, double level) {
+  return {sample_quantile(values, (1.0 - level) / 2.0), sample_quantile(values, (1.0 + level) / 2.0)};
 }
 
 }  // namespace

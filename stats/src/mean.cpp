@@ -1,16 +1,42 @@
 // Sample statistics (mean.hpp).
 #include "ilgap/mean.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <boost/math/distributions/beta.hpp>
 #include <boost/math/distributions/normal.hpp>
 
 namespace ilgap {
 double sample_mean(const std::vector<double>& values) {
   return std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
+}
+
+double sample_quantile(std::vector<double> values, double q) {
+  if (values.empty()) throw std::invalid_argument("sample_quantile: no values");
+  std::sort(values.begin(), values.end());
+  const double position = q * static_cast<double>(values.size() - 1);
+  const auto below = static_cast<std::size_t>(std::floor(position));
+  const std::size_t above = std::min(below + 1, values.size() - 1);
+  const double weight = position - static_cast<double>(below);
+  return values[below] + weight * (values[above] - values[below]);
+}
+
+// [B(α/2; k, n − k + 1), B(1 − α/2; k + 1, n − k)], α = 1 − level, with the
+// ends 0 at k = 0 and 1 at k = n.
+Interval clopper_pearson(int k, int n, double level) {
+  if (n < 1 || k < 0 || k > n || !(level > 0.0 && level < 1.0))
+    throw std::invalid_argument(
+        fmt::format("clopper_pearson: k = {}, n = {}, level = {}", k, n, level));
+  const double alpha = 1.0 - level;
+  Interval ci{0.0, 1.0};
+  if (k > 0) ci.lower = boost::math::quantile(boost::math::beta_distribution<>(k, n - k + 1), alpha / 2);
+  if (k < n)
+    ci.upper = boost::math::quantile(boost::math::beta_distribution<>(k + 1, n - k), 1 - alpha / 2);
+  return ci;
 }
 
 // Normal approximation: mean ± z·sd/√n with z the (1+level)/2 normal quantile

@@ -10,12 +10,15 @@
 
 #include <fmt/format.h>
 
+#include "ilgap/bound_check.hpp"
 #include "ilgap/claims.hpp"
+#include "ilgap/confidence_bounds.hpp"
 #include "ilgap/expected_gap.hpp"
 #include "ilgap/fit.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/rates.hpp"
 #include "ilgap/rng.hpp"
+#include "trial.hpp"
 
 namespace ilgap {
 namespace {
@@ -187,10 +190,13 @@ json fit_entry(const SweepConfig& config, const Family& family, Algorithm estima
       entry["measured_constant"] = worst;
       const bool grows = ratio.alpha_ci.lower > kExponentTolerance ||
                          (ratio.beta_ci && ratio.beta_ci->lower > kExponentTolerance);
+      // Whether the bound holds at its confidence is the confidence_bounds section's
+      // verdict; the largest gap / rate only describes the constant the rate hides.
       entry["verdict"] =
           grows ? fmt::format("inconsistent: gap / rate grows (α {:+.3f}{})", ratio.alpha,
                               ratio.beta ? fmt::format(", β {:+.3f}", *ratio.beta) : "")
-                : fmt::format("consistent: gap ≤ {:.3g} · rate", worst);
+                : fmt::format("consistent: gap / rate does not grow (its cell means reach {:.3g})",
+                              worst);
     }
   } else {
     entry["fit"] = nullptr;
@@ -200,11 +206,11 @@ json fit_entry(const SweepConfig& config, const Family& family, Algorithm estima
     });
     if (claim.kind == Claim::upper_bound) {
       entry["measured_constant"] = worst;
-      entry["verdict"] = all_zero ? std::string("consistent: the gap is 0 in every cell")
+      entry["verdict"] = all_zero ? std::string("the gap is 0 in every cell")
                                   : fmt::format(
-                                        "consistent: gap ≤ {:.3g} · rate (no exponent fit: "
-                                        "the mean gap is 0 in {} of {} cells)",
-                                        worst, zero_cells, ratios.size());
+                                        "no exponent fit: the mean gap is 0 in {} of {} cells "
+                                        "(gap / rate's cell means reach {:.3g})",
+                                        zero_cells, ratios.size(), worst);
     } else if (claim.kind != Claim::none)
       entry["verdict"] = all_zero ? "no fit: the metric is 0 in every cell"
                                   : "no fit: too few cells with a positive mean";
@@ -418,6 +424,99 @@ std::string state_fits_markdown(const json& fits) {
   return md;
 }
 
+// The theorems' bounds at confidence δ (confidence_bounds.hpp) that apply to an
+// estimator: BC's, Theorem folklore's for MM, Theorem main's, RE-tabular's and
+// its Bernstein form for RE.
+std::vector<std::pair<std::string, double>> applicable_bounds(Algorithm estimator,
+                                                              const ConfidenceBounds& b) {
+  switch (estimator) {
+    case Algorithm::bc:
+      return {{"BC (Ross-Bagnell, union bound)", b.behaviour_cloning}};
+    case Algorithm::mm:
+      return {{"Theorem folklore (Han + McDiarmid)", b.folklore}};
+    case Algorithm::re: {
+      std::vector<std::pair<std::string, double>> out{{"Theorem main (c = 1)", b.theorem_main},
+                                                      {"Theorem RE-tabular (c = 1)", b.re_tabular}};
+      if (!std::isnan(b.re_bernstein))
+        out.emplace_back("RE-tabular's proof (Bernstein)", b.re_bernstein);
+      return out;
+    }
+  }
+  return {};
+}
+
+// Per cell and bound: the fraction of trials whose gap exceeds the bound, with
+// Clopper–Pearson's interval, and the looseness gap / bound. The bounds are
+// evaluated on each trial's dataset, sampled again from its seed.
+json confidence_checks(const SweepConfig& config, const Grouped& grouped) {
+  json out = json::array();
+  for (const auto& cell : sweep_cells(config)) {
+    const detail::CellContext context = detail::make_cell_context(config, cell);
+    const Family family{context.mdp.name(), context.mdp.states(), context.mdp.actions()};
+    const auto found = grouped.find(family);
+    if (found == grouped.end()) continue;
+    const CellKey key{context.mdp.horizon(), cell.parameters.n};
+    // trial → its rows, for the trials that ran (a failed trial has none).
+    std::map<int, std::vector<const TrialRow*>> trials;
+    for (const auto& [estimator, cells] : found->second)
+      if (const auto rows = cells.find(key); rows != cells.end())
+        for (const auto* r : rows->second) trials[r->trial].push_back(r);
+    std::map<std::pair<Algorithm, std::string>, std::pair<std::vector<double>, std::vector<double>>>
+        pairs;  // (estimator, bound) → (gaps, bounds)
+    for (const auto& [trial, rows] : trials) {
+      const ConfidenceBounds b = confidence_bounds(
+          context.mdp, detail::trial_dataset(context, detail::trial_stream_seed(config, context, trial)),
+          config.options, config.delta);
+      for (const auto* r : rows)
+        for (const auto& [name, value] : applicable_bounds(r->estimator, b)) {
+          auto& [gaps, bounds] = pairs[{r->estimator, name}];
+          gaps.push_back(r->gap);
+          bounds.push_back(value);
+        }
+    }
+    for (const auto& [which, values] : pairs) {
+      const BoundCheck c = check_bound(values.first, values.second, config.delta);
+      out.push_back({{"instance", family.instance},
+                     {"states", family.states},
+                     {"actions", family.actions},
+                     {"horizon", key.first},
+                     {"n", key.second},
+                     {"estimator", to_string(which.first)},
+                     {"bound", which.second},
+                     {"trials", c.trials},
+                     {"violations", c.violations},
+                     {"fraction", c.fraction},
+                     {"ci", interval_json(c.ci)},
+                     {"verdict", c.holds ? "holds" : "violated"},
+                     {"median_bound", sample_quantile(values.second, 0.5)},
+                     {"looseness_median", c.looseness_median},
+                     {"looseness_p95", c.looseness_p95}});
+    }
+  }
+  return out;
+}
+
+std::string confidence_markdown(const json& checks, double delta) {
+  if (checks.empty()) return "";
+  std::string md = fmt::format(
+      "\n## The theorems' bounds at confidence δ = {} (docs/bounds.md, Bounds at confidence δ)"
+      "\n\nPer cell: trials whose gap exceeds the bound, with Clopper–Pearson's 95% interval; "
+      "`holds` when that interval reaches down to δ or below. Looseness: gap / bound, median "
+      "and 95th percentile. (c = 1): the statement's ≲ read with constant 1.\n\n"
+      "| instance | H | N | estimator | bound | median bound | exceed [95% CI] | verdict | "
+      "gap/bound median, p95 |\n|---|---|---|---|---|---|---|---|---|\n",
+      delta);
+  for (const auto& c : checks)
+    md += fmt::format("| {} (S={}) | {} | {} | {} | {} | {:.4g} | {}/{} {} | {} | {:.3g}, {:.3g} |\n",
+                      c["instance"].get<std::string>(), c["states"].get<int>(),
+                      c["horizon"].get<int>(), c["n"].get<int>(), c["estimator"].get<std::string>(),
+                      c["bound"].get<std::string>(), c["median_bound"].get<double>(),
+                      c["violations"].get<int>(), c["trials"].get<int>(), ci_text(c["ci"]),
+                      c["verdict"].get<std::string>(), c["looseness_median"].get<double>(),
+                      c["looseness_p95"].get<double>());
+  return md;
+}
+
 // Remark bothbad / Figure samp: RE's mean gap against min(BC, MM) at every N.
 json mixture_comparison(const Grouped& grouped) {
   json out = json::array();
@@ -574,6 +673,8 @@ json summarise(const SweepConfig& config, const std::vector<TrialRow>& rows) {
                        {"solver", to_string(cell_lp_solver(config, mdp))}});
   }
   summary["lp_solver"] = {{"setting", config.lp_solver}, {"cells", solvers}};
+  summary["delta"] = config.delta;
+  summary["confidence_bounds"] = confidence_checks(config, grouped);
   // Only grids that sweep S have state fits; the other summaries keep their fields.
   if (json by_states = state_fits(config, grouped); !by_states.empty())
     summary["state_fits"] = std::move(by_states);
@@ -651,6 +752,8 @@ std::string summary_markdown(const json& s) {
                         ci_text(m["re"]["ci"]), m["verdict"].get<std::string>());
   }
   md += exact_markdown(s["exact_expectations"]);
+  if (s.contains("confidence_bounds"))
+    md += confidence_markdown(s["confidence_bounds"], s["delta"].get<double>());
   if (s.contains("state_fits")) md += state_fits_markdown(s["state_fits"]);
   return md;
 }

@@ -171,7 +171,8 @@ SweepConfig parse_sweep_config(const json& document, const std::string& source) 
   if (!document.is_object()) json_expected(root, "an object", document);
   json_reject_unknown(
       document,
-      {"name", "description", "seed", "trials", "estimators", "options", "lp_solver", "grids"},
+      {"name", "description", "seed", "trials", "estimators", "options", "lp_solver", "delta",
+       "grids"},
       root);
   SweepConfig config;
   static_cast<SweepHeader&>(config) = read_sweep_header(document, root);
@@ -197,6 +198,11 @@ SweepConfig parse_sweep_config(const json& document, const std::string& source) 
           .fail(fmt::format("'{}' is not auto, clp, staircase-ipm or staircase-ipm-sparse",
                             config.lp_solver));
   }
+  if (document.contains("delta")) {
+    config.delta = json_number(document["delta"], root.member("delta"));
+    if (!(config.delta > 0.0 && config.delta < 1.0))
+      root.member("delta").fail(fmt::format("{} is not in (0, 1)", config.delta));
+  }
   const auto where_grids = root.member("grids");
   const auto& grids =
       json_array(json_required(document, "grids", root), where_grids, "a list of grids");
@@ -204,7 +210,9 @@ SweepConfig parse_sweep_config(const json& document, const std::string& source) 
   for (std::size_t i = 0; i < grids.size(); ++i)
     config.grids.push_back(parse_grid(grids[i], where_grids[i], config.seed, config.options));
   config.document = document;
-  config.document["lp_solver"] = config.lp_solver;  // stamped even where the default is taken
+  // Stamped even where the default is taken.
+  config.document["lp_solver"] = config.lp_solver;
+  config.document["delta"] = config.delta;
   return config;
 }
 

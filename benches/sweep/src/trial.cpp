@@ -46,12 +46,21 @@ CellContext make_cell_context(const SweepConfig& config, const SweepCell& cell) 
   return {cell, std::move(mdp), std::move(expert), std::move(key), solver};
 }
 
+std::uint64_t trial_stream_seed(const SweepConfig& config, const CellContext& context, int trial) {
+  return trial_seed(config.seed, context.key, context.cell.parameters.n, context.mdp.horizon(),
+                    trial);
+}
+
+Dataset trial_dataset(const CellContext& context, std::uint64_t seed) {
+  Rng rng(seed);
+  return sample_dataset(context.mdp, context.cell.parameters.n, rng);
+}
+
 TrialOutput run_trial(const SweepConfig& config, const CellContext& context, int trial) {
   const auto& mdp = context.mdp;
   const int n = context.cell.parameters.n, horizon = mdp.horizon();
-  const std::uint64_t seed = trial_seed(config.seed, context.key, n, horizon, trial);
-  Rng rng(seed);
-  const Dataset data = sample_dataset(mdp, n, rng);
+  const std::uint64_t seed = trial_stream_seed(config, context, trial);
+  const Dataset data = trial_dataset(context, seed);
   EstimatorOptions options = config.options;
   // Finite-N_rep rollouts get their own stream, derived from the trial's.
   const std::array<std::uint64_t, 1> replay_word{config.options.replay_seed};

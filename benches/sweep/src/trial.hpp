@@ -22,6 +22,10 @@ struct CellContext {
 
 CellContext make_cell_context(const SweepConfig& config, const SweepCell& cell);
 
+// The seed of trial k's stream (docs/sweeps.md, "Randomness") and the dataset it samples.
+std::uint64_t trial_stream_seed(const SweepConfig& config, const CellContext& context, int trial);
+Dataset trial_dataset(const CellContext& context, std::uint64_t seed);
+
 // A trial whose LP failed (non-optimal status or failed certificate): it has
 // no rows in trials.csv and one line in failures.csv instead.
 struct TrialFailure {

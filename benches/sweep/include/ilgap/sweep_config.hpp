@@ -47,6 +47,8 @@ struct SweepConfig : SweepHeader {
   // (choose_lp_solver's size rule, cell by cell), "clp", "staircase-ipm" or
   // "staircase-ipm-sparse". The resolved document always holds it.
   std::string lp_solver = "auto";
+  // The confidence of the theorems' bounds the summary checks (δ ∈ (0, 1)).
+  double delta = 0.1;
   std::vector<SweepGrid> grids;
   nlohmann::json document;  // the configuration as resolved (stamped on every output)
 };
