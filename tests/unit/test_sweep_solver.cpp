@@ -54,7 +54,7 @@ TEST_CASE("auto picks CLP up to kClpCells occupancy columns and the staircase IP
 }
 
 TEST_CASE("every cell of the existing presets runs MM and RE on CLP", "[sweep]") {
-  for (const char* name : {"quick", "paper", "re-lower-bound"}) {
+  for (const char* name : {"quick", "paper", "re-lower-bound", "section2"}) {
     INFO(name);
     const auto config = load_sweep_config(name, kPresets);
     for (const auto& cell : sweep_cells(config))
