@@ -10,12 +10,15 @@
 
 #include <fmt/format.h>
 
+#include "ilgap/bound_check.hpp"
 #include "ilgap/claims.hpp"
+#include "ilgap/confidence_bounds.hpp"
 #include "ilgap/expected_gap.hpp"
 #include "ilgap/fit.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/rates.hpp"
 #include "ilgap/rng.hpp"
+#include "trial.hpp"
 
 namespace ilgap {
 namespace {
@@ -89,6 +92,10 @@ Grouped group(const std::vector<TrialRow>& rows) {
 
 json interval_json(const Interval& i) { return json::array({i.lower, i.upper}); }
 
+std::string ci_text(const json& ci) {
+  return fmt::format("[{:.3f}, {:.3f}]", ci[0].get<double>(), ci[1].get<double>());
+}
+
 std::string exponent_verdict(const ExponentFit& fit, double alpha, double beta) {
   auto misses = [](double estimate, const Interval& ci, double theory) {
     return !(theory >= ci.lower && theory <= ci.upper) &&
@@ -113,6 +120,12 @@ json fit_json(const ExponentFit& fit) {
               {"bootstrap_replicates", fit.bootstrap_replicates}};
   out["beta"] = fit.beta ? json(*fit.beta) : json(nullptr);
   out["beta_ci"] = fit.beta_ci ? interval_json(*fit.beta_ci) : json(nullptr);
+  // γ only where the cells span several S (state fits), so that the per-S
+  // fits' entries keep their fields.
+  if (fit.gamma) {
+    out["gamma"] = *fit.gamma;
+    out["gamma_ci"] = interval_json(*fit.gamma_ci);
+  }
   return out;
 }
 
@@ -177,10 +190,13 @@ json fit_entry(const SweepConfig& config, const Family& family, Algorithm estima
       entry["measured_constant"] = worst;
       const bool grows = ratio.alpha_ci.lower > kExponentTolerance ||
                          (ratio.beta_ci && ratio.beta_ci->lower > kExponentTolerance);
+      // Whether the bound holds at its confidence is the confidence_bounds section's
+      // verdict; the largest gap / rate only describes the constant the rate hides.
       entry["verdict"] =
           grows ? fmt::format("inconsistent: gap / rate grows (α {:+.3f}{})", ratio.alpha,
                               ratio.beta ? fmt::format(", β {:+.3f}", *ratio.beta) : "")
-                : fmt::format("consistent: gap ≤ {:.3g} · rate", worst);
+                : fmt::format("consistent: gap / rate does not grow (its cell means reach {:.3g})",
+                              worst);
     }
   } else {
     entry["fit"] = nullptr;
@@ -190,11 +206,11 @@ json fit_entry(const SweepConfig& config, const Family& family, Algorithm estima
     });
     if (claim.kind == Claim::upper_bound) {
       entry["measured_constant"] = worst;
-      entry["verdict"] = all_zero ? std::string("consistent: the gap is 0 in every cell")
+      entry["verdict"] = all_zero ? std::string("the gap is 0 in every cell")
                                   : fmt::format(
-                                        "consistent: gap ≤ {:.3g} · rate (no exponent fit: "
-                                        "the mean gap is 0 in {} of {} cells)",
-                                        worst, zero_cells, ratios.size());
+                                        "no exponent fit: the mean gap is 0 in {} of {} cells "
+                                        "(gap / rate's cell means reach {:.3g})",
+                                        zero_cells, ratios.size(), worst);
     } else if (claim.kind != Claim::none)
       entry["verdict"] = all_zero ? "no fit: the metric is 0 in every cell"
                                   : "no fit: too few cells with a positive mean";
@@ -223,6 +239,282 @@ json constants_entry(const Family& family, Algorithm estimator, Metric metric, R
   return {{"instance", family.instance},       {"states", family.states},
           {"estimator", to_string(estimator)}, {"metric", metric_name(metric)},
           {"rate", rate_label(rate)},          {"cells", table}};
+}
+
+ClaimMetric claim_metric(Metric m) {
+  switch (m) {
+    case Metric::gap:
+      return ClaimMetric::gap;
+    case Metric::worst_case_gap:
+      return ClaimMetric::worst_case_gap;
+    case Metric::estimation_error:
+      return ClaimMetric::estimation_error;
+  }
+  return ClaimMetric::gap;
+}
+
+// The rate a state fit is judged against: RE's estimation error has its own
+// (S H^{3/2}/N), MM's is MM's H √(S/N); gaps follow the estimator.
+Rate state_fit_rate(Algorithm estimator, Metric metric) {
+  return metric == Metric::estimation_error && estimator == Algorithm::re
+             ? Rate::re_estimation
+             : estimator_rate(estimator);
+}
+
+// One (instance, A) whose rows span two or more S.
+struct StateFamily {
+  std::string instance;
+  int actions;
+  auto operator<=>(const StateFamily&) const = default;
+};
+struct StateCell {
+  int states, horizon, n;
+  const std::vector<const TrialRow*>* rows;
+};
+
+// The slope in log S that the finite-S law (S − offset)^γ has over `cells`, fitted
+// with the same regressors as the data (the rate supplies the N and H parts).
+double grid_gamma(const std::vector<CellSamples>& cells, double gamma, double offset, Rate rate) {
+  std::vector<CellSamples> law;
+  for (const auto& c : cells)
+    law.push_back({c.n,
+                   c.horizon,
+                   {std::pow(c.dimension - offset, gamma) *
+                    rate_value(rate, 1.0, c.horizon, c.n)},
+                   c.dimension});
+  const auto outcome = fit_exponents(law, 0, 0);
+  return outcome.fit && outcome.fit->gamma ? *outcome.fit->gamma : gamma;
+}
+
+json state_fit_entry(const SweepConfig& config, const StateFamily& family, Algorithm estimator,
+                     Metric metric, const std::vector<StateCell>& cells) {
+  const auto claim = state_claim_for(family.instance, estimator, claim_metric(metric));
+  const Rate rate = state_fit_rate(estimator, metric);
+  json entry = {{"instance", family.instance},   {"actions", family.actions},
+                {"estimator", to_string(estimator)}, {"metric", metric_name(metric)},
+                {"rate", rate_label(rate)}};
+  std::vector<CellSamples> samples, ratios;
+  json excluded = json::array(), table = json::array();
+  for (const auto& cell : cells) {
+    std::vector<double> values;
+    for (const auto* r : *cell.rows) values.push_back(*metric_value(*r, metric));
+    const MeanEstimate m = mean_with_ci(values);
+    const bool saturated = claim && rate_saturated(rate, cell.states, cell.horizon, cell.n);
+    table.push_back({{"states", cell.states},
+                     {"horizon", cell.horizon},
+                     {"n", cell.n},
+                     {"mean", m.mean},
+                     {"ci", interval_json(m.ci)},
+                     {"saturated", saturated}});
+    if (saturated) {
+      excluded.push_back({{"states", cell.states}, {"horizon", cell.horizon}, {"n", cell.n}});
+      continue;
+    }
+    const double r = rate_value(rate, cell.states, cell.horizon, cell.n);
+    CellSamples sample{static_cast<double>(cell.n), static_cast<double>(cell.horizon), values,
+                       static_cast<double>(cell.states)},
+        ratio = sample;
+    for (double& v : ratio.values) v /= r;
+    samples.push_back(std::move(sample));
+    ratios.push_back(std::move(ratio));
+  }
+  entry["cells"] = table;
+  entry["saturated_cells_excluded"] = excluded;
+  const std::uint64_t words[] = {fnv1a(family.instance), static_cast<std::uint64_t>(family.actions),
+                                 static_cast<std::uint64_t>(estimator),
+                                 static_cast<std::uint64_t>(metric), fnv1a("states")};
+  const auto seed = mix_seed(config.seed, words);
+  const FitOutcome outcome = fit_exponents(samples, kBootstrapReplicates, seed);
+  if (!outcome.fit || !outcome.fit->gamma) {
+    entry["fit"] = nullptr;
+    entry["fit_error"] =
+        outcome.fit ? "too few distinct S with a positive mean" : outcome.no_fit_reason;
+    if (claim) entry["verdict"] = "no fit: " + entry["fit_error"].get<std::string>();
+    return entry;
+  }
+  const ExponentFit& fit = *outcome.fit;
+  entry["fit"] = fit_json(fit);
+  if (!claim) return entry;
+  entry["statement"] = std::string(claim->statement);
+  entry["theory_gamma"] = json::array({claim->gamma_low, claim->gamma_high});
+  const double low = grid_gamma(samples, claim->gamma_low, claim->offset, rate),
+               high = grid_gamma(samples, claim->gamma_high, claim->offset, rate);
+  entry["theory_gamma_grid"] = json::array({low, high});
+  entry["offset"] = claim->offset;
+  if (claim->kind == ClaimKind::exponents) {
+    entry["theory_alpha"] = rate_alpha(rate);
+    entry["theory_beta"] = rate_beta(rate);
+    std::string verdict = exponent_verdict(fit, rate_alpha(rate), rate_beta(rate));
+    // γ misses when its CI avoids the grid's range and the estimate is off it by > tolerance.
+    const bool overlaps = fit.gamma_ci->upper >= low && fit.gamma_ci->lower <= high;
+    const double off = *fit.gamma < low ? *fit.gamma - low : *fit.gamma > high ? *fit.gamma - high : 0;
+    if (!overlaps && std::abs(off) > kExponentTolerance)
+      verdict = (verdict == "consistent" ? "inconsistent: " : verdict + "; ") +
+                fmt::format("γ misses by {:+.3f}", off);
+    entry["verdict"] = verdict;
+  } else {
+    const FitOutcome ratio_outcome = fit_exponents(ratios, kBootstrapReplicates, seed + 1);
+    if (!ratio_outcome.fit) {
+      entry["verdict"] = "no fit of metric / rate: " + ratio_outcome.no_fit_reason;
+      return entry;
+    }
+    const ExponentFit& ratio = *ratio_outcome.fit;
+    entry["ratio_fit"] = fit_json(ratio);
+    const bool grows = ratio.alpha_ci.lower > kExponentTolerance ||
+                       (ratio.beta_ci && ratio.beta_ci->lower > kExponentTolerance) ||
+                       (ratio.gamma_ci && ratio.gamma_ci->lower > kExponentTolerance);
+    entry["verdict"] = grows ? std::string("inconsistent: metric / rate grows")
+                             : std::string("consistent: metric / rate does not grow in N, H or S");
+  }
+  return entry;
+}
+
+json state_fits(const SweepConfig& config, const Grouped& grouped) {
+  std::map<StateFamily, std::set<int>> states;
+  for (const auto& [family, by_estimator] : grouped)
+    states[{family.instance, family.actions}].insert(family.states);
+  json out = json::array();
+  for (const auto& [state_family, counts] : states) {
+    if (counts.size() < 2) continue;
+    std::map<Algorithm, std::vector<StateCell>> cells;
+    for (const auto& [family, by_estimator] : grouped) {
+      if (family.instance != state_family.instance || family.actions != state_family.actions)
+        continue;
+      for (const auto& [estimator, by_cell] : by_estimator)
+        for (const auto& [key, rows] : by_cell)
+          cells[estimator].push_back({family.states, key.first, key.second, &rows});
+    }
+    for (const auto& [estimator, estimator_cells] : cells)
+      for (const Metric metric : kMetrics) {
+        if (metric == Metric::estimation_error && estimator == Algorithm::bc) continue;
+        out.push_back(state_fit_entry(config, state_family, estimator, metric, estimator_cells));
+      }
+  }
+  return out;
+}
+
+std::string state_fits_markdown(const json& fits) {
+  if (fits.empty()) return "";
+  std::string md =
+      "\n## Growth in S: log E[metric] = c + α log N + β log H + γ log S over the cells of "
+      "every S\n\ntheory γ: the exponent the derivation gives as S → ∞; on this grid: the "
+      "slope in log S of its finite-S law (S − offset)^γ over the same cells.\n\n"
+      "| instance | estimator | metric | α [CI] | β [CI] | γ [CI] | theory γ | on this grid | "
+      "verdict |\n|---|---|---|---|---|---|---|---|---|\n";
+  const auto range = [](const json& r) {
+    const double lo = r[0].get<double>(), hi = r[1].get<double>();
+    return lo == hi ? fmt::format("{:.3g}", lo) : fmt::format("{:.3g} … {:.3g}", lo, hi);
+  };
+  for (const auto& f : fits) {
+    const auto& fit = f["fit"];
+    const auto value = [&](const char* key) {
+      return fit.is_null() || fit[key].is_null()
+                 ? std::string("-")
+                 : fmt::format("{:.3f} {}", fit[key].get<double>(),
+                               ci_text(fit[std::string(key) + "_ci"]));
+    };
+    md += fmt::format("| {} (A={}) | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                      f["instance"].get<std::string>(), f["actions"].get<int>(),
+                      f["estimator"].get<std::string>(), f["metric"].get<std::string>(),
+                      value("alpha"), value("beta"), value("gamma"),
+                      f.contains("theory_gamma") ? range(f["theory_gamma"]) : "-",
+                      f.contains("theory_gamma_grid") ? range(f["theory_gamma_grid"]) : "-",
+                      f.value("verdict", std::string("-")));
+  }
+  return md;
+}
+
+// The theorems' bounds at confidence δ (confidence_bounds.hpp) that apply to an
+// estimator: BC's, Theorem folklore's for MM, Theorem main's, RE-tabular's and
+// its Bernstein form for RE.
+std::vector<std::pair<std::string, double>> applicable_bounds(Algorithm estimator,
+                                                              const ConfidenceBounds& b) {
+  switch (estimator) {
+    case Algorithm::bc:
+      return {{"BC (Ross-Bagnell, union bound)", b.behaviour_cloning}};
+    case Algorithm::mm:
+      return {{"Theorem folklore (Han + McDiarmid)", b.folklore}};
+    case Algorithm::re: {
+      std::vector<std::pair<std::string, double>> out{{"Theorem main (c = 1)", b.theorem_main},
+                                                      {"Theorem RE-tabular (c = 1)", b.re_tabular}};
+      if (!std::isnan(b.re_bernstein))
+        out.emplace_back("RE-tabular's proof (Bernstein)", b.re_bernstein);
+      return out;
+    }
+  }
+  return {};
+}
+
+// Per cell and bound: the fraction of trials whose gap exceeds the bound, with
+// Clopper–Pearson's interval, and the looseness gap / bound. The bounds are
+// evaluated on each trial's dataset, sampled again from its seed.
+json confidence_checks(const SweepConfig& config, const Grouped& grouped) {
+  json out = json::array();
+  for (const auto& cell : sweep_cells(config)) {
+    const detail::CellContext context = detail::make_cell_context(config, cell);
+    const Family family{context.mdp.name(), context.mdp.states(), context.mdp.actions()};
+    const auto found = grouped.find(family);
+    if (found == grouped.end()) continue;
+    const CellKey key{context.mdp.horizon(), cell.parameters.n};
+    // trial → its rows, for the trials that ran (a failed trial has none).
+    std::map<int, std::vector<const TrialRow*>> trials;
+    for (const auto& [estimator, cells] : found->second)
+      if (const auto rows = cells.find(key); rows != cells.end())
+        for (const auto* r : rows->second) trials[r->trial].push_back(r);
+    std::map<std::pair<Algorithm, std::string>, std::pair<std::vector<double>, std::vector<double>>>
+        pairs;  // (estimator, bound) → (gaps, bounds)
+    for (const auto& [trial, rows] : trials) {
+      const ConfidenceBounds b = confidence_bounds(
+          context.mdp, detail::trial_dataset(context, detail::trial_stream_seed(config, context, trial)),
+          config.options, config.delta);
+      for (const auto* r : rows)
+        for (const auto& [name, value] : applicable_bounds(r->estimator, b)) {
+          auto& [gaps, bounds] = pairs[{r->estimator, name}];
+          gaps.push_back(r->gap);
+          bounds.push_back(value);
+        }
+    }
+    for (const auto& [which, values] : pairs) {
+      const BoundCheck c = check_bound(values.first, values.second, config.delta);
+      out.push_back({{"instance", family.instance},
+                     {"states", family.states},
+                     {"actions", family.actions},
+                     {"horizon", key.first},
+                     {"n", key.second},
+                     {"estimator", to_string(which.first)},
+                     {"bound", which.second},
+                     {"trials", c.trials},
+                     {"violations", c.violations},
+                     {"fraction", c.fraction},
+                     {"ci", interval_json(c.ci)},
+                     {"verdict", c.holds ? "holds" : "violated"},
+                     {"median_bound", sample_quantile(values.second, 0.5)},
+                     {"looseness_median", c.looseness_median},
+                     {"looseness_p95", c.looseness_p95}});
+    }
+  }
+  return out;
+}
+
+std::string confidence_markdown(const json& checks, double delta) {
+  if (checks.empty()) return "";
+  std::string md = fmt::format(
+      "\n## The theorems' bounds at confidence δ = {} (docs/bounds.md, Bounds at confidence δ)"
+      "\n\nPer cell: trials whose gap exceeds the bound, with Clopper–Pearson's 95% interval; "
+      "`holds` when that interval reaches down to δ or below. Looseness: gap / bound, median "
+      "and 95th percentile. (c = 1): the statement's ≲ read with constant 1.\n\n"
+      "| instance | H | N | estimator | bound | median bound | exceed [95% CI] | verdict | "
+      "gap/bound median, p95 |\n|---|---|---|---|---|---|---|---|---|\n",
+      delta);
+  for (const auto& c : checks)
+    md += fmt::format("| {} (S={}) | {} | {} | {} | {} | {:.4g} | {}/{} {} | {} | {:.3g}, {:.3g} |\n",
+                      c["instance"].get<std::string>(), c["states"].get<int>(),
+                      c["horizon"].get<int>(), c["n"].get<int>(), c["estimator"].get<std::string>(),
+                      c["bound"].get<std::string>(), c["median_bound"].get<double>(),
+                      c["violations"].get<int>(), c["trials"].get<int>(), ci_text(c["ci"]),
+                      c["verdict"].get<std::string>(), c["looseness_median"].get<double>(),
+                      c["looseness_p95"].get<double>());
+  return md;
 }
 
 // Remark bothbad / Figure samp: RE's mean gap against min(BC, MM) at every N.
@@ -345,10 +637,6 @@ std::string exact_markdown(const json& comparisons) {
   return md;
 }
 
-std::string ci_text(const json& ci) {
-  return fmt::format("[{:.3f}, {:.3f}]", ci[0].get<double>(), ci[1].get<double>());
-}
-
 }  // namespace
 
 json summarise(const SweepConfig& config, const std::vector<TrialRow>& rows) {
@@ -363,7 +651,7 @@ json summarise(const SweepConfig& config, const std::vector<TrialRow>& rows) {
         if (claim.kind != Claim::none)
           constants.push_back(constants_entry(family, estimator, metric, claim.rate, cells));
       }
-  return {{"ilgap_version", ILGAP_VERSION},
+  json summary = {{"ilgap_version", ILGAP_VERSION},
           {"config", config.document},
           {"seed", config.seed},
           {"trials_per_cell", config.trials},
@@ -372,6 +660,25 @@ json summarise(const SweepConfig& config, const std::vector<TrialRow>& rows) {
           {"constants", constants},
           {"mixture_comparison", mixture_comparison(grouped)},
           {"exact_expectations", exact_comparison(config, grouped)}};
+  // The solver every cell's MM and RE ran with (the size rule's choice under "auto").
+  json solvers = json::array();
+  for (const auto& cell : sweep_cells(config)) {
+    const auto mdp = build_mdp(
+        grid_instance(config.grids[static_cast<std::size_t>(cell.grid)], cell.parameters));
+    solvers.push_back({{"instance", mdp.name()},
+                       {"states", mdp.states()},
+                       {"actions", mdp.actions()},
+                       {"horizon", mdp.horizon()},
+                       {"n", cell.parameters.n},
+                       {"solver", to_string(cell_lp_solver(config, mdp))}});
+  }
+  summary["lp_solver"] = {{"setting", config.lp_solver}, {"cells", solvers}};
+  summary["delta"] = config.delta;
+  summary["confidence_bounds"] = confidence_checks(config, grouped);
+  // Only grids that sweep S have state fits; the other summaries keep their fields.
+  if (json by_states = state_fits(config, grouped); !by_states.empty())
+    summary["state_fits"] = std::move(by_states);
+  return summary;
 }
 
 std::string summary_markdown(const json& s) {
@@ -445,6 +752,9 @@ std::string summary_markdown(const json& s) {
                         ci_text(m["re"]["ci"]), m["verdict"].get<std::string>());
   }
   md += exact_markdown(s["exact_expectations"]);
+  if (s.contains("confidence_bounds"))
+    md += confidence_markdown(s["confidence_bounds"], s["delta"].get<double>());
+  if (s.contains("state_fits")) md += state_fits_markdown(s["state_fits"]);
   return md;
 }
 

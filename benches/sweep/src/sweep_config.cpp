@@ -1,13 +1,16 @@
 #include "ilgap/sweep_config.hpp"
 
 #include <algorithm>
+#include <array>
 #include <map>
+#include <utility>
 
 #include <fmt/format.h>
 
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/json_fields.hpp"
+#include "ilgap/solve.hpp"
 
 namespace ilgap {
 namespace {
@@ -26,6 +29,22 @@ std::vector<double> parse_theta(const json& value, const InstanceFamily& family,
   } catch (const InputError& e) {
     where.fail(e.what());
   }
+}
+
+// "states": 6 or [4, 8, 16] (each ≥ 1 and listed once; 0 in the scalar form: the default).
+std::vector<int> int_or_int_list(const json& value, const JsonLocation& where) {
+  if (!value.is_array()) return {json_int(value, where)};
+  return json_int_list(value, where, 1);
+}
+
+// The grid's cells in canonical order (S, A, H, N as listed).
+std::vector<InstanceParameters> grid_cells(const SweepGrid& grid) {
+  std::vector<InstanceParameters> cells;
+  for (const int states : grid.states)
+    for (const int actions : grid.actions)
+      for (const int h : grid.horizons)
+        for (const int n : grid.n) cells.push_back({n, h, states, actions, grid.instance_seed});
+  return cells;
 }
 
 SweepGrid parse_grid(const json& value, const JsonLocation& where, std::uint64_t seed,
@@ -54,9 +73,8 @@ SweepGrid parse_grid(const json& value, const JsonLocation& where, std::uint64_t
     const auto& names = instance_names();
     if (std::find(names.begin(), names.end(), grid.instance) == names.end())
       where.member("instance").fail(fmt::format("unknown instance '{}'", grid.instance));
-    if (value.contains("states")) grid.states = json_int(value["states"], where.member("states"));
-    if (value.contains("actions"))
-      grid.actions = json_int(value["actions"], where.member("actions"));
+    for (const auto& [key, axis] : {std::pair{"states", &grid.states}, {"actions", &grid.actions}})
+      if (value.contains(key)) *axis = int_or_int_list(value[key], where.member(key));
     grid.instance_seed = seed;
     if (value.contains("instance_seed"))
       grid.instance_seed = json_seed(value["instance_seed"], where.member("instance_seed"));
@@ -65,16 +83,20 @@ SweepGrid parse_grid(const json& value, const JsonLocation& where, std::uint64_t
       json_int_list(json_required(value, "horizons", where), where.member("horizons"), 1);
   grid.n = json_int_list(json_required(value, "n", where), where.member("n"), 1);
   // Build every cell's instance once now, so a bad parameter fails before any trial runs.
-  for (const int h : grid.horizons)
-    for (const int n : grid.n) {
-      try {
-        build_mdp(grid_instance(grid, n, h));
-        require_dataset_fits("N", n, h);
-        if (options.replay_rollouts > 0) require_dataset_fits("replay", options.replay_rollouts, h);
-      } catch (const InputError& e) {
-        where.fail(fmt::format("cell H = {}, N = {}: {}", h, n, e.what()));
-      }
+  for (const auto& cell : grid_cells(grid)) {
+    const int h = cell.horizon, n = cell.n;
+    try {
+      build_mdp(grid_instance(grid, cell));
+      require_dataset_fits("N", n, h);
+      if (options.replay_rollouts > 0) require_dataset_fits("replay", options.replay_rollouts, h);
+    } catch (const InputError& e) {
+      const bool states_axis = grid.states.size() > 1, actions_axis = grid.actions.size() > 1;
+      where.fail(fmt::format("cell {}{}H = {}, N = {}: {}",
+                             states_axis ? fmt::format("S = {}, ", cell.states) : "",
+                             actions_axis ? fmt::format("A = {}, ", cell.actions) : "", h, n,
+                             e.what()));
     }
+  }
   return grid;
 }
 
@@ -125,10 +147,11 @@ EstimatorOptions parse_options(const json& value, const JsonLocation& where) {
 
 }  // namespace
 
-InstanceSpec grid_instance(const SweepGrid& grid, int n, int horizon) {
+InstanceSpec grid_instance(const SweepGrid& grid, const InstanceParameters& cell) {
   if (!grid.theta.empty())
-    return build_family_instance(find_family(grid.instance), grid.theta, n, horizon);
-  return make_instance(grid.instance, {n, horizon, grid.states, grid.actions, grid.instance_seed});
+    return build_family_instance(find_family(grid.instance), grid.theta, cell.n, cell.horizon);
+  return make_instance(grid.instance,
+                       {cell.n, cell.horizon, cell.states, cell.actions, grid.instance_seed});
 }
 
 SweepHeader read_sweep_header(const json& document, const JsonLocation& root) {
@@ -147,7 +170,10 @@ SweepConfig parse_sweep_config(const json& document, const std::string& source) 
   const JsonLocation root{source, ""};
   if (!document.is_object()) json_expected(root, "an object", document);
   json_reject_unknown(
-      document, {"name", "description", "seed", "trials", "estimators", "options", "grids"}, root);
+      document,
+      {"name", "description", "seed", "trials", "estimators", "options", "lp_solver", "delta",
+       "grids"},
+      root);
   SweepConfig config;
   static_cast<SweepHeader&>(config) = read_sweep_header(document, root);
   const auto where_estimators = root.member("estimators");
@@ -164,6 +190,19 @@ SweepConfig parse_sweep_config(const json& document, const std::string& source) 
   json_reject_duplicates(estimators, where_estimators);
   if (document.contains("options"))
     config.options = parse_options(document["options"], root.member("options"));
+  if (document.contains("lp_solver")) {
+    config.lp_solver = json_string(document["lp_solver"], root.member("lp_solver"));
+    constexpr std::array kSolvers{"auto", "clp", "staircase-ipm", "staircase-ipm-sparse"};
+    if (std::find(kSolvers.begin(), kSolvers.end(), config.lp_solver) == kSolvers.end())
+      root.member("lp_solver")
+          .fail(fmt::format("'{}' is not auto, clp, staircase-ipm or staircase-ipm-sparse",
+                            config.lp_solver));
+  }
+  if (document.contains("delta")) {
+    config.delta = json_number(document["delta"], root.member("delta"));
+    if (!(config.delta > 0.0 && config.delta < 1.0))
+      root.member("delta").fail(fmt::format("{} is not in (0, 1)", config.delta));
+  }
   const auto where_grids = root.member("grids");
   const auto& grids =
       json_array(json_required(document, "grids", root), where_grids, "a list of grids");
@@ -171,6 +210,9 @@ SweepConfig parse_sweep_config(const json& document, const std::string& source) 
   for (std::size_t i = 0; i < grids.size(); ++i)
     config.grids.push_back(parse_grid(grids[i], where_grids[i], config.seed, config.options));
   config.document = document;
+  // Stamped even where the default is taken.
+  config.document["lp_solver"] = config.lp_solver;
+  config.document["delta"] = config.delta;
   return config;
 }
 
@@ -204,15 +246,15 @@ std::vector<std::string> preset_names(const std::filesystem::path& preset_dir) {
   return names;
 }
 
+LpSolverKind cell_lp_solver(const SweepConfig& config, const TabularMDP& mdp) {
+  return lp_solver_kind(config.lp_solver, mdp);
+}
+
 std::vector<SweepCell> sweep_cells(const SweepConfig& config) {
   std::vector<SweepCell> cells;
-  for (std::size_t g = 0; g < config.grids.size(); ++g) {
-    const auto& grid = config.grids[g];
-    for (const int h : grid.horizons)
-      for (const int n : grid.n)
-        cells.push_back(
-            {static_cast<int>(g), {n, h, grid.states, grid.actions, grid.instance_seed}});
-  }
+  for (std::size_t g = 0; g < config.grids.size(); ++g)
+    for (const auto& parameters : grid_cells(config.grids[g]))
+      cells.push_back({static_cast<int>(g), parameters});
   return cells;
 }
 

@@ -11,6 +11,7 @@
 #include "ilgap/errors.hpp"
 
 #include "ilgap/rates.hpp"
+#include "ilgap/solve.hpp"
 #include "ilgap/sweep.hpp"
 #include "ilgap/trial_bounds.hpp"
 
@@ -38,26 +39,37 @@ std::optional<std::tuple<int, int, int>> injected_fault() {
 }  // namespace
 
 CellContext make_cell_context(const SweepConfig& config, const SweepCell& cell) {
-  TabularMDP mdp = build_mdp(grid_instance(config.grids[static_cast<std::size_t>(cell.grid)],
-                                           cell.parameters.n, cell.parameters.horizon));
+  TabularMDP mdp = build_mdp(grid_instance(config.grids[static_cast<std::size_t>(cell.grid)], cell.parameters));
   ExpertReference expert = expert_reference(mdp);
   std::string key = stream_key(mdp);
-  return {cell, std::move(mdp), std::move(expert), std::move(key)};
+  const LpSolverKind solver = cell_lp_solver(config, mdp);
+  return {cell, std::move(mdp), std::move(expert), std::move(key), solver};
+}
+
+std::uint64_t trial_stream_seed(const SweepConfig& config, const CellContext& context, int trial) {
+  return trial_seed(config.seed, context.key, context.cell.parameters.n, context.mdp.horizon(),
+                    trial);
+}
+
+Dataset trial_dataset(const CellContext& context, std::uint64_t seed) {
+  Rng rng(seed);
+  return sample_dataset(context.mdp, context.cell.parameters.n, rng);
 }
 
 TrialOutput run_trial(const SweepConfig& config, const CellContext& context, int trial) {
   const auto& mdp = context.mdp;
   const int n = context.cell.parameters.n, horizon = mdp.horizon();
-  const std::uint64_t seed = trial_seed(config.seed, context.key, n, horizon, trial);
-  Rng rng(seed);
-  const Dataset data = sample_dataset(mdp, n, rng);
+  const std::uint64_t seed = trial_stream_seed(config, context, trial);
+  const Dataset data = trial_dataset(context, seed);
   EstimatorOptions options = config.options;
   // Finite-N_rep rollouts get their own stream, derived from the trial's.
   const std::array<std::uint64_t, 1> replay_word{config.options.replay_seed};
   options.replay_seed = mix_seed(seed, replay_word);
   // A fresh LP per trial: the solution must not depend on which trials a
   // thread solved before (warm starts could pick another optimal vertex).
-  TvMatchingLp lp(mdp);
+  std::optional<TvMatchingLp> lp;
+  if (context.lp_solver == LpSolverKind::clp) lp.emplace(mdp);
+  const TvMatchingSolver solve = tv_matching_solver(mdp, context.lp_solver, lp ? &*lp : nullptr);
   TrialOutput output;
   const auto fault = injected_fault();
   const bool inject = fault && *fault == std::tuple{horizon, n, trial};
@@ -66,7 +78,7 @@ TrialOutput run_trial(const SweepConfig& config, const CellContext& context, int
     try {
       if (inject && algorithm != Algorithm::bc)
         throw SolverError("injected solver fault (ILGAP_TEST_SOLVER_FAULT)");
-      e = estimate(algorithm, mdp, context.expert, data, options, lp);
+      e = estimate(algorithm, mdp, context.expert, data, options, solve);
     } catch (const SolverError& error) {
       // The sweep goes on without this trial; the failure names it.
       return {{},
