@@ -123,18 +123,21 @@ std::optional<EpsilonRule> epsilon_rule_named(const std::string& name) {
 
 namespace {
 
-// Per classifier (1 or H), the largest margin of θ̂ at a held-out good state
-// where π^θ̂ differs from the demonstrated action.
+// Per step, the largest margin of θ̂_t at a held-out good state where π^θ̂
+// differs from the demonstrated action (pooled over the steps when one
+// classifier serves them all).
 std::vector<double> largest_wrong_margins(const LinearMDP& mdp, const LinearBc& bc,
                                           const Dataset& held_out) {
-  std::vector<double> largest(bc.classifiers.size(), 0.0);
+  const bool pooled = bc.classifiers.size() == 1;
+  std::vector<double> largest(static_cast<std::size_t>(mdp.horizon()), 0.0);
   for (int i = 0; i < held_out.size(); ++i)
     for (int t = 0; t < mdp.horizon(); ++t) {
       const int s = held_out.state(i, t);
       if (s >= mdp.good_states() || bc.policy(t, s, held_out.action(i, t)) == 1.0) continue;
-      const std::size_t c = bc.classifiers.size() == 1 ? 0 : static_cast<std::size_t>(t);
-      largest[c] = std::max(largest[c], linear_margin(mdp, t, s, bc.at(t).theta));
+      auto& slot = largest[pooled ? 0 : static_cast<std::size_t>(t)];
+      slot = std::max(slot, linear_margin(mdp, t, s, bc.at(t).theta));
     }
+  if (pooled) std::fill(largest.begin(), largest.end(), largest[0]);
   return largest;
 }
 
@@ -148,8 +151,8 @@ std::vector<double> oracle_epsilons(const LinearMDP& mdp, const LinearBc& bc,
     const LinearClassifier& c = bc.at(t);
     switch (options.rule) {
       case EpsilonRule::held_out:
-        epsilons.push_back(wrong[bc.classifiers.size() == 1 ? 0 : static_cast<std::size_t>(t)] /
-                           (2.0 * mdp.lipschitz()) * (1.0 + 1e-12));
+        epsilons.push_back(wrong[static_cast<std::size_t>(t)] / (2.0 * mdp.lipschitz()) *
+                           (1.0 + 1e-12));
         break;
       case EpsilonRule::exact:
         epsilons.push_back(parameter_error(c.theta, mdp.expert_parameter(t)).distance);
