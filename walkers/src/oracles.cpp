@@ -55,14 +55,6 @@ OracleParams paper_oracle_params(Task task, OracleKind kind) {
   return {};
 }
 
-double sigmoid(double x) {
-  return x >= 0 ? 1.0 / (1.0 + std::exp(-x)) : std::exp(x) / (1.0 + std::exp(x));
-}
-
-double membership(double distance, OracleParams params) {
-  return sigmoid((params.mu - distance) / params.beta);
-}
-
 Regressor train_rnd(const BcEnsemble& ensemble, std::span<const Trajectory> d1,
                     const BcConfig& config, std::uint64_t seed) {
   if (d1.empty()) throw InputError("the RND regressor needs D1");
@@ -113,32 +105,6 @@ Eigen::VectorXd oracle_distances(OracleKind kind, const OracleModels& models,
   for (Eigen::Index t = 0; t < observations.cols(); ++t)
     d[t] = oracle_distance(kind, models, observations.col(t));
   return d;
-}
-
-std::string_view prefix_rule_name(PrefixRule rule) {
-  return rule == PrefixRule::product ? "product" : "average";
-}
-
-PrefixRule parse_prefix_rule(std::string_view name) {
-  if (name == "product") return PrefixRule::product;
-  if (name == "average" || name == "running-average") return PrefixRule::running_average;
-  throw InputError("unknown prefix rule '" + std::string(name) + "' (product, average)");
-}
-
-Eigen::VectorXd soft_prefix_weights(const Eigen::VectorXd& distances, OracleParams params,
-                                    PrefixRule rule) {
-  Eigen::VectorXd p(distances.size());
-  double product = 1.0, sum = 0.0;
-  for (Eigen::Index t = 0; t < distances.size(); ++t) {
-    if (rule == PrefixRule::product) {
-      product *= membership(distances[t], params);
-      p[t] = product;
-    } else {
-      sum += distances[t];
-      p[t] = membership(sum / static_cast<double>(t + 1), params);
-    }
-  }
-  return p;
 }
 
 namespace {

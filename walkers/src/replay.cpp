@@ -45,19 +45,6 @@ struct Builder {
   }
 };
 
-}  // namespace
-
-std::string_view replay_target_name(ReplayTarget target) {
-  return target == ReplayTarget::paper ? "paper" : "code";
-}
-
-ReplayTarget parse_replay_target(std::string_view name) {
-  if (name == "paper") return ReplayTarget::paper;
-  if (name == "code") return ReplayTarget::code;
-  throw InputError("unknown replay target '" + std::string(name) + "' (paper, code)");
-}
-
-namespace {
 
 WeightedSample self_normalised_estimate(std::span<const Trajectory> replay,
                                         std::span<const Trajectory> d2, const OracleModels& models,

@@ -7,6 +7,7 @@
 #include <span>
 #include <string_view>
 
+#include "ilgap/replay_rules.hpp"
 #include "ilgap/walkers/bc.hpp"
 #include "ilgap/walkers/mujoco_env.hpp"
 #include "ilgap/walkers/rollout.hpp"
@@ -19,15 +20,18 @@ OracleKind parse_oracle(std::string_view name);  // "exp", "rnd", "var", "max"
 inline constexpr OracleKind kAllOracles[] = {OracleKind::exp, OracleKind::rnd, OracleKind::var,
                                              OracleKind::max};
 
-struct OracleParams {
-  double mu = 0, beta = 1;
-};
+// The soft membership and prefix rules are core's (ilgap/replay_rules.hpp).
+using ilgap::membership;
+using ilgap::OracleParams;
+using ilgap::parse_prefix_rule;
+using ilgap::prefix_rule_name;
+using ilgap::PrefixRule;
+using ilgap::sigmoid;
+using ilgap::soft_prefix_weights;
+
 // Table betamuparams of the paper (walker row used for Walker2d).
 OracleParams paper_oracle_params(Task task, OracleKind kind);
 
-double sigmoid(double x);
-// sigmoid((mu - distance) / beta)
-double membership(double distance, OracleParams params);
 
 // What the oracles read: the BC ensemble (member 0 is pi^BC), the RND
 // regressor (trained to imitate pi^BC on D1's states with another feature map)
@@ -52,17 +56,6 @@ double oracle_distance(OracleKind kind, const OracleModels& models, const Eigen:
 Eigen::VectorXd oracle_distances(OracleKind kind, const OracleModels& models,
                                  const Eigen::MatrixXd& observations);
 
-enum class PrefixRule {
-  product,          // P_t = prod_{t' <= t} sigmoid((mu - d_t') / beta)  (Algorithm 1)
-  running_average,  // P_t = sigmoid((mu - (1/t) sum_{t' <= t} d_t') / beta)  (Section 5)
-};
-std::string_view prefix_rule_name(PrefixRule rule);
-PrefixRule parse_prefix_rule(std::string_view name);  // "product", "average"
-// Prefix weights of one trajectory from its per-step distances d_1..d_T: the
-// product or the running average of the soft oracle values (the tabular
-// ilgap::prefix_weights multiplies hard memberships).
-Eigen::VectorXd soft_prefix_weights(const Eigen::VectorXd& distances, OracleParams params,
-                                    PrefixRule rule);
 
 // Calibration against M_EXP (uses expert queries, so a tuning aid rather than
 // a deployable rule): matches the median and interquartile range of the

@@ -26,17 +26,12 @@ struct WeightedSample {
   double total_weight() const { return weights.sum(); }
 };
 
-enum class ReplayTarget {
-  // Algorithm 1 with prefix weights: P_t / (N_rep H) on the replay states,
-  // (1 - P_t) / (|D2| H) on D2's; the total weight is not normalised.
-  paper,
-  // The released code: per-state alpha(s) = M(s) with no prefix, alpha(s) /
-  // (n_rep Z) on the n_rep replay states and (1 - alpha(s)) / (n_2 Z) on the
-  // n_2 states of D2, Z = mean_rep alpha + mean_D2 (1 - alpha): total weight 1.
-  code,
-};
-std::string_view replay_target_name(ReplayTarget target);  // "paper", "code"
-ReplayTarget parse_replay_target(std::string_view name);    // InputError otherwise
+// Which target (core's ilgap/replay_rules.hpp): paper, P_t / (N_rep H) on the
+// replay states and (1 - P_t) / (|D2| H) on D2's; code, alpha(s) / (n_rep Z)
+// on the n_rep replay states and (1 - alpha(s)) / (n_2 Z) on D2's n_2 states.
+using ilgap::parse_replay_target;
+using ilgap::replay_target_name;
+using ilgap::ReplayTarget;
 
 struct ReplayConfig {
   OracleKind oracle = OracleKind::max;
