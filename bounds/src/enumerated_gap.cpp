@@ -146,6 +146,10 @@ ExpectedGap enumerated_expected_gap(const TabularMDP& mdp, Algorithm estimator, 
                                     const EnumerationLimits& limits) {
   const std::string what = fmt::format("exact expected gap of {} on {} at N = {}, H = {}",
                                        to_string(estimator), mdp.name(), n, mdp.horizon());
+  if (estimator != Algorithm::bc && estimator != Algorithm::mm && estimator != Algorithm::re)
+    throw InputError(fmt::format("{}: enumerated only for bc, mm and re", what));
+  if (options.target != ReplayTarget::paper)
+    throw InputError(fmt::format("{}: enumerated only for the paper's replay target", what));
   if (n < (estimator == Algorithm::re ? 2 : 1))
     throw InputError(fmt::format("{}: n = {} is too small", what, n));
   if (estimator == Algorithm::re &&

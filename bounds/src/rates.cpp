@@ -57,7 +57,13 @@ Rate estimator_rate(Algorithm algorithm) {
     case Algorithm::mm:
       return Rate::mm;
     case Algorithm::re:
+    case Algorithm::re_exp:
+    case Algorithm::re_rnd:
+    case Algorithm::re_var:
+    case Algorithm::re_max:
       return Rate::re;
+    case Algorithm::select:
+      return Rate::mm;  // the better of BC's and MM's upper rates once N ≥ S H²
   }
   return Rate::re;
 }

@@ -17,8 +17,9 @@ double behaviour_cloning_reduction_bound(const TabularMDP& mdp, const ExpertRefe
 }
 
 double trial_gap_bound(const TabularMDP& mdp, const ExpertReference& expert, const Estimate& e) {
-  if (e.algorithm == Algorithm::bc) return behaviour_cloning_reduction_bound(mdp, expert, e.policy);
-  return 2.0 * e.estimation_error.value();
+  // BC has no target (nor has `select` when it keeps BC): its reduction bound.
+  if (!e.estimation_error) return behaviour_cloning_reduction_bound(mdp, expert, e.policy);
+  return 2.0 * *e.estimation_error;
 }
 
 }  // namespace ilgap

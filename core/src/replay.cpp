@@ -6,23 +6,30 @@
 namespace ilgap {
 namespace {
 
-// Σ_i weight_i(t) 1{(s_t^i, a_t^i) = (s, a)} / |data|, with weight_i(t) given by
-// the trajectory's inclusive prefix weights mapped through `map`.
+// Visits weighted by each trajectory's inclusive prefix weights mapped through `map`.
 template <class Map>
 Occupancy prefix_weighted_visits(int states, int actions, const Membership& m, const Dataset& data,
                                  Map map) {
-  Occupancy visits(m.horizon(), states, actions);
-  const double scale = 1.0 / data.size();
-  for (int i = 0; i < data.size(); ++i) {
-    const auto weights = prefix_weights(m, data, i);
-    for (int t = 0; t < data.horizon(); ++t)
-      visits(t, data.state(i, t), data.action(i, t)) +=
-          scale * map(weights[static_cast<std::size_t>(t)]);
-  }
-  return visits;
+  return weighted_visits(states, actions, data, [&](int i) {
+    auto weights = prefix_weights(m, data, i);
+    for (auto& w : weights) w = map(w);
+    return weights;
+  });
 }
 
 }  // namespace
+
+Occupancy weighted_visits(int states, int actions, const Dataset& data,
+                          const std::function<std::vector<double>(int)>& weights) {
+  Occupancy visits(data.horizon(), states, actions);
+  const double scale = 1.0 / data.size();
+  for (int i = 0; i < data.size(); ++i) {
+    const auto w = weights(i);
+    for (int t = 0; t < data.horizon(); ++t)
+      visits(t, data.state(i, t), data.action(i, t)) += scale * w[static_cast<std::size_t>(t)];
+  }
+  return visits;
+}
 
 Membership tabular_membership(const TabularMDP& mdp, const Dataset& d1) {
   Membership m(mdp.horizon(), mdp.states());

@@ -122,15 +122,8 @@ Results load_results(const fs::path& dir) {
 }
 
 Rate rate_for(Algorithm estimator, const std::string& metric) {
-  switch (estimator) {
-    case Algorithm::bc:
-      return Rate::bc;
-    case Algorithm::mm:
-      return Rate::mm;
-    case Algorithm::re:
-      return metric == "estimation_error" ? Rate::re_estimation : Rate::re;
-  }
-  return Rate::re;
+  return metric == "estimation_error" && is_replay(estimator) ? Rate::re_estimation
+                                                               : estimator_rate(estimator);
 }
 
 std::string family_text(const Family& family) {

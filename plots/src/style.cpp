@@ -34,6 +34,16 @@ std::string estimator_colour(Algorithm estimator) {
       return "#D55E00";
     case Algorithm::re:
       return "#009E73";
+    case Algorithm::re_exp:
+      return "#56B4E9";
+    case Algorithm::re_rnd:
+      return "#CC79A7";
+    case Algorithm::re_var:
+      return "#E69F00";
+    case Algorithm::re_max:
+      return "#000000";
+    case Algorithm::select:
+      return "#999999";
   }
   return "#000000";
 }
@@ -46,6 +56,16 @@ std::string estimator_label(Algorithm estimator) {
       return "MM";
     case Algorithm::re:
       return "RE";
+    case Algorithm::re_exp:
+      return "RE-EXP";
+    case Algorithm::re_rnd:
+      return "RE-RND";
+    case Algorithm::re_var:
+      return "RE-VAR";
+    case Algorithm::re_max:
+      return "RE-MAX";
+    case Algorithm::select:
+      return "BC or MM (held out)";
   }
   return "?";
 }

@@ -427,8 +427,11 @@ std::string state_fits_markdown(const json& fits) {
 // The theorems' bounds at confidence δ (confidence_bounds.hpp) that apply to an
 // estimator: BC's, Theorem folklore's for MM, Theorem main's, RE-tabular's and
 // its Bernstein form for RE.
+// Learned oracles, the held-out choice and the code's target have no theorem.
 std::vector<std::pair<std::string, double>> applicable_bounds(Algorithm estimator,
-                                                              const ConfidenceBounds& b) {
+                                                              const ConfidenceBounds& b,
+                                                              ReplayTarget target) {
+  if (estimator == Algorithm::re && target != ReplayTarget::paper) return {};
   switch (estimator) {
     case Algorithm::bc:
       return {{"BC (Ross-Bagnell, union bound)", b.behaviour_cloning}};
@@ -441,6 +444,12 @@ std::vector<std::pair<std::string, double>> applicable_bounds(Algorithm estimato
         out.emplace_back("RE-tabular's proof (Bernstein)", b.re_bernstein);
       return out;
     }
+    case Algorithm::re_exp:
+    case Algorithm::re_rnd:
+    case Algorithm::re_var:
+    case Algorithm::re_max:
+    case Algorithm::select:
+      return {};
   }
   return {};
 }
@@ -468,7 +477,7 @@ json confidence_checks(const SweepConfig& config, const Grouped& grouped) {
           context.mdp, detail::trial_dataset(context, detail::trial_stream_seed(config, context, trial)),
           config.options, config.delta);
       for (const auto* r : rows)
-        for (const auto& [name, value] : applicable_bounds(r->estimator, b)) {
+        for (const auto& [name, value] : applicable_bounds(r->estimator, b, config.options.target)) {
           auto& [gaps, bounds] = pairs[{r->estimator, name}];
           gaps.push_back(r->gap);
           bounds.push_back(value);
@@ -517,7 +526,35 @@ std::string confidence_markdown(const json& checks, double delta) {
   return md;
 }
 
-// Remark bothbad / Figure samp: RE's mean gap against min(BC, MM) at every N.
+// One cell's gaps by trial, for pairing estimators within a trial.
+std::map<int, double> gaps_by_trial(const std::vector<const TrialRow*>& rows) {
+  std::map<int, double> gaps;
+  for (const auto* r : rows) gaps[r->trial] = r->gap;
+  return gaps;
+}
+
+// mean [CI] of f(trial) over the trials every map holds.
+template <class F>
+std::optional<MeanEstimate> paired(const std::vector<const std::map<int, double>*>& cells, F f) {
+  std::vector<double> values;
+  for (const auto& [trial, first] : *cells.front()) {
+    (void)first;
+    if (std::all_of(cells.begin(), cells.end(), [t = trial](const auto* c) { return c->contains(t); }))
+      values.push_back(f(trial));
+  }
+  if (values.empty()) return std::nullopt;
+  return mean_with_ci(values);
+}
+
+json estimate_json(const std::optional<MeanEstimate>& m) {
+  if (!m) return nullptr;
+  return {{"mean", m->mean}, {"ci", interval_json(m->ci)}};
+}
+
+// Remark bothbad / Figure samp, on the mixture: RE's mean gap against the
+// better of BC and MM chosen per trial by an oracle that knows the true gaps
+// (min of the two), and, where the sweep runs `select`, chosen from the data
+// by held-out validation; with paired differences RE − each.
 json mixture_comparison(const Grouped& grouped) {
   json out = json::array();
   for (const auto& [family, by_estimator] : grouped) {
@@ -525,29 +562,109 @@ json mixture_comparison(const Grouped& grouped) {
     if (!by_estimator.contains(Algorithm::re) || !by_estimator.contains(Algorithm::bc) ||
         !by_estimator.contains(Algorithm::mm))
       continue;
-    // A parameter, not a capture: clang 14 cannot capture structured bindings.
-    const auto mean_gap = [](const std::vector<const TrialRow*>& rows) {
-      std::vector<double> values;
-      for (const auto* r : rows) values.push_back(r->gap);
-      return mean_with_ci(values);
-    };
     for (const auto& [key, re_rows] : by_estimator.at(Algorithm::re)) {
-      const auto bc = mean_gap(by_estimator.at(Algorithm::bc).at(key));
-      const auto mm = mean_gap(by_estimator.at(Algorithm::mm).at(key));
-      const auto re = mean_gap(re_rows);
-      const auto& best = bc.mean <= mm.mean ? bc : mm;
-      std::string verdict = re.mean <= best.mean ? "RE ≤ min(BC, MM)" : "RE > min(BC, MM)";
-      if (re.ci.upper < best.ci.lower) verdict += ", significant";
-      if (re.ci.lower > best.ci.upper) verdict += ", significant";
-      out.push_back({{"horizon", key.first},
-                     {"n", key.second},
-                     {"bc", {{"mean", bc.mean}, {"ci", interval_json(bc.ci)}}},
-                     {"mm", {{"mean", mm.mean}, {"ci", interval_json(mm.ci)}}},
-                     {"re", {{"mean", re.mean}, {"ci", interval_json(re.ci)}}},
-                     {"verdict", verdict}});
+      const auto re = gaps_by_trial(re_rows);
+      const auto bc = gaps_by_trial(by_estimator.at(Algorithm::bc).at(key));
+      const auto mm = gaps_by_trial(by_estimator.at(Algorithm::mm).at(key));
+      const auto one = [](const std::map<int, double>& g) {
+        return paired({&g}, [&g](int t) { return g.at(t); });
+      };
+      const auto best = [&](int t) { return std::min(bc.at(t), mm.at(t)); };
+      const auto oracle = paired({&bc, &mm}, best);
+      const auto re_minus_oracle =
+          paired({&re, &bc, &mm}, [&](int t) { return re.at(t) - best(t); });
+      json cell = {{"horizon", key.first},
+                   {"n", key.second},
+                   {"bc", estimate_json(one(bc))},
+                   {"mm", estimate_json(one(mm))},
+                   {"re", estimate_json(one(re))},
+                   {"oracle_choice", estimate_json(oracle)},
+                   {"re_minus_oracle_choice", estimate_json(re_minus_oracle)}};
+      std::string verdict = re_minus_oracle->ci.upper < 0.0   ? "RE < oracle choice"
+                            : re_minus_oracle->ci.lower > 0.0 ? "RE > oracle choice"
+                                                              : "RE ≈ oracle choice";
+      if (const auto found = by_estimator.find(Algorithm::select); found != by_estimator.end())
+        if (const auto rows = found->second.find(key); rows != found->second.end()) {
+          const auto select = gaps_by_trial(rows->second);
+          const auto re_minus_select =
+              paired({&re, &select}, [&](int t) { return re.at(t) - select.at(t); });
+          // select refits MM or BC on all of D; MM's row carries an estimation error.
+          std::size_t picked_mm = 0;
+          for (const auto* r : rows->second) picked_mm += r->estimation_error.has_value();
+          cell["held_out_choice"] = estimate_json(one(select));
+          cell["re_minus_held_out_choice"] = estimate_json(re_minus_select);
+          cell["held_out_picked_mm"] =
+              static_cast<double>(picked_mm) / static_cast<double>(rows->second.size());
+          verdict += re_minus_select->ci.upper < 0.0   ? "; RE < held-out choice"
+                     : re_minus_select->ci.lower > 0.0 ? "; RE > held-out choice"
+                                                       : "; RE ≈ held-out choice";
+        }
+      cell["verdict"] = verdict;
+      out.push_back(std::move(cell));
     }
   }
   return out;
+}
+
+// RE with each learned oracle against RE with the exact one, and against BC
+// and MM: per cell, the mean gap and the paired differences (same data).
+json learned_oracle_comparison(const Grouped& grouped) {
+  json out = json::array();
+  for (const auto& [family, by_estimator] : grouped) {
+    json cells = json::array();
+    for (const auto& [estimator, by_cell] : by_estimator) {
+      if (!learned_oracle_of(estimator)) continue;
+      for (const auto& [key, rows] : by_cell) {
+        const auto learned = gaps_by_trial(rows);
+        json cell = {{"estimator", to_string(estimator)},
+                     {"horizon", key.first},
+                     {"n", key.second},
+                     {"gap", estimate_json(paired({&learned}, [&](int t) { return learned.at(t); }))}};
+        for (const auto other : {Algorithm::re, Algorithm::bc, Algorithm::mm}) {
+          const auto found = by_estimator.find(other);
+          if (found == by_estimator.end() || !found->second.contains(key)) continue;
+          const auto base = gaps_by_trial(found->second.at(key));
+          cell["minus_" + to_string(other)] = estimate_json(
+              paired({&learned, &base}, [&](int t) { return learned.at(t) - base.at(t); }));
+        }
+        cells.push_back(std::move(cell));
+      }
+    }
+    if (cells.empty()) continue;
+    out.push_back({{"instance", family.instance},
+                   {"states", family.states},
+                   {"actions", family.actions},
+                   {"cells", std::move(cells)}});
+  }
+  return out;
+}
+
+std::string estimate_text(const json& e) {
+  if (e.is_null()) return "-";
+  return fmt::format("{:.4g} {}", e["mean"].get<double>(), ci_text(e["ci"]));
+}
+
+std::string learned_oracles_markdown(const json& comparisons) {
+  if (comparisons.empty()) return "";
+  std::string md =
+      "\n## Learned oracles: RE with M_EXP … M_MAX (tabular ensembles) against the exact oracle\n\n"
+      "Mean gap [95% CI] and paired differences over the same trials (docs/oracles.md).\n";
+  for (const auto& c : comparisons) {
+    md += fmt::format(
+        "\n{} (S={}, A={}):\n\n| estimator | H | N | gap | − RE | − BC | − MM |\n"
+        "|---|---|---|---|---|---|---|\n",
+        c["instance"].get<std::string>(), c["states"].get<int>(), c["actions"].get<int>());
+    for (const auto& cell : c["cells"]) {
+      const auto column = [&](const char* k) {
+        return cell.contains(k) ? estimate_text(cell[k]) : std::string("-");
+      };
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n",
+                        cell["estimator"].get<std::string>(), cell["horizon"].get<int>(),
+                        cell["n"].get<int>(), estimate_text(cell["gap"]), column("minus_re"),
+                        column("minus_bc"), column("minus_mm"));
+    }
+  }
+  return md;
 }
 
 // Each cell's mean gap beside the exact expectation of bounds/ (expected_gap.hpp)
@@ -659,6 +776,7 @@ json summarise(const SweepConfig& config, const std::vector<TrialRow>& rows) {
           {"fits", fits},
           {"constants", constants},
           {"mixture_comparison", mixture_comparison(grouped)},
+          {"learned_oracles", learned_oracle_comparison(grouped)},
           {"exact_expectations", exact_comparison(config, grouped)}};
   // The solver every cell's MM and RE ran with (the size rule's choice under "auto").
   json solvers = json::array();
@@ -742,15 +860,26 @@ std::string summary_markdown(const json& s) {
   }
   if (!s["mixture_comparison"].empty()) {
     md +=
-        "\n## Mixture (Remark bothbad, Figure samp): mean gap [95% CI]\n\n| H | N | BC | MM | RE | "
-        "verdict |\n|---|---|---|---|---|---|\n";
-    for (const auto& m : s["mixture_comparison"])
-      md += fmt::format("| {} | {} | {:.4g} {} | {:.4g} {} | {:.4g} {} | {} |\n",
-                        m["horizon"].get<int>(), m["n"].get<int>(), m["bc"]["mean"].get<double>(),
-                        ci_text(m["bc"]["ci"]), m["mm"]["mean"].get<double>(),
-                        ci_text(m["mm"]["ci"]), m["re"]["mean"].get<double>(),
-                        ci_text(m["re"]["ci"]), m["verdict"].get<std::string>());
+        "\n## Mixture (Remark bothbad, Figure samp): mean gap [95% CI]\n\nThe oracle choice is "
+        "min(BC, MM) per trial (it knows the true gaps); the held-out choice is `select`, BC or MM "
+        "fitted on D1 and kept by Σ_t TV to D2's empirical occupancy, refitted on D.\n\n"
+        "| H | N | BC | MM | oracle choice | held-out choice (MM picked) | RE | RE − oracle choice "
+        "| RE − held-out choice | verdict |\n|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& m : s["mixture_comparison"]) {
+      const bool held_out = m.contains("held_out_choice");
+      md += fmt::format(
+          "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", m["horizon"].get<int>(),
+          m["n"].get<int>(), estimate_text(m["bc"]), estimate_text(m["mm"]),
+          estimate_text(m["oracle_choice"]),
+          held_out ? fmt::format("{} ({:.0f}%)", estimate_text(m["held_out_choice"]),
+                                 100.0 * m["held_out_picked_mm"].get<double>())
+                   : std::string("-"),
+          estimate_text(m["re"]), estimate_text(m["re_minus_oracle_choice"]),
+          held_out ? estimate_text(m["re_minus_held_out_choice"]) : std::string("-"),
+          m["verdict"].get<std::string>());
+    }
   }
+  md += learned_oracles_markdown(s.value("learned_oracles", json::array()));
   md += exact_markdown(s["exact_expectations"]);
   if (s.contains("confidence_bounds"))
     md += confidence_markdown(s["confidence_bounds"], s["delta"].get<double>());

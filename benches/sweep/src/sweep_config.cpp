@@ -100,10 +100,41 @@ SweepGrid parse_grid(const json& value, const JsonLocation& where, std::uint64_t
   return grid;
 }
 
+// The learned oracles' settings (re-exp … re-max).
+LearnedOracleOptions parse_oracle(const json& value, const JsonLocation& where) {
+  json_object(value, where);
+  json_reject_unknown(value, {"ensemble", "fallback", "prefix", "beta_fraction", "seed"}, where);
+  LearnedOracleOptions oracle;
+  if (value.contains("ensemble")) {
+    oracle.ensemble = json_int(value["ensemble"], where.member("ensemble"));
+    if (oracle.ensemble < 2)
+      where.member("ensemble").fail(fmt::format("{} members; at least 2", oracle.ensemble));
+  }
+  const auto named = [&](const char* key, auto parse, auto& field) {
+    if (!value.contains(key)) return;
+    try {
+      field = parse(json_string(value[key], where.member(key)));
+    } catch (const InputError& e) {
+      where.member(key).fail(e.what());
+    }
+  };
+  named("fallback", parse_ensemble_fallback, oracle.fallback);
+  named("prefix", parse_prefix_rule, oracle.rule);
+  if (value.contains("beta_fraction")) {
+    oracle.beta_fraction = json_number(value["beta_fraction"], where.member("beta_fraction"));
+    if (!(oracle.beta_fraction > 0.0))
+      where.member("beta_fraction").fail(fmt::format("{} must be positive", oracle.beta_fraction));
+  }
+  if (value.contains("seed")) oracle.seed = json_seed(value["seed"], where.member("seed"));
+  return oracle;
+}
+
 EstimatorOptions parse_options(const json& value, const JsonLocation& where) {
   json_object(value, where);
-  json_reject_unknown(value, {"split", "replay", "replay_seed", "re_second_term", "bc_fallback"},
-                      where);
+  json_reject_unknown(
+      value,
+      {"split", "replay", "replay_seed", "re_second_term", "bc_fallback", "re_target", "oracle"},
+      where);
   EstimatorOptions options;
   if (value.contains("split")) {
     options.split = json_number(value["split"], where.member("split"));
@@ -142,6 +173,15 @@ EstimatorOptions parse_options(const json& value, const JsonLocation& where) {
         where.member("bc_fallback").fail("an action must be non-negative");
     }
   }
+  if (value.contains("re_target")) {
+    const auto where_target = where.member("re_target");
+    try {
+      options.target = parse_replay_target(json_string(value["re_target"], where_target));
+    } catch (const InputError& e) {
+      where_target.fail(e.what());
+    }
+  }
+  if (value.contains("oracle")) options.oracle = parse_oracle(value["oracle"], where.member("oracle"));
   return options;
 }
 

@@ -65,7 +65,7 @@ std::uint64_t predicted_trial_cost(const SweepConfig& config, int states, int ac
   for (const auto algorithm : config.estimators) {
     if (algorithm == Algorithm::bc) continue;
     cost += kLpSetup + kLpPerVariable * variables + kLpPerVariableSquared * variables * variables;
-    if (algorithm == Algorithm::re)
+    if (is_replay(algorithm))
       cost += kPerPassEntry * pass +
               kPerStep * h * static_cast<std::uint64_t>(config.options.replay_rollouts);
   }

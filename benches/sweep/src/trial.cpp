@@ -65,6 +65,9 @@ TrialOutput run_trial(const SweepConfig& config, const CellContext& context, int
   // Finite-N_rep rollouts get their own stream, derived from the trial's.
   const std::array<std::uint64_t, 1> replay_word{config.options.replay_seed};
   options.replay_seed = mix_seed(seed, replay_word);
+  // So do the learned oracles' ensembles (a second word keeps the two apart).
+  const std::array<std::uint64_t, 2> oracle_words{config.options.oracle.seed, 1};
+  options.oracle.seed = mix_seed(seed, oracle_words);
   // A fresh LP per trial: the solution must not depend on which trials a
   // thread solved before (warm starts could pick another optimal vertex).
   std::optional<TvMatchingLp> lp;

@@ -1,40 +1,36 @@
 #pragma once
 // The tabular estimators: behavioural cloning (BC), empirical TV moment
-// matching (MM) and replay estimation (RE, Algorithm 1 with the tabular
-// membership oracle of eq. tabular).
+// matching (MM), replay estimation (RE, Algorithm 1 with the tabular
+// membership oracle of eq. tabular, or with a learned oracle of Section 5)
+// and the better of BC and MM chosen on held-out data (Remark bothbad).
 
 #include <functional>
 #include <optional>
 #include <string>
 
 #include "ilgap/dataset.hpp"
+#include "ilgap/learned_oracles.hpp"
+#include "ilgap/membership.hpp"
 #include "ilgap/mdp.hpp"
 #include "ilgap/occupancy.hpp"
 #include "ilgap/tv_matching.hpp"
 
 namespace ilgap {
 
-enum class Algorithm { bc, mm, re };
-std::string to_string(Algorithm algorithm);
+// re: the exact oracle of eq. tabular; re_exp … re_max: RE with the learned
+// oracle of that name (ilgap/learned_oracles.hpp); select: BC or MM, whichever
+// matches the held-out half of the data better, refit on all of it.
+enum class Algorithm { bc, mm, re, re_exp, re_rnd, re_var, re_max, select };
+std::string to_string(Algorithm algorithm);          // "bc", "mm", "re", "re-exp", …, "select"
 Algorithm parse_algorithm(const std::string& name);  // throws InputError
+// RE with any oracle.
+bool is_replay(Algorithm algorithm);
+// The learned oracle of re_exp … re_max; nullopt otherwise.
+std::optional<LearnedOracle> learned_oracle_of(Algorithm algorithm);
 
 // What BC plays at (s, t) unseen in its data.
 struct BcFallback {
   int fixed_action = -1;  // -1: uniform over actions
-};
-
-// Soft membership oracle M(t, s) ∈ [0, 1] (the paper's M(s, t)), an H x S
-// table indexed time first like every other per-step table.
-class Membership {
- public:
-  Membership(int horizon, int states) : weights_(horizon, states) { weights_.setZero(); }
-  double at(int t, int s) const { return weights_(t, s); }
-  double& at(int t, int s) { return weights_(t, s); }
-  int horizon() const { return static_cast<int>(weights_.rows()); }
-  int states() const { return static_cast<int>(weights_.cols()); }
-
- private:
-  Eigen::MatrixXd weights_;  // H x S
 };
 
 // eq. tabular: M(t, s) = 1 iff s is visited at time t in `d1`.
@@ -58,6 +54,10 @@ Occupancy empirical_residual_term(const TabularMDP& mdp, const Membership& m, co
 // The same for any model with `states` x `actions` tables (e.g. a LinearMDP).
 Occupancy empirical_residual_term(int states, int actions, const Membership& m,
                                   const Dataset& data);
+// (1/|data|) Σ_i Σ_t w_i(t) 1{(s_t^i, a_t^i) = (s, a)} with w_i = weights(i),
+// one weight per step of trajectory i.
+Occupancy weighted_visits(int states, int actions, const Dataset& data,
+                          const std::function<std::vector<double>(int)>& weights);
 
 enum class SecondTerm { d2, all };
 
@@ -67,24 +67,28 @@ struct EstimatorOptions {
   int replay_rollouts = 0;        // 0: N_rep = ∞ (exact)
   std::uint64_t replay_seed = 0;  // stream of the finite-N_rep rollouts
   SecondTerm second_term = SecondTerm::d2;
+  ReplayTarget target = ReplayTarget::paper;  // code: the released code's (replay_rules.hpp)
+  LearnedOracleOptions oracle;                // re_exp … re_max (seed: the trial's stream)
 };
 
 // |D1| for a dataset of n trajectories.
 int split_size(int n, double split);
 
-// Algorithm 1 with the tabular oracle, lines 1-6: D split into D1 and D2
-// (docs/conventions.md), M = tabular_membership(D1), π^BC trained on D1, and the
-// replay estimate Ê of the expert's (t, s, a) moments: the replay term
-// (exact for N_rep = ∞, else `replay_rollouts` seeded BC rollouts) plus the
-// residual term on D2 (or all of D).
+// Algorithm 1, lines 1-6: D split into D1 and D2 (docs/conventions.md), the
+// oracle M (tabular_membership(D1), or `learned` calibrated by
+// calibrate_tabular_oracle), π^BC trained on D1, and the replay estimate Ê of
+// the expert's (t, s, a) moments: the replay term (exact for N_rep = ∞, else
+// `replay_rollouts` seeded BC rollouts) plus the residual term on D2 (or all
+// of D). With options.target = code, the released code's target instead.
 struct ReplayEstimate {
   int d1_size = 0;
-  Membership membership;
-  Policy bc;         // π^BC on D1
-  Occupancy target;  // Ê, the target RE matches
+  Membership membership;  // M(t, s) per step (a learned oracle's σ((μ − d)/β))
+  Policy bc;              // π^BC on D1
+  Occupancy target;       // Ê, the target RE matches
 };
 ReplayEstimate replay_estimate(const TabularMDP& mdp, const Dataset& data,
-                               const EstimatorOptions& options);
+                               const EstimatorOptions& options,
+                               std::optional<LearnedOracle> learned = std::nullopt);
 
 // The expert's exact occupancy and value, computed once per instance.
 struct ExpertReference {
