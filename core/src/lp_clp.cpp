@@ -34,8 +34,9 @@ struct LinearProgram::Backend {
 
   // A cold solve with the chosen algorithm; `automatic` is initialSolve's
   // default (presolve on, CLP picks the simplex).
-  void solve_from_scratch() {
+  void solve_from_scratch(bool presolve) {
     ClpSolve options;
+    if (!presolve) options.setPresolveType(ClpSolve::presolveOff);
     // initialSolve would install CLP's own SIGINT handler for the solve, which
     // stops whichever model registered last (from any thread) and swallows the
     // signal: an interrupted run would record a cut-short solve as a result.
@@ -169,15 +170,15 @@ int LinearProgram::rows() const { return static_cast<int>(backend_->row_lower.si
 
 LpSolution LinearProgram::solve() { return backend_->loaded ? run(false) : run(true); }
 
-LpSolution LinearProgram::solve_cold() { return run(true); }
+LpSolution LinearProgram::solve_cold(bool presolve) { return run(true, presolve); }
 
-LpSolution LinearProgram::run(bool cold) {
+LpSolution LinearProgram::run(bool cold, bool presolve) {
   auto& b = *backend_;
   const auto start = std::chrono::steady_clock::now();
   if (cold) {
     b.model = ClpSimplex();
     b.load();
-    b.solve_from_scratch();
+    b.solve_from_scratch(presolve);
   } else if (b.warm_algorithm == WarmAlgorithm::primal) {
     b.model.primal();
   } else {

@@ -9,6 +9,7 @@
 #include "ilgap/errors.hpp"
 #include "ilgap/estimators.hpp"
 #include "ilgap/instances.hpp"
+#include "ilgap/sweep_config.hpp"
 
 using namespace ilgap;
 
@@ -222,4 +223,33 @@ TEST_CASE("estimator names round-trip and unknown ones are refused", "[oracles]"
   CHECK_THROWS_WITH(parse_algorithm("re-foo"), Catch::Contains("re-max"));
   CHECK(is_replay(Algorithm::re_max));
   CHECK(!is_replay(Algorithm::select));
+}
+
+TEST_CASE("a sweep's oracle options are parsed and bad ones name their field", "[oracles]") {
+  auto config = [](const std::string& options) {
+    return nlohmann::json::parse(
+        R"({"name": "o", "seed": 1, "trials": 2, "estimators": ["re-max", "select"],
+            "options": )" +
+        options + R"(, "grids": [{"instance": "mixture", "states": 4, "horizons": [6], "n": [8]}]})");
+  };
+  const SweepConfig ok = parse_sweep_config(
+      config(R"({"re_target": "code", "oracle": {"ensemble": 3, "fallback": "uniform",
+                 "prefix": "average", "beta_fraction": 0.5, "seed": 9}})"),
+      "test.json");
+  CHECK(ok.options.target == ReplayTarget::code);
+  CHECK(ok.options.oracle.ensemble == 3);
+  CHECK(ok.options.oracle.fallback == EnsembleFallback::uniform);
+  CHECK(ok.options.oracle.rule == PrefixRule::running_average);
+  CHECK(ok.options.oracle.beta_fraction == 0.5);
+  CHECK(ok.options.oracle.seed == 9);
+  const auto refused = [&](const std::string& options, const std::string& field) {
+    CHECK_THROWS_WITH(parse_sweep_config(config(options), "test.json"),
+                      Catch::Contains(field) && Catch::Contains("test.json"));
+  };
+  refused(R"({"oracle": {"fallback": "zero"}})", "options.oracle.fallback");
+  refused(R"({"oracle": {"ensemble": 1}})", "options.oracle.ensemble");
+  refused(R"({"oracle": {"beta_fraction": 0}})", "options.oracle.beta_fraction");
+  refused(R"({"oracle": {"prefix": "sum"}})", "options.oracle.prefix");
+  refused(R"({"re_target": "mine"})", "options.re_target");
+  refused(R"({"oracle": {"mu": 1}})", "mu");
 }

@@ -37,9 +37,10 @@ inline bool certificate_holds(const TvMatchingSolution& solution) {
 
 // Solves `lp` warm and certifies the result; a warm re-solve may end at a
 // vertex whose small primal residuals fail the certificate (or with a
-// non-optimal status), and is then repeated from scratch. `certify` maps an
+// non-optimal status), and is then repeated from scratch, and if postsolve's
+// residuals still fail it, from scratch without presolve. `certify` maps an
 // LpSolution to a solution with certificate_residual, objective, lp_objective
-// and lp_seconds. Throws SolverError naming `what` when the cold solve fails too.
+// and lp_seconds. Throws SolverError naming `what` when every attempt fails.
 template <typename Certify>
 auto solve_certified(LinearProgram& lp, Certify certify, std::string_view what) {
   const LpSolution warm = lp.solve();
@@ -47,8 +48,12 @@ auto solve_certified(LinearProgram& lp, Certify certify, std::string_view what) 
     auto solution = certify(warm);
     if (solution.certificate_residual <= kCertificateTolerance) return solution;
   }
-  auto solution = certify(lp.solve_cold());
+  const LpSolution cold = lp.solve_cold();
+  auto solution = certify(cold);
   solution.lp_seconds += warm.seconds;
+  if (solution.certificate_residual <= kCertificateTolerance) return solution;
+  solution = certify(lp.solve_cold(false));
+  solution.lp_seconds += warm.seconds + cold.seconds;
   if (!(solution.certificate_residual <= kCertificateTolerance))
     throw SolverError(fmt::format(
         "{}: certificate failed, the extracted policy's objective {:.17g} differs from the LP "

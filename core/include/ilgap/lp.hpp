@@ -65,11 +65,12 @@ class LinearProgram {
 
   // Warm-starts from the previous basis when the model was solved before.
   LpSolution solve();
-  // Reloads the model and solves from scratch, ignoring any previous basis.
-  LpSolution solve_cold();
+  // Reloads the model and solves from scratch, ignoring any previous basis;
+  // without presolve, the vertex is not passed through postsolve's rounding.
+  LpSolution solve_cold(bool presolve = true);
 
  private:
-  LpSolution run(bool cold);
+  LpSolution run(bool cold, bool presolve = true);
   struct Backend;
   std::unique_ptr<Backend> backend_;
 };
