@@ -85,8 +85,8 @@ Occupancy self_normalised_target(const Occupancy& replayed, const Occupancy& d2,
   double z = 0.0;
   for (int t = 0; t < target.horizon(); ++t) {
     for (int s = 0; s < alpha.states(); ++s) {
-      target.at(t).row(s) = alpha.at(t, s) * replayed.at(t).row(s) +
-                            (1.0 - alpha.at(t, s)) * d2.at(t).row(s);
+      target.at(t).row(s) =
+          alpha.at(t, s) * replayed.at(t).row(s) + (1.0 - alpha.at(t, s)) * d2.at(t).row(s);
     }
     z += target.at(t).sum();
   }
@@ -125,7 +125,8 @@ ReplayEstimate replay_estimate(const TabularMDP& mdp, const Dataset& data,
   const Dataset second =
       code || options.second_term == SecondTerm::all ? data : data.slice(n1, data.size());
   if (code) {
-    const Occupancy replayed = n_rep > 0 ? empirical_occupancy(mdp, rollouts()) : occupancy(mdp, re.bc);
+    const Occupancy replayed =
+        n_rep > 0 ? empirical_occupancy(mdp, rollouts()) : occupancy(mdp, re.bc);
     re.target = self_normalised_target(replayed, empirical_occupancy(mdp, second), re.membership);
     return re;
   }
@@ -167,8 +168,8 @@ Estimate estimate(Algorithm algorithm, const TabularMDP& mdp, const ExpertRefere
     const Occupancy held_out = empirical_occupancy(mdp, data.slice(n1, data.size()));
     const Dataset d1 = data.slice(0, n1);
     const auto held_out_distance = [&](Algorithm candidate) {
-      return summed_total_variation(
-          held_out, estimate(candidate, mdp, expert, d1, options, solve).occupancy);
+      return summed_total_variation(held_out,
+                                    estimate(candidate, mdp, expert, d1, options, solve).occupancy);
     };
     const bool mm = held_out_distance(Algorithm::mm) < held_out_distance(Algorithm::bc);
     Estimate chosen =

@@ -98,14 +98,14 @@ EnsembleFallback parse_ensemble_fallback(std::string_view name) {
 std::vector<Policy> bc_ensemble(const TabularMDP& mdp, const Dataset& d1, const Policy& bc,
                                 const LearnedOracleOptions& options) {
   if (options.ensemble < 2)
-    throw InputError(fmt::format("ensemble: {} members; the oracles need at least 2",
-                                 options.ensemble));
+    throw InputError(
+        fmt::format("ensemble: {} members; the oracles need at least 2", options.ensemble));
   std::vector<Policy> members{bc};
   for (int i = 1; i < options.ensemble; ++i) {
     Rng rng = member_stream(options, i);
     const Dataset resample = bootstrap_resample(d1, rng);
-    members.push_back(with_fallback(mdp, behavioural_cloning(mdp, resample, BcFallback{}),
-                                    resample, options.fallback, rng));
+    members.push_back(with_fallback(mdp, behavioural_cloning(mdp, resample, BcFallback{}), resample,
+                                    options.fallback, rng));
   }
   return members;
 }
@@ -181,7 +181,8 @@ Occupancy soft_replay_term_exact(const TabularMDP& mdp, const Policy& bc,
   constexpr std::size_t kMaxEntries = 20'000'000;
   std::vector<Law> carried(static_cast<std::size_t>(S));
   for (int s = 0; s < S; ++s)
-    if (mdp.initial()(s) > 0.0) carried[static_cast<std::size_t>(s)][oracle.distances(0, s)] += mdp.initial()(s);
+    if (mdp.initial()(s) > 0.0)
+      carried[static_cast<std::size_t>(s)][oracle.distances(0, s)] += mdp.initial()(s);
   Occupancy term(H, S, A);
   for (int t = 0; t < H; ++t) {
     std::vector<Law> next(t + 1 < H ? static_cast<std::size_t>(S) : 0);
@@ -195,7 +196,8 @@ Occupancy soft_replay_term_exact(const TabularMDP& mdp, const Policy& bc,
           term(t, s, a) += m * p;
           if (t + 1 == H) continue;
           for (const auto& [to, probability] : mdp.transitions(t).successors(s, a))
-            next[static_cast<std::size_t>(to)][sum + oracle.distances(t + 1, to)] += m * probability;
+            next[static_cast<std::size_t>(to)][sum + oracle.distances(t + 1, to)] +=
+                m * probability;
         }
       }
     for (const auto& law : next) entries += law.size();
@@ -209,8 +211,8 @@ Occupancy soft_replay_term_exact(const TabularMDP& mdp, const Policy& bc,
   return term;
 }
 
-Occupancy soft_weighted_visits(const TabularMDP& mdp, const SoftOracle& oracle,
-                               const Dataset& data, bool complement) {
+Occupancy soft_weighted_visits(const TabularMDP& mdp, const SoftOracle& oracle, const Dataset& data,
+                               bool complement) {
   const Membership per_step = oracle.per_step();
   return weighted_visits(mdp.states(), mdp.actions(), data, [&](int i) {
     std::vector<double> w(static_cast<std::size_t>(data.horizon()));

@@ -123,7 +123,7 @@ Results load_results(const fs::path& dir) {
 
 Rate rate_for(Algorithm estimator, const std::string& metric) {
   return metric == "estimation_error" && is_replay(estimator) ? Rate::re_estimation
-                                                               : estimator_rate(estimator);
+                                                              : estimator_rate(estimator);
 }
 
 std::string family_text(const Family& family) {

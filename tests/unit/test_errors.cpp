@@ -390,8 +390,9 @@ TEST_CASE("catalogue: unknown names and conflicting options", "[errors][cli]") {
     CHECK_FALSE(fs::exists(out));
   }
   SECTION("unknown estimator name") {
-    check_rejected(run_ilgap(solve + " --algos bc,gail"),
-                   {"unknown algorithm 'gail' (known: bc, mm, re)"});
+    check_rejected(
+        run_ilgap(solve + " --algos bc,gail"),
+        {"unknown algorithm 'gail' (known: bc, mm, re, re-exp, re-rnd, re-var, re-max, select)"});
   }
   SECTION("a fallback action the instance does not have") {
     check_rejected(run_ilgap(solve + " --bc-fallback 7"),

@@ -48,7 +48,8 @@ Dataset paths(int horizon, const std::vector<std::vector<int>>& states) {
 
 // E_{π}[1{(s_t, a_t) = (s, a)} P_t] by enumerating every path of `mdp` under
 // `policy`, with P_t from soft_prefix_weights on the path itself.
-Occupancy brute_force_replay(const TabularMDP& mdp, const Policy& policy, const SoftOracle& oracle) {
+Occupancy brute_force_replay(const TabularMDP& mdp, const Policy& policy,
+                             const SoftOracle& oracle) {
   const int H = mdp.horizon();
   Occupancy term(H, mdp.states(), mdp.actions());
   std::vector<int> states(static_cast<std::size_t>(H)), actions(static_cast<std::size_t>(H));
@@ -136,8 +137,7 @@ TEST_CASE("the tabular oracles' distances equal hand-computed values", "[oracles
   }
 }
 
-TEST_CASE("the tabular calibration puts μ halfway to the smallest positive distance",
-          "[oracles]") {
+TEST_CASE("the tabular calibration puts μ halfway to the smallest positive distance", "[oracles]") {
   Eigen::MatrixXd d(2, 2);
   d << 0.0, std::sqrt(2.0), std::sqrt(0.5), 0.0;
   const OracleParams p = calibrate_tabular_oracle(d, 0.1);
@@ -198,7 +198,8 @@ TEST_CASE("the released code's target equals the hand-computed one", "[oracles]"
 
 TEST_CASE("select returns BC's or MM's estimate on all of the data", "[oracles]") {
   for (std::uint64_t seed = 0; seed < 6; ++seed) {
-    const TabularMDP mdp = build_mdp(make_instance("mixture", {.n = 8, .horizon = 6, .states = 4, .seed = seed}));
+    const TabularMDP mdp =
+        build_mdp(make_instance("mixture", {.n = 8, .horizon = 6, .states = 4, .seed = seed}));
     const ExpertReference expert = expert_reference(mdp);
     Rng rng(seed);
     const Dataset data = sample_dataset(mdp, 8, rng);
@@ -230,7 +231,8 @@ TEST_CASE("a sweep's oracle options are parsed and bad ones name their field", "
     return nlohmann::json::parse(
         R"({"name": "o", "seed": 1, "trials": 2, "estimators": ["re-max", "select"],
             "options": )" +
-        options + R"(, "grids": [{"instance": "mixture", "states": 4, "horizons": [6], "n": [8]}]})");
+        options +
+        R"(, "grids": [{"instance": "mixture", "states": 4, "horizons": [6], "n": [8]}]})");
   };
   const SweepConfig ok = parse_sweep_config(
       config(R"({"re_target": "code", "oracle": {"ensemble": 3, "fallback": "uniform",

@@ -45,15 +45,15 @@ struct Builder {
   }
 };
 
-
 WeightedSample self_normalised_estimate(std::span<const Trajectory> replay,
                                         std::span<const Trajectory> d2, const OracleModels& models,
                                         const ReplayConfig& config) {
   const auto alphas = [&](std::span<const Trajectory> set, double& sum, double& count) {
     std::vector<Eigen::VectorXd> a;
     for (const auto& tr : set) {
-      a.push_back(oracle_distances(config.oracle, models, tr.observations)
-                      .unaryExpr([&](double d) { return membership(d, config.params); }));
+      a.push_back(oracle_distances(config.oracle, models, tr.observations).unaryExpr([&](double d) {
+        return membership(d, config.params);
+      }));
       sum += a.back().sum();
       count += tr.length();
     }

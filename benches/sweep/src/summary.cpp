@@ -279,8 +279,7 @@ double grid_gamma(const std::vector<CellSamples>& cells, double gamma, double of
   for (const auto& c : cells)
     law.push_back({c.n,
                    c.horizon,
-                   {std::pow(c.dimension - offset, gamma) *
-                    rate_value(rate, 1.0, c.horizon, c.n)},
+                   {std::pow(c.dimension - offset, gamma) * rate_value(rate, 1.0, c.horizon, c.n)},
                    c.dimension});
   const auto outcome = fit_exponents(law, 0, 0);
   return outcome.fit && outcome.fit->gamma ? *outcome.fit->gamma : gamma;
@@ -290,8 +289,10 @@ json state_fit_entry(const SweepConfig& config, const StateFamily& family, Algor
                      Metric metric, const std::vector<StateCell>& cells) {
   const auto claim = state_claim_for(family.instance, estimator, claim_metric(metric));
   const Rate rate = state_fit_rate(estimator, metric);
-  json entry = {{"instance", family.instance},   {"actions", family.actions},
-                {"estimator", to_string(estimator)}, {"metric", metric_name(metric)},
+  json entry = {{"instance", family.instance},
+                {"actions", family.actions},
+                {"estimator", to_string(estimator)},
+                {"metric", metric_name(metric)},
                 {"rate", rate_label(rate)}};
   std::vector<CellSamples> samples, ratios;
   json excluded = json::array(), table = json::array();
@@ -347,7 +348,9 @@ json state_fit_entry(const SweepConfig& config, const StateFamily& family, Algor
     std::string verdict = exponent_verdict(fit, rate_alpha(rate), rate_beta(rate));
     // γ misses when its CI avoids the grid's range and the estimate is off it by > tolerance.
     const bool overlaps = fit.gamma_ci->upper >= low && fit.gamma_ci->lower <= high;
-    const double off = *fit.gamma < low ? *fit.gamma - low : *fit.gamma > high ? *fit.gamma - high : 0;
+    const double off = *fit.gamma < low    ? *fit.gamma - low
+                       : *fit.gamma > high ? *fit.gamma - high
+                                           : 0;
     if (!overlaps && std::abs(off) > kExponentTolerance)
       verdict = (verdict == "consistent" ? "inconsistent: " : verdict + "; ") +
                 fmt::format("γ misses by {:+.3f}", off);
@@ -474,10 +477,12 @@ json confidence_checks(const SweepConfig& config, const Grouped& grouped) {
         pairs;  // (estimator, bound) → (gaps, bounds)
     for (const auto& [trial, rows] : trials) {
       const ConfidenceBounds b = confidence_bounds(
-          context.mdp, detail::trial_dataset(context, detail::trial_stream_seed(config, context, trial)),
+          context.mdp,
+          detail::trial_dataset(context, detail::trial_stream_seed(config, context, trial)),
           config.options, config.delta);
       for (const auto* r : rows)
-        for (const auto& [name, value] : applicable_bounds(r->estimator, b, config.options.target)) {
+        for (const auto& [name, value] :
+             applicable_bounds(r->estimator, b, config.options.target)) {
           auto& [gaps, bounds] = pairs[{r->estimator, name}];
           gaps.push_back(r->gap);
           bounds.push_back(value);
@@ -516,13 +521,13 @@ std::string confidence_markdown(const json& checks, double delta) {
       "gap/bound median, p95 |\n|---|---|---|---|---|---|---|---|---|\n",
       delta);
   for (const auto& c : checks)
-    md += fmt::format("| {} (S={}) | {} | {} | {} | {} | {:.4g} | {}/{} {} | {} | {:.3g}, {:.3g} |\n",
-                      c["instance"].get<std::string>(), c["states"].get<int>(),
-                      c["horizon"].get<int>(), c["n"].get<int>(), c["estimator"].get<std::string>(),
-                      c["bound"].get<std::string>(), c["median_bound"].get<double>(),
-                      c["violations"].get<int>(), c["trials"].get<int>(), ci_text(c["ci"]),
-                      c["verdict"].get<std::string>(), c["looseness_median"].get<double>(),
-                      c["looseness_p95"].get<double>());
+    md += fmt::format(
+        "| {} (S={}) | {} | {} | {} | {} | {:.4g} | {}/{} {} | {} | {:.3g}, {:.3g} |\n",
+        c["instance"].get<std::string>(), c["states"].get<int>(), c["horizon"].get<int>(),
+        c["n"].get<int>(), c["estimator"].get<std::string>(), c["bound"].get<std::string>(),
+        c["median_bound"].get<double>(), c["violations"].get<int>(), c["trials"].get<int>(),
+        ci_text(c["ci"]), c["verdict"].get<std::string>(), c["looseness_median"].get<double>(),
+        c["looseness_p95"].get<double>());
   return md;
 }
 
@@ -539,7 +544,8 @@ std::optional<MeanEstimate> paired(const std::vector<const std::map<int, double>
   std::vector<double> values;
   for (const auto& [trial, first] : *cells.front()) {
     (void)first;
-    if (std::all_of(cells.begin(), cells.end(), [t = trial](const auto* c) { return c->contains(t); }))
+    if (std::all_of(cells.begin(), cells.end(),
+                    [t = trial](const auto* c) { return c->contains(t); }))
       values.push_back(f(trial));
   }
   if (values.empty()) return std::nullopt;
@@ -616,10 +622,11 @@ json learned_oracle_comparison(const Grouped& grouped) {
       if (!learned_oracle_of(estimator)) continue;
       for (const auto& [key, rows] : by_cell) {
         const auto learned = gaps_by_trial(rows);
-        json cell = {{"estimator", to_string(estimator)},
-                     {"horizon", key.first},
-                     {"n", key.second},
-                     {"gap", estimate_json(paired({&learned}, [&](int t) { return learned.at(t); }))}};
+        json cell = {
+            {"estimator", to_string(estimator)},
+            {"horizon", key.first},
+            {"n", key.second},
+            {"gap", estimate_json(paired({&learned}, [&](int t) { return learned.at(t); }))}};
         for (const auto other : {Algorithm::re, Algorithm::bc, Algorithm::mm}) {
           const auto found = by_estimator.find(other);
           if (found == by_estimator.end() || !found->second.contains(key)) continue;
@@ -769,15 +776,15 @@ json summarise(const SweepConfig& config, const std::vector<TrialRow>& rows) {
           constants.push_back(constants_entry(family, estimator, metric, claim.rate, cells));
       }
   json summary = {{"ilgap_version", ILGAP_VERSION},
-          {"config", config.document},
-          {"seed", config.seed},
-          {"trials_per_cell", config.trials},
-          {"rows", rows.size()},
-          {"fits", fits},
-          {"constants", constants},
-          {"mixture_comparison", mixture_comparison(grouped)},
-          {"learned_oracles", learned_oracle_comparison(grouped)},
-          {"exact_expectations", exact_comparison(config, grouped)}};
+                  {"config", config.document},
+                  {"seed", config.seed},
+                  {"trials_per_cell", config.trials},
+                  {"rows", rows.size()},
+                  {"fits", fits},
+                  {"constants", constants},
+                  {"mixture_comparison", mixture_comparison(grouped)},
+                  {"learned_oracles", learned_oracle_comparison(grouped)},
+                  {"exact_expectations", exact_comparison(config, grouped)}};
   // The solver every cell's MM and RE ran with (the size rule's choice under "auto").
   json solvers = json::array();
   for (const auto& cell : sweep_cells(config)) {
@@ -867,16 +874,15 @@ std::string summary_markdown(const json& s) {
         "| RE − held-out choice | verdict |\n|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& m : s["mixture_comparison"]) {
       const bool held_out = m.contains("held_out_choice");
-      md += fmt::format(
-          "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", m["horizon"].get<int>(),
-          m["n"].get<int>(), estimate_text(m["bc"]), estimate_text(m["mm"]),
-          estimate_text(m["oracle_choice"]),
-          held_out ? fmt::format("{} ({:.0f}%)", estimate_text(m["held_out_choice"]),
-                                 100.0 * m["held_out_picked_mm"].get<double>())
-                   : std::string("-"),
-          estimate_text(m["re"]), estimate_text(m["re_minus_oracle_choice"]),
-          held_out ? estimate_text(m["re_minus_held_out_choice"]) : std::string("-"),
-          m["verdict"].get<std::string>());
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                        m["horizon"].get<int>(), m["n"].get<int>(), estimate_text(m["bc"]),
+                        estimate_text(m["mm"]), estimate_text(m["oracle_choice"]),
+                        held_out ? fmt::format("{} ({:.0f}%)", estimate_text(m["held_out_choice"]),
+                                               100.0 * m["held_out_picked_mm"].get<double>())
+                                 : std::string("-"),
+                        estimate_text(m["re"]), estimate_text(m["re_minus_oracle_choice"]),
+                        held_out ? estimate_text(m["re_minus_held_out_choice"]) : std::string("-"),
+                        m["verdict"].get<std::string>());
     }
   }
   md += learned_oracles_markdown(s.value("learned_oracles", json::array()));

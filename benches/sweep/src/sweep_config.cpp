@@ -91,10 +91,9 @@ SweepGrid parse_grid(const json& value, const JsonLocation& where, std::uint64_t
       if (options.replay_rollouts > 0) require_dataset_fits("replay", options.replay_rollouts, h);
     } catch (const InputError& e) {
       const bool states_axis = grid.states.size() > 1, actions_axis = grid.actions.size() > 1;
-      where.fail(fmt::format("cell {}{}H = {}, N = {}: {}",
-                             states_axis ? fmt::format("S = {}, ", cell.states) : "",
-                             actions_axis ? fmt::format("A = {}, ", cell.actions) : "", h, n,
-                             e.what()));
+      where.fail(fmt::format(
+          "cell {}{}H = {}, N = {}: {}", states_axis ? fmt::format("S = {}, ", cell.states) : "",
+          actions_axis ? fmt::format("A = {}, ", cell.actions) : "", h, n, e.what()));
     }
   }
   return grid;
@@ -181,7 +180,8 @@ EstimatorOptions parse_options(const json& value, const JsonLocation& where) {
       where_target.fail(e.what());
     }
   }
-  if (value.contains("oracle")) options.oracle = parse_oracle(value["oracle"], where.member("oracle"));
+  if (value.contains("oracle"))
+    options.oracle = parse_oracle(value["oracle"], where.member("oracle"));
   return options;
 }
 
@@ -209,11 +209,10 @@ SweepHeader read_sweep_header(const json& document, const JsonLocation& root) {
 SweepConfig parse_sweep_config(const json& document, const std::string& source) {
   const JsonLocation root{source, ""};
   if (!document.is_object()) json_expected(root, "an object", document);
-  json_reject_unknown(
-      document,
-      {"name", "description", "seed", "trials", "estimators", "options", "lp_solver", "delta",
-       "grids"},
-      root);
+  json_reject_unknown(document,
+                      {"name", "description", "seed", "trials", "estimators", "options",
+                       "lp_solver", "delta", "grids"},
+                      root);
   SweepConfig config;
   static_cast<SweepHeader&>(config) = read_sweep_header(document, root);
   const auto where_estimators = root.member("estimators");

@@ -39,7 +39,8 @@ std::optional<std::tuple<int, int, int>> injected_fault() {
 }  // namespace
 
 CellContext make_cell_context(const SweepConfig& config, const SweepCell& cell) {
-  TabularMDP mdp = build_mdp(grid_instance(config.grids[static_cast<std::size_t>(cell.grid)], cell.parameters));
+  TabularMDP mdp =
+      build_mdp(grid_instance(config.grids[static_cast<std::size_t>(cell.grid)], cell.parameters));
   ExpertReference expert = expert_reference(mdp);
   std::string key = stream_key(mdp);
   const LpSolverKind solver = cell_lp_solver(config, mdp);

@@ -10,8 +10,8 @@
 
 #include "ilgap/dataset.hpp"
 #include "ilgap/learned_oracles.hpp"
-#include "ilgap/membership.hpp"
 #include "ilgap/mdp.hpp"
+#include "ilgap/membership.hpp"
 #include "ilgap/occupancy.hpp"
 #include "ilgap/tv_matching.hpp"
 

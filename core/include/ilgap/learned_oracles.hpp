@@ -78,7 +78,7 @@ Eigen::VectorXd soft_prefix_weights(const SoftOracle& oracle, const Dataset& dat
 Occupancy soft_replay_term_exact(const TabularMDP& mdp, const Policy& bc, const SoftOracle& oracle);
 // (1/|data|) Σ_data 1{(s_t,a_t)=(s,a)} w_t with w_t = P_t (replayed rollouts)
 // or 1 − P_t (`complement`, the residual on D2).
-Occupancy soft_weighted_visits(const TabularMDP& mdp, const SoftOracle& oracle,
-                               const Dataset& data, bool complement);
+Occupancy soft_weighted_visits(const TabularMDP& mdp, const SoftOracle& oracle, const Dataset& data,
+                               bool complement);
 
 }  // namespace ilgap

@@ -38,6 +38,6 @@ enum class ReplayTarget {
   code,
 };
 std::string_view replay_target_name(ReplayTarget target);  // "paper", "code"
-ReplayTarget parse_replay_target(std::string_view name);    // InputError otherwise
+ReplayTarget parse_replay_target(std::string_view name);   // InputError otherwise
 
 }  // namespace ilgap

@@ -32,7 +32,6 @@ using ilgap::soft_prefix_weights;
 // Table betamuparams of the paper (walker row used for Walker2d).
 OracleParams paper_oracle_params(Task task, OracleKind kind);
 
-
 // What the oracles read: the BC ensemble (member 0 is pi^BC), the RND
 // regressor (trained to imitate pi^BC on D1's states with another feature map)
 // and the expert (only M_EXP queries it).
@@ -55,7 +54,6 @@ double oracle_distance(OracleKind kind, const OracleModels& models, const Eigen:
 // Distances at each column of observations.
 Eigen::VectorXd oracle_distances(OracleKind kind, const OracleModels& models,
                                  const Eigen::MatrixXd& observations);
-
 
 // Calibration against M_EXP (uses expert queries, so a tuning aid rather than
 // a deployable rule): matches the median and interquartile range of the
