@@ -256,7 +256,8 @@ class InteriorPoint {
     for (auto* w : {&rcx_, &rcu_, &theta_x_, &theta_u_, &rho_x_, &rho_u_, &work_}) w->resize(n_);
   }
 
-  // Residuals rb = b − A(x + u), rc = c − Aᵀy − s + w, objectives and μ.
+  // Residuals rb = b − A(x + u), rc = c − Aᵀy − s + w (the dual one
+  // relative, cell by cell), objectives and μ.
   Measures measure() {
     staircase_.multiply_transposed(y_, aty_);
     Measures m{0.0, 0.0, 0.0, 0.0, 0.0};
@@ -264,7 +265,13 @@ class InteriorPoint {
     for (Index c = 0; c < n_; ++c) {
       rcx_[c] = -aty_[c] - sx_[c];
       rcu_[c] = cap_[c] > 0.0 ? -1.0 - aty_[c] - su_[c] + wu_[c] : 0.0;
-      m.dual_residual = std::max({m.dual_residual, std::abs(rcx_[c]), std::abs(rcu_[c])});
+      // Relative to the row's own terms: the dual of a row no flow reaches
+      // is free on one side (y → −∞, sx → +∞ keeps its row feasible), so
+      // −Aᵀy and sx can drift to 1e8 and leave an absolute residual at
+      // their rounding, 1e-8, forever.
+      m.dual_residual = std::max(
+          {m.dual_residual, std::abs(rcx_[c]) / (1.0 + std::abs(aty_[c]) + sx_[c]),
+           std::abs(rcu_[c]) / (1.0 + std::abs(aty_[c]) + su_[c] + wu_[c])});
       m.primal -= u_[c];
       m.dual -= cap_[c] * wu_[c];
       complementarity += x_[c] * sx_[c] + u_[c] * su_[c] + v_[c] * wu_[c];

@@ -6,6 +6,7 @@
 #include "ilgap/errors.hpp"
 #include "ilgap/estimators.hpp"
 #include "ilgap/instances.hpp"
+#include "ilgap/rng.hpp"
 #include "ilgap/staircase_ipm.hpp"
 #include "ilgap/tv_matching.hpp"
 
@@ -206,4 +207,34 @@ TEST_CASE(
         Approx(dense.solution.objective).margin(3 * kCertificateTolerance * 30));
   // Local transitions leave the blocks nearly empty.
   CHECK(sparse.factor_nonzeros < 0.05 * dense.factor_nonzeros);
+}
+
+TEST_CASE("the staircase IPM stops at a certified optimum when unreached rows' duals drift",
+          "[staircase]") {
+  // The RE target of s-rates' trial 105 at bc-lower-bound, S = 64, H = 16,
+  // N = 2048 (the sweep's seed and stream). State 63 carries no initial
+  // mass, so the dual y of its t = 0 row is bounded on one side only and
+  // drifts to −7·10⁷; an absolute dual residual then stays at its rounding,
+  // 1.5e-8, above the 1e-9 that starts the certificate, and the iteration
+  // ran on past the optimum into breakdown (relative gap 6.5e-4 after 200
+  // iterations). The optimum is reached by iteration 18.
+  const TabularMDP mdp = build_mdp(make_instance(
+      "bc-lower-bound", {.n = 2048, .horizon = 16, .states = 64, .actions = 2, .seed = 20261217}));
+  Rng rng(trial_seed(20261217, stream_key(mdp), 2048, 16, 105));
+  const Dataset data = sample_dataset(mdp, 2048, rng);
+  const ExpertReference expert = expert_reference(mdp);
+  for (const auto normal : {NormalEquations::dense_blocks, NormalEquations::sparse}) {
+    INFO("sparse " << (normal == NormalEquations::sparse));
+    StaircaseIpmSolution ipm;
+    const auto solve = [&](const Occupancy& target, const Policy& fallback) {
+      ipm = solve_tv_matching_staircase(mdp, target, fallback, {.normal_equations = normal});
+      return ipm.solution;
+    };
+    TvMatchingLp lp(mdp);
+    const Estimate exact = estimate(Algorithm::re, mdp, expert, data, {}, lp);
+    const Estimate e = estimate(Algorithm::re, mdp, expert, data, {}, solve);
+    CHECK(ipm.relative_gap <= kCertificateTolerance);
+    CHECK(ipm.solution.lp_iterations < 30);
+    CHECK(*e.objective == Approx(*exact.objective).margin(3 * kCertificateTolerance));
+  }
 }
