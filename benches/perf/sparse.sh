@@ -4,6 +4,8 @@
 # (default /tmp/ilgap-perf-sparse), one summary table on stdout. Not a test.
 #   bash benches/perf/sparse.sh            (about 20 min of CPU on one core)
 #   FULL=1 bash benches/perf/sparse.sh     (adds the ring at H = S = 1000: hours)
+#   HIGHS_ONLY=1 [STREAM=highs|ilgap] bash benches/perf/sparse.sh
+#                                          (H = 100, S = 200, 500, 1000 against highs-ipm)
 # Every solve is one process on one core; CPU seconds, iterations, peak RSS,
 # nnz(L) and the certificate's relative gap come from ilgap_perf_driver.
 set -euo pipefail
@@ -35,6 +37,7 @@ point() {
   fi
 }
 
+if [ -z "${HIGHS_ONLY:-}" ]; then  # HIGHS_ONLY=1: only the comparison with HiGHS
 echo "== orderings and factorisations (H = 100, S = 100, 5 successors; random and ring)"
 for W in 0 2; do
   for o in amd metis nesdis; do
@@ -61,18 +64,32 @@ echo "== growth exponents (2 targets per point)"
 [ -s "$OUT/growth-sparse-ring.json" ] || "$DRIVER" growth --horizons 50 100 200 --fixed-S 100 \
   --states 100 200 400 --fixed-H 50 --repeats 2 --window 2 --algorithm staircase-ipm \
   --normal sparse --ordering nesdis --factorisation simplicial >"$OUT/growth-sparse-ring.json"
-echo "== SciPy-HiGHS (highs-ipm) on the same files, 20 min wall limit"
-for S in 50; do
+fi
+echo "== SciPy-HiGHS (highs-ipm), dense blocks and sparse on the same files, 20 min cap each"
+# One process per solve, each under the same wall cap; STREAM=highs or
+# STREAM=ilgap runs only that half (two halves in parallel on two cores).
+CAP=${CAP:-1200}
+capped() {  # capped NAME COMMAND...: CPU, peak RSS in NAME.time; JSON in NAME.json if it finished
+  local f=$1; shift
+  [ -s "$f.time" ] && return 0
+  /usr/bin/time -f "%U %S %M %e" -o "$f.time.part" timeout "$CAP" nice -n 5 "$@" \
+    >"$f.json.part" 2>"$f.err" && mv "$f.json.part" "$f.json"
+  mv "$f.time.part" "$f.time"
+}
+for S in ${HIGHS_STATES:-200 500 1000}; do
   f="$OUT/highs-H100-S$S"
-  [ -s "$f.json" ] && continue
-  "$ILGAP" instance random -H 100 -S $S -A 4 --successors 5 --seed 8 -o "$f-instance.json"
-  "$ILGAP" sample -i "$f-instance.json" --n 100 -o "$f.csv"
-  /usr/bin/time -f "%U %S %M" -o "$f.time" timeout 1200 "$PY" "$ROOT/benches/perf/baseline.py" lp \
-    "$f-instance.json" "$f.csv" --solver ipm >"$f.json.part" 2>/dev/null && mv "$f.json.part" "$f.json"
-  for NE in dense sparse; do
-    "$DRIVER" lp -i "$f-instance.json" -d "$f.csv" --algorithm staircase-ipm --normal $NE \
-      --ordering metis >"$f-$NE.json"
-  done
+  [ -s "$f-instance.json" ] || "$ILGAP" instance random -H 100 -S "$S" -A 4 --successors 5 \
+    --seed 8 -o "$f-instance.json"
+  [ -s "$f.csv" ] || "$ILGAP" sample -i "$f-instance.json" --n 100 -o "$f.csv"
+  if [ "${STREAM:-highs}" = highs ]; then
+    capped "$f" "$PY" "$ROOT/benches/perf/baseline.py" lp "$f-instance.json" "$f.csv" --solver ipm
+  fi
+  if [ "${STREAM:-ilgap}" = ilgap ]; then
+    for NE in dense sparse; do
+      capped "$f-$NE" "$DRIVER" lp -i "$f-instance.json" -d "$f.csv" --algorithm staircase-ipm \
+        --normal $NE
+    done
+  fi
 done
 if [ -n "${FULL:-}" ]; then
   echo "== H = 1000, S = 1000 (4 M occupancy columns), local transitions"

@@ -38,8 +38,9 @@ enum class SparseFactorisation { supernodal, simplicial };
 
 struct StaircaseIpmOptions {
   int max_iterations = 200;
-  // The certificate is tried once the primal and dual residuals are below
-  // this and the iterate's relative duality gap below ½ kCertificateTolerance.
+  // The certificate is tried once the primal residual and the dual one
+  // (relative to each cell's terms) are below this and the iterate's
+  // relative duality gap below ½ kCertificateTolerance.
   double tolerance = 1e-9;
   // Gondzio centrality correctors per iteration. Each costs one more solve
   // with the iteration's factorisation and is kept only if it lengthens the
