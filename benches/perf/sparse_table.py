@@ -32,19 +32,27 @@ def main(out):
             doc = json.load(open(path))
             print(f"{name}: S^{doc['exponent_S']:.2f} {doc['exponent_S_ci']}, "
                   f"H^{doc.get('exponent_H', float('nan')):.2f} {doc.get('exponent_H_ci')}")
-    for path in sorted(glob.glob(os.path.join(out, "highs-H*.time"))):
+    for path in sorted(glob.glob(os.path.join(out, "highs-H*[0-9].time"))):
         base = path[:-len(".time")]
-        user, system, rss = open(path).read().split()[-3:]
-        highs = json.load(open(base + ".json")) if os.path.exists(base + ".json") else None
-        line = f"{os.path.basename(base)}: highs-ipm {float(user) + float(system):.1f} s CPU, " \
-               f"peak RSS {int(rss) / 1024:.0f} MB, " + \
-               (f"objective {highs['objective']:.10g}" if highs else "not finished")
+        line = os.path.basename(base) + ": highs-ipm " + capped_run(base, "objective")
         for ne in ("dense", "sparse"):
-            if os.path.exists(f"{base}-{ne}.json"):
-                d = json.load(open(f"{base}-{ne}.json"))
-                line += f"; {ne} {d['solve_cpu_seconds']:.2f} s, objective {d['objective']:.10g}"
+            if os.path.exists(f"{base}-{ne}.time"):
+                line += f"; {ne} " + capped_run(f"{base}-{ne}", "objective")
         print(line)
 
+
+def capped_run(base, key):
+    """One solve of sparse.sh's capped(): CPU and peak RSS of the process,
+    and the solve's own figures if it finished within the cap."""
+    user, system, rss, wall = open(base + ".time").read().split()[-4:]
+    text = f"{float(user) + float(system):.1f} s CPU, {float(wall):.0f} s wall, " \
+           f"peak RSS {int(rss) / 1024:.0f} MB, "
+    if not os.path.exists(base + ".json"):
+        return text + "not finished"
+    doc = json.load(open(base + ".json"))
+    if "solve_cpu_seconds" in doc:
+        text += f"solve {doc['solve_cpu_seconds']:.2f} s CPU, {doc['lp_iterations']} iterations, "
+    return text + f"{key} {doc[key]:.10g}"
 
 if __name__ == "__main__":
     main(sys.argv[1])
