@@ -269,9 +269,9 @@ class InteriorPoint {
       // is free on one side (y → −∞, sx → +∞ keeps its row feasible), so
       // −Aᵀy and sx can drift to 1e8 and leave an absolute residual at
       // their rounding, 1e-8, forever.
-      m.dual_residual = std::max(
-          {m.dual_residual, std::abs(rcx_[c]) / (1.0 + std::abs(aty_[c]) + sx_[c]),
-           std::abs(rcu_[c]) / (1.0 + std::abs(aty_[c]) + su_[c] + wu_[c])});
+      m.dual_residual =
+          std::max({m.dual_residual, std::abs(rcx_[c]) / (1.0 + std::abs(aty_[c]) + sx_[c]),
+                    std::abs(rcu_[c]) / (1.0 + std::abs(aty_[c]) + su_[c] + wu_[c])});
       m.primal -= u_[c];
       m.dual -= cap_[c] * wu_[c];
       complementarity += x_[c] * sx_[c] + u_[c] * su_[c] + v_[c] * wu_[c];
