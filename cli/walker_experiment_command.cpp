@@ -13,6 +13,7 @@
 #include "ilgap/plots.hpp"
 #include "ilgap/stop_signal.hpp"
 #include "ilgap/walker_commands.hpp"
+#include "ilgap/walker_statistics.hpp"
 #include "validators.hpp"
 #include "walker_commands.hpp"
 
@@ -25,7 +26,7 @@ void add_walker_experiment_command(CLI::App& walker) {
     int threads = 1;
     double shift_sigma = 0.1;
     std::uint64_t seed = 0;
-    bool resume = false, no_plot = false, quiet = false;
+    bool resume = false, summary_only = false, no_plot = false, quiet = false;
   };
   auto o = std::make_shared<Options>();
   auto* c = walker.add_subcommand(
@@ -43,6 +44,9 @@ void add_walker_experiment_command(CLI::App& walker) {
       ->required();
   c->add_flag("--resume", o->resume,
               "Continue an interrupted run in --out-dir (same configuration)");
+  c->add_flag("--summary-only", o->summary_only,
+              "Only recompute summary.json, summary.md (and the figures) from the trials in "
+              "--out-dir (same configuration); runs no trial");
   c->add_option("--threads", o->threads, "Worker threads (results do not depend on it)")
       ->default_val(1)
       ->check(thread_count);
@@ -94,8 +98,17 @@ void add_walker_experiment_command(CLI::App& walker) {
     const ImageFormat format = parse_image_format(o->format);
     const WalkerGridSetup grid = make_walker_grid(preset, o->preset, o->shift_sigma, o->seed);
     const std::filesystem::path out(o->out_dir);
-    const WalkerGridReport report =
-        run_walker_grid(grid.cells, grid.config, {out, o->resume, o->threads, !o->quiet});
+    std::string done = fmt::format("walker experiment {}: summary of {}\n", o->preset, out.string());
+    if (o->summary_only) {
+      summarise_walker_grid(grid.cells, grid.config, out, o->threads);
+    } else {
+      const WalkerGridReport report =
+          run_walker_grid(grid.cells, grid.config, {out, o->resume, o->threads, !o->quiet});
+      done = fmt::format(
+          "walker experiment {}: {} trials ({} resumed) in {:.1f} s wall, {:.1f} s CPU -> {}\n",
+          o->preset, report.trials, report.resumed, report.seconds, report.cpu_seconds,
+          out.string());
+    }
     if (!o->no_plot) {
       PlotOptions plot;
       plot.results = out;
@@ -104,9 +117,7 @@ void add_walker_experiment_command(CLI::App& walker) {
       plot.command = walker_invocation();
       plot_figures(plot);
     }
-    std::cout << fmt::format(
-        "walker experiment {}: {} trials ({} resumed) in {:.1f} s wall, {:.1f} s CPU -> {}\n",
-        o->preset, report.trials, report.resumed, report.seconds, report.cpu_seconds, out.string());
+    std::cout << done;
   });
 }
 

@@ -8,7 +8,7 @@ target_link_libraries(ilgap_test_main PUBLIC Catch2::Catch2)
 file(GLOB ILGAP_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(ilgap_unit_tests ${ILGAP_UNIT_TESTS})
 target_link_libraries(ilgap_unit_tests PRIVATE ilgap_test_main ilgap_stats ilgap_search ilgap_bounds ilgap_instances ilgap_core)
-target_link_libraries(ilgap_unit_tests PRIVATE ilgap_mujoco_walkers ilgap_walkers ilgap_nn)
+target_link_libraries(ilgap_unit_tests PRIVATE ilgap_walker_experiments ilgap_mujoco_walkers ilgap_walkers ilgap_nn)
 # The sweep partition is tested in-process; the MPI tests exist where MPI is built.
 target_link_libraries(ilgap_unit_tests PRIVATE ilgap_sweep)
 if(ILGAP_WITH_MPI)

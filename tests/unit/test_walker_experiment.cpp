@@ -83,6 +83,43 @@ TEST_CASE(
       CHECK(entry["seeds"] == 3);
     }
   }
+  // The paired difference RE-MAX − MM per N over the 3 seeds, by hand: mean,
+  // sd and the 95% interval with t_{0.975, 2} = 4.302653.
+  const auto mm = column(trials, "mm_return"), re_max = column(trials, "re_max_return");
+  const nlohmann::json* paired = nullptr;
+  for (const auto& comparison : cell["paired"])
+    if (comparison["minuend"] == "re_max" && comparison["subtrahend"] == "mm") paired = &comparison;
+  REQUIRE(paired != nullptr);
+  REQUIRE((*paired)["by_n"].size() == 2);
+  for (const auto& entry : (*paired)["by_n"]) {
+    std::vector<double> d;
+    for (std::size_t i = 0; i < mm.size(); ++i)
+      if (std::stoi(ns[i]) == entry["n"].get<int>()) d.push_back(std::stod(re_max[i]) - std::stod(mm[i]));
+    REQUIRE(d.size() == 3);
+    const double mean = (d[0] + d[1] + d[2]) / 3;
+    double ss = 0;
+    for (const double v : d) ss += (v - mean) * (v - mean);
+    const double half = 4.302653 * std::sqrt(ss / 2) / std::sqrt(3.0);
+    CHECK(entry["df"] == 2);
+    CHECK(entry["mean"].get<double>() == Approx(mean).margin(1e-9));
+    CHECK(entry["ci95"][1].get<double>() == Approx(mean + half).epsilon(1e-6).margin(1e-9));
+  }
+  REQUIRE(summary["claims"].size() == 3);  // quick has a standard cell only
+  CHECK(summary["claims"][0]["comparisons"].size() == 2);
+  CHECK(summary["claims"][1]["verdict"] == "undecided");
+  CHECK_THAT(slurp(dir / "one" / "summary.md"), Contains("## The paper's claims"));
+  // --summary-only recomputes the same summary.json from the files, running
+  // no trial (trials.csv untouched); another configuration is refused.
+  const std::string summary_text = slurp(dir / "one" / "summary.json");
+  std::filesystem::remove(dir / "one" / "summary.json");
+  REQUIRE(run_ilgap(quick(dir / "one", "--summary-only")).exit_code == 0);
+  CHECK(slurp(dir / "one" / "summary.json") == summary_text);
+  CHECK(slurp(dir / "one" / "trials.csv") == trials);
+  const auto other_config = run_ilgap(quick(dir / "one", "--summary-only --seed 3"));
+  CHECK(other_config.exit_code == 2);
+  const auto nothing = run_ilgap(quick(dir / "none", "--summary-only"));
+  CHECK(nothing.exit_code == 2);
+  CHECK_THAT(nothing.err, Contains("no trials.csv"));
   // ilgap plot draws the walker figures (not the sweeps' theory figures).
   const auto plot = run_ilgap("plot " + quoted(dir / "one") + " --out " + quoted(dir / "fig"));
   REQUIRE(plot.exit_code == 0);

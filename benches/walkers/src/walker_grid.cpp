@@ -2,19 +2,17 @@
 
 #include <fmt/format.h>
 
-#include <cctype>
 #include <chrono>
-#include <map>
 
 #include "ilgap/append_file.hpp"
 #include "ilgap/csv.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
-#include "ilgap/mean.hpp"
 #include "ilgap/ordered_pool.hpp"
 #include "ilgap/progress.hpp"
 #include "ilgap/results_directory.hpp"
 #include "ilgap/stop_signal.hpp"
+#include "ilgap/walker_statistics.hpp"
 
 namespace ilgap {
 
@@ -60,108 +58,6 @@ RowKey row_key(const fs::path& path, const std::string& header, std::size_t n_co
                                    number, columns, header, f.size()));
     return f[0] + ',' + f[1] + ',' + f[n_column] + ',' + f[seed_column];
   };
-}
-
-// summary.json from trials.csv (so that a resumed run summarises every trial,
-// not only its own) and the experts' returns.
-json summarise(const std::vector<WalkerGridCell>& cells,
-               const std::vector<walkers::ReturnStats>& experts, const fs::path& trials_path,
-               const json& config) {
-  const std::string text = read_text_file(trials_path);
-  check_rows(text, trials_path);
-  const CsvTable trials = parse_csv(text, trials_path.string());
-  const std::string source = trials_path.string();
-  // (env, variant) -> estimator -> n -> final returns over seeds
-  std::map<std::pair<std::string, std::string>,
-           std::map<std::string, std::map<int, std::vector<double>>>>
-      returns;
-  const bool games = cells.front().experiment.game.has_value();
-  const std::vector<std::string> estimators =
-      games ? walker_grid_estimators(cells.front().experiment) : std::vector<std::string>{"bc"};
-  for (const CsvRecord& record : trials.records) {
-    const auto& f = record.fields;
-    for (const auto& est : estimators)
-      returns[{f[0], f[1]}][est][std::stoi(f[trials.column("n", source)])].push_back(
-          std::stod(f[trials.column(est + "_return", source)]));
-  }
-  json summary = {{"kind", "walker-experiment"},
-                  {"config", config},
-                  {"estimators", estimators},
-                  {"cells", json::array()}};
-  for (std::size_t c = 0; c < cells.size(); ++c) {
-    const auto& cell = cells[c];
-    const auto& e = cell.experiment;
-    json entry = {{"env", cell.env},
-                  {"variant", cell.variant},
-                  {"horizon", e.learner_env->max_steps()},
-                  {"expert_return",
-                   {{"mean", experts[c].mean},
-                    {"std", experts[c].stddev},
-                    {"ci95", {experts[c].ci95.lower, experts[c].ci95.upper}},
-                    {"episodes", e.truth_episodes}}},
-                  {"returns", json::object()}};
-    for (const auto& est : estimators) {
-      json by_n = json::array();
-      for (const int n : e.ns) {
-        const auto& values = returns[{cell.env, cell.variant}][est][n];
-        if (values.empty()) continue;
-        const MeanEstimate m = mean_with_ci(values);
-        by_n.push_back({{"n", n},
-                        {"mean", m.mean},
-                        {"std", m.sd},
-                        {"ci95", {m.ci.lower, m.ci.upper}},
-                        {"seeds", values.size()}});
-      }
-      entry["returns"][est] = by_n;
-    }
-    summary["cells"].push_back(entry);
-  }
-  return summary;
-}
-
-// bc -> BC, mm -> MM, re_max -> RE-MAX, re_max_code -> RE-MAX (code), mm_avg -> MM avg.
-std::string estimator_text(std::string est) {
-  std::string suffix;
-  for (const auto& [tail, text] : {std::pair{"_avg", " avg"}, std::pair{"_code", " (code)"}})
-    if (const std::string t = tail; est.size() > t.size() && est.ends_with(t)) {
-      est.resize(est.size() - t.size());
-      suffix = text + suffix;
-    }
-  if (est == "bc") return "BC" + suffix;
-  if (est == "mm") return "MM" + suffix;
-  std::string oracle = est.substr(3);
-  for (char& ch : oracle) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-  return "RE-" + oracle + suffix;
-}
-
-std::string summary_markdown(const json& summary, const WalkerGridReport& report) {
-  std::string md =
-      "# Walker experiment\n\nFinal return of each estimator's policy, mean ± std over seeds "
-      "(eval episodes per policy as configured); J(π^E) is the expert's return in the "
-      "learner's environment.\n\n| env | variant | N | J(π^E) |";
-  const auto estimators = summary["estimators"].get<std::vector<std::string>>();
-  for (const auto& est : estimators) md += fmt::format(" {} |", estimator_text(est));
-  md += "\n|---|---|---|---|";
-  for (std::size_t i = 0; i < estimators.size(); ++i) md += "---|";
-  md += "\n";
-  for (const auto& cell : summary["cells"]) {
-    const auto& first = cell["returns"][estimators.front()];
-    for (std::size_t k = 0; k < first.size(); ++k) {
-      md += fmt::format("| {} | {} | {} | {:.0f} ± {:.0f} |", cell["env"].get<std::string>(),
-                        cell["variant"].get<std::string>(), first[k]["n"].get<int>(),
-                        cell["expert_return"]["mean"].get<double>(),
-                        cell["expert_return"]["std"].get<double>());
-      for (const auto& est : estimators) {
-        const auto& r = cell["returns"][est][k];
-        md += fmt::format(" {:.0f} ± {:.0f} |", r["mean"].get<double>(), r["std"].get<double>());
-      }
-      md += "\n";
-    }
-  }
-  md += fmt::format(
-      "\n{} trials ({} found complete on disk); this run: {:.1f} s wall, {:.1f} s CPU in trials.\n",
-      report.trials, report.resumed, report.seconds, report.cpu_seconds);
-  return md;
 }
 
 }  // namespace
@@ -279,16 +175,12 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
   progress.finish(tasks.size());
   report.cpu_seconds = load.cpu_seconds;
 
-  std::vector<walkers::ReturnStats> experts;
-  for (const auto& cell : cells) {
-    WalkerExperiment e = cell.experiment;
-    e.threads = options.threads;
-    experts.push_back(expert_return_stats(e));
-  }
-  const json summary = summarise(cells, experts, trials_path, config);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_file_atomically(options.out / "summary.json", summary.dump(1) + "\n");
-  write_file_atomically(options.out / "summary.md", summary_markdown(summary, report));
+  write_walker_grid_summary(
+      cells, config, options.out, options.threads,
+      fmt::format("{} trials ({} found complete on disk); this run: {:.1f} s wall, {:.1f} s CPU "
+                  "in trials.",
+                  report.trials, report.resumed, report.seconds, report.cpu_seconds));
   return report;
 }
 

@@ -12,7 +12,9 @@
 // DIR/curves.csv    env,variant, then the games' learning curves per round
 // DIR/timings.csv   env,variant,n,seed,seconds,cpu_seconds per trial
 // DIR/summary.json  per cell: J(pi^E) and, per estimator and N, the final
-//                   returns' mean, std and 95% CI; summary.md the same as tables
+//                   returns' mean, std and 95% CI, the paired differences and
+//                   the claims' verdicts (walker_statistics.hpp); summary.md
+//                   the same as tables
 
 #include <cstddef>
 #include <filesystem>
