@@ -2,6 +2,7 @@
 // from the walker experiment's curves.csv.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <map>
 #include <optional>
 #include <string>
@@ -26,7 +27,7 @@ namespace {
 using Curves = std::map<std::string, std::map<int, std::vector<double>>>;
 
 struct CurveData {
-  Curves ipm, true_return;
+  Curves ipm, true_return, env_steps;
 };
 
 // The rows at N (and, for a grid's file, of one (env, variant) cell).
@@ -43,6 +44,7 @@ CurveData read_curves_csv(const std::filesystem::path& path, int n,
     try {
       if (std::stoi(cells[first]) != n) continue;
       const int round = std::stoi(cells[first + 3]);
+      data.env_steps[cells[first + 2]][round].push_back(std::stod(cells[first + 4]));
       data.ipm[cells[first + 2]][round].push_back(std::stod(cells[first + 5]));
       data.true_return[cells[first + 2]][round].push_back(std::stod(cells[first + 6]));
     } catch (const std::exception&) {
@@ -59,32 +61,41 @@ std::string curve_colour(const std::string& estimator, int re_index, int re_coun
   return style::shade(style::estimator_colour(Algorithm::re), re_index, re_count);
 }
 
+// re_max -> "RE, M_{MAX}"; re_max_code -> "RE, M_{MAX} (code)".
 std::string curve_label(const std::string& estimator) {
   if (estimator == "mm") return "MM";
   std::string oracle = estimator.substr(estimator.find('_') + 1);
+  const bool code = oracle.ends_with("_code");
+  if (code) oracle.resize(oracle.size() - 5);
   for (char& c : oracle) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return "RE, M_{" + oracle + "}";
+  return "RE, M_{" + oracle + "}" + (code ? " (code)" : "");
 }
 
-Panel curve_panel(const Curves& curves, const std::string& title, const std::string& y_label) {
+// Per estimator, the mean over seeds against the seeds' mean environment
+// steps at each round, with a band from the smallest to the largest seed's
+// value (readable at 2 seeds, where a t interval is ±12.7 standard errors).
+Panel curve_panel(const Curves& curves, const Curves& env_steps, const std::string& title,
+                  const std::string& y_label) {
   Panel p;
   p.title = title;
-  p.x_label = "round";
+  p.x_label = "environment steps of the policy player";
   p.y_label = y_label;
   const int re_count = static_cast<int>(curves.size()) - (curves.count("mm") ? 1 : 0);
-  int re_index = 0, index = 0;
+  int re_index = 0;
   for (const auto& [estimator, rounds] : curves) {
-    Series s{curve_label(estimator),
-             curve_colour(estimator, re_index, std::max(re_count, 1)),
-             Series::Style::points_with_ci,
-             style::point_type(index++),
-             {}};
+    const std::string colour = curve_colour(estimator, re_index, std::max(re_count, 1));
     if (estimator != "mm") ++re_index;
+    Series band{"", colour, Series::Style::band, 0, {}};
+    Series mean{curve_label(estimator), colour, Series::Style::line, 0, {}};
     for (const auto& [round, values] : rounds) {
-      const MeanEstimate m = mean_with_ci(values);
-      s.points.push_back({static_cast<double>(round), m.mean, m.ci.lower, m.ci.upper});
+      const double x = sample_mean(env_steps.at(estimator).at(round));
+      const double m = sample_mean(values);
+      const auto [lowest, highest] = std::minmax_element(values.begin(), values.end());
+      band.points.push_back({x, m, *lowest, *highest});
+      mean.points.push_back({x, m, m, m});
     }
-    p.series.push_back(s);
+    p.series.push_back(std::move(band));
+    p.series.push_back(std::move(mean));
   }
   return p;
 }
@@ -100,17 +111,23 @@ Figure learning_curves_figure(const std::filesystem::path& curves_csv, int n,
   Figure f;
   f.name = name;
   f.title = title;
-  f.subtitle = fmt::format("N = {}; mean over seeds with 95% CI; round 0 is BC", n);
+  f.subtitle = fmt::format(
+      "N = {}; line: mean over seeds, band: the seeds' range; round 0 is the start", n);
   f.columns = 2;
-  f.panels = {
-      curve_panel(data.ipm, "IPM ‖μ_π − μ̂‖_2 to the game's target", "IPM (measurement rollouts)"),
-      curve_panel(data.true_return, "true return of the current policy",
-                  "return J(π) (measurement rollouts)")};
+  f.key = false;  // the figure's key under the panels would run into their labels
+  f.panels = {curve_panel(data.ipm, data.env_steps, "IPM ‖μ_π − μ̂‖_2 to the game's target",
+                          "IPM (measurement rollouts)"),
+              curve_panel(data.true_return, data.env_steps, "true return of the current policy",
+                          "return J(π) (measurement rollouts)")};
+  f.panels[0].key_position = "bottom left";
   f.caption =
       "Learning curves of the moment-matching games: at each round the current policy's "
       "measurement rollouts give the IPM to the game's target (MM: the demonstrations; RE: the "
-      "replay estimate with the named oracle) and the true task return. Round 0 is BC on D, "
-      "the start of every game.";
+      "replay estimate with the named oracle) and the true task return, against the policy "
+      "player's environment steps so far (the seeds' mean at that round; measurement rollouts "
+      "not counted). Round 0 is the start of every game: BC on D, or the zero policy from "
+      "scratch. The line is the mean over seeds, the band spans the lowest to the highest seed's "
+      "value at that round (none with one seed).";
   f.provenance = curves_csv.string();
   return f;
 }

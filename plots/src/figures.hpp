@@ -40,8 +40,10 @@ void add_linear_theory_figures(FigureSet& set);
 bool is_walker_experiment(const std::filesystem::path& dir);
 // walker-returns-ENV: the final return against N per estimator, one panel per
 // variant, with the expert's return as a line (the paper's Figures res and
-// moreres); walker-curves-ENV-VARIANT: the games' learning curves at the
-// smallest N (walker_figures.cpp).
+// moreres) and, beside it, the paired differences of summary.json; cells
+// without trials are skipped. walker-curves-ENV-VARIANT-nN: the games'
+// learning curves against environment steps, per cell and N with trials
+// (walker_figures.cpp).
 void add_walker_figures(const std::filesystem::path& dir, FigureSet& set);
 
 // The games' learning curves at N from curves.csv: a compass experiment's

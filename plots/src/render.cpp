@@ -132,7 +132,11 @@ std::string panel_script(const Panel& panel, bool first_panel, bool multi, const
   if (multi) {
     if (!panel.title.empty())
       s += fmt::format("set title {} font ',11'\n", style::quote(panel.title));
-    if (first_panel && figure.key)
+    if (!panel.key_position.empty())
+      s += fmt::format("set key inside {} vertical Left reverse font ',8' samplen 1.5 spacing 0.9 "
+                       "box lc rgb '#bbbbbb' opaque\n",
+                       panel.key_position);
+    else if (first_panel && figure.key)
       s += "set key at screen 0.5, screen 0.01 center bottom horizontal Left reverse maxrows 1 "
            "samplen 2.5 width 2\n";
     else
@@ -171,6 +175,10 @@ std::string series_clause(const Series& series) {
     case Series::Style::dots:
       return fmt::format("'-' using 1:2 with points {} pt {} ps 0.35 {}", colour, series.point_type,
                          title);
+    case Series::Style::band:
+      return fmt::format("'-' using 1:3:4 with filledcurves fc rgb '{}' fs transparent solid 0.2 "
+                         "noborder {}",
+                         series.colour, title);
   }
   return "";
 }

@@ -19,12 +19,24 @@ namespace {
 
 using nlohmann::json;
 
+// Short, so that the key under the panels fits one line: BC, MM, RE-MAX,
+// RE-MAX (code).
 std::string estimator_label(const std::string& est) {
   if (est == "bc") return "BC";
   if (est == "mm") return "MM";
   std::string oracle = est.substr(est.find('_') + 1);
+  const bool code = oracle.ends_with("_code");
+  if (code) oracle.resize(oracle.size() - 5);
   for (char& c : oracle) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return "RE-" + oracle;  // short: the key under the panels fits one line
+  return "RE-" + oracle + (code ? " (code)" : "");
+}
+
+// The final iterates (and BC): average iterates are in summary.md, not drawn.
+std::vector<std::string> drawn_estimators(const std::vector<std::string>& estimators) {
+  std::vector<std::string> out;
+  for (const auto& est : estimators)
+    if (!est.ends_with("_avg")) out.push_back(est);
+  return out;
 }
 
 // BC and MM in their colours; RE with each oracle in shades of RE's.
@@ -73,6 +85,77 @@ Panel returns_panel(const json& cell, const std::vector<std::string>& estimators
   return p;
 }
 
+// The paired differences of summary.json's "paired" that the claims read:
+// each RE game − MM, MM − BC, and RE-MAX (or the first RE game) − BC.
+bool drawn_difference(const json& comparison, const std::vector<std::string>& estimators) {
+  const auto minuend = comparison.at("minuend").get<std::string>();
+  const auto subtrahend = comparison.at("subtrahend").get<std::string>();
+  if (subtrahend == "mm" || minuend == "mm") return true;
+  const bool has_max = std::find(estimators.begin(), estimators.end(), "re_max") != estimators.end();
+  if (has_max) return minuend == "re_max";
+  const auto first = std::find_if(estimators.begin(), estimators.end(),
+                                  [](const std::string& e) { return e.rfind("re_", 0) == 0; });
+  return first != estimators.end() && minuend == *first;
+}
+
+// Paired differences against N with their 95% t intervals (none with one
+// seed), the zero line and ±10% of the expert's return; the series are
+// spread a little along N so that their bars do not overlap.
+Panel paired_panel(const json& cell, const std::vector<std::string>& estimators) {
+  Panel p;
+  p.title = cell.at("variant").get<std::string>() + ": paired differences";
+  p.x_label = "N";
+  p.y_label = "difference of returns";
+  std::vector<const json*> drawn;
+  for (const auto& comparison : cell.at("paired"))
+    if (drawn_difference(comparison, estimators) && !comparison.at("by_n").empty())
+      drawn.push_back(&comparison);
+  double n_min = 1e300, n_max = -1e300;
+  for (const json* c : drawn)
+    for (const auto& r : c->at("by_n")) {
+      n_min = std::min(n_min, r.at("n").get<double>());
+      n_max = std::max(n_max, r.at("n").get<double>());
+    }
+  if (drawn.empty()) return p;
+  const double spread = n_max > n_min ? 0.015 * (n_max - n_min) : 0.1;
+  const auto count = static_cast<double>(drawn.size());
+  const int re_count = static_cast<int>(std::count_if(
+      drawn.begin(), drawn.end(),
+      [](const json* c) { return c->at("subtrahend").get<std::string>() == "mm"; }));
+  int re_index = 0;
+  for (std::size_t k = 0; k < drawn.size(); ++k) {
+    const json& c = *drawn[k];
+    const auto minuend = c.at("minuend").get<std::string>();
+    const auto subtrahend = c.at("subtrahend").get<std::string>();
+    // RE − MM in RE's shades, MM − BC in MM's colour, RE − BC in BC's.
+    std::string colour = style::estimator_colour(Algorithm::bc);
+    if (subtrahend == "mm")
+      colour = estimator_colour(minuend, re_index++, std::max(re_count, 1));
+    else if (minuend == "mm")
+      colour = style::estimator_colour(Algorithm::mm);
+    Series s{estimator_label(minuend) + " − " + estimator_label(subtrahend), colour,
+             Series::Style::markers_with_ci, style::point_type(static_cast<int>(k)), {}};
+    const double offset = (static_cast<double>(k) - (count - 1) / 2.0) * spread;
+    for (const auto& r : c.at("by_n")) {
+      const double mean = r.at("mean").get<double>();
+      const json& ci = r.at("ci95");
+      s.points.push_back({r.at("n").get<double>() + offset, mean,
+                          ci.is_null() ? mean : ci[0].get<double>(),
+                          ci.is_null() ? mean : ci[1].get<double>()});
+    }
+    p.series.push_back(std::move(s));
+  }
+  // The verdicts' effect size, 10% of the expert's return, as the summary stores it.
+  const double relevant = drawn.front()->at("by_n").at(0).at("relevant_effect").get<double>();
+  const double lo = n_min - 2 * spread * count, hi = n_max + 2 * spread * count;
+  p.series.push_back({"", style::kReferenceColour, Series::Style::line, 0,
+                      {{lo, 0, 0, 0}, {hi, 0, 0, 0}}});
+  for (const double y : {relevant, -relevant})
+    p.series.push_back({y > 0 ? "±10% of J(π^E)" : "", style::kFitColour,
+                        Series::Style::reference_line, 0, {{lo, y, y, y}, {hi, y, y, y}}});
+  return p;
+}
+
 }  // namespace
 
 bool is_walker_experiment(const std::filesystem::path& dir) {
@@ -86,7 +169,8 @@ void add_walker_figures(const std::filesystem::path& dir, FigureSet& set) {
   const auto path = dir / "summary.json";
   try {
     const json summary = read_json_file(path);
-    const auto estimators = summary.at("estimators").get<std::vector<std::string>>();
+    const auto estimators =
+        drawn_estimators(summary.at("estimators").get<std::vector<std::string>>());
     const json& config = summary.at("config");
     const std::string provenance = fmt::format(
         "results {} (walker experiment `{}`, seed {}, {} seeds per cell): summary.json, curves.csv",
@@ -94,8 +178,19 @@ void add_walker_figures(const std::filesystem::path& dir, FigureSet& set) {
         config.at("seed").get<std::uint64_t>(), config.at("seeds").get<int>());
     std::map<std::string, std::vector<const json*>> by_env;
     std::vector<std::string> envs;
+    // A grid still running has cells without trials: they are left out (if
+    // no cell has any, the figure without values is an error of the renderer).
+    const bool any_trials = std::any_of(
+        summary.at("cells").begin(), summary.at("cells").end(),
+        [](const json& cell) { return !cell.at("returns").at("bc").empty(); });
     for (const auto& cell : summary.at("cells")) {
       const auto env = cell.at("env").get<std::string>();
+      if (any_trials && cell.at("returns").at("bc").empty()) {
+        set.skipped.emplace_back(
+            fmt::format("walker-returns-{} ({})", env, cell.at("variant").get<std::string>()),
+            "no trials in this cell yet");
+        continue;
+      }
       if (!by_env.contains(env)) envs.push_back(env);
       by_env[env].push_back(&cell);
     }
@@ -104,27 +199,47 @@ void add_walker_figures(const std::filesystem::path& dir, FigureSet& set) {
       f.name = "walker-returns-" + env;
       f.title = fmt::format("{}: final return against N (H = {})", env_text(env),
                             by_env[env].front()->at("horizon").get<int>());
-      f.subtitle =
-          "mean over seeds with 95% CI; the line is the expert's return in the learner's "
-          "environment";
-      for (const json* cell : by_env[env]) f.panels.push_back(returns_panel(*cell, estimators));
-      std::tie(f.rows, f.columns) = panel_layout(static_cast<int>(f.panels.size()));
+      const bool paired = by_env[env].front()->contains("paired") && estimators.size() > 1;
+      f.subtitle = paired ? "left: mean over seeds with 95% CI, the line is the expert's return; "
+                            "right: paired differences over seeds, 95% t intervals"
+                          : "mean over seeds with 95% CI; the line is the expert's return in the "
+                            "learner's environment";
+      for (const json* cell : by_env[env]) {
+        f.panels.push_back(returns_panel(*cell, estimators));
+        if (paired) f.panels.push_back(paired_panel(*cell, estimators));
+      }
+      if (paired) {
+        // Two kinds of panel, two keys: each panel carries its own.
+        f.rows = static_cast<int>(by_env[env].size()), f.columns = 2;
+        f.key = false;
+        for (std::size_t k = 0; k < f.panels.size(); ++k)
+          f.panels[k].key_position = k % 2 == 0 ? "bottom right" : "bottom left";
+      }
+      else
+        std::tie(f.rows, f.columns) = panel_layout(static_cast<int>(f.panels.size()));
       f.caption = fmt::format(
           "Final return of BC (on all of D), MM (the game against the demonstrations) and RE (the "
           "game against the replay estimate with each membership oracle) on {}, one panel per "
           "variant, against the number of expert trajectories N; each policy is evaluated on {} "
-          "episodes per seed.",
+          "episodes per seed. Right of each variant (when the summary has them): the paired "
+          "differences over seeds (same demonstrations and streams within a seed) of each RE "
+          "game and MM, MM and BC, and RE-MAX and BC, with Student-t 95% intervals (df = seeds "
+          "− 1; none with one seed), the zero line and ±10% of the expert's return, the effect "
+          "size the verdicts of summary.md use.",
           env_text(env), config.at("eval_episodes").get<int>());
       f.provenance = provenance;
       set.figures.push_back(std::move(f));
     }
     if (estimators.size() == 1) return;  // BC only: no games, no curves
-    const int n = config.at("ns").at(0).get<int>();
     for (const auto& cell : summary.at("cells")) {
       const CurveCell key{cell.at("env").get<std::string>(), cell.at("variant").get<std::string>()};
-      set.figures.push_back(learning_curves_figure(
-          dir / "curves.csv", n, key, fmt::format("walker-curves-{}-{}", key.env, key.variant),
-          fmt::format("{} ({} variant): MM and RE games", env_text(key.env), key.variant)));
+      for (const auto& r : cell.at("returns").at("bc")) {
+        const int n = r.at("n").get<int>();
+        set.figures.push_back(learning_curves_figure(
+            dir / "curves.csv", n, key,
+            fmt::format("walker-curves-{}-{}-n{}", key.env, key.variant, n),
+            fmt::format("{} ({} variant): MM and RE games", env_text(key.env), key.variant)));
+      }
     }
   } catch (const json::exception& e) {
     throw InputError(

@@ -124,7 +124,8 @@ TEST_CASE(
   const auto plot = run_ilgap("plot " + quoted(dir / "one") + " --out " + quoted(dir / "fig"));
   REQUIRE(plot.exit_code == 0);
   CHECK(std::filesystem::exists(dir / "fig" / "walker-returns-hopper.png"));
-  CHECK(std::filesystem::exists(dir / "fig" / "walker-curves-hopper-standard.png"));
+  CHECK(std::filesystem::exists(dir / "fig" / "walker-curves-hopper-standard-n4.png"));
+  CHECK(std::filesystem::exists(dir / "fig" / "walker-curves-hopper-standard-n6.png"));
   CHECK_FALSE(std::filesystem::exists(dir / "fig" / "lemma7.png"));
   std::string broken = slurp(dir / "one" / "summary.json");
   broken.replace(broken.find("\"returns\""), 9, "\"rutrens\"");

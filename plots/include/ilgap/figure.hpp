@@ -23,7 +23,9 @@ struct Series {
   // the same without the line (Monte Carlo); line: an exact curve; fit_line:
   // dashed; reference_line: a theory slope, dotted; open_points: a large open
   // circle around marked cells (e.g. saturated ones); dots: small filled
-  // points without error bars (scatter plots, phase portraits).
+  // points without error bars (scatter plots, phase portraits); band: the
+  // shaded region between lower and upper (a confidence band; pair it with a
+  // line for the mean).
   enum class Style {
     points_with_ci,
     markers_with_ci,
@@ -31,7 +33,8 @@ struct Series {
     fit_line,
     reference_line,
     open_points,
-    dots
+    dots,
+    band
   };
   std::string label;   // gnuplot enhanced text; empty: not in the key
   std::string colour;  // "#rrggbb"
@@ -45,6 +48,10 @@ struct Panel {
   std::string x_label, y_label;
   bool log_x = false, log_y = false;
   std::optional<double> y_min, y_max;  // e.g. a common range across panels; else from the data
+  // In a multi-panel figure: this panel's own key inside it at this gnuplot
+  // position (e.g. "top right"), for panels whose series differ; empty: the
+  // figure's common key (Figure::key).
+  std::string key_position;
   std::vector<Series> series;
 };
 
