@@ -321,6 +321,13 @@ TEST_CASE("ilgap walker compass: cycle, the quick experiment, bad instance files
   for (const char* game : {"mm_gap", "re_exp_gap", "re_rnd_gap", "re_var_gap", "re_max_gap"})
     CHECK(summary["metrics"].contains(game));
   CHECK(summary["expert_return"]["mean"].get<double>() > 5.0);  // the expert walks ~7 m
+  // Paired over the 2 seeds: 4 RE games − MM, MM − BC, 4 RE games − BC, at both N, df = 1.
+  REQUIRE(summary["paired"].size() == 9);
+  CHECK(summary["paired"][4]["difference"] == "MM − BC");
+  for (const auto& comparison : summary["paired"]) {
+    REQUIRE(comparison["by_n"].size() == 2);
+    CHECK(comparison["by_n"][0]["df"] == 1);
+  }
   const std::string trials = ilgap::test::slurp(dir / "out" / "trials.csv");
   CHECK(std::count(trials.begin(), trials.end(), '\n') == 1 + 2 * 2);  // header + seeds x N
   // The same experiment on one thread writes the same trials, byte for byte.

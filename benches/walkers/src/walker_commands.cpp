@@ -422,6 +422,7 @@ CompassExperimentReport run_compass_experiment(const CompassExperimentOptions& o
       {"command", o.command},
       {"preset", o.preset_name},
       {"instance", o.instance.empty() ? w::default_compass_path().string() : o.instance.string()},
+      {"env", "compass"},
       {"variant", p.variant},
       {"seed", o.seed},
       {"threads", o.threads},

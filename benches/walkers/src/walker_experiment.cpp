@@ -12,6 +12,7 @@
 #include "ilgap/errors.hpp"
 #include "ilgap/fit.hpp"
 #include "ilgap/io.hpp"
+#include "ilgap/walker_statistics.hpp"
 #include "ilgap/walkers/replay.hpp"
 #include "ilgap/walkers/streams.hpp"
 
@@ -434,6 +435,13 @@ json write_walker_results(const WalkerExperiment& e, const WalkerExperimentResul
     summary["metrics"][m.name] = entry;
   }
   md << fits.str();
+  if (e.game) {  // the games against each other and BC, paired over seeds
+    const std::string env = config.value("env", ""), variant = config.value("variant", "");
+    const WalkerCellReturns cell = walker_cell_returns(e, r.trials, r.expert_return, env, variant);
+    summary["paired"] = walker_paired_statistics(cell, walker_grid_estimators(e));
+    md << walker_statistics_markdown(
+        {{"cells", json::array({{{"env", env}, {"variant", variant}, {"paired", summary["paired"]}}})}});
+  }
   md << fmt::format("\nRun time {:.1f} s. Configuration: `{}`\n", r.seconds, config.dump());
   write_file_atomically(out_dir / "summary.json", summary.dump(1) + "\n");
   write_file_atomically(out_dir / "summary.md", md.str());

@@ -198,13 +198,18 @@ json judge(int number, const std::string& statement, const std::string& rule,
   return claim;
 }
 
-std::string fixed(const json& v, int digits = 0) {
+// Decimals for returns whose relevant effect (10% of J(pi^E)) is `relevant`:
+// none for the MuJoCo walkers' thousands, three for the compass walker's units.
+int digits_for(double relevant) { return relevant >= 10 ? 0 : 3; }
+
+std::string fixed(const json& v, int digits) {
   return v.is_null() ? "—" : fmt::format("{:.{}f}", v.get<double>(), digits);
 }
 
-std::string interval_text(const json& ci) {
+std::string interval_text(const json& ci, int digits) {
   return ci.is_null() ? "—"
-                      : fmt::format("[{:.0f}, {:.0f}]", ci[0].get<double>(), ci[1].get<double>());
+                      : fmt::format("[{:.{}f}, {:.{}f}]", ci[0].get<double>(), digits,
+                                    ci[1].get<double>(), digits);
 }
 
 }  // namespace
@@ -285,17 +290,19 @@ std::string walker_statistics_markdown(const json& summary) {
       "MDE | 10% J(π^E) | seeds needed |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& cell : summary.at("cells"))
     for (const auto& comparison : cell.value("paired", json::array()))
-      for (const auto& r : comparison.at("by_n"))
-        md += fmt::format("| {} | {} | {} | {} | {} | {:.0f} | {} | {} | {} | {} | {:.0f} | {} |\n",
+      for (const auto& r : comparison.at("by_n")) {
+        const int k = digits_for(r.at("relevant_effect").get<double>());
+        md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
                           cell.at("env").get<std::string>(), cell.at("variant").get<std::string>(),
                           r.at("n").get<int>(), comparison.at("difference").get<std::string>(),
-                          r.at("seeds").get<int>(), r.at("mean").get<double>(),
-                          r.at("seeds").get<int>() > 1 ? fixed(r.at("sd")) : "—",
-                          interval_text(r.at("ci95")), r.at("df").get<int>(), fixed(r.at("mde80")),
-                          r.at("relevant_effect").get<double>(),
+                          r.at("seeds").get<int>(), fixed(r.at("mean"), k),
+                          r.at("seeds").get<int>() > 1 ? fixed(r.at("sd"), k) : "—",
+                          interval_text(r.at("ci95"), k), r.at("df").get<int>(),
+                          fixed(r.at("mde80"), k), fixed(r.at("relevant_effect"), k),
                           r.at("seeds_needed").is_null()
                               ? std::string("—")
                               : std::to_string(r.at("seeds_needed").get<int>()));
+      }
   const auto& claims = summary.value("claims", json::array());
   if (claims.empty()) return md;
   md +=
@@ -317,16 +324,35 @@ std::string walker_statistics_markdown(const json& summary) {
         "| env | variant | N | difference | seeds | mean | {:.2f}% CI | 10% J(π^E) | outcome |\n"
         "|---|---|---|---|---|---|---|---|---|\n",
         100 * claim.at("family_level").get<double>());
-    for (const auto& c : claim.at("comparisons"))
-      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {:.0f} | {}: {} |\n",
+    for (const auto& c : claim.at("comparisons")) {
+      const int k = digits_for(c.at("relevant_effect").get<double>());
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {}: {} |\n",
                         c.at("env").get<std::string>(), c.at("variant").get<std::string>(),
                         c.at("n").get<int>(), c.at("difference").get<std::string>(),
-                        c.at("seeds").get<int>(), c.contains("mean") ? fixed(c.at("mean")) : "—",
-                        c.contains("ci") ? interval_text(c.at("ci")) : "—",
-                        c.at("relevant_effect").get<double>(), c.at("outcome").get<std::string>(),
+                        c.at("seeds").get<int>(), c.contains("mean") ? fixed(c.at("mean"), k) : "—",
+                        c.contains("ci") ? interval_text(c.at("ci"), k) : "—",
+                        fixed(c.at("relevant_effect"), k), c.at("outcome").get<std::string>(),
                         c.at("why").get<std::string>());
+    }
   }
   return md;
+}
+
+WalkerCellReturns walker_cell_returns(const WalkerExperiment& e,
+                                      const std::vector<WalkerTrial>& trials,
+                                      double expert_return, const std::string& env,
+                                      const std::string& variant) {
+  WalkerCellReturns cell{env, variant, expert_return, e.ns, {}};
+  const bool scratch = e.game && e.game->start == walkers::GameStart::scratch;
+  for (const WalkerTrial& t : trials) {
+    cell.returns["bc"][t.n][t.seed] = t.bc_return;
+    for (std::size_t g = 0; g < t.game_return.size(); ++g) {
+      const std::string name = game_name(e.games[g]);
+      cell.returns[name][t.n][t.seed] = t.game_return[g];
+      if (scratch) cell.returns[name + "_avg"][t.n][t.seed] = t.average_return[g];
+    }
+  }
+  return cell;
 }
 
 std::vector<WalkerCellReturns> read_walker_grid_returns(

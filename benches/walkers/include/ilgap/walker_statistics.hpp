@@ -50,6 +50,12 @@ nlohmann::json walker_claim_verdicts(const std::vector<WalkerCellReturns>& cells
 // summary.md's sections for "paired" (per cell) and "claims" of a summary.
 std::string walker_statistics_markdown(const nlohmann::json& summary);
 
+// One experiment's final returns (BC and every game) from its trials.
+WalkerCellReturns walker_cell_returns(const WalkerExperiment& experiment,
+                                      const std::vector<WalkerTrial>& trials,
+                                      double expert_return, const std::string& env,
+                                      const std::string& variant);
+
 // The final returns of trials.csv by cell (with J(pi^E) of `experts`, in
 // the cells' order). InputError for a malformed file.
 std::vector<WalkerCellReturns> read_walker_grid_returns(
