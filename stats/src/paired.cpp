@@ -68,6 +68,10 @@ double paired_t_power(double effect, double sd, int pairs, double alpha) {
   const double df = pairs - 1;
   const double critical = boost::math::quantile(boost::math::students_t(df), 1.0 - alpha / 2.0);
   const double noncentrality = effect * std::sqrt(static_cast<double>(pairs)) / sd;
+  // Far out Boost's series fail (a near-zero sd of identical returns); there
+  // T' = (Z + λ)/√(χ²/df) stays below the critical value only if Z < −40 or
+  // √(χ²/df) > 1000, each of probability 0 in double precision: the power is 1.
+  if (std::abs(noncentrality) > 1000.0 * critical + 40.0) return 1.0;
   const boost::math::non_central_t shifted(df, noncentrality);
   return boost::math::cdf(boost::math::complement(shifted, critical)) +
          boost::math::cdf(shifted, -critical);

@@ -47,6 +47,10 @@ TEST_CASE("the paired t-test's power matches textbook sample sizes", "[stats]") 
   CHECK(pairs_needed(8.0, 10.0) == 15);
   CHECK(pairs_needed(1.0, 1.0) == 10);
   CHECK(pairs_needed(1.0, 0.0) == 2);
+  // A near-zero sd (returns equal but for rounding) has power 1, not a failure.
+  CHECK(paired_t_power(1.0, 1e-28, 2) == 1.0);
+  CHECK(pairs_needed(1.0, 1e-28) == 2);
+  CHECK(minimum_detectable_effect(1e-28, 3) < 1e-26);
   CHECK_FALSE(pairs_needed(1e-3, 1.0, 0.05, 0.8, 1000).has_value());
 }
 
