@@ -76,6 +76,7 @@ Panel returns_panel(const json& cell, const std::vector<std::string>& estimators
     p.series.push_back(std::move(s));
   }
   const double expert = cell.at("expert_return").at("mean").get<double>();
+  if (n_min == n_max) n_min -= 0.5, n_max += 0.5;  // one N: the line still shows
   if (n_min <= n_max)
     p.series.push_back({"expert",
                         style::kReferenceColour,

@@ -306,7 +306,7 @@ std::string walker_statistics_markdown(const json& summary) {
   const auto& claims = summary.value("claims", json::array());
   if (claims.empty()) return md;
   md +=
-      "\n## The paper's claims\n\nRule (docs/walkers.md, \"Verdicts\"): a claim's deciding "
+      "\n## The paper's claims\n\nRule (docs/walkers.md, \"Statistics and verdicts\"): a claim's deciding "
       "comparisons get Bonferroni intervals at family level 95% (each at 1 − 0.05/k, k the "
       "comparisons with two or more seeds). A comparison is *for* when its interval is above 0, "
       "*against* when it is below 0 or contains 0 but excludes a difference of 10% of J(π^E), "
