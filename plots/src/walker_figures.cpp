@@ -1,5 +1,5 @@
 // The walker experiment's figures (figures.hpp: add_walker_figures) from its
-// summary.json and curves.csv.
+// summary.json, curves.csv and prefix.csv.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -9,8 +9,12 @@
 #include <vector>
 
 #include "figures.hpp"
+#include "ilgap/csv.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
+#include "ilgap/paired.hpp"
+#include "ilgap/walker_experiment.hpp"
+#include "ilgap/walker_grid.hpp"
 #include "style.hpp"
 
 namespace ilgap::plots {
@@ -157,6 +161,132 @@ Panel paired_panel(const json& cell, const std::vector<std::string>& estimators)
   return p;
 }
 
+constexpr const char* kOracles[] = {"exp", "rnd", "var", "max"};
+
+// prefix.csv per (env, variant): N -> per oracle the seeds' correlations with
+// M_EXP, and per oracle the trials' histograms (shares per bin).
+struct PrefixCell {
+  std::map<int, std::map<std::string, std::vector<double>>> correlation;
+  std::map<std::string, std::vector<std::vector<double>>> histogram;
+};
+
+std::map<std::pair<std::string, std::string>, PrefixCell> read_prefix_csv(
+    const std::filesystem::path& path) {
+  const CsvTable csv = parse_csv(read_text_file(path), path.string(), walker_grid_prefix_header());
+  std::map<std::pair<std::string, std::string>, PrefixCell> cells;
+  for (const CsvRecord& record : csv.records) {
+    const auto& f = record.fields;
+    PrefixCell& cell = cells[{f[0], f[1]}];
+    try {
+      const int n = std::stoi(f[2]);
+      for (std::size_t k = 0; k < 4; ++k) {
+        cell.correlation[n][kOracles[k]].push_back(std::stod(f[4 + k]));
+        std::vector<double> bins;
+        for (int b = 0; b < kPrefixBins; ++b)
+          bins.push_back(std::stod(f[8 + k * kPrefixBins + static_cast<std::size_t>(b)]));
+        cell.histogram[kOracles[k]].push_back(std::move(bins));
+      }
+    } catch (const std::logic_error&) {
+      throw InputError(fmt::format("{}: line {}: not a number", path.string(), record.line));
+    }
+  }
+  return cells;
+}
+
+std::string oracle_label(const std::string& oracle) {
+  std::string upper = oracle;
+  for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return "M_{" + upper + "}";
+}
+
+std::string oracle_colour(std::size_t k) {
+  return k == 0 ? style::kReferenceColour
+                : style::shade(style::estimator_colour(Algorithm::re), static_cast<int>(k) - 1, 3);
+}
+
+// Figure res (right): each practical oracle's correlation with M_EXP against
+// N, mean over seeds with the Student-t 95% interval.
+Panel correlation_panel(const std::string& variant, const PrefixCell& cell) {
+  Panel p;
+  p.title = variant + ": prefix weights' correlation with M_{EXP}";
+  p.x_label = "N";
+  p.y_label = "Pearson correlation";
+  p.key_position = "bottom left";
+  for (std::size_t k = 1; k < 4; ++k) {
+    Series s{oracle_label(kOracles[k]), oracle_colour(k), Series::Style::points_with_ci,
+             style::point_type(static_cast<int>(k)), {}};
+    for (const auto& [n, by_oracle] : cell.correlation) {
+      const PairedDifference m = student_t_mean(by_oracle.at(kOracles[k]));
+      const Interval ci = m.ci.value_or(Interval{m.mean, m.mean});
+      // A correlation lies in [−1, 1], whatever a t interval of few seeds says.
+      s.points.push_back({static_cast<double>(n), m.mean, std::max(ci.lower, -1.0),
+                          std::min(ci.upper, 1.0)});
+    }
+    p.series.push_back(std::move(s));
+  }
+  return p;
+}
+
+// Figure pdists: the share of BC-rollout steps per prefix-weight bin, mean
+// over the cell's trials (every N and seed), one line per oracle.
+Panel pdists_panel(const std::string& variant, const PrefixCell& cell) {
+  Panel p;
+  p.title = variant + ": distribution of the prefix weights";
+  p.x_label = "prefix weight P_t on BC's rollouts";
+  p.y_label = "share of steps";
+  p.key_position = "top left";
+  for (std::size_t k = 0; k < 4; ++k) {
+    const auto& trials = cell.histogram.at(kOracles[k]);
+    Series s{oracle_label(kOracles[k]), oracle_colour(k), Series::Style::points_with_ci,
+             style::point_type(static_cast<int>(k)), {}};
+    for (int b = 0; b < kPrefixBins; ++b) {
+      std::vector<double> shares;
+      for (const auto& bins : trials) shares.push_back(bins[static_cast<std::size_t>(b)]);
+      const double mean = sample_mean(shares);
+      s.points.push_back({(b + 0.5) / kPrefixBins, mean, mean, mean});
+    }
+    p.series.push_back(std::move(s));
+  }
+  return p;
+}
+
+// walker-oracles-ENV from prefix.csv, per variant with trials.
+void add_oracle_figures(const std::filesystem::path& dir, const std::string& provenance,
+                        FigureSet& set) {
+  const auto path = dir / "prefix.csv";
+  if (!std::filesystem::exists(path)) {
+    set.skipped.emplace_back("walker-oracles", "no prefix.csv (runs before it was written)");
+    return;
+  }
+  const auto cells = read_prefix_csv(path);
+  std::map<std::string, Figure> by_env;
+  std::vector<std::string> envs;
+  for (const auto& [key, cell] : cells) {
+    const auto& [env, variant] = key;
+    if (!by_env.contains(env)) envs.push_back(env);
+    Figure& f = by_env[env];
+    f.panels.push_back(correlation_panel(variant, cell));
+    f.panels.push_back(pdists_panel(variant, cell));
+  }
+  for (const auto& env : envs) {
+    Figure f = std::move(by_env[env]);
+    f.name = "walker-oracles-" + env;
+    f.title = fmt::format("{}: the membership oracles on BC's rollouts", env_text(env));
+    f.subtitle = "left: correlation with M_{EXP} (mean over seeds, 95% t CI); right: P_t histogram";
+    f.rows = static_cast<int>(f.panels.size() / 2);
+    f.columns = 2;
+    f.key = false;
+    f.caption =
+        "The paper's Figure res (right) and Figure pdists from prefix.csv: on the N_rep rollouts "
+        "of BC on D1 of every trial, the Pearson correlation of each practical oracle's prefix "
+        "weights P_t with M_EXP's (the idealised oracle's), mean over seeds per N with the "
+        "Student-t 95% interval, and the share of rollout steps whose P_t falls in each of 20 "
+        "bins of [0, 1], averaged over the cell's trials (every N and seed), per oracle.";
+    f.provenance = provenance;
+    set.figures.push_back(std::move(f));
+  }
+}
+
 }  // namespace
 
 bool is_walker_experiment(const std::filesystem::path& dir) {
@@ -231,6 +361,7 @@ void add_walker_figures(const std::filesystem::path& dir, FigureSet& set) {
       f.provenance = provenance;
       set.figures.push_back(std::move(f));
     }
+    add_oracle_figures(dir, provenance, set);
     if (estimators.size() == 1) return;  // BC only: no games, no curves
     for (const auto& cell : summary.at("cells")) {
       const CurveCell key{cell.at("env").get<std::string>(), cell.at("variant").get<std::string>()};

@@ -108,6 +108,31 @@ TEST_CASE(
   CHECK(summary["claims"][0]["comparisons"].size() == 2);
   CHECK(summary["claims"][1]["verdict"] == "undecided");
   CHECK_THAT(slurp(dir / "one" / "summary.md"), Contains("## The paper's claims"));
+  // prefix.csv: per trial each oracle's correlation with M_EXP (1 for M_EXP
+  // itself) and a histogram of P_t whose shares sum to 1 and whose mean (bin
+  // centres) is trials.csv's prefix_mean within half a bin.
+  const std::string prefix = slurp(dir / "one" / "prefix.csv");
+  CHECK(lines(prefix) == 1 + 3 * 2);
+  CHECK(slurp(dir / "two" / "prefix.csv") == prefix);
+  for (const std::string oracle : {"exp", "rnd", "var", "max"}) {
+    INFO(oracle);
+    const auto correlation = column(prefix, "correlation_" + oracle);
+    const auto prefix_mean = column(trials, "prefix_mean_" + oracle);
+    for (std::size_t row = 0; row < correlation.size(); ++row) {
+      const double r = std::stod(correlation[row]);
+      if (oracle == "exp") CHECK(r == Approx(1.0));
+      CHECK(std::abs(r) <= 1.0 + 1e-12);
+      double total = 0, mean = 0;
+      for (int b = 0; b < 20; ++b) {
+        const double share =
+            std::stod(column(prefix, "prefix_" + oracle + "_" + std::to_string(b))[row]);
+        total += share;
+        mean += share * (b + 0.5) / 20;
+      }
+      CHECK(total == Approx(1.0).epsilon(1e-9));
+      CHECK(mean == Approx(std::stod(prefix_mean[row])).margin(0.025 + 1e-9));
+    }
+  }
   // --summary-only recomputes the same summary.json from the files, running
   // no trial (trials.csv untouched); another configuration is refused.
   const std::string summary_text = slurp(dir / "one" / "summary.json");
@@ -126,6 +151,7 @@ TEST_CASE(
   CHECK(std::filesystem::exists(dir / "fig" / "walker-returns-hopper.png"));
   CHECK(std::filesystem::exists(dir / "fig" / "walker-curves-hopper-standard-n4.png"));
   CHECK(std::filesystem::exists(dir / "fig" / "walker-curves-hopper-standard-n6.png"));
+  CHECK(std::filesystem::exists(dir / "fig" / "walker-oracles-hopper.png"));
   CHECK_FALSE(std::filesystem::exists(dir / "fig" / "lemma7.png"));
   std::string broken = slurp(dir / "one" / "summary.json");
   broken.replace(broken.find("\"returns\""), 9, "\"rutrens\"");

@@ -163,6 +163,7 @@ WalkerTrial run_walker_trial(const WalkerExperiment& e, int seed, int n) {
   trial.bc_d1_return = mean_return(paper.replay);
   trial.value_d = mean_return(d);
   trial.value_d2 = mean_return(paper.d2);
+  std::array<std::vector<double>, 4> prefix;  // P_t on the BC rollouts, per oracle
   for (const w::OracleKind kind : w::kAllOracles) {
     const auto i = static_cast<std::size_t>(kind);
     const w::WeightedSample sample = w::replay_estimate(
@@ -173,6 +174,17 @@ WalkerTrial run_walker_trial(const WalkerExperiment& e, int seed, int n) {
     for (Eigen::Index j = 0; j < sample.weights.size(); ++j)
       if (sample.source[j] == 0) total += sample.weights[j], ++count;
     trial.prefix_mean[i] = count > 0 ? total * e.n_rep * horizon / static_cast<double>(count) : 0;
+    // A replay step's weight is P_t/(N_rep H) (replay.hpp).
+    for (Eigen::Index j = 0; j < sample.weights.size(); ++j)
+      if (sample.source[j] == 0) prefix[i].push_back(sample.weights[j] * e.n_rep * horizon);
+  }
+  const auto& exp_weights = prefix[static_cast<std::size_t>(w::OracleKind::exp)];
+  for (std::size_t i = 0; i < prefix.size(); ++i) {
+    trial.prefix_correlation[i] = pearson_correlation(prefix[i], exp_weights);
+    for (const double p : prefix[i])
+      trial.prefix_histogram[i][static_cast<std::size_t>(
+          std::clamp(static_cast<int>(p * kPrefixBins), 0, kPrefixBins - 1))] +=
+          1.0 / static_cast<double>(prefix[i].size());
   }
   if (!e.game) return trial;
   // From BC the trials keep the columns (and cost) they had before the average iterate.
@@ -371,6 +383,22 @@ std::string walker_curve_rows(const WalkerExperiment& e, const WalkerTrial& t,
                           game_name(e.games[g]), c.round, c.env_steps, c.moment_distance,
                           c.true_return);
   return rows;
+}
+
+std::string walker_prefix_header() {
+  std::string h = "n,seed";
+  for (const auto kind : w::kAllOracles) h += fmt::format(",correlation_{}", w::oracle_name(kind));
+  for (const auto kind : w::kAllOracles)
+    for (int b = 0; b < kPrefixBins; ++b) h += fmt::format(",prefix_{}_{}", w::oracle_name(kind), b);
+  return h;
+}
+
+std::string walker_prefix_fields(const WalkerTrial& t) {
+  std::string row = fmt::format("{},{}", t.n, t.seed);
+  for (const double r : t.prefix_correlation) row += fmt::format(",{:.17g}", r);
+  for (const auto& bins : t.prefix_histogram)
+    for (const double share : bins) row += fmt::format(",{:.17g}", share);
+  return row;
 }
 
 json write_walker_results(const WalkerExperiment& e, const WalkerExperimentResult& r,

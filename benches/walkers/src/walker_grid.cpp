@@ -66,6 +66,10 @@ std::string walker_grid_curves_header() {
   return std::string(kWalkerGridColumns) + ',' + kWalkerCurvesHeader;
 }
 
+std::string walker_grid_prefix_header() {
+  return std::string(kWalkerGridColumns) + ',' + walker_prefix_header();
+}
+
 std::vector<std::string> walker_grid_estimators(const WalkerExperiment& experiment) {
   std::vector<std::string> names{"bc"};
   const bool scratch =
@@ -100,7 +104,8 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
                     curves_header = walker_grid_curves_header();
 
   const auto trials_path = options.out / "trials.csv", curves_path = options.out / "curves.csv",
-             timings_path = options.out / "timings.csv";
+             timings_path = options.out / "timings.csv", prefix_path = options.out / "prefix.csv";
+  const std::string prefix_header = walker_grid_prefix_header();
   std::size_t done = 0;
   if (fs::exists(trials_path)) {
     // Columns 2 and 4 are n and seed in trials.csv (env,variant,n,n1,seed,...)
@@ -127,10 +132,12 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
                        curves.torn_header, curves_header);
     }
     keep_rows(timings_path, done, kTimingsHeader);
+    keep_rows(prefix_path, done, prefix_header);
   } else {
     start_checked_file(trials_path, header);
     if (games) write_file_atomically(curves_path, curves_header + "\n");
     write_file_atomically(timings_path, std::string(kTimingsHeader) + "\n");
+    write_file_atomically(prefix_path, prefix_header + "\n");
   }
   WalkerGridReport report{tasks.size(), done, 0, 0};
 
@@ -139,11 +146,12 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
     double seconds = 0, cpu_seconds = 0;
   };
   CheckedAppendFile trials_file(trials_path, header);
-  AppendFile timings_file(timings_path);
+  AppendFile timings_file(timings_path), prefix_file(prefix_path);
   std::optional<AppendFile> curves_file;
   if (games) curves_file.emplace(curves_path);
   std::vector<AppendFile*> synced = trials_file.files();
   synced.push_back(&timings_file);
+  synced.push_back(&prefix_file);
   if (curves_file) synced.push_back(&*curves_file);
   PeriodicSync sync(synced);
   Progress progress("walker experiment", tasks.size(), done, options.progress);
@@ -168,6 +176,7 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
         trials_file.append(prefix + walker_trial_fields(cell.experiment, result.trial) + "\n");
         timings_file.append(fmt::format("{}{},{},{:.3f},{:.3f}\n", prefix, tasks[i].n,
                                         tasks[i].seed, result.seconds, result.cpu_seconds));
+        prefix_file.append(prefix + walker_prefix_fields(result.trial) + "\n");
         sync.sync_if_due();
         progress.update(i + 1);
       });

@@ -72,6 +72,9 @@ struct WalkerExperiment {
   std::optional<walkers::OracleCalibration> calibration;
 };
 
+// Bins of the prefix weights' histogram per trial (Figure pdists).
+inline constexpr int kPrefixBins = 20;
+
 struct WalkerTrial {
   int n = 0, n1 = 0, seed = 0;
   double bc_return = 0;     // BC trained on all of D
@@ -80,6 +83,11 @@ struct WalkerTrial {
   double value_d2 = 0;      // mean return of D2
   std::array<double, 4> value_re{};     // H sum_i w_i r_i of the replay estimate, per oracle
   std::array<double, 4> prefix_mean{};  // mean prefix weight on the BC rollouts, per oracle
+  // On the same BC rollouts, per oracle: Pearson's correlation of its prefix
+  // weights with M_EXP's (Figure res, right) and the share of steps whose
+  // weight falls in each of kPrefixBins equal bins of [0, 1] (Figure pdists).
+  std::array<double, 4> prefix_correlation{};
+  std::array<std::array<double, kPrefixBins>, 4> prefix_histogram{};
   // Per game (in `games` order): the returned policy's mean return over
   // eval_episodes (the same episode seeds as BC's), its measured moment
   // distance to the target (the IPM of game.hpp; trials.csv calls it
@@ -112,6 +120,11 @@ WalkerTrial run_walker_trial(const WalkerExperiment& experiment, int seed, int n
 // (each line starting with `prefix`: the columns a driver puts first).
 std::string walker_trials_header(const WalkerExperiment& experiment);
 std::string walker_trial_fields(const WalkerExperiment& experiment, const WalkerTrial& trial);
+// prefix.csv's columns after a driver's own (the grid's env,variant): n, seed,
+// correlation_<oracle> and prefix_<oracle>_<bin> (WalkerTrial's prefix_*), and
+// one trial's row of them without a newline.
+std::string walker_prefix_header();
+std::string walker_prefix_fields(const WalkerTrial& trial);
 inline constexpr const char* kWalkerCurvesHeader =
     "n,seed,estimator,round,env_steps,ipm,true_return";
 std::string walker_curve_rows(const WalkerExperiment& experiment, const WalkerTrial& trial,

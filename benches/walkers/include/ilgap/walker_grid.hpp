@@ -11,6 +11,10 @@
 // DIR/trials.csv    env,variant, then walker_trials_header's columns
 // DIR/curves.csv    env,variant, then the games' learning curves per round
 // DIR/timings.csv   env,variant,n,seed,seconds,cpu_seconds per trial
+// DIR/prefix.csv    env,variant, then walker_prefix_header's columns per trial:
+//                   the oracles' prefix weights on the BC rollouts (kept on
+//                   --resume like timings.csv: a file started by a resumed
+//                   run of an older binary holds only that run's trials)
 // DIR/summary.json  per cell: J(pi^E) and, per estimator and N, the final
 //                   returns' mean, std and 95% CI, the paired differences and
 //                   the claims' verdicts (walker_statistics.hpp); summary.md
@@ -49,6 +53,8 @@ struct WalkerGridReport {
 inline constexpr const char* kWalkerGridColumns = "env,variant";
 // The header of a grid's curves.csv: kWalkerGridColumns, then kWalkerCurvesHeader.
 std::string walker_grid_curves_header();
+// The header of a grid's prefix.csv: kWalkerGridColumns, then walker_prefix_header().
+std::string walker_grid_prefix_header();
 
 // The estimators of summary.json, in order: "bc", then each game's name
 // (from scratch, each followed by "<name>_avg", its average iterate).
