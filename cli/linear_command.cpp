@@ -14,6 +14,8 @@
 #include "ilgap/linear_theory.hpp"
 #include "ilgap/stop_signal.hpp"
 #include "ilgap/sweep_config.hpp"
+#include "ilgap/sweep_partition.hpp"
+#include "sweep_ranks.hpp"
 #include "validators.hpp"
 
 namespace ilgap::cli {
@@ -138,7 +140,7 @@ void add_linear_command(CLI::App& app) {
   });
 
   struct SweepOptions {
-    std::string config, epsilon;
+    std::string config, epsilon, shard;
     SweepRunOptions run;
     int trials = 0;
     bool quiet = false;
@@ -157,13 +159,20 @@ void add_linear_command(CLI::App& app) {
       ->check(positive);
   sweep->add_option("--epsilon", so->epsilon,
                     std::string(kEpsilonHelp) + " (overrides the configuration)");
-  sweep->add_option("--threads,-j", so->run.threads, "Worker threads (results do not depend on it)")
-      ->default_val(std::max(1u, std::thread::hardware_concurrency()))
-      ->check(thread_count);
+  auto* threads =
+      sweep
+          ->add_option("--threads,-j", so->run.threads,
+                       "Worker threads (results do not depend on it; under mpirun: the node's "
+                       "cores shared among its ranks)")
+          ->default_val(std::max(1u, std::thread::hardware_concurrency()))
+          ->check(thread_count);
+  sweep->add_option("--shard", so->shard,
+                    "Run only shard i of K (0-based, \"i/K\"): a cost-balanced share of the "
+                    "trials, for job arrays; `ilgap merge` joins the K directories");
   sweep->add_flag("--resume", so->run.resume,
                   "Continue an interrupted sweep in --out (skips trials already written)");
   sweep->add_flag("--quiet,-q", so->quiet, "No progress on stderr");
-  sweep->callback([so] {
+  sweep->callback([so, threads] {
     install_stop_handlers();
     const auto path = resolve_preset(so->config, preset_dir() / "linear");
     LinearSweepConfig config = parse_linear_sweep_config(read_json_file(path), path.string());
@@ -177,6 +186,35 @@ void add_linear_command(CLI::App& app) {
       config.document["estimators"]["epsilon"] = epsilon;
     }
     so->run.progress = !so->quiet;
+    const std::string what = "ilgap linear sweep " + config.name;
+    if (!so->shard.empty()) {
+      so->run.shard = parse_shard(so->shard, "--shard");
+      const SweepReport report = run_linear_sweep(config, so->run);
+      std::cerr << fmt::format(
+          "{} shard {}: {} trials ({} resumed) in {:.1f} s; results in {}; join the shards with "
+          "`ilgap merge --out DIR SHARD_DIR...`\n",
+          what, so->shard, report.trials, report.trials_resumed, report.seconds,
+          so->run.out.string());
+      return;
+    }
+    RankedRun ranked{so->run.out, so->run.resume, std::nullopt, so->run.progress,
+                     [&](const Shard& shard, const std::filesystem::path& dir, int shard_threads,
+                         bool progress) {
+                       SweepRunOptions run = so->run;
+                       run.shard = shard;
+                       run.out = dir;
+                       run.threads = shard_threads;
+                       run.progress = progress;
+                       run_linear_sweep(config, run);
+                     },
+                     merge_linear_shards};
+    if (threads->count() > 0) ranked.threads = so->run.threads;
+    if (const RanksOutcome ranks = run_if_launched(ranked); ranks.launched) {
+      if (!ranks.report) return;  // not rank 0: rank 0 reports
+      std::cout << read_text_file(so->run.out / "summary.md");
+      std::cerr << format_ranks_report(what, *ranks.report, so->run.out);
+      return;
+    }
     const SweepReport report = run_linear_sweep(config, so->run);
     std::cout << read_text_file(so->run.out / "summary.md");
     std::cerr << fmt::format(

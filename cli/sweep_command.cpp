@@ -1,6 +1,5 @@
 // ilgap sweep PRESET|CONFIG.json --out DIR: the rate sweeps (the main job),
 // whole, as one shard (--shard i/K), or across the ranks of an MPI job.
-#include <cstdlib>
 #include <iostream>
 #include <thread>
 
@@ -17,17 +16,6 @@
 #include "validators.hpp"
 
 namespace ilgap::cli {
-namespace {
-
-// The number of processes an MPI launcher (mpirun, mpiexec, srun) started, or
-// 0 if none did: OpenMPI's and PMI's environment.
-int launcher_world_size() {
-  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
-    if (const char* value = std::getenv(name)) return std::max(1, std::atoi(value));
-  return 0;
-}
-
-}  // namespace
 
 void add_sweep_command(CLI::App& app) {
   struct Options {
@@ -87,24 +75,23 @@ void add_sweep_command(CLI::App& app) {
           report.busy_seconds, o->run.out.string());
       return;
     }
-    if (const int ranks = launcher_world_size(); ranks > 0) {
-#ifdef ILGAP_WITH_MPI
-      const auto report = run_sweep_on_ranks(config, o->run, threads->count() > 0);
-      if (!report) return;  // not rank 0: rank 0 reports
+    RankedRun ranked{o->run.out, o->run.resume, std::nullopt, o->run.progress,
+                     [&](const Shard& shard, const std::filesystem::path& dir, int shard_threads,
+                         bool progress) {
+                       SweepRunOptions run = o->run;
+                       run.shard = shard;
+                       run.out = dir;
+                       run.threads = shard_threads;
+                       run.progress = progress;
+                       run_sweep(config, run);
+                     },
+                     merge_shards};
+    if (threads->count() > 0) ranked.threads = o->run.threads;
+    if (const RanksOutcome ranks = run_if_launched(ranked); ranks.launched) {
+      if (!ranks.report) return;  // not rank 0: rank 0 reports
       std::cout << read_text_file(o->run.out / "summary.md");
-      std::cerr << fmt::format("ilgap sweep {}: {} trials on {} ranks in {:.1f} s; results in {}\n",
-                               config.name, report->merge.trials, ranks, report->seconds,
-                               o->run.out.string())
-                << format_balance(report->merge);
+      std::cerr << format_ranks_report("ilgap sweep " + config.name, *ranks.report, o->run.out);
       return;
-#else
-      if (ranks > 1)
-        throw InputError(fmt::format(
-            "started as one of {} MPI processes, but this ilgap was built without MPI "
-            "(configure with -DILGAP_WITH_MPI=ON), so every process would run the whole sweep; "
-            "run shards with --shard i/K instead",
-            ranks));
-#endif
     }
     const SweepReport report = run_sweep(config, o->run);
     std::cout << read_text_file(o->run.out / "summary.md");

@@ -11,8 +11,11 @@
 #include <vector>
 
 #include "ilgap/plots.hpp"
+#include "ilgap/io.hpp"
 #include "ilgap/stop_signal.hpp"
+#include "ilgap/sweep_config.hpp"
 #include "ilgap/walker_commands.hpp"
+#include "sweep_ranks.hpp"
 #include "validators.hpp"
 #include "walker_commands.hpp"
 
@@ -20,7 +23,7 @@ namespace ilgap::cli {
 
 void add_walker_experiment_command(CLI::App& walker) {
   struct Options {
-    std::string preset, out_dir, format = "png";
+    std::string preset, out_dir, format = "png", shard;
     PresetOverrides overrides;
     int threads = 1;
     double shift_sigma = 0.1;
@@ -43,9 +46,14 @@ void add_walker_experiment_command(CLI::App& walker) {
       ->required();
   c->add_flag("--resume", o->resume,
               "Continue an interrupted run in --out-dir (same configuration)");
-  c->add_option("--threads", o->threads, "Worker threads (results do not depend on it)")
-      ->default_val(1)
-      ->check(thread_count);
+  auto* threads = c->add_option("--threads", o->threads,
+                                "Worker threads (results do not depend on it; under mpirun: the "
+                                "node's cores shared among its ranks)")
+                      ->default_val(1)
+                      ->check(thread_count);
+  c->add_option("--shard", o->shard,
+                "Run only shard i of K (0-based, \"i/K\"): every K-th trial, for job arrays; "
+                "`ilgap merge` joins the K directories (a shard draws no figures)");
   auto& ov = o->overrides;
   c->add_option("--envs", ov.envs, "Override the preset's environments (hopper, walker2d)")
       ->delimiter(',');
@@ -87,15 +95,46 @@ void add_walker_experiment_command(CLI::App& walker) {
   c->add_option("--format", o->format, "Figure format: png, svg or pdf")->default_val("png");
   c->add_flag("--no-plot", o->no_plot, "Skip the figures (no gnuplot needed)");
   c->add_flag("--quiet", o->quiet, "No progress line");
-  c->callback([o] {
+  c->callback([o, threads] {
     install_stop_handlers();
-    WalkerPreset preset = load_walker_preset(o->preset, walker_preset_dir("walkers"));
-    apply_overrides(preset, o->overrides);
+    const auto path = resolve_preset(o->preset, walker_preset_dir("walkers"));
+    const WalkerGridRecipe recipe{o->preset, read_json_file(path), o->overrides, o->shift_sigma,
+                                  o->seed};
     const ImageFormat format = parse_image_format(o->format);
-    const WalkerGridSetup grid = make_walker_grid(preset, o->preset, o->shift_sigma, o->seed);
+    const WalkerGridSetup grid = make_walker_grid(recipe);
     const std::filesystem::path out(o->out_dir);
+    WalkerGridOptions options{out, o->resume, o->threads, !o->quiet, std::nullopt,
+                              walker_grid_recipe_json(recipe)};
+    const std::string what = "walker experiment " + o->preset;
+    if (!o->shard.empty()) {
+      options.shard = parse_shard(o->shard, "--shard");
+      const WalkerGridReport report = run_walker_grid(grid.cells, grid.config, options);
+      std::cout << fmt::format(
+          "{} shard {}: {} trials ({} resumed) in {:.1f} s wall, {:.1f} s CPU -> {}; join the "
+          "shards with `ilgap merge --out DIR SHARD_DIR...`\n",
+          what, o->shard, report.trials, report.resumed, report.seconds, report.cpu_seconds,
+          out.string());
+      return;
+    }
+    RankedRun ranked{out, o->resume, std::nullopt, !o->quiet,
+                     [&](const Shard& shard, const std::filesystem::path& dir, int shard_threads,
+                         bool progress) {
+                       WalkerGridOptions run = options;
+                       run.out = dir;
+                       run.threads = shard_threads;
+                       run.progress = progress;
+                       run.shard = shard;
+                       run_walker_grid(grid.cells, grid.config, run);
+                     },
+                     [&](const std::vector<std::filesystem::path>& dirs,
+                         const std::filesystem::path& merged) {
+                       return merge_walker_grid(grid.cells, grid.config, dirs, merged, o->threads);
+                     }};
+    if (threads->count() > 0) ranked.threads = o->threads;
+    const RanksOutcome ranks = run_if_launched(ranked);
+    if (ranks.launched && !ranks.report) return;  // not rank 0: rank 0 reports
     const WalkerGridReport report =
-        run_walker_grid(grid.cells, grid.config, {out, o->resume, o->threads, !o->quiet});
+        ranks.launched ? WalkerGridReport{} : run_walker_grid(grid.cells, grid.config, options);
     if (!o->no_plot) {
       PlotOptions plot;
       plot.results = out;
@@ -104,9 +143,12 @@ void add_walker_experiment_command(CLI::App& walker) {
       plot.command = walker_invocation();
       plot_figures(plot);
     }
-    std::cout << fmt::format(
-        "walker experiment {}: {} trials ({} resumed) in {:.1f} s wall, {:.1f} s CPU -> {}\n",
-        o->preset, report.trials, report.resumed, report.seconds, report.cpu_seconds, out.string());
+    if (ranks.launched)
+      std::cerr << format_ranks_report(what, *ranks.report, out);
+    else
+      std::cout << fmt::format("{}: {} trials ({} resumed) in {:.1f} s wall, {:.1f} s CPU -> {}\n",
+                               what, report.trials, report.resumed, report.seconds,
+                               report.cpu_seconds, out.string());
   });
 }
 

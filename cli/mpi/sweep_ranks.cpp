@@ -1,4 +1,4 @@
-// The MPI side of `ilgap sweep` (the only file that includes mpi.h): MPI only
+// The MPI side of a sharded run (the only file that includes mpi.h): MPI only
 // tells each process its rank, gathers the ranks' outcomes and orders the
 // merge after every shard; the trials and their files are the shards' own.
 #include "../sweep_ranks.hpp"
@@ -82,28 +82,25 @@ int threads_per_rank() {
 
 }  // namespace
 
-std::optional<RanksReport> run_sweep_on_ranks(const SweepConfig& config, SweepRunOptions options,
-                                              bool threads_given) {
+std::optional<RanksReport> run_on_ranks(const RankedRun& run) {
   const auto start = std::chrono::steady_clock::now();
   MPI_Init(nullptr, nullptr);
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
-  if (!threads_given) options.threads = threads_per_rank();
-  const fs::path out = options.out;
+  const int threads = run.threads ? *run.threads : threads_per_rank();
+  const fs::path& out = run.out;
   std::vector<fs::path> shard_dirs;
   for (int r = 0; r < size; ++r)
     shard_dirs.push_back(out / "shards" / shard_directory_name({r, size}));
 
   const Outcome mine = guarded([&] {
-    if (fs::exists(out / "trials.csv") && !options.resume)
+    if (fs::exists(out / "trials.csv") && !run.resume)
       throw InputError(
           fmt::format("{}: exists; pass --resume to continue it, or choose another --out",
                       (out / "trials.csv").string()));
-    options.shard = Shard{rank, size};
-    options.out = shard_dirs[static_cast<std::size_t>(rank)];
-    options.progress = options.progress && rank == 0;
-    run_sweep(config, options);
+    run.run_shard({rank, size}, shard_dirs[static_cast<std::size_t>(rank)], threads,
+                  run.progress && rank == 0);
   });
   wait_for_all_ranks();
   const auto outcomes = gather(mine, rank, size);
@@ -122,7 +119,7 @@ std::optional<RanksReport> run_sweep_on_ranks(const SweepConfig& config, SweepRu
       result = {stopped, r == 0 ? first->message : fmt::format("rank {}: {}", r, first->message)};
     } else {
       result = guarded([&] {
-        report = RanksReport{merge_shards(shard_dirs, out), 0.0};
+        report = RanksReport{run.merge(shard_dirs, out), size, 0.0};
         report->seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       });

@@ -1,7 +1,8 @@
 // Sweeps beyond one process: shards (--shard i/K) merged by `ilgap merge`, and
-// the ranks of an MPI job, give the single-process trials.csv byte for byte,
-// also after a shard or rank is killed and resumed; merge refuses shards that
-// do not make up one sweep; the partition is deterministic and balanced.
+// the ranks of an MPI job, give the single-process trials.csv byte for byte
+// (tabular, linear and walker sweeps), also after a shard or rank is killed
+// and resumed; merge refuses shards that do not make up one sweep; the
+// partition is deterministic and balanced.
 #include <algorithm>
 #include <chrono>
 #include <fstream>
@@ -314,6 +315,211 @@ TEST_CASE("the SLURM job-array script runs shards and merges them as one process
   CHECK_THAT(log, Contains("ILGAP_SLURM_STEP=merge"));
 }
 
+
+namespace {
+
+// The row keys of a timings.csv (its lines without the times, which differ
+// from run to run): `keys` leading fields per line.
+std::string timing_keys(const std::string& timings, int keys) {
+  std::string out;
+  for (std::size_t begin = 0, end; (end = timings.find('\n', begin)) != std::string::npos;
+       begin = end + 1) {
+    std::size_t cut = begin;
+    for (int k = 0; k < keys; ++k) cut = timings.find(',', cut) + 1;
+    out += timings.substr(begin, cut - begin) + "\n";
+  }
+  return out;
+}
+
+// A shard directory's copy cut inside its trials.csv, as a killed run leaves it.
+void cut_copy(const fs::path& from, const fs::path& to) {
+  fs::copy(from, to);
+  const std::string full = slurp(from / "trials.csv");
+  std::ofstream(to / "trials.csv", std::ios::binary) << full.substr(0, full.size() / 2 + 7);
+}
+
+// Runs `command` (with its own --out) as shards 0..K-1 into dir/sK.
+void run_shards(const fs::path& dir, const std::string& command, int count) {
+  for (int k = 0; k < count; ++k) {
+    INFO(command << " shard " << k);
+    REQUIRE(run_ilgap(fmt::format("{} --shard {}/{} --out {}", command, k, count,
+                                  quoted(dir / fmt::format("s{}", k))))
+                .exit_code == 0);
+  }
+}
+
+// A one-line refusal (exit 2) naming `expected`, with nothing written.
+void check_refused(const std::string& shards, const fs::path& out, const std::string& expected) {
+  INFO(shards);
+  const auto run = run_ilgap("merge " + shards + " --out " + quoted(out));
+  CHECK(run.exit_code == 2);
+  CHECK(count_lines(run.err) == 1);
+  CHECK_THAT(run.err, Contains(expected));
+  CHECK_FALSE(fs::exists(out / "trials.csv"));
+}
+
+const std::string kLinearBase = "linear sweep linear-quick -q --threads 1",
+                  kLinearQuick = kLinearBase + " --trials 2";
+
+}  // namespace
+
+TEST_CASE("linear shards merged give the single-process files, and merge refuses a mix of shards",
+          "[linear][shards]") {
+  TempDir dir("linearshards");
+  REQUIRE(run_ilgap(kLinearQuick + " --out " + quoted(dir / "whole")).exit_code == 0);
+  run_shards(dir.path(), kLinearQuick, 3);
+  const std::string whole = slurp(dir / "whole" / "trials.csv");
+  std::size_t shard_rows = 0;
+  for (int k = 0; k < 3; ++k) {
+    const auto shard = dir / fmt::format("s{}", k);
+    CHECK_FALSE(fs::exists(shard / "summary.json"));
+    const auto stamp = nlohmann::json::parse(slurp(shard / "sweep.json"));
+    CHECK(stamp["kind"] == "linear");
+    CHECK(stamp["shard"]["index"] == k);
+    CHECK(nlohmann::json::parse(slurp(shard / "shard.json"))["trials"] ==
+          count_lines(slurp(shard / "trials.csv")) - 1);
+    shard_rows += count_lines(slurp(shard / "trials.csv")) - 1;
+  }
+  CHECK(count_lines(whole) == shard_rows + 1);  // disjoint: no trial twice
+  // A whole run's stamp has no shard fields.
+  CHECK_FALSE(nlohmann::json::parse(slurp(dir / "whole" / "sweep.json")).contains("kind"));
+  const std::string s0 = quoted(dir / "s0"), s1 = quoted(dir / "s1"), s2 = quoted(dir / "s2");
+  const auto merged = run_ilgap("merge " + s2 + " " + s0 + " " + s1 + " --out " +
+                                quoted(dir / "merged"));
+  REQUIRE(merged.exit_code == 0);
+  CHECK_THAT(merged.err, Contains("imbalance"));
+  for (const char* file : {"trials.csv", "trials.digest", "summary.json", "summary.md",
+                           "sweep.json"}) {
+    INFO(file);
+    CHECK(slurp(dir / "merged" / file) == slurp(dir / "whole" / file));
+  }
+  CHECK(timing_keys(slurp(dir / "merged" / "timings.csv"), 4) ==
+        timing_keys(slurp(dir / "whole" / "timings.csv"), 4));
+  CHECK(merged.out == slurp(dir / "whole" / "summary.md"));
+
+  // A shard cut mid-run: the merge names it, --resume completes it.
+  cut_copy(dir / "s1", dir / "cut");
+  check_refused(s0 + " " + quoted(dir / "cut") + " " + s2, dir / "o1",
+                "--shard 1/3 --resume --out");
+  check_refused(s0 + " " + s2, dir / "o2", "shard 1/3 (");
+  check_refused(s0 + " " + s0 + " " + s1 + " " + s2, dir / "o3", "are both shard 0/3");
+  REQUIRE(run_ilgap(kLinearBase + " --trials 3 --shard 1/3 --out " + quoted(dir / "other"))
+              .exit_code == 0);
+  check_refused(s0 + " " + quoted(dir / "other") + " " + s2, dir / "o4",
+                "different sweep configuration");
+  REQUIRE(run_ilgap(shard_arguments("quick", 1, 3, dir / "tabular")).exit_code == 0);
+  check_refused(s0 + " " + quoted(dir / "tabular") + " " + s2, dir / "o5", "different kinds");
+  const auto resumed =
+      run_ilgap(kLinearQuick + " --shard 1/3 --resume --out " + quoted(dir / "cut"));
+  REQUIRE(resumed.exit_code == 0);
+  CHECK(slurp(dir / "cut" / "trials.csv") == slurp(dir / "s1" / "trials.csv"));
+  REQUIRE(run_ilgap("merge " + s0 + " " + quoted(dir / "cut") + " " + s2 + " --out " +
+                    quoted(dir / "again"))
+              .exit_code == 0);
+  CHECK(slurp(dir / "again" / "trials.csv") == whole);
+  // A shard refuses to be resumed as another shard.
+  const auto other_shard =
+      run_ilgap(kLinearQuick + " --shard 0/3 --resume --out " + quoted(dir / "s1"));
+  CHECK(other_shard.exit_code == 2);
+  CHECK_THAT(other_shard.err, Contains("holds shard 1/3"));
+}
+
+namespace {
+
+// The walker grid's quick preset with 3 seeds x 2 N (6 trials, a second or two).
+const std::string kWalkerQuick =
+    "walker experiment quick --seeds 3 --ns 4,6 --no-plot --quiet --threads 1";
+
+}  // namespace
+
+TEST_CASE("walker grid shards merged give the single-process trials, curves and summary",
+          "[walkers][shards][mujoco]") {
+  TempDir dir("walkershards");
+  REQUIRE(run_ilgap(kWalkerQuick + " --out " + quoted(dir / "whole")).exit_code == 0);
+  run_shards(dir.path(), kWalkerQuick, 3);
+  for (int k = 0; k < 3; ++k) {
+    const auto shard = dir / fmt::format("s{}", k);
+    CHECK_FALSE(fs::exists(shard / "summary.json"));
+    CHECK(count_lines(slurp(shard / "trials.csv")) == 1 + 2);  // 6 trials, 2 per shard
+    const auto stamp = nlohmann::json::parse(slurp(shard / "sweep.json"));
+    CHECK(stamp["kind"] == "walker");
+    CHECK(stamp["setup"]["preset"] == "quick");
+    CHECK(stamp["setup"]["overrides"]["seeds"] == 3);
+  }
+  const std::string s0 = quoted(dir / "s0"), s1 = quoted(dir / "s1"), s2 = quoted(dir / "s2");
+  const auto merged = run_ilgap("merge --threads 2 " + s1 + " " + s2 + " " + s0 + " --out " +
+                                quoted(dir / "merged"));
+  REQUIRE(merged.exit_code == 0);
+  CHECK_THAT(merged.err, Contains("6 trials from 3 shards"));
+  for (const char* file :
+       {"trials.csv", "trials.digest", "curves.csv", "summary.json", "sweep.json"}) {
+    INFO(file);
+    CHECK(slurp(dir / "merged" / file) == slurp(dir / "whole" / file));
+  }
+  // Wall times differ from run to run; the trials they time do not.
+  CHECK(timing_keys(slurp(dir / "merged" / "timings.csv"), 4) ==
+        timing_keys(slurp(dir / "whole" / "timings.csv"), 4));
+
+  cut_copy(dir / "s2", dir / "cut");
+  check_refused(s0 + " " + s1 + " " + quoted(dir / "cut"), dir / "o1",
+                "`ilgap walker experiment ... --shard 2/3 --resume --out");
+  check_refused(s0 + " " + s1, dir / "o2", "shard 2/3 (2 trials, the first (env,variant,n,seed)");
+  check_refused(s0 + " " + s1 + " " + s1 + " " + s2, dir / "o3", "are both shard 1/3");
+  REQUIRE(run_ilgap(fmt::format("walker experiment quick --seeds 2 --ns 4,6 --no-plot --quiet "
+                                "--shard 2/3 --out {}",
+                                quoted(dir / "other")))
+              .exit_code == 0);
+  check_refused(s0 + " " + s1 + " " + quoted(dir / "other"), dir / "o4",
+                "different sweep configuration");
+  // The cut shard, resumed, completes the merge.
+  REQUIRE(run_ilgap(kWalkerQuick + " --shard 2/3 --resume --out " + quoted(dir / "cut"))
+              .exit_code == 0);
+  CHECK(slurp(dir / "cut" / "curves.csv") == slurp(dir / "s2" / "curves.csv"));
+  REQUIRE(run_ilgap("merge " + s0 + " " + s1 + " " + quoted(dir / "cut") + " --out " +
+                    quoted(dir / "again"))
+              .exit_code == 0);
+  CHECK(slurp(dir / "again" / "trials.csv") == slurp(dir / "whole" / "trials.csv"));
+  CHECK(slurp(dir / "again" / "curves.csv") == slurp(dir / "whole" / "curves.csv"));
+}
+
+TEST_CASE("the SLURM job-array script runs a walker grid's shards and merges them",
+          "[walkers][shards][mujoco]") {
+  TempDir dir("slurmwalker");
+  const std::string options = "--seeds 3 --ns 4,6 --no-plot";
+  REQUIRE(run_ilgap(kWalkerQuick + " --out " + quoted(dir / "whole")).exit_code == 0);
+  const std::string script =
+      quoted(fs::path(ILGAP_SOURCE_DIR) / "benches" / "sweeps" / "slurm-array.sh");
+  const std::string env = fmt::format("ILGAP={} ", ILGAP_BINARY);
+  const auto out = dir / "array";
+  for (int task = 0; task < 2; ++task) {
+    const std::string command =
+        fmt::format("SLURM_ARRAY_TASK_ID={} {}bash {} --walker quick {} 2 {} >/dev/null 2>&1",
+                    task, env, script, quoted(out), options);
+    REQUIRE(std::system(command.c_str()) == 0);
+  }
+  const std::string merge = fmt::format(
+      "ILGAP_SLURM_STEP=merge {}bash {} --walker quick {} 2 >/dev/null 2>&1", env, script,
+      quoted(out));
+  REQUIRE(std::system(merge.c_str()) == 0);
+  for (const char* file : {"trials.csv", "curves.csv", "summary.json"}) {
+    INFO(file);
+    CHECK(slurp(out / file) == slurp(dir / "whole" / file));
+  }
+  // Submission passes the kind on to both jobs.
+  fs::create_directories(dir / "bin");
+  std::ofstream(dir / "bin" / "sbatch")
+      << "#!/bin/sh\necho \"$@\" >>" << quoted(dir / "sbatch.log") << "\necho 4242\n";
+  fs::permissions(dir / "bin" / "sbatch", fs::perms::owner_all);
+  const std::string submit =
+      fmt::format("PATH={}:$PATH bash {} --walker quick {} 3 {} >/dev/null", quoted(dir / "bin"),
+                  script, quoted(dir / "queued"), options);
+  REQUIRE(std::system(submit.c_str()) == 0);
+  const std::string log = slurp(dir / "sbatch.log");
+  CHECK(count_lines(log) == 2);
+  CHECK_THAT(log, Contains("--walker quick " + (dir / "queued").string() + " 3 " + options));
+  CHECK_THAT(log, Contains("--walker quick " + (dir / "queued").string() + " 3\n"));
+}
+
 #ifdef ILGAP_MPIEXEC
 namespace {
 
@@ -392,5 +598,31 @@ TEST_CASE("an MPI rank killed mid-run and then resumed ends identical", "[sweep]
   REQUIRE(std::system((mpirun(2, sweep) + " >/dev/null 2>&1").c_str()) == 0);
   CHECK(slurp(out / "trials.csv") == whole);
   CHECK(slurp(out / "summary.json") == slurp(dir / "whole" / "summary.json"));
+}
+TEST_CASE("mpirun -np 2 of a linear sweep and a walker grid gives the single-process files",
+          "[sweep][mpi][linear][walkers][mujoco]") {
+  TempDir dir("mpikinds");
+  struct Kind {
+    std::string command;
+    std::vector<const char*> files;
+  };
+  const std::vector<Kind> kinds = {
+      {kLinearQuick, {"trials.csv", "summary.json", "summary.md", "sweep.json"}},
+      {kWalkerQuick, {"trials.csv", "curves.csv", "summary.json", "sweep.json"}}};
+  for (std::size_t k = 0; k < kinds.size(); ++k) {
+    INFO(kinds[k].command);
+    const auto whole = dir / fmt::format("whole{}", k), out = dir / fmt::format("ranks{}", k);
+    REQUIRE(run_ilgap(kinds[k].command + " --out " + quoted(whole)).exit_code == 0);
+    const std::string command =
+        mpirun(2, fmt::format("{} {} --out {}", ILGAP_BINARY, kinds[k].command, quoted(out))) +
+        " >/dev/null 2>" + quoted(dir / "stderr");
+    REQUIRE(std::system(command.c_str()) == 0);
+    for (const char* file : kinds[k].files) {
+      INFO(file);
+      CHECK(slurp(out / file) == slurp(whole / file));
+    }
+    CHECK(fs::exists(out / "shards" / "shard-1-of-2" / "shard.json"));
+    CHECK_THAT(slurp(dir / "stderr"), Contains("on 2 ranks"));
+  }
 }
 #endif

@@ -17,6 +17,8 @@
 #include "ilgap/results_directory.hpp"
 #include "ilgap/rng.hpp"
 #include "ilgap/stop_signal.hpp"
+#include "ilgap/sweep_merge.hpp"
+#include "ilgap/sweep_partition.hpp"
 
 namespace ilgap {
 namespace {
@@ -183,6 +185,20 @@ std::vector<LinearTask> linear_tasks(const std::vector<LinearCell>& cells, int t
   return tasks;
 }
 
+// Predicted cost of a trial, for the partition (sweep_partition.hpp): its
+// N·H sampled steps, each handled by BC and the estimators in d dimensions.
+std::uint64_t linear_trial_cost(const LinearCell& cell, int n) {
+  return static_cast<std::uint64_t>(n) * static_cast<std::uint64_t>(cell.mdp.horizon()) *
+         static_cast<std::uint64_t>(cell.mdp.dimension() + 1);
+}
+
+SweepPartition partition_linear(const std::vector<LinearCell>& cells,
+                                const std::vector<LinearTask>& tasks, int shards) {
+  std::vector<std::uint64_t> cost;
+  for (const LinearTask& task : tasks) cost.push_back(linear_trial_cost(cells[task.cell], task.n));
+  return partition_tasks(cost, shards);
+}
+
 LinearTrialRow run_linear_trial(const LinearSweepConfig& config, const LinearCell& cell,
                                 const LinearTask& task) {
   const LinearMDP& mdp = cell.mdp;
@@ -232,11 +248,17 @@ ResumePrefix scan_linear_prefix(const std::filesystem::path& path,
       });
 }
 
+// summary.json and summary.md from the rows of trials.csv.
+void write_linear_summaries(const LinearSweepConfig& config, const std::filesystem::path& out) {
+  const nlohmann::json summary = summarise_linear_sweep(config, read_linear_trials(out / "trials.csv"));
+  write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
+  write_file_atomically(out / "summary.md", linear_summary_markdown(summary));
+}
+
 }  // namespace
 
 SweepReport run_linear_sweep(const LinearSweepConfig& config, const SweepRunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  if (options.shard) throw InputError("linear sweeps run whole: --shard is not supported");
   const std::vector<LinearCell> cells = linear_cells(config);
   double rows = 0, largest_table = 0;
   for (const auto& cell : cells) {
@@ -246,8 +268,18 @@ SweepReport run_linear_sweep(const LinearSweepConfig& config, const SweepRunOpti
   }
   require_run_fits(rows, std::max(1, options.threads), 16.0 * largest_table);
   const DirectoryLock lock = open_sweep_directory(options.out, options.resume);
-  stamp_or_check(options.out, config.document, std::nullopt);
-  const std::vector<LinearTask> tasks = linear_tasks(cells, config.trials);
+  std::vector<LinearTask> tasks = linear_tasks(cells, config.trials);
+  std::optional<SweepPartition> partition;
+  if (options.shard) {
+    partition = partition_linear(cells, tasks, options.shard->count);
+    std::vector<LinearTask> owned;
+    for (const std::size_t i : shard_task_indices(*partition, *options.shard))
+      owned.push_back(tasks[i]);
+    tasks = std::move(owned);
+  }
+  stamp_or_check(options.out, config.document,
+                 options.shard ? std::optional<ShardStamp>({*options.shard, "linear", nullptr})
+                               : std::nullopt);
 
   const auto trials_path = options.out / "trials.csv", timings_path = options.out / "timings.csv";
   std::size_t done = 0;
@@ -272,7 +304,7 @@ SweepReport run_linear_sweep(const LinearSweepConfig& config, const SweepRunOpti
   synced.push_back(&timings_file);
   PeriodicSync sync(synced);
   Progress progress("linear " + config.name, tasks.size(), done, options.progress);
-  report.busy_seconds =
+  const PoolLoad load =
       run_in_order(
           done, tasks.size(), options.threads,
           [&](std::size_t i) {
@@ -290,15 +322,82 @@ SweepReport run_linear_sweep(const LinearSweepConfig& config, const SweepRunOpti
                                             r.trial, result.seconds));
             sync.sync_if_due();
             progress.update(i + 1);
-          })
-          .busy_seconds;
+          });
   sync.sync();
   progress.finish(tasks.size());
+  report.busy_seconds = load.busy_seconds;
+  report.cpu_seconds = load.cpu_seconds;
 
-  const nlohmann::json summary = summarise_linear_sweep(config, read_linear_trials(trials_path));
-  write_file_atomically(options.out / "summary.json", summary.dump(2) + "\n");
-  write_file_atomically(options.out / "summary.md", linear_summary_markdown(summary));
+  if (options.shard) {
+    report.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    write_shard_report(options.out, *options.shard, *partition, report, 0,
+                       std::max(1, options.threads));
+    return report;
+  }
+  write_linear_summaries(config, options.out);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return report;
+}
+
+MergeReport merge_linear_shards(const std::vector<std::filesystem::path>& shard_dirs,
+                                const std::filesystem::path& out) {
+  const ShardDirectories shards = read_shard_directories(shard_dirs, "linear");
+  const auto& first = *std::find_if(shards.begin(), shards.end(),
+                                    [](const auto& s) { return s.has_value(); });
+  const int count = first->shard.count;
+  const LinearSweepConfig config =
+      parse_linear_sweep_config(first->stamp["config"], (first->dir / "sweep.json").string());
+  const std::vector<LinearCell> cells = linear_cells(config);
+  const std::vector<LinearTask> tasks = linear_tasks(cells, config.trials);
+  const SweepPartition partition = partition_linear(cells, tasks, count);
+  const auto describe = [&](const LinearTask& task) {
+    const auto& mdp = cells[task.cell].mdp;
+    return fmt::format("d = {}, H = {}, N = {}, trial {}", mdp.dimension(), mdp.horizon(), task.n,
+                       task.trial);
+  };
+
+  // Each shard's rows and times, task by task.
+  std::vector<std::vector<std::string>> rows(static_cast<std::size_t>(count)),
+      times(static_cast<std::size_t>(count));
+  std::vector<ShardHolding> holdings;
+  for (int k = 0; k < count; ++k) {
+    std::vector<LinearTask> owned;
+    for (const std::size_t i : shard_task_indices(partition, {k, count})) owned.push_back(tasks[i]);
+    ShardHolding holding{owned.size(), 0, ""};
+    const auto& s = shards[static_cast<std::size_t>(k)];
+    const auto trials_path = s ? s->dir / "trials.csv" : std::filesystem::path();
+    if (s && std::filesystem::exists(trials_path)) {
+      const std::string text = read_text_file(trials_path);
+      const ResumePrefix prefix = scan_linear_prefix(trials_path, cells, owned);
+      if (prefix.tasks == owned.size() && prefix.bytes < text.size())
+        throw InputError(fmt::format("{}: rows after the shard's last trial", trials_path.string()));
+      holding.complete = prefix.tasks;
+      std::size_t begin = linear_trials_header().size() + 1;
+      for (const std::size_t end : prefix.ends) {
+        rows[static_cast<std::size_t>(k)].push_back(text.substr(begin, end - begin));
+        begin = end;
+      }
+      times[static_cast<std::size_t>(k)] = timing_lines(s->dir / "timings.csv", prefix.tasks);
+    }
+    if (holding.complete < holding.tasks) holding.first_missing = describe(owned[holding.complete]);
+    holdings.push_back(std::move(holding));
+  }
+  require_complete_shards(shards, holdings, "ilgap linear sweep ...");
+  const MergeReport report = merge_report(config.name, shards, partition);
+
+  std::string trials = linear_trials_header() + "\n", timings = std::string(kTimingsHeader) + "\n";
+  std::vector<std::size_t> position(static_cast<std::size_t>(count), 0);
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    const auto k = static_cast<std::size_t>(partition.owner[i]);
+    const std::size_t p = position[k]++;
+    trials += rows[k][p];
+    timings += times[k][p];
+  }
+  const DirectoryLock lock = open_merge_directory(out, shards, config.document);
+  write_checked_file(out / "trials.csv", trials);
+  write_file_atomically(out / "timings.csv", timings);
+  write_linear_summaries(config, out);
   return report;
 }
 

@@ -76,9 +76,13 @@ DirectoryLock open_sweep_directory(const fs::path& dir, bool resume) {
 }
 
 nlohmann::json sweep_stamp(const nlohmann::json& config_document,
-                           const std::optional<Shard>& shard) {
+                           const std::optional<ShardStamp>& shard) {
   nlohmann::json stamp = {{"ilgap_version", ILGAP_VERSION}, {"config", config_document}};
-  if (shard) stamp["shard"] = {{"index", shard->index}, {"count", shard->count}};
+  if (shard) {
+    stamp["shard"] = {{"index", shard->shard.index}, {"count", shard->shard.count}};
+    stamp["kind"] = shard->kind;
+    if (!shard->setup.is_null()) stamp["setup"] = shard->setup;
+  }
   return stamp;
 }
 
@@ -99,8 +103,15 @@ std::optional<Shard> stamp_shard(const nlohmann::json& stamp, const fs::path& di
   return Shard{shard["index"].get<int>(), shard["count"].get<int>()};
 }
 
+std::string stamp_kind(const nlohmann::json& stamp) {
+  const auto kind = stamp.value("kind", nlohmann::json("sweep"));
+  return kind.is_string() ? kind.get<std::string>() : kind.dump();
+}
+
 void stamp_or_check(const fs::path& dir, const nlohmann::json& config_document,
-                    const std::optional<Shard>& shard) {
+                    const std::optional<ShardStamp>& stamp) {
+  const std::optional<Shard> shard =
+      stamp ? std::optional<Shard>(stamp->shard) : std::optional<Shard>();
   const auto path = dir / "sweep.json";
   if (!fs::exists(path)) {
     // Without the stamp, nothing says which configuration and seed the rows
@@ -110,7 +121,7 @@ void stamp_or_check(const fs::path& dir, const nlohmann::json& config_document,
           "{}: missing, but {} exists: the configuration and seed of its rows are unknown, so "
           "the directory cannot be continued; use a new --out directory",
           path.string(), (dir / "trials.csv").string()));
-    return write_file_atomically(path, sweep_stamp(config_document, shard).dump(2) + "\n");
+    return write_file_atomically(path, sweep_stamp(config_document, stamp).dump(2) + "\n");
   }
   const nlohmann::json previous = read_stamp(dir);
   if (previous.value("config", nlohmann::json()) != config_document)

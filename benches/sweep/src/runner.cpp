@@ -23,6 +23,7 @@
 #include "ilgap/stop_signal.hpp"
 #include "ilgap/summary.hpp"
 #include "ilgap/sweep.hpp"
+#include "ilgap/sweep_merge.hpp"
 #include "ilgap/sweep_partition.hpp"
 #include "ilgap/trials_file.hpp"
 #include "sweep_files.hpp"
@@ -61,29 +62,6 @@ std::string format_block(const detail::TrialOutput& output, std::string& timings
   return rows;
 }
 
-// shard.json: what this run of the shard predicted and measured (times are
-// this run's only; a resumed shard's cover the trials it computed).
-void write_shard_report(const fs::path& dir, const Shard& shard, const SweepPartition& partition,
-                        const SweepReport& report, std::size_t failed, int threads) {
-  std::uint64_t total = 0;
-  for (const auto load : partition.load) total += load;
-  const auto load = partition.load[static_cast<std::size_t>(shard.index)];
-  const nlohmann::json shard_report = {
-      {"shard", {{"index", shard.index}, {"count", shard.count}}},
-      {"trials", report.trials},
-      {"trials_resumed", report.trials_resumed},
-      {"trials_failed", failed},
-      {"predicted_cost", load},
-      {"predicted_share",
-       total == 0 ? 0.0 : static_cast<double>(load) / static_cast<double>(total)},
-      {"predicted_imbalance", partition.predicted_imbalance()},
-      {"threads", threads},
-      {"seconds", report.seconds},
-      {"busy_seconds", report.busy_seconds},
-      {"cpu_seconds", report.cpu_seconds}};
-  write_file_atomically(dir / "shard.json", shard_report.dump(2) + "\n");
-}
-
 }  // namespace
 
 SweepReport run_sweep(const SweepConfig& config, const SweepRunOptions& options) {
@@ -114,7 +92,9 @@ SweepReport run_sweep(const SweepConfig& config, const SweepRunOptions& options)
       throw InputError(fmt::format("shard {}: needs 0 <= i < K", to_string(*options.shard)));
     partition = partition_sweep(config, options.shard->count);
   }
-  stamp_or_check(options.out, config.document, options.shard);
+  stamp_or_check(options.out, config.document,
+                 options.shard ? std::optional<ShardStamp>({*options.shard, "sweep", nullptr})
+                               : std::nullopt);
 
   const auto tasks = partition ? detail::shard_tasks(*partition, *options.shard, config.trials)
                                : detail::canonical_tasks(cells.size(), config.trials);

@@ -21,9 +21,8 @@ std::vector<Task> canonical_tasks(std::size_t cells, int trials) {
 std::vector<Task> shard_tasks(const SweepPartition& partition, const Shard& shard, int trials) {
   std::vector<Task> tasks;
   const auto per_cell = static_cast<std::size_t>(trials);
-  for (std::size_t i = 0; i < partition.owner.size(); ++i)
-    if (partition.owner[i] == shard.index)
-      tasks.push_back({i / per_cell, static_cast<int>(i % per_cell)});
+  for (const std::size_t i : shard_task_indices(partition, shard))
+    tasks.push_back({i / per_cell, static_cast<int>(i % per_cell)});
   return tasks;
 }
 

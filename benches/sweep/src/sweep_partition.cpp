@@ -81,20 +81,11 @@ double SweepPartition::predicted_imbalance() const {
   return largest / (total / static_cast<double>(load.size())) - 1.0;
 }
 
-SweepPartition partition_sweep(const SweepConfig& config, int shards) {
-  const auto cells = sweep_cells(config);
-  std::vector<std::uint64_t> cell_cost;
-  for (const auto& cell : cells) {
-    const auto spec = grid_instance(config.grids[static_cast<std::size_t>(cell.grid)], cell.parameters);
-    cell_cost.push_back(
-        predicted_trial_cost(config, spec.states, spec.actions, spec.horizon, cell.parameters.n));
-  }
-  const auto trials = static_cast<std::size_t>(config.trials);
-  std::vector<std::size_t> order(cells.size() * trials);
+SweepPartition partition_tasks(const std::vector<std::uint64_t>& cost, int shards) {
+  std::vector<std::size_t> order(cost.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
-    return cell_cost[x / trials] > cell_cost[y / trials];
-  });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t x, std::size_t y) { return cost[x] > cost[y]; });
   SweepPartition partition;
   partition.owner.assign(order.size(), 0);
   partition.load.assign(static_cast<std::size_t>(shards), 0);
@@ -106,11 +97,29 @@ SweepPartition partition_sweep(const SweepConfig& config, int shards) {
     auto [load, shard] = least.top();
     least.pop();
     partition.owner[task] = shard;
-    load += cell_cost[task / trials];
+    load += cost[task];
     partition.load[static_cast<std::size_t>(shard)] = load;
     least.push({load, shard});
   }
   return partition;
+}
+
+std::vector<std::size_t> shard_task_indices(const SweepPartition& partition, const Shard& shard) {
+  std::vector<std::size_t> tasks;
+  for (std::size_t i = 0; i < partition.owner.size(); ++i)
+    if (partition.owner[i] == shard.index) tasks.push_back(i);
+  return tasks;
+}
+
+SweepPartition partition_sweep(const SweepConfig& config, int shards) {
+  std::vector<std::uint64_t> cost;
+  for (const auto& cell : sweep_cells(config)) {
+    const auto spec = grid_instance(config.grids[static_cast<std::size_t>(cell.grid)], cell.parameters);
+    cost.insert(cost.end(), static_cast<std::size_t>(config.trials),
+                predicted_trial_cost(config, spec.states, spec.actions, spec.horizon,
+                                     cell.parameters.n));
+  }
+  return partition_tasks(cost, shards);
 }
 
 }  // namespace ilgap

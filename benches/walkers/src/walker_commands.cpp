@@ -8,6 +8,7 @@
 
 #include "ilgap/errors.hpp"
 #include "ilgap/mean.hpp"
+#include "ilgap/results_directory.hpp"
 #include "ilgap/walkers/linear_policy.hpp"
 #include "ilgap/walkers/oracles.hpp"
 #include "ilgap/walkers/rollout.hpp"
@@ -381,6 +382,45 @@ WalkerGridSetup make_walker_grid(const WalkerPreset& p, const std::string& prese
                                        "mu = quantile of the distances on held-out demonstration "
                                        "states, beta = beta_fraction x their IQR"}};
   return g;
+}
+
+json walker_grid_recipe_json(const WalkerGridRecipe& r) {
+  return {{"preset", r.preset},
+          {"document", r.document},
+          {"overrides", overrides_json(r.overrides)},
+          {"shift_sigma", r.shift_sigma},
+          {"seed", r.seed}};
+}
+
+WalkerGridRecipe parse_walker_grid_recipe(const json& document, const std::string& source) {
+  WalkerGridRecipe r;
+  try {
+    r.preset = document.at("preset").get<std::string>();
+    r.document = document.at("document");
+    r.shift_sigma = document.at("shift_sigma").get<double>();
+    r.seed = document.at("seed").get<std::uint64_t>();
+  } catch (const json::exception& e) {
+    throw InputError(fmt::format("{}: setup: {}", source, e.what()));
+  }
+  r.overrides = parse_overrides_json(document.value("overrides", json::object()), source);
+  return r;
+}
+
+WalkerGridSetup make_walker_grid(const WalkerGridRecipe& r) {
+  WalkerPreset preset = parse_walker_preset(r.document, r.preset);
+  apply_overrides(preset, r.overrides);
+  return make_walker_grid(preset, r.preset, r.shift_sigma, r.seed);
+}
+
+MergeReport merge_walker_shards(const std::vector<std::filesystem::path>& shard_dirs,
+                                const std::filesystem::path& out, int threads) {
+  if (shard_dirs.empty()) throw InputError("merge: no shard directories given");
+  const auto source = (shard_dirs.front() / "sweep.json").string();
+  const json stamp = read_stamp(shard_dirs.front());
+  if (!stamp.contains("setup"))
+    throw InputError(fmt::format("{}: no setup: not a shard of `ilgap walker experiment`", source));
+  const WalkerGridSetup grid = make_walker_grid(parse_walker_grid_recipe(stamp["setup"], source));
+  return merge_walker_grid(grid.cells, grid.config, shard_dirs, out, threads);
 }
 
 json limit_cycle_json(const w::LimitCycle& c) {

@@ -2,9 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <map>
+#include <optional>
 
 #include "ilgap/append_file.hpp"
 #include "ilgap/csv.hpp"
@@ -15,6 +17,8 @@
 #include "ilgap/progress.hpp"
 #include "ilgap/results_directory.hpp"
 #include "ilgap/stop_signal.hpp"
+#include "ilgap/sweep_merge.hpp"
+#include "ilgap/sweep_partition.hpp"
 
 namespace ilgap {
 
@@ -42,6 +46,13 @@ std::vector<Task> grid_tasks(const std::vector<WalkerGridCell>& cells) {
 // The identity of a task and of each of its rows: env, variant, n, seed.
 std::string task_key(const std::string& env, const std::string& variant, int n, int seed) {
   return fmt::format("{},{},{},{}", env, variant, n, seed);
+}
+
+// The partition of a grid's tasks into shards (sweep_partition.hpp). Every
+// trial counts the same: the games' environment-step budget dominates a
+// trial, whatever N (docs/sweeps.md, "Load balance").
+SweepPartition partition_grid(std::size_t tasks, int shards) {
+  return partition_tasks(std::vector<std::uint64_t>(tasks, 1), shards);
 }
 
 std::string grid_header(const WalkerGridCell& cell) {
@@ -164,6 +175,24 @@ std::string summary_markdown(const json& summary, const WalkerGridReport& report
   return md;
 }
 
+// summary.json and summary.md from DIR/trials.csv and the experts' returns
+// (on `threads` threads); the report's wall time runs from `start` to them.
+WalkerGridReport write_grid_summaries(const std::vector<WalkerGridCell>& cells, const json& config,
+                                      const fs::path& out, int threads, WalkerGridReport report,
+                                      std::chrono::steady_clock::time_point start) {
+  std::vector<walkers::ReturnStats> experts;
+  for (const auto& cell : cells) {
+    WalkerExperiment e = cell.experiment;
+    e.threads = threads;
+    experts.push_back(expert_return_stats(e));
+  }
+  const json summary = summarise(cells, experts, out / "trials.csv", config);
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  write_file_atomically(out / "summary.json", summary.dump(1) + "\n");
+  write_file_atomically(out / "summary.md", summary_markdown(summary, report));
+  return report;
+}
+
 }  // namespace
 
 std::string walker_grid_curves_header() {
@@ -194,8 +223,19 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
         static_cast<double>(cell.experiment.seeds) * static_cast<double>(cell.experiment.ns.size());
   require_run_fits(task_count, std::max(1, options.threads), 0.0);
   const DirectoryLock lock = open_sweep_directory(options.out, options.resume);
-  stamp_or_check(options.out, config, std::nullopt);
-  const std::vector<Task> tasks = grid_tasks(cells);
+  std::vector<Task> tasks = grid_tasks(cells);
+  std::optional<SweepPartition> partition;
+  if (options.shard) {
+    partition = partition_grid(tasks.size(), options.shard->count);
+    std::vector<Task> owned;
+    for (const std::size_t i : shard_task_indices(*partition, *options.shard))
+      owned.push_back(tasks[i]);
+    tasks = std::move(owned);
+  }
+  stamp_or_check(options.out, config,
+                 options.shard
+                     ? std::optional<ShardStamp>({*options.shard, "walker", options.setup})
+                     : std::nullopt);
   std::vector<TaskRows> rows;
   for (const Task& t : tasks)
     rows.push_back({{task_key(cells[t.cell].env, cells[t.cell].variant, t.n, t.seed)}});
@@ -250,7 +290,9 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
   synced.push_back(&timings_file);
   if (curves_file) synced.push_back(&*curves_file);
   PeriodicSync sync(synced);
-  Progress progress("walker experiment", tasks.size(), done, options.progress);
+  Progress progress(
+      options.shard ? "walker experiment shard " + to_string(*options.shard) : "walker experiment",
+      tasks.size(), done, options.progress);
   const PoolLoad load = run_in_order(
       done, tasks.size(), options.threads,
       [&](std::size_t i) {
@@ -278,17 +320,105 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
   sync.sync();
   progress.finish(tasks.size());
   report.cpu_seconds = load.cpu_seconds;
-
-  std::vector<walkers::ReturnStats> experts;
-  for (const auto& cell : cells) {
-    WalkerExperiment e = cell.experiment;
-    e.threads = options.threads;
-    experts.push_back(expert_return_stats(e));
+  if (options.shard) {
+    report.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    write_shard_report(options.out, *options.shard, *partition,
+                       {report.trials, report.resumed, report.seconds, load.busy_seconds,
+                        load.cpu_seconds},
+                       0, std::max(1, options.threads));
+    return report;
   }
-  const json summary = summarise(cells, experts, trials_path, config);
-  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_file_atomically(options.out / "summary.json", summary.dump(1) + "\n");
-  write_file_atomically(options.out / "summary.md", summary_markdown(summary, report));
+  return write_grid_summaries(cells, config, options.out, options.threads, report, start);
+}
+
+MergeReport merge_walker_grid(const std::vector<WalkerGridCell>& cells, const json& config,
+                              const std::vector<fs::path>& shard_dirs, const fs::path& out,
+                              int threads) {
+  const auto start = std::chrono::steady_clock::now();
+  const ShardDirectories shards = read_shard_directories(shard_dirs, "walker");
+  const auto& first = *std::find_if(shards.begin(), shards.end(),
+                                    [](const auto& s) { return s.has_value(); });
+  if (first->stamp.value("config", json()) != config)
+    throw InputError(fmt::format("{}: its setup rebuilds another configuration than it records",
+                                 (first->dir / "sweep.json").string()));
+  const int count = first->shard.count;
+  const std::vector<Task> tasks = grid_tasks(cells);
+  const SweepPartition partition = partition_grid(tasks.size(), count);
+  const bool games = cells.front().experiment.game.has_value();
+  const std::string header = grid_header(cells.front()), curves_header = walker_grid_curves_header();
+
+  // Each shard's blocks of rows per task, in its own (canonical) order.
+  struct Blocks {
+    std::vector<std::string> trials, curves, timings;
+  };
+  std::vector<Blocks> blocks(static_cast<std::size_t>(count));
+  std::vector<ShardHolding> holdings;
+  const auto cut = [](const std::string& text, std::size_t begin,
+                      const std::vector<std::size_t>& ends, std::vector<std::string>& into) {
+    for (const std::size_t end : ends) into.push_back(text.substr(begin, end - begin)), begin = end;
+  };
+  for (int k = 0; k < count; ++k) {
+    std::vector<TaskRows> rows;
+    for (const std::size_t i : shard_task_indices(partition, {k, count})) {
+      const Task& t = tasks[i];
+      rows.push_back({{task_key(cells[t.cell].env, cells[t.cell].variant, t.n, t.seed)}});
+    }
+    ShardHolding holding{rows.size(), 0, ""};
+    const auto& s = shards[static_cast<std::size_t>(k)];
+    const auto trials_path = s ? s->dir / "trials.csv" : fs::path();
+    if (s && fs::exists(trials_path)) {
+      auto& b = blocks[static_cast<std::size_t>(k)];
+      const std::string text = read_text_file(trials_path);
+      check_rows(text, trials_path);
+      const ResumePrefix prefix =
+          scan_resume_prefix(text, trials_path, header, rows, row_key(trials_path, header, 2, 4));
+      if (prefix.tasks == rows.size() && prefix.bytes < text.size())
+        throw InputError(
+            fmt::format("{}: rows after the shard's last trial", trials_path.string()));
+      holding.complete = prefix.tasks;
+      cut(text, header.size() + 1, prefix.ends, b.trials);
+      if (games) {
+        const auto curves_path = s->dir / "curves.csv";
+        const std::string curves = fs::exists(curves_path) ? read_text_file(curves_path) : "";
+        std::vector<TaskRows> curve_rows(rows.begin(), rows.begin() + prefix.tasks);
+        for (auto& task : curve_rows) task.repeated = true;
+        const ResumePrefix found =
+            scan_resume_prefix(curves, curves_path, curves_header, curve_rows,
+                               row_key(curves_path, curves_header, 2, 3));
+        if (found.tasks < prefix.tasks)
+          throw InputError(fmt::format(
+              "{}: holds the learning curves of {} of the {} trials in trials.csv; run the "
+              "shard again in a new directory",
+              curves_path.string(), found.tasks, prefix.tasks));
+        cut(curves, curves_header.size() + 1, found.ends, b.curves);
+      }
+      b.timings = timing_lines(s->dir / "timings.csv", prefix.tasks);
+    }
+    if (holding.complete < holding.tasks) {
+      const auto& key = rows[holding.complete].keys.front();
+      holding.first_missing = fmt::format("(env,variant,n,seed) = ({})", key);
+    }
+    holdings.push_back(std::move(holding));
+  }
+  require_complete_shards(shards, holdings, "ilgap walker experiment ...");
+  const MergeReport report = merge_report(config.value("preset", ""), shards, partition);
+
+  std::string trials = header + "\n", curves = curves_header + "\n",
+              timings = std::string(kTimingsHeader) + "\n";
+  std::vector<std::size_t> position(static_cast<std::size_t>(count), 0);
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    const auto k = static_cast<std::size_t>(partition.owner[i]);
+    const std::size_t p = position[k]++;
+    trials += blocks[k].trials[p];
+    if (games) curves += blocks[k].curves[p];
+    timings += blocks[k].timings[p];
+  }
+  const DirectoryLock lock = open_merge_directory(out, shards, config);
+  write_checked_file(out / "trials.csv", trials);
+  if (games) write_file_atomically(out / "curves.csv", curves);
+  write_file_atomically(out / "timings.csv", timings);
+  write_grid_summaries(cells, config, out, threads, {tasks.size(), tasks.size(), 0, 0}, start);
   return report;
 }
 

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <type_traits>
 
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
@@ -364,6 +366,65 @@ void apply_overrides(WalkerPreset& p, const PresetOverrides& o) {
     }
     p.games = games;
   }
+}
+
+namespace {
+
+template <class T>
+struct is_optional : std::false_type {};
+template <class T>
+struct is_optional<std::optional<T>> : std::true_type {};
+
+// Every field of the overrides, by name (const or not).
+template <class Overrides, class Visit>
+void each_override(Overrides& o, const Visit& visit) {
+  visit("envs", o.envs);
+  visit("variants", o.variants);
+  visit("ns", o.ns);
+  visit("seeds", o.seeds);
+  visit("rounds", o.rounds);
+  visit("rollouts", o.rollouts);
+  visit("ars_iterations", o.ars_iterations);
+  visit("step_size", o.step_size);
+  visit("variant", o.variant);
+  visit("bc_features", o.bc_features);
+  visit("start", o.start);
+  visit("output", o.output);
+  visit("re_target", o.re_target);
+  visit("bc_learner", o.bc_learner);
+  visit("bc_steps", o.bc_steps);
+  visit("discriminator", o.discriminator);
+}
+
+}  // namespace
+
+json overrides_json(const PresetOverrides& overrides) {
+  json document = json::object();
+  each_override(overrides, [&](const char* key, const auto& value) {
+    if constexpr (is_optional<std::decay_t<decltype(value)>>::value) {
+      if (value) document[key] = *value;
+    } else if (!value.empty()) {
+      document[key] = value;
+    }
+  });
+  return document;
+}
+
+PresetOverrides parse_overrides_json(const json& document, const std::string& source) {
+  PresetOverrides overrides;
+  try {
+    each_override(overrides, [&](const char* key, auto& value) {
+      using T = std::decay_t<decltype(value)>;
+      if (!document.contains(key)) return;
+      if constexpr (is_optional<T>::value)
+        value = document.at(key).get<typename T::value_type>();
+      else
+        document.at(key).get_to(value);
+    });
+  } catch (const json::exception& e) {
+    throw InputError(fmt::format("{}: overrides: {}", source, e.what()));
+  }
+  return overrides;
 }
 
 std::vector<WalkerCellSpec> WalkerPreset::grid() const {

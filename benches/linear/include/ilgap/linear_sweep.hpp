@@ -20,6 +20,7 @@
 #include "ilgap/linear_estimators.hpp"
 #include "ilgap/linear_instances.hpp"
 #include "ilgap/sweep.hpp"
+#include "ilgap/sweep_merge.hpp"
 
 namespace ilgap {
 
@@ -63,9 +64,16 @@ std::vector<LinearTrialRow> read_linear_trials(const std::filesystem::path& path
 // Runs (or, with options.resume, continues) every (grid, d, H, N, trial) in
 // canonical order on options.threads workers: trials.csv and timings.csv in
 // options.out, then summary.json and summary.md from the rows read back.
-// InputError if options.out holds another configuration, or trials.csv
-// without resume, or options.shard is set (linear sweeps are not sharded).
+// With options.shard, only that shard's trials, then shard.json instead of
+// the summaries (docs/sweeps.md, "Shards"). InputError if options.out holds
+// another configuration or shard, or trials.csv without resume.
 SweepReport run_linear_sweep(const LinearSweepConfig& config, const SweepRunOptions& options);
+
+// `ilgap merge` of linear shards: checks them as merge_shards does, then
+// writes trials.csv (byte-identical to one process's), timings.csv (the
+// shards' times, in canonical order) and the summaries.
+MergeReport merge_linear_shards(const std::vector<std::filesystem::path>& shard_dirs,
+                                const std::filesystem::path& out);
 
 nlohmann::json summarise_linear_sweep(const LinearSweepConfig& config,
                                       const std::vector<LinearTrialRow>& rows);

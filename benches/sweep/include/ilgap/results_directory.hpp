@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -42,18 +43,32 @@ void require_run_fits(double rows, int threads, double thread_bytes);
 // whole run.
 [[nodiscard]] DirectoryLock open_sweep_directory(const std::filesystem::path& dir, bool resume);
 
-// sweep.json: the version, the configuration document and, for a shard, which one.
+// What a shard's sweep.json adds to a whole run's: which shard, the kind of
+// run ("sweep", "linear" or "walker": which merge joins it) and what that
+// merge needs beyond the configuration to rebuild the run (a walker grid's
+// setup; null otherwise). A whole run's stamp has none of them, as before
+// shards, so that its directory's files do not change.
+struct ShardStamp {
+  Shard shard;
+  std::string kind;
+  nlohmann::json setup;
+};
+
+// sweep.json: the version, the configuration document and, for a shard, its ShardStamp.
 nlohmann::json sweep_stamp(const nlohmann::json& config_document,
-                           const std::optional<Shard>& shard);
+                           const std::optional<ShardStamp>& shard);
 // Reads DIR/sweep.json; throws InputError if it is missing or malformed.
 nlohmann::json read_stamp(const std::filesystem::path& dir);
 // The shard a stamp names (none for a whole sweep); InputError if malformed.
 std::optional<Shard> stamp_shard(const nlohmann::json& stamp, const std::filesystem::path& dir);
+// The kind of run a shard's stamp names ("sweep" for the tabular shards of
+// versions that did not record it).
+std::string stamp_kind(const nlohmann::json& stamp);
 // Writes the stamp into a new directory, or checks that an existing one holds
 // the same configuration (and the same shard); InputError otherwise, and if
 // the stamp is missing from a directory with a trials.csv (whose seed and
 // configuration it records).
 void stamp_or_check(const std::filesystem::path& dir, const nlohmann::json& config_document,
-                    const std::optional<Shard>& shard);
+                    const std::optional<ShardStamp>& shard);
 
 }  // namespace ilgap

@@ -3,6 +3,7 @@
 // deterministic, cost-balanced partition that every process computes alike
 // (ranks of one MPI job, tasks of a job array, a later `ilgap merge`).
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -33,19 +34,26 @@ std::uint64_t predicted_trial_cost(const SweepConfig& config, int states, int ac
                                    int n);
 
 struct SweepPartition {
-  std::vector<int> owner;           // shard of each task, in canonical order (cell, trial)
+  std::vector<int> owner;           // shard of each task, in canonical order
   std::vector<std::uint64_t> load;  // predicted cost of each shard
   // max(load) / mean(load) − 1: 0 when the shards are predicted to finish together.
   double predicted_imbalance() const;
 };
 
-// Longest-processing-time-first: tasks by decreasing predicted cost (ties in
+// The one partition rule of every sharded run (tabular, linear and walker
+// sweeps), over tasks in canonical order with their predicted costs:
+// longest-processing-time-first, tasks by decreasing predicted cost (ties in
 // canonical order) each go to the shard with the least load so far (ties:
 // the lowest index). The cheap trials come last and fill the gaps, so the
 // predicted loads end within about one cheap trial of each other; and since a
 // cell's trials cost the same, they alternate between shards, so each cell is
 // split nearly evenly, which keeps the measured balance close to the
 // predicted one even where the cost model is off.
+SweepPartition partition_tasks(const std::vector<std::uint64_t>& cost, int shards);
+// The canonical indices of the tasks `shard` owns, in canonical order.
+std::vector<std::size_t> shard_task_indices(const SweepPartition& partition, const Shard& shard);
+
+// A tabular sweep's tasks (cell, trial), each at its cell's predicted_trial_cost.
 SweepPartition partition_sweep(const SweepConfig& config, int shards);
 
 }  // namespace ilgap

@@ -135,6 +135,27 @@ struct WalkerGridSetup {
 WalkerGridSetup make_walker_grid(const WalkerPreset& preset, const std::string& preset_name,
                                  double shift_sigma, std::uint64_t seed);
 
+// What `walker experiment` builds its grid from: the preset as named and its
+// document, the command line's overrides, shift and seed. A shard's
+// sweep.json records it ("setup"), so that `ilgap merge` rebuilds the grid
+// its shards ran, also on another machine or after the preset file changed.
+struct WalkerGridRecipe {
+  std::string preset;       // a name or a path, as given
+  nlohmann::json document;  // the preset file's content
+  PresetOverrides overrides;
+  double shift_sigma = 0.1;
+  std::uint64_t seed = 0;
+};
+nlohmann::json walker_grid_recipe_json(const WalkerGridRecipe& recipe);
+// InputError naming `source` for a malformed recipe.
+WalkerGridRecipe parse_walker_grid_recipe(const nlohmann::json& document,
+                                          const std::string& source);
+WalkerGridSetup make_walker_grid(const WalkerGridRecipe& recipe);
+// `ilgap merge` of a walker grid's shards: the grid rebuilt from the first
+// shard's recipe, then merge_walker_grid.
+MergeReport merge_walker_shards(const std::vector<std::filesystem::path>& shard_dirs,
+                                const std::filesystem::path& out, int threads);
+
 // The limit cycle as `walker compass cycle` prints it.
 nlohmann::json limit_cycle_json(const walkers::LimitCycle& cycle);
 

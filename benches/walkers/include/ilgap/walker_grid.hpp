@@ -16,11 +16,13 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "ilgap/sweep_merge.hpp"
 #include "ilgap/walker_experiment.hpp"
 
 namespace ilgap {
@@ -35,6 +37,11 @@ struct WalkerGridOptions {
   bool resume = false;
   int threads = 1;
   bool progress = true;
+  // Set: run only this shard's trials (docs/sweeps.md, "Shards"); DIR then
+  // holds a shard (sweep.json naming it and `setup`, what rebuilds the
+  // cells for `ilgap merge`; shard.json) and no summaries.
+  std::optional<Shard> shard;
+  nlohmann::json setup;
 };
 
 struct WalkerGridReport {
@@ -57,5 +64,16 @@ std::vector<std::string> walker_grid_estimators(const WalkerExperiment& experime
 // does not belong at its position.
 WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells,
                                  const nlohmann::json& config, const WalkerGridOptions& options);
+
+// `ilgap merge` of a grid's shards, whose cells and configuration the caller
+// rebuilt from their setup: checks them as merge_shards does (InputError
+// naming a missing, repeated or incomplete shard and its first missing
+// trial), then writes trials.csv and curves.csv byte-identical to one
+// process's, timings.csv (the shards' times, in canonical order), and the
+// summaries as run_walker_grid does (on `threads` threads).
+MergeReport merge_walker_grid(const std::vector<WalkerGridCell>& cells,
+                              const nlohmann::json& config,
+                              const std::vector<std::filesystem::path>& shard_dirs,
+                              const std::filesystem::path& out, int threads);
 
 }  // namespace ilgap

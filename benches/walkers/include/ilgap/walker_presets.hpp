@@ -83,6 +83,10 @@ struct PresetOverrides {
 };
 void apply_overrides(WalkerPreset& preset, const PresetOverrides& overrides);
 void apply_overrides(CompassPreset& preset, const PresetOverrides& overrides);
+// The overrides that are set, by field name, and back (InputError naming
+// `source` for a malformed document): how a shard records them.
+nlohmann::json overrides_json(const PresetOverrides& overrides);
+PresetOverrides parse_overrides_json(const nlohmann::json& document, const std::string& source);
 
 // The game's configuration as the result files record it.
 nlohmann::json game_config_json(const walkers::GameConfig& game);
