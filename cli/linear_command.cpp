@@ -149,7 +149,8 @@ void add_linear_command(CLI::App& app) {
   auto* sweep = linear->add_subcommand(
       "sweep",
       "Run a linear sweep over N, d and H; writes trials.csv, timings.csv, summary.json "
-      "and summary.md");
+      "and summary.md. Under mpirun each rank runs one shard into DIR/shards/ and rank 0 "
+      "merges them into DIR");
   sweep
       ->add_option("config", so->config,
                    "Preset in benches/sweeps/linear (e.g. linear-quick) or a JSON file")

@@ -35,7 +35,8 @@ void add_walker_experiment_command(CLI::App& walker) {
       "experiment",
       "BC, MM and RE (M_EXP, M_RND, M_VAR, M_MAX) on Hopper and Walker2d over variants, N and "
       "seeds: the paper's Figures res and moreres. Writes trials.csv, curves.csv, timings.csv, "
-      "summary.json, summary.md and the figures; resumable with --resume");
+      "summary.json, summary.md and the figures; resumable with --resume. Under mpirun each "
+      "rank runs one shard into DIR/shards/ and rank 0 merges them into DIR");
   c->add_option(
        "preset", o->preset,
        "paper (Hopper, Walker2d x standard, noisy, shifted x N = 6, 12, 18 x 5 seeds), quick, "
@@ -101,7 +102,7 @@ void add_walker_experiment_command(CLI::App& walker) {
     const WalkerGridRecipe recipe{o->preset, read_json_file(path), o->overrides, o->shift_sigma,
                                   o->seed};
     const ImageFormat format = parse_image_format(o->format);
-    const WalkerGridSetup grid = make_walker_grid(recipe);
+    const WalkerGridSetup grid = make_walker_grid(recipe, path.string());
     const std::filesystem::path out(o->out_dir);
     WalkerGridOptions options{out, o->resume, o->threads, !o->quiet, std::nullopt,
                               walker_grid_recipe_json(recipe)};

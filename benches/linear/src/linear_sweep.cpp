@@ -185,17 +185,24 @@ std::vector<LinearTask> linear_tasks(const std::vector<LinearCell>& cells, int t
   return tasks;
 }
 
-// Predicted cost of a trial, for the partition (sweep_partition.hpp): its
-// N·H sampled steps, each handled by BC and the estimators in d dimensions.
-std::uint64_t linear_trial_cost(const LinearCell& cell, int n) {
-  return static_cast<std::uint64_t>(n) * static_cast<std::uint64_t>(cell.mdp.horizon()) *
-         static_cast<std::uint64_t>(cell.mdp.dimension() + 1);
+// Predicted cost of a trial, for the partition (sweep_partition.hpp), in
+// integers so that every machine computes the same: the presets' measured
+// times (docs/sweeps.md, "Load balance") follow H² where the LPs are solved
+// and d·H^1.5 where not, and hardly depend on N.
+std::uint64_t linear_trial_cost(const LinearSweepConfig& config, const LinearCell& cell) {
+  const auto d = static_cast<std::uint64_t>(cell.mdp.dimension()),
+             h = static_cast<std::uint64_t>(cell.mdp.horizon());
+  if (config.options.solve_lp) return h * h;
+  std::uint64_t root = 0;  // ⌊10·√H⌋
+  while ((root + 1) * (root + 1) <= 100 * h) ++root;
+  return d * h * root;
 }
 
-SweepPartition partition_linear(const std::vector<LinearCell>& cells,
+SweepPartition partition_linear(const LinearSweepConfig& config,
+                                const std::vector<LinearCell>& cells,
                                 const std::vector<LinearTask>& tasks, int shards) {
   std::vector<std::uint64_t> cost;
-  for (const LinearTask& task : tasks) cost.push_back(linear_trial_cost(cells[task.cell], task.n));
+  for (const LinearTask& task : tasks) cost.push_back(linear_trial_cost(config, cells[task.cell]));
   return partition_tasks(cost, shards);
 }
 
@@ -271,7 +278,7 @@ SweepReport run_linear_sweep(const LinearSweepConfig& config, const SweepRunOpti
   std::vector<LinearTask> tasks = linear_tasks(cells, config.trials);
   std::optional<SweepPartition> partition;
   if (options.shard) {
-    partition = partition_linear(cells, tasks, options.shard->count);
+    partition = partition_linear(config, cells, tasks, options.shard->count);
     std::vector<LinearTask> owned;
     for (const std::size_t i : shard_task_indices(*partition, *options.shard))
       owned.push_back(tasks[i]);
@@ -350,7 +357,7 @@ MergeReport merge_linear_shards(const std::vector<std::filesystem::path>& shard_
       parse_linear_sweep_config(first->stamp["config"], (first->dir / "sweep.json").string());
   const std::vector<LinearCell> cells = linear_cells(config);
   const std::vector<LinearTask> tasks = linear_tasks(cells, config.trials);
-  const SweepPartition partition = partition_linear(cells, tasks, count);
+  const SweepPartition partition = partition_linear(config, cells, tasks, count);
   const auto describe = [&](const LinearTask& task) {
     const auto& mdp = cells[task.cell].mdp;
     return fmt::format("d = {}, H = {}, N = {}, trial {}", mdp.dimension(), mdp.horizon(), task.n,

@@ -406,8 +406,8 @@ WalkerGridRecipe parse_walker_grid_recipe(const json& document, const std::strin
   return r;
 }
 
-WalkerGridSetup make_walker_grid(const WalkerGridRecipe& r) {
-  WalkerPreset preset = parse_walker_preset(r.document, r.preset);
+WalkerGridSetup make_walker_grid(const WalkerGridRecipe& r, const std::string& source) {
+  WalkerPreset preset = parse_walker_preset(r.document, source);
   apply_overrides(preset, r.overrides);
   return make_walker_grid(preset, r.preset, r.shift_sigma, r.seed);
 }
@@ -419,7 +419,8 @@ MergeReport merge_walker_shards(const std::vector<std::filesystem::path>& shard_
   const json stamp = read_stamp(shard_dirs.front());
   if (!stamp.contains("setup"))
     throw InputError(fmt::format("{}: no setup: not a shard of `ilgap walker experiment`", source));
-  const WalkerGridSetup grid = make_walker_grid(parse_walker_grid_recipe(stamp["setup"], source));
+  const WalkerGridSetup grid =
+      make_walker_grid(parse_walker_grid_recipe(stamp["setup"], source), source + " (setup)");
   return merge_walker_grid(grid.cells, grid.config, shard_dirs, out, threads);
 }
 

@@ -5,8 +5,9 @@
 // theory's (BC d·H²/N; RE's moment-estimation error and gap at most
 // H^{3/2}·d^{5/4}/N) and the measured weak-margin μ beside 2·c_max·√d.
 // They run on the tabular sweeps' machinery (results_directory.hpp,
-// append_file.hpp, ordered_pool.hpp): threads,
-// trials appended in canonical order and fsynced every second, --resume.
+// append_file.hpp, ordered_pool.hpp, sweep_partition.hpp, sweep_merge.hpp):
+// threads, trials appended in canonical order and fsynced every second,
+// --resume, shards and their merge.
 
 #include <cstdint>
 #include <filesystem>

@@ -150,7 +150,8 @@ nlohmann::json walker_grid_recipe_json(const WalkerGridRecipe& recipe);
 // InputError naming `source` for a malformed recipe.
 WalkerGridRecipe parse_walker_grid_recipe(const nlohmann::json& document,
                                           const std::string& source);
-WalkerGridSetup make_walker_grid(const WalkerGridRecipe& recipe);
+// `source` names the preset's document in errors (its file, or the sweep.json holding it).
+WalkerGridSetup make_walker_grid(const WalkerGridRecipe& recipe, const std::string& source);
 // `ilgap merge` of a walker grid's shards: the grid rebuilt from the first
 // shard's recipe, then merge_walker_grid.
 MergeReport merge_walker_shards(const std::vector<std::filesystem::path>& shard_dirs,

@@ -13,6 +13,9 @@
 // DIR/timings.csv   env,variant,n,seed,seconds,cpu_seconds per trial
 // DIR/summary.json  per cell: J(pi^E) and, per estimator and N, the final
 //                   returns' mean, std and 95% CI; summary.md the same as tables
+//
+// A shard (WalkerGridOptions::shard) holds its own trials' rows in the same
+// files, shard.json instead of the summaries; merge_walker_grid joins them.
 
 #include <cstddef>
 #include <filesystem>
