@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
+#include <optional>
 
 #include "ilgap/append_file.hpp"
 #include "ilgap/csv.hpp"
@@ -12,6 +14,8 @@
 #include "ilgap/progress.hpp"
 #include "ilgap/results_directory.hpp"
 #include "ilgap/stop_signal.hpp"
+#include "ilgap/sweep_merge.hpp"
+#include "ilgap/sweep_partition.hpp"
 #include "ilgap/walker_statistics.hpp"
 
 namespace ilgap {
@@ -42,6 +46,13 @@ std::string task_key(const std::string& env, const std::string& variant, int n, 
   return fmt::format("{},{},{},{}", env, variant, n, seed);
 }
 
+// The partition of a grid's tasks into shards (sweep_partition.hpp). Every
+// trial counts the same: the games' environment-step budget dominates a
+// trial, whatever N (docs/sweeps.md, "Load balance").
+SweepPartition partition_grid(std::size_t tasks, int shards) {
+  return partition_tasks(std::vector<std::uint64_t>(tasks, 1), shards);
+}
+
 std::string grid_header(const WalkerGridCell& cell) {
   return std::string(kWalkerGridColumns) + ',' + walker_trials_header(cell.experiment);
 }
@@ -60,6 +71,13 @@ RowKey row_key(const fs::path& path, const std::string& header, std::size_t n_co
   };
 }
 
+// The run's line at the foot of summary.md.
+std::string run_line(const WalkerGridReport& report) {
+  return fmt::format(
+      "{} trials ({} found complete on disk); this run: {:.1f} s wall, {:.1f} s CPU in trials.",
+      report.trials, report.resumed, report.seconds, report.cpu_seconds);
+}
+
 }  // namespace
 
 std::string walker_grid_curves_header() {
@@ -72,8 +90,7 @@ std::string walker_grid_prefix_header() {
 
 std::vector<std::string> walker_grid_estimators(const WalkerExperiment& experiment) {
   std::vector<std::string> names{"bc"};
-  const bool scratch =
-      experiment.game && experiment.game->start == walkers::GameStart::scratch;
+  const bool scratch = experiment.game && experiment.game->start == walkers::GameStart::scratch;
   for (const GameSpec& g : experiment.games) {
     names.push_back(game_name(g));
     if (scratch) names.push_back(game_name(g) + "_avg");
@@ -94,8 +111,19 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
         static_cast<double>(cell.experiment.seeds) * static_cast<double>(cell.experiment.ns.size());
   require_run_fits(task_count, std::max(1, options.threads), 0.0);
   const DirectoryLock lock = open_sweep_directory(options.out, options.resume);
-  stamp_or_check(options.out, config, std::nullopt);
-  const std::vector<Task> tasks = grid_tasks(cells);
+  std::vector<Task> tasks = grid_tasks(cells);
+  std::optional<SweepPartition> partition;
+  if (options.shard) {
+    partition = partition_grid(tasks.size(), options.shard->count);
+    std::vector<Task> owned;
+    for (const std::size_t i : shard_task_indices(*partition, *options.shard))
+      owned.push_back(tasks[i]);
+    tasks = std::move(owned);
+  }
+  stamp_or_check(options.out, config,
+                 options.shard
+                     ? std::optional<ShardStamp>({*options.shard, "walker", options.setup})
+                     : std::nullopt);
   std::vector<TaskRows> rows;
   for (const Task& t : tasks)
     rows.push_back({{task_key(cells[t.cell].env, cells[t.cell].variant, t.n, t.seed)}});
@@ -154,7 +182,9 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
   synced.push_back(&prefix_file);
   if (curves_file) synced.push_back(&*curves_file);
   PeriodicSync sync(synced);
-  Progress progress("walker experiment", tasks.size(), done, options.progress);
+  Progress progress(
+      options.shard ? "walker experiment shard " + to_string(*options.shard) : "walker experiment",
+      tasks.size(), done, options.progress);
   const PoolLoad load = run_in_order(
       done, tasks.size(), options.threads,
       [&](std::size_t i) {
@@ -172,7 +202,8 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
         const WalkerGridCell& cell = cells[tasks[i].cell];
         const std::string prefix = cell.env + ',' + cell.variant + ',';
         // Curves first: a trial counts as done once its trials row is written.
-        if (curves_file) curves_file->append(walker_curve_rows(cell.experiment, result.trial, prefix));
+        if (curves_file)
+          curves_file->append(walker_curve_rows(cell.experiment, result.trial, prefix));
         trials_file.append(prefix + walker_trial_fields(cell.experiment, result.trial) + "\n");
         timings_file.append(fmt::format("{}{},{},{:.3f},{:.3f}\n", prefix, tasks[i].n,
                                         tasks[i].seed, result.seconds, result.cpu_seconds));
@@ -183,13 +214,122 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
   sync.sync();
   progress.finish(tasks.size());
   report.cpu_seconds = load.cpu_seconds;
-
+  if (options.shard) {
+    report.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    write_shard_report(
+        options.out, *options.shard, *partition,
+        {report.trials, report.resumed, report.seconds, load.busy_seconds, load.cpu_seconds}, 0,
+        std::max(1, options.threads));
+    return report;
+  }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_walker_grid_summary(
-      cells, config, options.out, options.threads,
-      fmt::format("{} trials ({} found complete on disk); this run: {:.1f} s wall, {:.1f} s CPU "
-                  "in trials.",
-                  report.trials, report.resumed, report.seconds, report.cpu_seconds));
+  write_walker_grid_summary(cells, config, options.out, options.threads, run_line(report));
+}
+
+MergeReport merge_walker_grid(const std::vector<WalkerGridCell>& cells, const json& config,
+                              const std::vector<fs::path>& shard_dirs, const fs::path& out,
+                              int threads) {
+  const auto start = std::chrono::steady_clock::now();
+  const ShardDirectories shards = read_shard_directories(shard_dirs, "walker");
+  const auto& first =
+      *std::find_if(shards.begin(), shards.end(), [](const auto& s) { return s.has_value(); });
+  if (first->stamp.value("config", json()) != config)
+    throw InputError(fmt::format("{}: its setup rebuilds another configuration than it records",
+                                 (first->dir / "sweep.json").string()));
+  const int count = first->shard.count;
+  const std::vector<Task> tasks = grid_tasks(cells);
+  const SweepPartition partition = partition_grid(tasks.size(), count);
+  const bool games = cells.front().experiment.game.has_value();
+  const std::string header = grid_header(cells.front()),
+                    curves_header = walker_grid_curves_header();
+
+  // Each shard's blocks of rows per task, in its own (canonical) order.
+  struct Blocks {
+    std::vector<std::string> trials, curves, timings, prefix;
+  };
+  std::vector<Blocks> blocks(static_cast<std::size_t>(count));
+  std::vector<ShardHolding> holdings;
+  const auto cut = [](const std::string& text, std::size_t begin,
+                      const std::vector<std::size_t>& ends, std::vector<std::string>& into) {
+    for (const std::size_t end : ends) into.push_back(text.substr(begin, end - begin)), begin = end;
+  };
+  for (int k = 0; k < count; ++k) {
+    std::vector<TaskRows> rows;
+    for (const std::size_t i : shard_task_indices(partition, {k, count})) {
+      const Task& t = tasks[i];
+      rows.push_back({{task_key(cells[t.cell].env, cells[t.cell].variant, t.n, t.seed)}});
+    }
+    ShardHolding holding{rows.size(), 0, ""};
+    const auto& s = shards[static_cast<std::size_t>(k)];
+    const auto trials_path = s ? s->dir / "trials.csv" : fs::path();
+    if (s && fs::exists(trials_path)) {
+      auto& b = blocks[static_cast<std::size_t>(k)];
+      const std::string text = read_text_file(trials_path);
+      check_rows(text, trials_path);
+      const ResumePrefix prefix =
+          scan_resume_prefix(text, trials_path, header, rows, row_key(trials_path, header, 2, 4));
+      if (prefix.tasks == rows.size() && prefix.bytes < text.size())
+        throw InputError(
+            fmt::format("{}: rows after the shard's last trial", trials_path.string()));
+      holding.complete = prefix.tasks;
+      cut(text, header.size() + 1, prefix.ends, b.trials);
+      if (games) {
+        const auto curves_path = s->dir / "curves.csv";
+        const std::string curves = fs::exists(curves_path) ? read_text_file(curves_path) : "";
+        std::vector<TaskRows> curve_rows(rows.begin(), rows.begin() + prefix.tasks);
+        for (auto& task : curve_rows) task.repeated = true;
+        const ResumePrefix found =
+            scan_resume_prefix(curves, curves_path, curves_header, curve_rows,
+                               row_key(curves_path, curves_header, 2, 3));
+        if (found.tasks < prefix.tasks)
+          throw InputError(fmt::format(
+              "{}: holds the learning curves of {} of the {} trials in trials.csv; run the "
+              "shard again in a new directory",
+              curves_path.string(), found.tasks, prefix.tasks));
+        cut(curves, curves_header.size() + 1, found.ends, b.curves);
+      }
+      b.timings = timing_lines(s->dir / "timings.csv", prefix.tasks);
+      // prefix.csv has one row per trial too (shards of older builds have none).
+      if (const auto path = s->dir / "prefix.csv"; fs::exists(path))
+        b.prefix = timing_lines(path, prefix.tasks);
+    }
+    if (holding.complete < holding.tasks) {
+      const auto& key = rows[holding.complete].keys.front();
+      holding.first_missing = fmt::format("(env,variant,n,seed) = ({})", key);
+    }
+    holdings.push_back(std::move(holding));
+  }
+  require_complete_shards(shards, holdings, "ilgap walker experiment ...");
+  const MergeReport report = merge_report(config.value("preset", ""), shards, partition);
+
+  std::string trials = header + "\n", curves = curves_header + "\n",
+              timings = std::string(kTimingsHeader) + "\n",
+              prefix = walker_grid_prefix_header() + "\n";
+  // Merged only where every shard holds every trial's row (timing_lines pads with "").
+  bool prefixes = true;
+  for (const auto& b : blocks)
+    prefixes = prefixes && b.prefix.size() == b.trials.size() &&
+               std::none_of(b.prefix.begin(), b.prefix.end(),
+                            [](const std::string& line) { return line.empty(); });
+  std::vector<std::size_t> position(static_cast<std::size_t>(count), 0);
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    const auto k = static_cast<std::size_t>(partition.owner[i]);
+    const std::size_t p = position[k]++;
+    trials += blocks[k].trials[p];
+    if (games) curves += blocks[k].curves[p];
+    timings += blocks[k].timings[p];
+    if (prefixes) prefix += blocks[k].prefix[p];
+  }
+  const DirectoryLock lock = open_merge_directory(out, shards, config);
+  write_checked_file(out / "trials.csv", trials);
+  if (games) write_file_atomically(out / "curves.csv", curves);
+  write_file_atomically(out / "timings.csv", timings);
+  if (prefixes) write_file_atomically(out / "prefix.csv", prefix);
+  const WalkerGridReport merged{
+      tasks.size(), tasks.size(),
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 0};
+  write_walker_grid_summary(cells, config, out, threads, run_line(merged));
   return report;
 }
 
