@@ -15,7 +15,9 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 # ilgap's own libraries are static; the only run path is the one MPI's link
 # flags carry, which `cmake --install` cannot rewrite, so there is nothing to rewrite.
 set(CMAKE_BUILD_WITH_INSTALL_RPATH ON)
-add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# A function that falls off its end without a value is undefined behaviour: an error.
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+                    -Werror=return-type)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)

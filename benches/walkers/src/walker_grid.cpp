@@ -225,6 +225,7 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
   }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   write_walker_grid_summary(cells, config, options.out, options.threads, run_line(report));
+  return report;
 }
 
 MergeReport merge_walker_grid(const std::vector<WalkerGridCell>& cells, const json& config,
