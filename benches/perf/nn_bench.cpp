@@ -23,6 +23,7 @@
 
 #include "ilgap/nn/adam.hpp"
 #include "ilgap/nn/mlp.hpp"
+#include "ilgap/nn/mlp_io.hpp"
 #include "ilgap/ordered_pool.hpp"
 #include "ilgap/walkers/mujoco_env.hpp"
 #include "ilgap/walkers/sac.hpp"
@@ -172,7 +173,10 @@ double bare_steps_per_second(const ilgap::walkers::EnvironmentFactory& env, long
   return static_cast<double>(steps) / timed;
 }
 
-nlohmann::json sac_bench(const std::string& env_name, const ilgap::walkers::SacConfig& config) {
+// save_actor (may be empty): where the trained actor goes, as an ilgap-mlp-1
+// file whose metadata carry the configuration and the final evaluation.
+nlohmann::json sac_bench(const std::string& env_name, const ilgap::walkers::SacConfig& config,
+                         const std::string& save_actor) {
   namespace w = ilgap::walkers;
   const w::Task task = w::parse_task(env_name);
   const w::WalkerModel model(task);
@@ -186,6 +190,17 @@ nlohmann::json sac_bench(const std::string& env_name, const ilgap::walkers::SacC
                      .dump()
               << std::endl;
   });
+  const double final_return = result.curve.empty() ? 0.0 : result.curve.back().eval_return;
+  if (!save_actor.empty())
+    ilgap::nn::write_mlp(result.actor, save_actor,
+                         {{"kind", "sac-actor"},
+                          {"env", env_name},
+                          {"seed", config.seed},
+                          {"env_steps", result.env_steps},
+                          {"width", config.width},
+                          {"depth", config.depth},
+                          {"final_eval_return", final_return},
+                          {"output", "(mu, log sigma); the policy is tanh(mu(s))"}});
   const double in_training = static_cast<double>(result.env_steps) / result.env_seconds;
   const double bare = bare_steps_per_second(env, std::min<long long>(result.env_steps, 50000));
   const double updates =
@@ -212,7 +227,7 @@ nlohmann::json sac_bench(const std::string& env_name, const ilgap::walkers::SacC
           {"fraction_of_gemm", updates * flops / gemm},
           {"cpu_seconds_per_100k_steps", (result.env_seconds + result.update_seconds) * 1e5 /
                                              static_cast<double>(result.env_steps)},
-          {"final_eval_return", result.curve.empty() ? 0.0 : result.curve.back().eval_return}};
+          {"final_eval_return", final_return}};
 }
 
 }  // namespace
@@ -244,10 +259,12 @@ int main(int argc, char** argv) {
   sac->add_option("--width", sac_config.width);
   sac->add_option("--train-freq", sac_config.train_freq);
   sac->add_option("--gradient-steps", sac_config.gradient_steps);
+  std::string save_actor;
+  sac->add_option("--save-actor", save_actor, "Write the trained actor here (ilgap-mlp-1)");
   app.require_subcommand(1);
   CLI11_PARSE(app, argc, argv);
   if (sac->parsed()) {
-    std::cout << sac_bench(env_name, sac_config).dump() << "\n";
+    std::cout << sac_bench(env_name, sac_config, save_actor).dump() << "\n";
     return 0;
   }
   const auto result = use_double ? update_bench<double>(width, depth, batch, obs, act, seconds)
