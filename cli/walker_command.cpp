@@ -29,9 +29,10 @@ void add_walker_command(CLI::App& app) {
 
   // --- train-expert -------------------------------------------------------
   struct Options {
-    std::string env = "hopper", out, log;
+    std::string env = "hopper", out, log, init;
     w::ArsConfig ars;
     int final_episodes = 50;
+    w::EnvOptions task;
   };
   auto o = std::make_shared<Options>();
   auto* c = walker->add_subcommand("train-expert",
@@ -67,15 +68,30 @@ void add_walker_command(CLI::App& app) {
   c->add_option("--threads", o->ars.threads, "Rollout threads")
       ->default_val(1)
       ->check(thread_count);
+  c->add_option("--action-noise", o->task.action_noise_sigma,
+                "Train (and evaluate) under N(0, sigma^2) action noise, e.g. 0.5 for the noisy "
+                "Walker2d; default 0, noise-free")
+      ->check(non_negative);
+  c->add_flag("--scalar-noise", o->task.scalar_action_noise,
+              "One noise draw added to every action dimension (the released code's form), not one "
+              "per dimension");
+  c->add_option("--init", o->init,
+                "Start from this expert (e.g. the standard one, to train it under noise) and keep "
+                "its normalisation fixed (ARS V1)")
+      ->check(CLI::ExistingFile);
   c->add_option("--final-episodes", o->final_episodes,
-                "Noise-free episodes of the final evaluation")
+                "Episodes of the final evaluation (in the training task)")
       ->default_val(50)
       ->check(positive);
   c->callback([o] {
     const w::Task task = w::parse_task(o->env);
+    if (!o->init.empty()) {
+      o->ars.initial = w::read_linear_policy(o->init, task);
+      o->ars.normalise = false;
+    }
     std::string log = "iteration,env_steps,seconds,eval_mean,eval_std\n";
     const ExpertTraining t =
-        train_expert(task, o->ars, o->final_episodes, [&](const w::ArsLogEntry& e) {
+        train_expert(task, o->ars, o->final_episodes, o->task, [&](const w::ArsLogEntry& e) {
           std::cerr << fmt::format("iter {:5d} steps {:9d} {:7.1f}s return {:8.1f} +- {:6.1f}\n",
                                    e.iteration, e.env_steps, e.seconds, e.eval_mean, e.eval_std);
           log += fmt::format("{},{},{:.3f},{:.6g},{:.6g}\n", e.iteration, e.env_steps, e.seconds,

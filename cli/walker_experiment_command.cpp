@@ -94,6 +94,19 @@ void add_walker_experiment_command(CLI::App& walker) {
                 "(the same ball with a saturated linear part) or mlp (the paper's network with "
                 "a gradient penalty); default: the preset's")
       ->check(CLI::IsMember({"fourier", "saturated", "mlp"}));
+  c->add_option("--policy-player", ov.policy_player,
+                "The games' policy player: ars (ARS on a linear policy) or sac (a SAC learner "
+                "kept across the rounds; from scratch only); default: the preset's")
+      ->check(CLI::IsMember({"ars", "sac"}));
+  c->add_option("--demonstrations", ov.demonstrations,
+                "fresh (a new D per seed) or fixed (every seed's D is the first N of one pool, as "
+                "the paper's runs reuse the first N); default: the preset's")
+      ->check(CLI::IsMember({"fresh", "fixed"}));
+  c->add_option("--noise-form", ov.noise_form,
+                "The noisy variant's action noise: per_dimension (one draw per action dimension) "
+                "or scalar (one draw on every dimension, the released code's); default: the "
+                "preset's")
+      ->check(CLI::IsMember({"per_dimension", "scalar"}));
   c->add_option("--shift-sigma", o->shift_sigma, "Initial-velocity shift of the shifted variant")
       ->default_val(0.1)
       ->check(non_negative);

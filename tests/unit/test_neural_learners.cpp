@@ -192,4 +192,35 @@ TEST_CASE(
   CHECK(run_ilgap(experiment(preset, dir / "bad2", "--bc deep")).exit_code != 0);
 }
 
+TEST_CASE("walker experiment with --policy-player sac: a SAC game, the same for 1 and 2 threads",
+          "[walkers][cli][mujoco][nn][sac]") {
+  TempDir dir("sac-experiment");
+  const auto preset = small_preset(dir.path(), R"(, "start": "scratch", "output": "final",
+      "sac": {"width": 8, "round_steps": 40, "batch": 16, "learning_starts": 10,
+              "train_freq": 4, "gradient_steps": 4})");
+  REQUIRE(run_ilgap(experiment(preset, dir / "ars", "")).exit_code == 0);
+  REQUIRE(run_ilgap(experiment(preset, dir / "one", "--policy-player sac --threads 1")).exit_code ==
+          0);
+  REQUIRE(run_ilgap(experiment(preset, dir / "two", "--policy-player sac --threads 2")).exit_code ==
+          0);
+  const std::string one = slurp(dir / "one" / "trials.csv");
+  CHECK(one != slurp(dir / "ars" / "trials.csv"));
+  CHECK(slurp(dir / "two" / "trials.csv") == one);
+  CHECK(slurp(dir / "two" / "curves.csv") == slurp(dir / "one" / "curves.csv"));
+  // One round of 40 steps: round 1 of every game is at 40 steps.
+  CHECK_THAT(slurp(dir / "one" / "curves.csv"), Catch::Contains(",mm,1,40,"));
+  CHECK_THAT(slurp(dir / "one" / "sweep.json"),
+             Catch::Contains("\"policy_player\"") && Catch::Contains("\"round_steps\""));
+  CHECK_THAT(slurp(dir / "ars" / "sweep.json"), !Catch::Contains("\"policy_player\""));
+  // Bad values name the field; SAC from BC is refused.
+  const auto tau = run_ilgap(experiment(
+      small_preset(dir.path(), R"(, "start": "scratch", "sac": {"tau": 2})"), dir / "bad", ""));
+  CHECK(tau.exit_code == 2);
+  CHECK_THAT(tau.err, Catch::Contains("game.sac.tau") && Catch::Contains("2"));
+  const auto from_bc = run_ilgap(
+      experiment(small_preset(dir.path(), ""), dir / "bad2", "--policy-player sac --start bc"));
+  CHECK(from_bc.exit_code == 2);
+  CHECK_THAT(from_bc.err, Catch::Contains("scratch"));
+}
+
 }  // namespace

@@ -1,10 +1,13 @@
 // Soft actor-critic (walkers/sac.hpp) on a 1-d reaching task whose optimal
-// policy is known, and its independence of the thread count.
+// policy is known, its independence of the thread count, and SAC as the
+// moment game's policy player (game.hpp) on the same task.
 
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "ilgap/walkers/game.hpp"
+#include "ilgap/walkers/replay.hpp"
 #include "ilgap/walkers/rollout.hpp"
 #include "ilgap/walkers/sac.hpp"
 
@@ -59,6 +62,13 @@ SacConfig small_config(int threads) {
   return c;
 }
 
+// The optimal policy clip(-4x, -1, 1).
+ContinuousPolicy greedy_policy() {
+  return [](const Eigen::VectorXd& s) {
+    return Eigen::VectorXd::Constant(1, std::clamp(-4 * s[0], -1.0, 1.0));
+  };
+}
+
 double mean_return(const ReachTask& task, const ContinuousPolicy& policy) {
   return return_stats(rollout_batch(task, policy, 200, 77, 1, false)).mean;
 }
@@ -66,9 +76,7 @@ double mean_return(const ReachTask& task, const ContinuousPolicy& policy) {
 TEST_CASE("SAC learns the 1-d reaching task's optimal policy", "[sac][nn]") {
   const ReachTask task;
   const SacResult r = train_sac(task, small_config(1));
-  const double optimum = mean_return(task, [](const Eigen::VectorXd& s) {
-    return Eigen::VectorXd::Constant(1, std::clamp(-4 * s[0], -1.0, 1.0));
-  });
+  const double optimum = mean_return(task, greedy_policy());
   const double idle =
       mean_return(task, [](const Eigen::VectorXd&) { return Eigen::VectorXd::Zero(1); });
   const double learned = mean_return(task, r.policy());
@@ -96,6 +104,65 @@ TEST_CASE("SAC training is bit-identical for 1 and 2 threads", "[sac][nn]") {
     CHECK(one.curve[i].eval_return == two.curve[i].eval_return);
   c.seed = 4;
   CHECK(train_sac(task, c).actor.parameters != one.actor.parameters);
+}
+
+// MM from scratch with the SAC player against the expert clip(-4x): 10
+// demonstrations, 6 rounds of 1000 steps.
+GameResult sac_game(int threads, int rounds = 6) {
+  const ReachTask task;
+  const auto demos = rollout_batch(task, greedy_policy(), 10, 41, 1);
+  GameConfig config;
+  config.start = GameStart::scratch;
+  config.player = PolicyPlayer::sac;
+  config.sac = small_config(threads);
+  config.sac_round_steps = 1000;
+  config.rounds = rounds;
+  config.rollouts = 20;
+  config.n_features = 32;
+  config.threads = threads;
+  config.seed = 17;
+  const RidgeRegressor unused;  // from scratch the game does not read BC
+  return play_moment_game(task, unused, empirical_sample(demos, task.max_steps()), config);
+}
+
+TEST_CASE("MM with the SAC player lowers the IPM to the demonstrations on fresh rollouts",
+          "[sac][game]") {
+  // The final iterate's IPM to the demonstrations on 50 fresh rollouts,
+  // against a ball with other features than the game's, must be below half
+  // the zero policy's (which never moves), and its return above it.
+  const ReachTask task;
+  const GameResult r = sac_game(1);
+  REQUIRE(r.curve.size() == 7);
+  CHECK(r.curve.back().env_steps == 6000);
+  CHECK(r.policy_round == 6);  // the final iterate
+  const auto demos = rollout_batch(task, greedy_policy(), 10, 41, 1);
+  const WeightedSample target = empirical_sample(demos, task.max_steps());
+  const MomentFeatures features = MomentFeatures::fit(target, 64, 0, 99);
+  const Eigen::VectorXd mu_hat = feature_moments(features, target);
+  const auto fresh_distance = [&](const ContinuousPolicy& policy) {
+    const auto episodes = rollout_batch(task, policy, 50, 4321, 1);
+    return (feature_moments(features, empirical_sample(episodes, task.max_steps())) - mu_hat)
+        .norm();
+  };
+  const ContinuousPolicy zero = [](const Eigen::VectorXd&) { return Eigen::VectorXd::Zero(1); };
+  const double start = fresh_distance(zero), end = fresh_distance(r.policy);
+  INFO("fresh IPM: zero policy " << start << ", final iterate " << end << ", average iterate "
+                                 << fresh_distance(r.average));
+  CHECK(end < 0.5 * start);
+  CHECK(mean_return(task, r.policy) > mean_return(task, zero));
+}
+
+TEST_CASE("a moment game with the SAC player is bit-identical for 1 and 2 threads", "[sac][game]") {
+  const GameResult one = sac_game(1, 2), two = sac_game(2, 2);
+  REQUIRE(one.curve.size() == 3);
+  REQUIRE(two.curve.size() == 3);
+  for (std::size_t i = 0; i < one.curve.size(); ++i) {
+    CHECK(one.curve[i].moment_distance == two.curve[i].moment_distance);
+    CHECK(one.curve[i].true_return == two.curve[i].true_return);
+  }
+  const Eigen::VectorXd s = Eigen::VectorXd::Constant(1, 0.3);
+  CHECK(one.policy(s) == two.policy(s));
+  CHECK(one.average(s) == two.average(s));
 }
 
 }  // namespace

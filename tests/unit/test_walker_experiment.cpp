@@ -40,6 +40,29 @@ std::vector<std::string> column(const std::string& csv, const std::string& name)
 
 }  // namespace
 
+TEST_CASE("walker experiment --demonstrations fixed: every seed's D is the first N of one pool",
+          "[walkers][cli][mujoco]") {
+  TempDir dir("walker-fixed-demos");
+  REQUIRE(run_ilgap(quick(dir / "fixed", "--demonstrations fixed")).exit_code == 0);
+  REQUIRE(run_ilgap(quick(dir / "fresh", "")).exit_code == 0);
+  const std::string fixed = slurp(dir / "fixed" / "trials.csv"),
+                    fresh = slurp(dir / "fresh" / "trials.csv");
+  // D's mean return (value_d) per row: rows are seed-major, N = 4 then 6.
+  const auto d_fixed = column(fixed, "value_d"), d_fresh = column(fresh, "value_d");
+  REQUIRE(d_fixed.size() == 6);
+  for (std::size_t seed = 1; seed < 3; ++seed)
+    for (std::size_t k = 0; k < 2; ++k) {
+      CHECK(d_fixed[2 * seed + k] == d_fixed[k]);
+      CHECK(d_fresh[2 * seed + k] != d_fresh[k]);
+    }
+  // Seed 0 draws the pool itself, so its rows are the fresh run's.
+  CHECK(d_fixed[0] == d_fresh[0]);
+  CHECK(d_fixed[1] == d_fresh[1]);
+  CHECK_THAT(slurp(dir / "fixed" / "sweep.json"), Contains("\"demonstrations\": \"fixed\""));
+  CHECK_THAT(slurp(dir / "fresh" / "sweep.json"), !Contains("\"demonstrations\""));
+  CHECK(run_ilgap(quick(dir / "bad", "--demonstrations reused")).exit_code != 0);
+}
+
 TEST_CASE(
     "the walker experiment's quick preset: same files for 1 and 2 threads, a summary of its trials",
     "[walkers][cli][mujoco]") {
@@ -94,7 +117,8 @@ TEST_CASE(
   for (const auto& entry : (*paired)["by_n"]) {
     std::vector<double> d;
     for (std::size_t i = 0; i < mm.size(); ++i)
-      if (std::stoi(ns[i]) == entry["n"].get<int>()) d.push_back(std::stod(re_max[i]) - std::stod(mm[i]));
+      if (std::stoi(ns[i]) == entry["n"].get<int>())
+        d.push_back(std::stod(re_max[i]) - std::stod(mm[i]));
     REQUIRE(d.size() == 3);
     const double mean = (d[0] + d[1] + d[2]) / 3;
     double ss = 0;
@@ -301,7 +325,7 @@ TEST_CASE(
   CHECK(slurp(dir / "two" / "trials.csv") == trials);
   CHECK(slurp(dir / "two" / "curves.csv") == curves);
   CHECK(slurp(dir / "two" / "summary.json") == summary);
-  CHECK(lines(trials) == 1 + 3);              // header + 3 seeds x N = 4
+  CHECK(lines(trials) == 1 + 3);                // header + 3 seeds x N = 4
   CHECK(lines(curves) == 1 + 3 * 3 * (3 + 1));  // ... x 3 games x (3 rounds + the start)
   // The returned policy is the final iterate: its IPM is the last round's.
   const ilgap::CsvTable table = ilgap::parse_csv(curves, "curves.csv");

@@ -1,8 +1,8 @@
 // MuJoCo walkers, BC ensembles, membership oracles, prefix weights and the
 // replay estimate (walkers/, docs/walkers.md). Fast: a few hundred steps.
 
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -183,6 +183,34 @@ TEST_CASE("rollouts are bit-identical across runs and thread counts", "[walkers]
   CHECK(one[0].observations != one[1].observations);  // episodes draw distinct streams
 }
 
+TEST_CASE("scalar action noise adds one draw to every action dimension", "[walkers][mujoco]") {
+  // After identical resets, a step of the zero action under scalar noise
+  // equals a noise-free step of the constant action (e, ..., e), e the one
+  // N(0, sigma^2) draw the step takes from its stream; per-dimension noise
+  // does not.
+  const WalkerModel model(Task::walker2d);
+  EnvOptions scalar, plain, per_dimension;
+  scalar.action_noise_sigma = per_dimension.action_noise_sigma = 0.5;
+  scalar.scalar_action_noise = true;
+  const auto first_step = [&](const EnvOptions& options, const Eigen::VectorXd& action,
+                              ilgap::Rng& rng) {
+    auto env = MujocoWalker(model, options).make();
+    env->reset(rng);
+    env->step(action, rng);
+    return env->observation();
+  };
+  ilgap::Rng a(5), b(5), c(5);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.act_dim());
+  const Eigen::VectorXd noisy = first_step(scalar, zero, a);
+  auto env = MujocoWalker(model, plain).make();
+  env->reset(b);
+  ilgap::Rng draw = b;  // the stream as the noisy step found it
+  const double e = std::normal_distribution<double>(0.0, 0.5)(draw);
+  env->step(Eigen::VectorXd::Constant(model.act_dim(), e), b);
+  CHECK(env->observation() == noisy);
+  CHECK(first_step(per_dimension, zero, c) != noisy);
+}
+
 TEST_CASE("ARS is deterministic per seed for any thread count", "[walkers][mujoco]") {
   const WalkerModel model(Task::hopper);
   EnvOptions options;
@@ -357,7 +385,8 @@ Trajectory distance_trajectory(std::vector<double> distances) {
   Trajectory t;
   const auto n = static_cast<Eigen::Index>(distances.size());
   t.observations = Eigen::MatrixXd::Zero(2, n);
-  for (Eigen::Index i = 0; i < n; ++i) t.observations(0, i) = distances[static_cast<std::size_t>(i)];
+  for (Eigen::Index i = 0; i < n; ++i)
+    t.observations(0, i) = distances[static_cast<std::size_t>(i)];
   t.actions = Eigen::MatrixXd::Zero(1, n);
   t.rewards = Eigen::VectorXd::Zero(n);
   return t;

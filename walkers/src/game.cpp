@@ -52,6 +52,16 @@ GameOutput parse_game_output(std::string_view name) {
   throw InputError("unknown game output '" + std::string(name) + "' (auto, final, min_ipm)");
 }
 
+std::string_view policy_player_name(PolicyPlayer player) {
+  return player == PolicyPlayer::ars ? "ars" : "sac";
+}
+
+PolicyPlayer parse_policy_player(std::string_view name) {
+  if (name == "ars") return PolicyPlayer::ars;
+  if (name == "sac") return PolicyPlayer::sac;
+  throw InputError("unknown policy player '" + std::string(name) + "' (ars, sac)");
+}
+
 GameResult play_moment_game(const EnvironmentFactory& env, const RidgeRegressor& bc,
                             const WeightedSample& target, const GameConfig& config) {
   if (config.rounds < 0 || config.ars_iterations < 1 || config.rollouts < 1)
@@ -66,9 +76,9 @@ GameResult play_moment_game(const EnvironmentFactory& env, const RidgeRegressor&
   // The current policy's rollouts (the same seeds every round: common random
   // numbers make the rounds' IPM values comparable).
   const auto measure = [&](const ContinuousPolicy& policy) {
-    const auto episodes = rollout_batch(env, policy, config.rollouts,
-                                        stream_seed(config.seed, Stream::game_rollouts, 0),
-                                        config.threads, true);
+    const auto episodes =
+        rollout_batch(env, policy, config.rollouts,
+                      stream_seed(config.seed, Stream::game_rollouts, 0), config.threads, true);
     WeightedSample sample = empirical_sample(episodes, horizon);
     return Measurement{feature_moments(features, sample) - target_moments,
                        return_stats(episodes).mean, std::move(sample)};
@@ -87,19 +97,39 @@ GameResult play_moment_game(const EnvironmentFactory& env, const RidgeRegressor&
                                         const Eigen::VectorXd& s) { return (*map)(s); })
               : ObservationFeatures([](const Eigen::VectorXd& s) { return s; });
   const int p = from_bc ? bc.features.dim() : env.obs_dim();
-  LinearPolicy player = from_bc ? LinearPolicy{Eigen::VectorXd::Zero(p),
-                                               Eigen::VectorXd::Ones(p), bc.coef}
-                                : LinearPolicy::zeros(p, env.act_dim());
+  LinearPolicy player =
+      from_bc ? LinearPolicy{Eigen::VectorXd::Zero(p), Eigen::VectorXd::Ones(p), bc.coef}
+              : LinearPolicy::zeros(p, env.act_dim());
   ObservationStatistics statistics(p);
   // From BC the player's policy is BC's regressor with the player's
   // coefficients (exactly the computation of the BC-start presets).
   const auto as_policy = [&](const LinearPolicy& iterate) {
-    return from_bc ? RidgeRegressor{bc.features, iterate.weights}.as_policy()
-                   : iterate.as_policy();
+    return from_bc ? RidgeRegressor{bc.features, iterate.weights}.as_policy() : iterate.as_policy();
   };
 
+  // The SAC player's schedule spans the rounds the budget lets it play.
+  std::optional<SacLearner> sac;
+  std::vector<nn::Mlp<float>> sac_iterates;
+  if (config.player == PolicyPlayer::sac) {
+    if (from_bc)
+      throw InputError("moment game: the SAC policy player starts from scratch (start: scratch)");
+    if (config.sac_round_steps < 1)
+      throw InputError("moment game: the SAC player needs sac_round_steps >= 1");
+    long long rounds = config.rounds;
+    if (config.max_env_steps > 0)
+      rounds = std::min(
+          rounds, (config.max_env_steps + config.sac_round_steps - 1) / config.sac_round_steps);
+    SacConfig c = config.sac;
+    c.total_steps = std::max(1LL, rounds * config.sac_round_steps);
+    c.eval_every = 0;
+    c.threads = config.threads;
+    c.seed = stream_seed(config.seed, Stream::game_sac);
+    sac.emplace(env.obs_dim(), env.act_dim(), c);
+  }
+  const auto current_policy = [&] { return sac ? sac->policy() : as_policy(player); };
+
   GameResult result;
-  result.policy = as_policy(player);
+  result.policy = current_policy();
   result.last = player;
   Eigen::MatrixXd sum_gain = Eigen::MatrixXd::Zero(env.act_dim(), p);
   Eigen::VectorXd sum_offset = Eigen::VectorXd::Zero(env.act_dim());
@@ -111,40 +141,48 @@ GameResult play_moment_game(const EnvironmentFactory& env, const RidgeRegressor&
     if (round > 0 && config.max_env_steps > 0 && env_steps >= config.max_env_steps) break;
     const Eigen::VectorXd w = discriminator.play();
     if (round > 0) {
-      // The policy player: K iterations of ARS on -w . phi (or -f) from the current iterate.
+      // The policy player on -w . phi (or -f): SAC's next steps, or K
+      // iterations of ARS from the current iterate.
       const RewardMap game_env(
           env, [&features, &mlp, w](const Eigen::VectorXd& s, const Eigen::VectorXd& a) {
             return mlp ? -(*mlp)(s, a) : -w.dot(features(s, a));
           });
-      const ObservationMap bc_env(game_env, player_features, p);
-      const EnvironmentFactory& player_env =
-          from_bc ? static_cast<const EnvironmentFactory&>(bc_env) : game_env;
-      ArsConfig ars;
-      ars.iterations = config.ars_iterations;
-      ars.directions = config.directions;
-      ars.top = config.top;
-      ars.step_size = config.step_size;
-      ars.noise = config.noise;
-      ars.shift = 0;
-      ars.eval_episodes = 0;
-      ars.threads = config.threads;
-      ars.seed = stream_seed(config.seed, Stream::game_ars, round);
-      ars.initial = player;
-      // From BC: V1, BC's normalisation fixed. From scratch: V2, the running
-      // statistics carried over the whole game.
-      ars.normalise = !from_bc;
-      if (!from_bc) ars.statistics = statistics;
-      ArsResult trained = train_ars(player_env, player_env, ars);
-      player = std::move(trained.last);
-      statistics = std::move(trained.statistics);
-      env_steps += trained.env_steps;
-      result.last = player;
-      const Eigen::MatrixXd gain = player.weights * player.stddev.cwiseInverse().asDiagonal();
-      sum_gain += gain;
-      sum_offset -= gain * player.mean;
-      ++played;
+      if (sac) {
+        sac->learn(game_env, config.sac_round_steps);
+        env_steps += config.sac_round_steps;
+        sac_iterates.push_back(sac->actor());
+        ++played;
+      } else {
+        const ObservationMap bc_env(game_env, player_features, p);
+        const EnvironmentFactory& player_env =
+            from_bc ? static_cast<const EnvironmentFactory&>(bc_env) : game_env;
+        ArsConfig ars;
+        ars.iterations = config.ars_iterations;
+        ars.directions = config.directions;
+        ars.top = config.top;
+        ars.step_size = config.step_size;
+        ars.noise = config.noise;
+        ars.shift = 0;
+        ars.eval_episodes = 0;
+        ars.threads = config.threads;
+        ars.seed = stream_seed(config.seed, Stream::game_ars, round);
+        ars.initial = player;
+        // From BC: V1, BC's normalisation fixed. From scratch: V2, the running
+        // statistics carried over the whole game.
+        ars.normalise = !from_bc;
+        if (!from_bc) ars.statistics = statistics;
+        ArsResult trained = train_ars(player_env, player_env, ars);
+        player = std::move(trained.last);
+        statistics = std::move(trained.statistics);
+        env_steps += trained.env_steps;
+        result.last = player;
+        const Eigen::MatrixXd gain = player.weights * player.stddev.cwiseInverse().asDiagonal();
+        sum_gain += gain;
+        sum_offset -= gain * player.mean;
+        ++played;
+      }
     }
-    const ContinuousPolicy current = as_policy(player);
+    const ContinuousPolicy current = current_policy();
     const Measurement m = measure(current);
     const double distance = m.gap.norm();  // the IPM over the discriminator ball
     if (round == 0) discriminator.set_step(config.discriminator_step / std::max(distance, 1e-12));
@@ -165,7 +203,17 @@ GameResult play_moment_game(const EnvironmentFactory& env, const RidgeRegressor&
     }
   }
   if (played == 0) {
-    result.average = as_policy(player);
+    result.average = current_policy();
+  } else if (sac) {
+    auto actors = std::make_shared<const std::vector<nn::Mlp<float>>>(std::move(sac_iterates));
+    const int act = env.act_dim();
+    result.average = [actors, act](const Eigen::VectorXd& s) {
+      const Eigen::VectorXf x = s.cast<float>();
+      Eigen::VectorXf mean = Eigen::VectorXf::Zero(act);
+      for (const auto& actor : *actors) mean += actor(x).topRows(act);
+      mean /= static_cast<float>(actors->size());
+      return Eigen::VectorXd(mean.array().tanh().matrix().cast<double>());
+    };
   } else {
     auto gain = std::make_shared<const Eigen::MatrixXd>(sum_gain / played);
     auto offset = std::make_shared<const Eigen::VectorXd>(sum_offset / played);

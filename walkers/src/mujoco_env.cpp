@@ -85,9 +85,11 @@ StepResult WalkerEnv::step(const Eigen::VectorXd& action, Rng& rng) {
   std::array<double, 8> applied{};
   const auto nu = static_cast<std::size_t>(m->nu);
   std::normal_distribution<double> noise(0.0, options_.action_noise_sigma);
+  const bool noisy = options_.action_noise_sigma > 0;
+  const double shared = noisy && options_.scalar_action_noise ? noise(rng) : 0.0;
   for (std::size_t i = 0; i < nu; ++i) {
     double a = action[static_cast<Eigen::Index>(i)];
-    if (options_.action_noise_sigma > 0) a += noise(rng);
+    if (noisy) a += options_.scalar_action_noise ? shared : noise(rng);
     applied[i] = std::clamp(a, -1.0, 1.0);
     d->ctrl[i] = applied[i];
   }

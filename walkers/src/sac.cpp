@@ -123,47 +123,69 @@ ContinuousPolicy deterministic_policy(const nn::Mlp<float>& actor) {
 
 ContinuousPolicy SacResult::policy() const { return deterministic_policy(actor); }
 
-SacResult train_sac(const EnvironmentFactory& env, const SacConfig& c,
-                    const std::function<void(const SacPoint&)>& on_point) {
-  if (c.width < 1 || c.depth < 1 || c.train_freq < 1 || c.gradient_steps < 0 || c.batch < 1 ||
-      c.total_steps < 1 || c.learning_starts < 0 || c.buffer_size < 1 || c.eval_every < 0 ||
-      c.eval_episodes < 1 || !(c.gamma >= 0 && c.gamma <= 1) || !(c.tau > 0 && c.tau <= 1) ||
-      !(c.learning_rate > 0) || !(c.initial_alpha > 0) || c.threads < 1)
-    throw InputError("SAC: a configuration value is out of range (sac.hpp lists them)");
-  const int obs = env.obs_dim(), act = env.act_dim();
-  const nn::MlpShape actor_shape = nn::mlp_shape(obs, c.width, c.depth, 2 * act);
-  const nn::MlpShape critic_shape = nn::mlp_shape(obs + act, c.width, c.depth, 1);
-  SacResult result;
-  result.actor = nn::Mlp<float>::orthogonal(actor_shape, sub_seed(c.seed, kActorInit));
-  std::array<nn::Mlp<float>, 2> q{
-      nn::Mlp<float>::orthogonal(critic_shape, sub_seed(c.seed, kCriticInit, 0)),
-      nn::Mlp<float>::orthogonal(critic_shape, sub_seed(c.seed, kCriticInit, 1))};
-  std::array<nn::Mlp<float>, 2> q_target = q;
-  const nn::AdamConfig adam{.learning_rate = c.learning_rate, .optimistic = c.optimistic};
-  nn::Adam<float> actor_opt(actor_shape.parameter_count(), adam);
-  std::array<nn::Adam<float>, 2> q_opt{nn::Adam<float>(critic_shape.parameter_count(), adam),
-                                       nn::Adam<float>(critic_shape.parameter_count(), adam)};
-  nn::Adam<float> alpha_opt(1, adam);
-  VectorF log_alpha = VectorF::Constant(1, static_cast<float>(std::log(c.initial_alpha)));
-  const float target_entropy = -static_cast<float>(act);
-
-  ReplayBuffer buffer(static_cast<Eigen::Index>(std::min(c.buffer_size, c.total_steps)), obs, act);
-  Rng explore(sub_seed(c.seed, kExplore)), batches(sub_seed(c.seed, kBatches)),
-      noise(sub_seed(c.seed, kNoise));
+// The learner's whole state; learn() is the loop of train_sac.
+struct SacLearner::State {
+  SacConfig c;
+  int obs, act;
+  nn::MlpShape actor_shape, critic_shape;
+  nn::Mlp<float> actor;
+  std::array<nn::Mlp<float>, 2> q, q_target;
+  nn::Adam<float> actor_opt;
+  std::array<nn::Adam<float>, 2> q_opt;
+  nn::Adam<float> alpha_opt;
+  VectorF log_alpha;
+  float target_entropy;
+  ReplayBuffer buffer;
+  Rng explore, batches, noise;
+  long long steps = 0, updates = 0, episodes = 0;  // episodes begun
+  double env_seconds = 0, update_seconds = 0;
 
   // Workspaces of the updates.
   nn::MlpTape<float> actor_tape, next_tape;
   std::array<nn::MlpTape<float>, 2> q_tape, target_tape;
-  VectorF actor_grad(actor_shape.parameter_count());
-  std::array<VectorF, 2> q_grad{VectorF(critic_shape.parameter_count()),
-                                VectorF(critic_shape.parameter_count())};
+  VectorF actor_grad;
+  std::array<VectorF, 2> q_grad;
   std::array<MatrixF, 2> q_input_grad;
-  const int b = c.batch;
-  MatrixF s(obs, b), a(act, b), s2(obs, b), x(obs + act, b), x2(obs + act, b);
-  VectorF r(b), d(b);
-  const float inv_b = 1.0f / static_cast<float>(b);
+  MatrixF s, a, s2, x, x2;
+  VectorF r, d;
 
-  const auto update = [&] {
+  State(int obs_dim, int act_dim, const SacConfig& config)
+      : c(config),
+        obs(obs_dim),
+        act(act_dim),
+        actor_shape(nn::mlp_shape(obs, c.width, c.depth, 2 * act)),
+        critic_shape(nn::mlp_shape(obs + act, c.width, c.depth, 1)),
+        actor(nn::Mlp<float>::orthogonal(actor_shape, sub_seed(c.seed, kActorInit))),
+        q{nn::Mlp<float>::orthogonal(critic_shape, sub_seed(c.seed, kCriticInit, 0)),
+          nn::Mlp<float>::orthogonal(critic_shape, sub_seed(c.seed, kCriticInit, 1))},
+        q_target(q),
+        actor_opt(actor_shape.parameter_count(), adam_config()),
+        q_opt{nn::Adam<float>(critic_shape.parameter_count(), adam_config()),
+              nn::Adam<float>(critic_shape.parameter_count(), adam_config())},
+        alpha_opt(1, adam_config()),
+        log_alpha(VectorF::Constant(1, static_cast<float>(std::log(c.initial_alpha)))),
+        target_entropy(-static_cast<float>(act)),
+        buffer(static_cast<Eigen::Index>(std::min(c.buffer_size, c.total_steps)), obs, act),
+        explore(sub_seed(c.seed, kExplore)),
+        batches(sub_seed(c.seed, kBatches)),
+        noise(sub_seed(c.seed, kNoise)),
+        actor_grad(actor_shape.parameter_count()),
+        q_grad{VectorF(critic_shape.parameter_count()), VectorF(critic_shape.parameter_count())},
+        s(obs, c.batch),
+        a(act, c.batch),
+        s2(obs, c.batch),
+        x(obs + act, c.batch),
+        x2(obs + act, c.batch),
+        r(c.batch),
+        d(c.batch) {}
+
+  nn::AdamConfig adam_config() const {
+    return {.learning_rate = c.learning_rate, .optimistic = c.optimistic};
+  }
+
+  void update() {
+    const int b = c.batch;
+    const float inv_b = 1.0f / static_cast<float>(b);
     for (int j = 0; j < b; ++j) {
       const auto i =
           static_cast<Eigen::Index>(uniform01(batches) * static_cast<double>(buffer.size));
@@ -175,14 +197,14 @@ SacResult train_sac(const EnvironmentFactory& env, const SacConfig& c,
     }
     // The actor's sample at s, and the temperature's step on it.
     const Squashed pi =
-        squash(nn::forward(result.actor, s, actor_tape), normal_matrix(act, b, noise), act);
+        squash(nn::forward(actor, s, actor_tape), normal_matrix(act, b, noise), act);
     VectorF alpha_grad(1);
     alpha_grad[0] = -(pi.log_prob.array() + target_entropy).mean();
     alpha_opt.step(log_alpha, alpha_grad);
     const float alpha = std::exp(log_alpha[0]);
     // Critic targets y = r + gamma (1 - d) (min_i Qbar_i(s', a') - alpha log pi(a' | s')).
     const Squashed next =
-        squash(nn::forward(result.actor, s2, next_tape), normal_matrix(act, b, noise), act);
+        squash(nn::forward(actor, s2, next_tape), normal_matrix(act, b, noise), act);
     x2.topRows(obs) = s2;
     x2.bottomRows(act) = next.action;
     x.topRows(obs) = s;
@@ -230,61 +252,105 @@ SacResult train_sac(const EnvironmentFactory& env, const SacConfig& c,
             pi.clamped(k, j) ? 0.0f : dq_du * se + alpha * inv_b * (-1 + 2 * ak * se);
       }
     actor_grad.setZero();
-    nn::backward(result.actor, actor_tape, dout, actor_grad);
-    actor_opt.step(result.actor.parameters, actor_grad);
+    nn::backward(actor, actor_tape, dout, actor_grad);
+    actor_opt.step(actor.parameters, actor_grad);
     for (std::size_t k = 0; k < 2; ++k)
       nn::soft_update(q_target[k].parameters, q[k].parameters, c.tau);
-  };
+  }
+};
 
+SacLearner::SacLearner(int obs_dim, int act_dim, const SacConfig& c) {
+  if (c.width < 1 || c.depth < 1 || c.train_freq < 1 || c.gradient_steps < 0 || c.batch < 1 ||
+      c.total_steps < 1 || c.learning_starts < 0 || c.buffer_size < 1 || c.eval_every < 0 ||
+      c.eval_episodes < 1 || !(c.gamma >= 0 && c.gamma <= 1) || !(c.tau > 0 && c.tau <= 1) ||
+      !(c.learning_rate > 0) || !(c.initial_alpha > 0) || c.threads < 1)
+    throw InputError("SAC: a configuration value is out of range (sac.hpp lists them)");
+  state_ = std::make_unique<State>(obs_dim, act_dim, c);
+}
+
+SacLearner::~SacLearner() = default;
+SacLearner::SacLearner(SacLearner&&) noexcept = default;
+SacLearner& SacLearner::operator=(SacLearner&&) noexcept = default;
+
+void SacLearner::learn(const EnvironmentFactory& env, long long steps,
+                       const std::function<void(const SacPoint&)>& on_point) {
+  State& st = *state_;
+  const SacConfig& c = st.c;
+  if (env.obs_dim() != st.obs || env.act_dim() != st.act)
+    throw InputError("SAC: the environment's dimensions differ from the learner's");
   auto e = env.make();
-  long long episode = 0;
-  Rng episode_rng(episode_seed(sub_seed(c.seed, kEpisodes), 0));
-  Eigen::VectorXd state = e->reset(episode_rng), action(act);
+  const auto next_episode = [&] {
+    return Rng(
+        episode_seed(sub_seed(c.seed, kEpisodes), static_cast<std::uint64_t>(st.episodes++)));
+  };
+  Rng episode_rng = next_episode();
+  Eigen::VectorXd state = e->reset(episode_rng), action(st.act);
   const auto start = Clock::now();
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  for (long long step = 0; step < c.total_steps; ++step) {
+  for (const long long end = st.steps + steps; st.steps < end;) {
+    const long long step = st.steps;
     const double t0 = thread_cpu_seconds();
     if (step < c.learning_starts) {
-      for (int k = 0; k < act; ++k) action[k] = uniform(explore);
+      for (int k = 0; k < st.act; ++k) action[k] = uniform(st.explore);
     } else {
-      const MatrixF out = result.actor(state.cast<float>());
-      action = squash(out, normal_matrix(act, 1, explore), act).action.cast<double>();
+      const MatrixF out = st.actor(state.cast<float>());
+      action = squash(out, normal_matrix(st.act, 1, st.explore), st.act).action.cast<double>();
     }
     const StepResult res = e->step(action, episode_rng);
     const Eigen::VectorXd next_state = e->observation();
     const bool failed = res.terminated || res.diverged;
-    buffer.add(state, action, res.reward, next_state, failed);
+    st.buffer.add(state, action, res.reward, next_state, failed);
     if (failed || res.truncated) {
-      episode_rng.seed(
-          episode_seed(sub_seed(c.seed, kEpisodes), static_cast<std::uint64_t>(++episode)));
+      episode_rng = next_episode();
       state = e->reset(episode_rng);
     } else {
       state = next_state;
     }
-    result.env_seconds += thread_cpu_seconds() - t0;
-    ++result.env_steps;
+    st.env_seconds += thread_cpu_seconds() - t0;
+    ++st.steps;
     if ((step + 1) % c.train_freq == 0 && step + 1 >= c.learning_starts) {
       const double t1 = thread_cpu_seconds();
       if (c.linear_schedule) {
-        const double lr = c.learning_rate *
-                          (1.0 - static_cast<double>(step) / static_cast<double>(c.total_steps));
-        actor_opt.set_learning_rate(lr);
-        alpha_opt.set_learning_rate(lr);
-        for (auto& o : q_opt) o.set_learning_rate(lr);
+        const double progress = static_cast<double>(step) / static_cast<double>(c.total_steps);
+        const double lr = c.learning_rate * std::max(0.0, 1.0 - progress);
+        st.actor_opt.set_learning_rate(lr);
+        st.alpha_opt.set_learning_rate(lr);
+        for (auto& o : st.q_opt) o.set_learning_rate(lr);
       }
-      for (int u = 0; u < c.gradient_steps; ++u) update();
-      result.updates += c.gradient_steps;
-      result.update_seconds += thread_cpu_seconds() - t1;
+      for (int u = 0; u < c.gradient_steps; ++u) st.update();
+      st.updates += c.gradient_steps;
+      st.update_seconds += thread_cpu_seconds() - t1;
     }
     if (c.eval_every > 0 && (step + 1) % c.eval_every == 0) {
-      const auto episodes = rollout_batch(env, result.policy(), c.eval_episodes,
+      const auto episodes = rollout_batch(env, policy(), c.eval_episodes,
                                           sub_seed(c.seed, kEvaluation), c.threads, false);
-      SacPoint p{step + 1, result.updates, return_stats(episodes).mean, std::exp(log_alpha[0]),
-                 seconds_since(start)};
-      result.curve.push_back(p);
+      const SacPoint p{step + 1, st.updates, return_stats(episodes).mean, std::exp(st.log_alpha[0]),
+                       seconds_since(start)};
       if (on_point) on_point(p);
     }
   }
+}
+
+const nn::Mlp<float>& SacLearner::actor() const { return state_->actor; }
+ContinuousPolicy SacLearner::policy() const { return deterministic_policy(state_->actor); }
+long long SacLearner::env_steps() const { return state_->steps; }
+long long SacLearner::updates() const { return state_->updates; }
+double SacLearner::env_seconds() const { return state_->env_seconds; }
+double SacLearner::update_seconds() const { return state_->update_seconds; }
+
+SacResult train_sac(const EnvironmentFactory& env, const SacConfig& config,
+                    const std::function<void(const SacPoint&)>& on_point) {
+  SacLearner learner(env.obs_dim(), env.act_dim(), config);
+  SacResult result;
+  learner.learn(env, config.total_steps, [&](const SacPoint& p) {
+    result.curve.push_back(p);
+    if (on_point) on_point(p);
+  });
+  result.actor = learner.actor();
+  result.env_steps = learner.env_steps();
+  result.updates = learner.updates();
+  result.env_seconds = learner.env_seconds();
+  result.update_seconds = learner.update_seconds();
   return result;
 }
 

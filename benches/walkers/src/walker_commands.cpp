@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "ilgap/data_dir.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/mean.hpp"
 #include "ilgap/results_directory.hpp"
@@ -71,10 +72,12 @@ json return_stats_json(const w::ReturnStats& s) {
 }
 
 ExpertTraining train_expert(w::Task task, const w::ArsConfig& config, int final_episodes,
+                            const w::EnvOptions& options,
                             const std::function<void(const w::ArsLogEntry&)>& on_log) {
   const w::WalkerModel model(task);
-  const w::MujocoWalker env(model, w::EnvOptions{});
+  const w::MujocoWalker env(model, options);
   ExpertTraining t;
+  t.options = options;
   t.ars = w::train_ars(env, env, config, on_log);
   // The tag itself is the final episodes' base seed (the weight files record it).
   t.final_eval_seed = static_cast<std::uint64_t>(Stream::eval);
@@ -89,27 +92,33 @@ json expert_metadata(const ExpertTraining& t, const w::ArsConfig& c, int final_e
   json final_eval = return_stats_json(t.final_eval);
   final_eval["episodes"] = final_episodes;
   final_eval["base_seed"] = t.final_eval_seed;
-  return {{"trainer", "ARS V2-t"},
-          {"command", command},
-          {"seed", c.seed},
-          {"config",
-           {{"iterations", c.iterations},
-            {"directions", c.directions},
-            {"top", c.top},
-            {"step_size", c.step_size},
-            {"noise", c.noise},
-            {"shift", c.shift},
-            {"eval_every", c.eval_every},
-            {"eval_episodes", c.eval_episodes},
-            {"threads", c.threads}}},
-          {"model", t.model},
-          {"iterations_run", t.ars.iterations},
-          {"env_steps", t.ars.env_steps},
-          {"seconds", t.ars.seconds},
-          {"best_iteration", t.ars.best_iteration},
-          {"best_env_steps", t.ars.best_env_steps},
-          {"training_eval_return", t.ars.best_return},
-          {"final_eval", final_eval}};
+  json metadata = {{"trainer", "ARS V2-t"},
+                   {"command", command},
+                   {"seed", c.seed},
+                   {"config",
+                    {{"iterations", c.iterations},
+                     {"directions", c.directions},
+                     {"top", c.top},
+                     {"step_size", c.step_size},
+                     {"noise", c.noise},
+                     {"shift", c.shift},
+                     {"eval_every", c.eval_every},
+                     {"eval_episodes", c.eval_episodes},
+                     {"threads", c.threads}}},
+                   {"model", t.model},
+                   {"iterations_run", t.ars.iterations},
+                   {"env_steps", t.ars.env_steps},
+                   {"seconds", t.ars.seconds},
+                   {"best_iteration", t.ars.best_iteration},
+                   {"best_env_steps", t.ars.best_env_steps},
+                   {"training_eval_return", t.ars.best_return},
+                   {"final_eval", final_eval}};
+  // Recorded for experts trained under action noise only.
+  if (t.options.action_noise_sigma > 0)
+    metadata["action_noise"] = {
+        {"sigma", t.options.action_noise_sigma},
+        {"form", t.options.scalar_action_noise ? "scalar" : "per_dimension"}};
+  return metadata;
 }
 
 PolicyEvaluation evaluate_policy(const w::EnvironmentFactory& env,
@@ -307,7 +316,13 @@ WalkerGridSetup make_walker_grid(const WalkerPreset& p, const std::string& prese
   WalkerGridSetup g;
   for (const WalkerCellSpec& spec : p.grid()) {
     const w::Task task = w::parse_task(spec.env);
-    g.variants.push_back(make_mujoco_variant(task, {spec.variant, shift_sigma}, p.horizon));
+    const auto noisy_expert = p.noisy_experts.find(spec.env);
+    const std::filesystem::path expert_file =
+        spec.variant == "noisy" && noisy_expert != p.noisy_experts.end()
+            ? walker_data_dir() / noisy_expert->second
+            : std::filesystem::path();
+    g.variants.push_back(make_mujoco_variant(task, {spec.variant, shift_sigma, p.scalar_noise},
+                                             p.horizon, expert_file));
     const MujocoVariant& v = g.variants.back();
     WalkerGridCell cell{spec.env, spec.variant, {}};
     WalkerExperiment& e = cell.experiment;
@@ -328,6 +343,7 @@ WalkerGridSetup make_walker_grid(const WalkerPreset& p, const std::string& prese
     e.game = p.game_for(spec.env);
     e.games = p.games;
     e.code_d1 = p.code_d1;
+    e.fixed_demonstrations = p.fixed_demonstrations;
     e.calibration = p.calibration;
     g.cells.push_back(std::move(cell));
   }
@@ -375,6 +391,9 @@ WalkerGridSetup make_walker_grid(const WalkerPreset& p, const std::string& prese
   for (const auto& c : p.cells)
     g.config["cells"].push_back(
         {{"env", c.env}, {"variant", c.variant}, {"ns", c.ns}, {"seeds", c.seeds}});
+  if (p.fixed_demonstrations) g.config["demonstrations"] = "fixed";
+  if (p.scalar_noise) g.config["noise_form"] = "scalar";
+  if (!p.noisy_experts.empty()) g.config["noisy_experts"] = p.noisy_experts;
   if (p.calibration)
     g.config["oracle_calibration"] = {{"quantile", p.calibration->quantile},
                                       {"beta_fraction", p.calibration->beta_fraction},

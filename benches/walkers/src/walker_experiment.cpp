@@ -29,6 +29,13 @@ std::uint64_t stream(const WalkerExperiment& e, Stream tag, int seed, int n = 0)
   return w::stream_seed(e.base_seed, tag, seed, n);
 }
 
+// D's episodes are seeded one by one from this base, so the first N of a
+// larger draw are the draw of N: with fixed demonstrations every seed reads
+// the first N of seed 0's pool.
+std::uint64_t demonstrations_seed(const WalkerExperiment& e, int seed) {
+  return stream(e, Stream::demos, e.fixed_demonstrations ? 0 : seed);
+}
+
 int d1_size(const WalkerExperiment& e, int n) {
   if (const auto it = e.d1_sizes.find(n); it != e.d1_sizes.end()) return it->second;
   return std::clamp(static_cast<int>(std::floor(e.split * n)), 1, n - 1);
@@ -123,9 +130,9 @@ ReplaySide replay_side(const WalkerExperiment& e, const std::vector<w::Trajector
     side.learners.rnd =
         w::train_rnd(side.learners.ensemble, side.d1, e.bc, stream(e, Stream::code_rnd, seed, n));
   }
-  side.replay = w::rollout_batch(*e.learner_env, side.learners.ensemble.bc().as_policy(), e.n_rep,
-                                 stream(e, paper ? Stream::replay : Stream::code_replay, seed, n),
-                                 1, true);
+  side.replay =
+      w::rollout_batch(*e.learner_env, side.learners.ensemble.bc().as_policy(), e.n_rep,
+                       stream(e, paper ? Stream::replay : Stream::code_replay, seed, n), 1, true);
   const w::OracleModels models = side.models(e);
   for (const w::OracleKind kind : w::kAllOracles) {
     const auto i = static_cast<std::size_t>(kind);
@@ -146,7 +153,7 @@ WalkerTrial run_walker_trial(const WalkerExperiment& e, int seed, int n) {
   trial.seed = seed;
   trial.n1 = d1_size(e, n);
   const auto d =
-      w::rollout_batch(*e.expert_env, e.expert, n, stream(e, Stream::demos, seed), 1, true);
+      w::rollout_batch(*e.expert_env, e.expert, n, demonstrations_seed(e, seed), 1, true);
   const w::RidgeRegressor bc = fit_bc(e, d, seed, n);
   const auto evaluate = [&](const w::ContinuousPolicy& policy) {
     return mean_return(w::rollout_batch(*e.learner_env, policy, e.eval_episodes,
@@ -166,8 +173,8 @@ WalkerTrial run_walker_trial(const WalkerExperiment& e, int seed, int n) {
   std::array<std::vector<double>, 4> prefix;  // P_t on the BC rollouts, per oracle
   for (const w::OracleKind kind : w::kAllOracles) {
     const auto i = static_cast<std::size_t>(kind);
-    const w::WeightedSample sample = w::replay_estimate(
-        paper.replay, paper.d2, models, {kind, paper.params[i], e.rule, horizon});
+    const w::WeightedSample sample = w::replay_estimate(paper.replay, paper.d2, models,
+                                                        {kind, paper.params[i], e.rule, horizon});
     trial.value_re[i] = w::estimated_return(sample, horizon);
     double total = 0;
     Eigen::Index count = 0;
@@ -239,7 +246,7 @@ PhaseData phase_data(const WalkerExperiment& e, int n, int seed, w::OracleKind o
   check(e);
   PhaseData p;
   const auto demos =
-      w::rollout_batch(*e.expert_env, e.expert, n, stream(e, Stream::demos, seed), 1, true);
+      w::rollout_batch(*e.expert_env, e.expert, n, demonstrations_seed(e, seed), 1, true);
   const int n1 = d1_size(e, n);
   const std::vector<w::Trajectory> d1(demos.begin(), demos.begin() + n1);
   p.demos = demos;
@@ -366,8 +373,8 @@ std::string walker_trial_fields(const WalkerExperiment& e, const WalkerTrial& t)
       continue;
     }
     row += fmt::format(",{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}", t.game_return[g],
-                       t.game_moment_distance[g], t.average_return[g],
-                       t.average_moment_distance[g], t.start_moment_distance[g]);
+                       t.game_moment_distance[g], t.average_return[g], t.average_moment_distance[g],
+                       t.start_moment_distance[g]);
     if (e.games[g].replay)
       row += fmt::format(",{:.17g},{:.17g}", t.game_oracle[g].mu, t.game_oracle[g].beta);
   }
@@ -389,7 +396,8 @@ std::string walker_prefix_header() {
   std::string h = "n,seed";
   for (const auto kind : w::kAllOracles) h += fmt::format(",correlation_{}", w::oracle_name(kind));
   for (const auto kind : w::kAllOracles)
-    for (int b = 0; b < kPrefixBins; ++b) h += fmt::format(",prefix_{}_{}", w::oracle_name(kind), b);
+    for (int b = 0; b < kPrefixBins; ++b)
+      h += fmt::format(",prefix_{}_{}", w::oracle_name(kind), b);
   return h;
 }
 
@@ -468,7 +476,8 @@ json write_walker_results(const WalkerExperiment& e, const WalkerExperimentResul
     const WalkerCellReturns cell = walker_cell_returns(e, r.trials, r.expert_return, env, variant);
     summary["paired"] = walker_paired_statistics(cell, walker_grid_estimators(e));
     md << walker_statistics_markdown(
-        {{"cells", json::array({{{"env", env}, {"variant", variant}, {"paired", summary["paired"]}}})}});
+        {{"cells",
+          json::array({{{"env", env}, {"variant", variant}, {"paired", summary["paired"]}}})}});
   }
   md << fmt::format("\nRun time {:.1f} s. Configuration: `{}`\n", r.seconds, config.dump());
   write_file_atomically(out_dir / "summary.json", summary.dump(1) + "\n");

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <optional>
 #include <type_traits>
 
@@ -33,8 +34,9 @@ double positive(const json& object, std::string_view key, const JsonLocation& wh
 }
 
 // Optional members keep `value` when absent.
+template <std::integral Int>
 void optional_int(const json& object, std::string_view key, const JsonLocation& where, int minimum,
-                  int& value) {
+                  Int& value) {
   if (object.contains(key)) value = at_least(object, key, where, minimum);
 }
 void optional_positive(const json& object, std::string_view key, const JsonLocation& where,
@@ -95,15 +97,46 @@ w::BcConfig parse_bc(const json& value, const JsonLocation& where) {
   return bc;
 }
 
+// The SAC player's settings, every member optional (sac.hpp's defaults).
+void parse_sac(const json& sac, const JsonLocation& where, w::GameConfig& g) {
+  json_object(sac, where);
+  json_reject_unknown(
+      sac,
+      {"width", "depth", "round_steps", "batch", "learning_rate", "train_freq", "gradient_steps",
+       "gamma", "tau", "learning_starts", "buffer_size", "optimistic"},
+      where);
+  w::SacConfig& c = g.sac;
+  optional_int(sac, "width", where, 1, c.width);
+  optional_int(sac, "depth", where, 1, c.depth);
+  optional_int(sac, "round_steps", where, 1, g.sac_round_steps);
+  optional_int(sac, "learning_starts", where, 0, c.learning_starts);
+  optional_int(sac, "buffer_size", where, 1, c.buffer_size);
+  optional_int(sac, "batch", where, 1, c.batch);
+  optional_int(sac, "train_freq", where, 1, c.train_freq);
+  optional_int(sac, "gradient_steps", where, 0, c.gradient_steps);
+  optional_positive(sac, "learning_rate", where, c.learning_rate);
+  optional_positive(sac, "tau", where, c.tau);
+  if (c.tau > 1) where.member("tau").fail(fmt::format("{} exceeds 1", c.tau));
+  if (sac.contains("gamma")) {
+    c.gamma = json_number(sac["gamma"], where.member("gamma"));
+    if (!(c.gamma >= 0 && c.gamma <= 1)) where.member("gamma").fail("must be in [0, 1]");
+  }
+  if (sac.contains("optimistic")) {
+    if (!sac["optimistic"].is_boolean())
+      json_expected(where.member("optimistic"), "true or false", sac["optimistic"]);
+    c.optimistic = sac["optimistic"].get<bool>();
+  }
+}
+
 // Every member optional: absent ones keep GameConfig's defaults.
 w::GameConfig parse_game(const json& value, const JsonLocation& where) {
   json_object(value, where);
-  json_reject_unknown(value,
-                      {"start", "output", "discriminator", "mlp", "max_env_steps", "rounds",
-                       "ars_iterations", "directions", "top", "step_size", "noise",
-                       "discriminator_step", "optimistic", "n_features", "lengthscale",
-                       "rollouts"},
-                      where);
+  json_reject_unknown(
+      value,
+      {"start", "output", "policy_player", "sac", "discriminator", "mlp", "max_env_steps", "rounds",
+       "ars_iterations", "directions", "top", "step_size", "noise", "discriminator_step",
+       "optimistic", "n_features", "lengthscale", "rollouts"},
+      where);
   w::GameConfig g;
   const auto named = [&](std::string_view key, auto set) {
     if (!value.contains(key)) return;
@@ -116,6 +149,7 @@ w::GameConfig parse_game(const json& value, const JsonLocation& where) {
   named("start", [&](const std::string& name) { g.start = w::parse_game_start(name); });
   named("output", [&](const std::string& name) { g.output = w::parse_game_output(name); });
   named("discriminator", [&](const std::string& name) { set_discriminator(g, name); });
+  named("policy_player", [&](const std::string& name) { g.player = w::parse_policy_player(name); });
   if (value.contains("max_env_steps")) {
     const double steps = json_number(value["max_env_steps"], where.member("max_env_steps"));
     if (!(steps >= 0 && steps <= 1e12 && steps == std::floor(steps)))
@@ -138,6 +172,7 @@ w::GameConfig parse_game(const json& value, const JsonLocation& where) {
     optional_positive(mlp, "penalty_weight", here, g.mlp.penalty_weight);
     optional_positive(mlp, "penalty_target", here, g.mlp.penalty_target);
   }
+  if (value.contains("sac")) parse_sac(value["sac"], where.member("sac"), g);
   optional_int(value, "rounds", where, 0, g.rounds);
   optional_int(value, "ars_iterations", where, 1, g.ars_iterations);
   optional_int(value, "directions", where, 1, g.directions);
@@ -159,6 +194,9 @@ w::GameConfig parse_game(const json& value, const JsonLocation& where) {
       where.member("lengthscale").fail("must be non-negative (0: the default)");
   }
   optional_int(value, "rollouts", where, 1, g.rollouts);
+  if (g.player == w::PolicyPlayer::sac && g.start != w::GameStart::scratch)
+    where.member("policy_player")
+        .fail("the SAC player starts from scratch: needs \"start\": \"scratch\"");
   return g;
 }
 
@@ -190,9 +228,27 @@ WalkerPreset parse_walker_preset(const json& document, const std::string& source
   const JsonLocation root{source, ""};
   json_object(document, root);
   json_reject_unknown(document,
-                      {"name", "description", "envs", "variants", "ns", "seeds", "horizon",
-                       "ensemble", "n_rep", "eval_episodes", "truth_episodes", "bc", "game",
-                       "game_by_env", "games", "code_d1", "oracle_calibration", "cells"},
+                      {"name",
+                       "description",
+                       "envs",
+                       "variants",
+                       "ns",
+                       "seeds",
+                       "horizon",
+                       "ensemble",
+                       "n_rep",
+                       "eval_episodes",
+                       "truth_episodes",
+                       "bc",
+                       "game",
+                       "game_by_env",
+                       "games",
+                       "code_d1",
+                       "oracle_calibration",
+                       "cells",
+                       "demonstrations",
+                       "noise_form",
+                       "noisy_experts"},
                       root);
   WalkerPreset p;
   p.envs = names_of(document, "envs", root, [](const std::string& name) { w::parse_task(name); });
@@ -219,12 +275,30 @@ WalkerPreset parse_walker_preset(const json& document, const std::string& source
   }
   if (document.contains("games")) {
     p.games.clear();
-    for (const auto& name : names_of(document, "games", root, [](const std::string& name) {
-           parse_game_name(name);
-         }))
+    for (const auto& name :
+         names_of(document, "games", root, [](const std::string& name) { parse_game_name(name); }))
       p.games.push_back(parse_game_name(name));
   }
   optional_int(document, "code_d1", root, 1, p.code_d1);
+  const auto choice = [&](std::string_view key, std::string_view no, std::string_view yes) {
+    if (!document.contains(key)) return false;
+    const std::string name = json_string(document[std::string(key)], root.member(key));
+    if (name != no && name != yes)
+      root.member(key).fail(fmt::format("unknown value '{}' ({}, {})", name, no, yes));
+    return name == yes;
+  };
+  p.fixed_demonstrations = choice("demonstrations", "fresh", "fixed");
+  p.scalar_noise = choice("noise_form", "per_dimension", "scalar");
+  if (document.contains("noisy_experts")) {
+    const auto here = root.member("noisy_experts");
+    const json& experts = document["noisy_experts"];
+    json_object(experts, here);
+    for (const auto& [env, file] : experts.items()) {
+      if (std::find(p.envs.begin(), p.envs.end(), env) == p.envs.end())
+        here.member(env).fail("not one of the preset's envs");
+      p.noisy_experts[env] = json_string(file, here.member(env));
+    }
+  }
   if (document.contains("cells")) {
     const auto here = root.member("cells");
     const auto& cells = json_array(document["cells"], here, "a list of cells");
@@ -240,10 +314,9 @@ WalkerPreset parse_walker_preset(const json& document, const std::string& source
         at.member("env").fail("not one of the preset's envs");
       if (std::find(p.variants.begin(), p.variants.end(), c.variant) == p.variants.end())
         at.member("variant").fail("not one of the preset's variants");
-      c.ns = cells[i].contains("ns")
-                 ? json_int_list(cells[i]["ns"], at.member("ns"), 2,
-                                 " (need N >= 2 to split D into D1 and D2)")
-                 : p.ns;
+      c.ns = cells[i].contains("ns") ? json_int_list(cells[i]["ns"], at.member("ns"), 2,
+                                                     " (need N >= 2 to split D into D1 and D2)")
+                                     : p.ns;
       c.seeds = p.seeds;
       optional_int(cells[i], "seeds", at, 1, c.seeds);
       for (const auto& other : p.cells)
@@ -258,7 +331,8 @@ WalkerPreset parse_walker_preset(const json& document, const std::string& source
     json_reject_unknown(c, {"quantile", "beta_fraction"}, here);
     w::OracleCalibration rule;
     rule.quantile = positive(c, "quantile", here);
-    if (rule.quantile >= 1) here.member("quantile").fail(fmt::format("{} must be below 1", rule.quantile));
+    if (rule.quantile >= 1)
+      here.member("quantile").fail(fmt::format("{} must be below 1", rule.quantile));
     rule.beta_fraction = positive(c, "beta_fraction", here);
     p.calibration = rule;
   }
@@ -325,6 +399,9 @@ void apply_game_overrides(w::GameConfig& g, const PresetOverrides& o) {
   if (o.start) g.start = w::parse_game_start(*o.start);
   if (o.output) g.output = w::parse_game_output(*o.output);
   if (o.discriminator) set_discriminator(g, *o.discriminator);
+  if (o.policy_player) g.player = w::parse_policy_player(*o.policy_player);
+  if (g.player == w::PolicyPlayer::sac && g.start != w::GameStart::scratch)
+    throw InputError("--policy-player sac: the SAC player starts from scratch (--start scratch)");
 }
 
 }  // namespace
@@ -353,6 +430,8 @@ void apply_overrides(WalkerPreset& p, const PresetOverrides& o) {
   apply_game_overrides(p.game, o);
   if (o.bc_learner) p.bc.learner = parse_bc_learner(*o.bc_learner);
   if (o.bc_steps) p.bc.mlp.steps = *o.bc_steps;
+  if (o.demonstrations) p.fixed_demonstrations = *o.demonstrations == "fixed";
+  if (o.noise_form) p.scalar_noise = *o.noise_form == "scalar";
   for (auto& [env, game] : p.env_games) apply_game_overrides(game, o);
   if (o.re_target) {
     // Every RE game plays against that target (duplicates dropped, order kept).
@@ -394,6 +473,9 @@ void each_override(Overrides& o, const Visit& visit) {
   visit("bc_learner", o.bc_learner);
   visit("bc_steps", o.bc_steps);
   visit("discriminator", o.discriminator);
+  visit("policy_player", o.policy_player);
+  visit("demonstrations", o.demonstrations);
+  visit("noise_form", o.noise_form);
 }
 
 }  // namespace
@@ -453,15 +535,15 @@ void apply_overrides(CompassPreset& p, const PresetOverrides& o) {
 
 json game_config_json(const w::GameConfig& g) {
   json j = {{"rounds", g.rounds},
-          {"ars_iterations", g.ars_iterations},
-          {"directions", g.directions},
-          {"top", g.top},
-          {"step_size", g.step_size},
-          {"noise", g.noise},
-          {"discriminator_step", g.discriminator_step},
-          {"optimistic", g.optimistic},
-          {"n_features", g.n_features},
-          {"rollouts", g.rollouts}};
+            {"ars_iterations", g.ars_iterations},
+            {"directions", g.directions},
+            {"top", g.top},
+            {"step_size", g.step_size},
+            {"noise", g.noise},
+            {"discriminator_step", g.discriminator_step},
+            {"optimistic", g.optimistic},
+            {"n_features", g.n_features},
+            {"rollouts", g.rollouts}};
   // Recorded only where not the BC-start presets' defaults, so that their
   // runs' files still match and resume.
   if (g.start != w::GameStart::bc || g.output != w::GameOutput::automatic ||
@@ -471,6 +553,22 @@ json game_config_json(const w::GameConfig& g) {
     j["discriminator"] = g.features == w::FeatureKind::bounded_fourier ? "fourier" : "saturated";
     j["lengthscale"] = g.lengthscale;
     j["max_env_steps"] = g.max_env_steps;
+  }
+  if (g.player == w::PolicyPlayer::sac) {
+    const w::SacConfig& c = g.sac;
+    j["policy_player"] = "sac";
+    j["sac"] = {{"width", c.width},
+                {"depth", c.depth},
+                {"round_steps", g.sac_round_steps},
+                {"batch", c.batch},
+                {"learning_rate", c.learning_rate},
+                {"train_freq", c.train_freq},
+                {"gradient_steps", c.gradient_steps},
+                {"gamma", c.gamma},
+                {"tau", c.tau},
+                {"learning_starts", c.learning_starts},
+                {"buffer_size", c.buffer_size},
+                {"optimistic", c.optimistic}};
   }
   if (g.discriminator == w::DiscriminatorKind::mlp) {
     j["discriminator"] = "mlp";

@@ -16,7 +16,10 @@ void check_variant(std::string_view name) {
 
 w::EnvOptions Variant::expert_env(w::Task task) const {
   w::EnvOptions o;
-  if (name == "noisy") o.action_noise_sigma = w::paper_action_noise(task);
+  if (name == "noisy") {
+    o.action_noise_sigma = w::paper_action_noise(task);
+    o.scalar_action_noise = scalar_noise;
+  }
   return o;
 }
 

@@ -29,16 +29,19 @@ namespace ilgap {
 // {"mean", "std", "min", "max", "mean_length"}.
 nlohmann::json return_stats_json(const walkers::ReturnStats& stats);
 
-// ARS V2-t on the standard task, then the best policy on final_episodes
-// noise-free episodes.
+// ARS V2-t, then the best policy on final_episodes episodes, in one task.
 struct ExpertTraining {
   walkers::ArsResult ars;
+  walkers::EnvOptions options;  // the task's (its action noise)
   walkers::ReturnStats final_eval;
   std::uint64_t final_eval_seed = 0;  // the final episodes' base seed
   std::string model;                  // the MJCF file's name
 };
+// ARS in the task with `options` (the standard task by default, or e.g. its
+// action noise, for an expert trained under the noise it will act in); the
+// final episodes run in the same task.
 ExpertTraining train_expert(walkers::Task task, const walkers::ArsConfig& config,
-                            int final_episodes,
+                            int final_episodes, const walkers::EnvOptions& options,
                             const std::function<void(const walkers::ArsLogEntry&)>& on_log = {});
 // The weight file's metadata: the trainer, its configuration, steps, time and the final evaluation.
 nlohmann::json expert_metadata(const ExpertTraining& training, const walkers::ArsConfig& config,

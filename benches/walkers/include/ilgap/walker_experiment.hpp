@@ -67,6 +67,9 @@ struct WalkerExperiment {
   // The code target's D1: its first code_d1 demonstrations (the released
   // code's 2); its D2 is all of D.
   int code_d1 = 2;
+  // Every seed's demonstrations are the first N of one pool (seed 0's
+  // stream), not a fresh draw per seed.
+  bool fixed_demonstrations = false;
   // Each trial's (mu, beta) calibrated on its own ensemble (oracles.hpp);
   // none: `oracles` as given.
   std::optional<walkers::OracleCalibration> calibration;

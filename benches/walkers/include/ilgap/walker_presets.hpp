@@ -41,6 +41,14 @@ struct WalkerPreset {
   std::map<std::string, walkers::GameConfig> env_games;
   std::vector<GameSpec> games = default_games();  // "games": names as game_name's
   int code_d1 = 2;                                // |D1| of the code target
+  // "demonstrations": "fixed": every seed's D is the first N trajectories of
+  // one pool (the paper's runs reuse the first N); "fresh" (default): D is
+  // drawn anew per seed.
+  bool fixed_demonstrations = false;
+  bool scalar_noise = false;  // "noise_form": "scalar" or "per_dimension" (default)
+  // "noisy_experts": {env: file under the walker data}: the expert of that
+  // env's noisy cells (one trained under the noise), not the standard one.
+  std::map<std::string, std::string> noisy_experts;
   std::optional<walkers::OracleCalibration> calibration;  // "oracle_calibration"
   const walkers::GameConfig& game_for(const std::string& env) const;
   // The grid's cells in order: "cells" if given, else envs x variants.
@@ -75,11 +83,14 @@ struct PresetOverrides {
   std::optional<int> seeds, rounds, rollouts, ars_iterations;
   std::optional<double> step_size;
   std::optional<std::string> variant, bc_features;  // compass presets only
-  std::optional<std::string> start, output;          // the games' GameStart, GameOutput
-  std::optional<std::string> re_target;              // walker presets: every RE game's target
-  std::optional<std::string> bc_learner;             // ridge or mlp
-  std::optional<int> bc_steps;                       // the MLP learner's training steps
-  std::optional<std::string> discriminator;          // the games' discriminator (set_discriminator)
+  std::optional<std::string> start, output;         // the games' GameStart, GameOutput
+  std::optional<std::string> re_target;             // walker presets: every RE game's target
+  std::optional<std::string> bc_learner;            // ridge or mlp
+  std::optional<int> bc_steps;                      // the MLP learner's training steps
+  std::optional<std::string> discriminator;         // the games' discriminator (set_discriminator)
+  std::optional<std::string> policy_player;         // the games' policy player: ars or sac
+  std::optional<std::string> demonstrations;        // walker presets: fresh or fixed
+  std::optional<std::string> noise_form;            // walker presets: per_dimension or scalar
 };
 void apply_overrides(WalkerPreset& preset, const PresetOverrides& overrides);
 void apply_overrides(CompassPreset& preset, const PresetOverrides& overrides);

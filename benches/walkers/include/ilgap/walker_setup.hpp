@@ -26,6 +26,7 @@ void check_variant(std::string_view name);
 struct Variant {
   std::string name = "standard";
   double shift_sigma = 0.1;
+  bool scalar_noise = false;  // noisy: one draw on every action dimension (EnvOptions)
   walkers::EnvOptions expert_env(walkers::Task task) const;
   walkers::EnvOptions learner_env(walkers::Task task) const;
 };

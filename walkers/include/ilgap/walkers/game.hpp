@@ -12,7 +12,11 @@
 // on observations normalised by the running statistics of the visited states
 // (GameStart::scratch, as the paper trains MM and RE). The target mu^ is a weighted sample of
 // (s, a): the demonstrations (empirical_sample: MM) or the replay estimate
-// (replay_estimate: RE). Generic over the environment interface. Every
+// (replay_estimate: RE). Instead of ARS the player may be a SAC learner
+// (sac.hpp, PolicyPlayer::sac, from scratch only) that keeps its networks and
+// replay buffer from round to round and trains `sac_round_steps` environment
+// steps per round on the current reward, as the paper's released learner
+// does. Generic over the environment interface. Every
 // random stream is a function of (seed, round), so a game is bit-identical
 // for any thread count.
 
@@ -25,6 +29,7 @@
 #include "ilgap/walkers/discriminator.hpp"
 #include "ilgap/walkers/mlp_discriminator.hpp"
 #include "ilgap/walkers/replay.hpp"
+#include "ilgap/walkers/sac.hpp"
 
 namespace ilgap::walkers {
 
@@ -47,14 +52,25 @@ GameOutput parse_game_output(std::string_view name);   // InputError otherwise
 // moment distance.
 enum class DiscriminatorKind { ball, mlp };
 
+// The policy player: ARS on a linear policy, or SAC (see above).
+enum class PolicyPlayer { ars, sac };
+std::string_view policy_player_name(PolicyPlayer player);  // "ars", "sac"
+PolicyPlayer parse_policy_player(std::string_view name);   // InputError otherwise
+
 struct GameConfig {
   GameStart start = GameStart::bc;
+  PolicyPlayer player = PolicyPlayer::ars;
+  // The SAC player's settings; the game sets its seed, threads and schedule
+  // length (rounds x sac_round_steps, or max_env_steps where smaller), and
+  // evaluates nothing itself.
+  SacConfig sac;
+  long long sac_round_steps = 5000;  // the released learner's inner_steps
   DiscriminatorKind discriminator = DiscriminatorKind::ball;
   MlpDiscriminatorConfig mlp;
   GameOutput output = GameOutput::automatic;
-  int rounds = 20;              // discriminator updates after the one at the start
-  // The player's step budget: the game ends after the round in which its ARS
-  // steps reach it (0: no budget, `rounds` rounds).
+  int rounds = 20;  // discriminator updates after the one at the start
+  // The player's step budget: the game ends after the round in which its
+  // environment steps reach it (0: no budget, `rounds` rounds).
   long long max_env_steps = 0;
   int ars_iterations = 2;       // K: ARS iterations of the policy player per round
   int directions = 8, top = 4;  // ARS's N and b
@@ -63,7 +79,7 @@ struct GameConfig {
   double step_size = 0.002, noise = 0.01;
   double discriminator_step = 1.0;  // eta |mu_BC - mu^| (the step in units of the gap at BC)
   bool optimistic = true;
-  int n_features = 64;     // D of the discriminator's Fourier features
+  int n_features = 64;  // D of the discriminator's Fourier features
   // The ball's features: bounded_fourier, or saturated_fourier (with a saturated linear part)
   FeatureKind features = FeatureKind::bounded_fourier;
   double lengthscale = 0;  // 0: sqrt(obs_dim + act_dim) in normalised units
@@ -73,20 +89,22 @@ struct GameConfig {
 };
 
 struct GameRound {
-  int round = 0;                  // 0: the start (BC or the zero policy)
-  long long env_steps = 0;        // the player's ARS steps so far
-  double moment_distance = 0;     // the IPM |mu_pi - mu^|_2 from this round's rollouts
-  double true_return = 0;         // mean task return of the same rollouts
-  double discriminator_norm = 0;  // |w| (ball) or |theta|_2 (mlp) played against this round's player
+  int round = 0;               // 0: the start (BC or the zero policy)
+  long long env_steps = 0;     // the player's ARS steps so far
+  double moment_distance = 0;  // the IPM |mu_pi - mu^|_2 from this round's rollouts
+  double true_return = 0;      // mean task return of the same rollouts
+  double discriminator_norm =
+      0;  // |w| (ball) or |theta|_2 (mlp) played against this round's player
 };
 
 struct GameResult {
   ContinuousPolicy policy;  // the output (config.output)
   int policy_round = 0;
-  LinearPolicy last;  // the player's last iterate, on the player's observations
-  // The player's iterates of rounds 1..R averaged as affine maps of its
-  // observations, clip(mean_k A_k x + mean_k b_k) with A_k = W_k diag(1/std_k),
-  // b_k = -A_k mean_k (the start itself when rounds = 0).
+  LinearPolicy last;  // ARS: the player's last iterate, on the player's observations
+  // The player's iterates of rounds 1..R averaged as maps of its observations
+  // before the squashing: ARS's as affine maps, clip(mean_k A_k x + mean_k b_k)
+  // with A_k = W_k diag(1/std_k), b_k = -A_k mean_k; SAC's actor means,
+  // tanh(mean_k mu_k(s)) (the start itself when rounds = 0).
   ContinuousPolicy average;
   double average_distance = 0;  // its moment distance, measured as the rounds' are
   std::vector<GameRound> curve;

@@ -41,8 +41,11 @@ const TaskSpec& task_spec(Task task);
 struct EnvOptions {
   int frame_skip = 4;
   int max_steps = 1000;
-  double reset_noise = 5e-3;         // U(-c, c) added to qpos and qvel at reset
-  double action_noise_sigma = 0.0;   // i.i.d. N(0, sigma^2) per action dimension
+  double reset_noise = 5e-3;        // U(-c, c) added to qpos and qvel at reset
+  double action_noise_sigma = 0.0;  // i.i.d. N(0, sigma^2) per action dimension
+  // One N(0, sigma^2) draw per step added to every action dimension, as the
+  // released code's noise wrapper does (np.random.normal with no size).
+  bool scalar_action_noise = false;
   double init_velocity_sigma = 0.0;  // extra N(0, sigma^2) on every qvel at reset
   double healthy_reward = 1.0;
   double ctrl_cost_weight = 1e-3;

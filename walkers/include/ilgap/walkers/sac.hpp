@@ -9,11 +9,12 @@
 // tau 0.02, 64 / 64, 256 x 2 ReLU, learning rate 7.3e-4 decayed linearly to
 // 0; the rest as Stable Baselines 3's defaults, which the paper's released
 // learner keeps (batch 256, 100 uniform random steps before learning, a
-// buffer of 10^6, alpha from 1). docs/walkers.md lists the deviations. Training is sequential except for the two critics, which may
-// run on two threads; results do not depend on `threads`.
+// buffer of 10^6, alpha from 1). docs/walkers.md lists the deviations. Training is sequential
+// except for the two critics, which may run on two threads; results do not depend on `threads`.
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "ilgap/nn/mlp.hpp"
@@ -28,9 +29,9 @@ struct SacConfig {
   int train_freq = 64, gradient_steps = 64;
   int batch = 256;
   double learning_rate = 7.3e-4;
-  bool linear_schedule = true;  // learning rate x (1 - progress)
-  bool optimistic = false;      // OAdam for actor, critics and temperature
-  long long total_steps = 100000;
+  bool linear_schedule = true;      // learning rate x (1 - progress)
+  bool optimistic = false;          // OAdam for actor, critics and temperature
+  long long total_steps = 100000;   // the learning-rate schedule's length and the buffer's bound
   long long learning_starts = 100;  // uniform random actions before the first update
   long long buffer_size = 1000000;
   double initial_alpha = 1.0;
@@ -58,7 +59,37 @@ struct SacResult {
   ContinuousPolicy policy() const;
 };
 
-// on_point (may be empty) is called after each evaluation, e.g. to log a curve.
+// A learner whose whole state (networks, optimisers, temperature, replay
+// buffer, random streams, step count) persists from one call of learn to the
+// next: the moment game's policy player trains one on a reward that changes
+// round after round (game.hpp). The buffer keeps each transition's reward as
+// it was when the step was taken, as the released learner's does.
+class SacLearner {
+ public:
+  SacLearner(int obs_dim, int act_dim, const SacConfig& config);
+  ~SacLearner();
+  SacLearner(SacLearner&&) noexcept;
+  SacLearner& operator=(SacLearner&&) noexcept;
+
+  // `steps` more environment steps on env, from a fresh episode; the first
+  // config.learning_starts steps of the learner's life are uniform random.
+  // on_point (may be empty) is called after each evaluation (config.eval_every).
+  void learn(const EnvironmentFactory& env, long long steps,
+             const std::function<void(const SacPoint&)>& on_point = {});
+
+  const nn::Mlp<float>& actor() const;
+  ContinuousPolicy policy() const;  // the deterministic policy tanh(mu(s))
+  long long env_steps() const;
+  long long updates() const;
+  double env_seconds() const;  // as SacResult's
+  double update_seconds() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+// A learner trained for config.total_steps steps; on_point as learn's.
 SacResult train_sac(const EnvironmentFactory& env, const SacConfig& config,
                     const std::function<void(const SacPoint&)>& on_point = {});
 

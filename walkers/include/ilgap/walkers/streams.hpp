@@ -25,6 +25,7 @@ enum class Stream : std::uint64_t {
   game_ars = 0xa25,          // the policy player's ARS in one round
   game_rollouts = 0x2011,    // the game's measurement rollouts
   game_mlp = 0x9d15,         // the MLP discriminator's weights and, per round, minibatches
+  game_sac = 0x5ac,          // the SAC policy player (its networks, exploration, batches)
   ars = 0x617273,            // "ars": one ARS iteration's directions
   ars_eval = 0x6576616c,     // "eval": one ARS evaluation
   bootstrap = 0xb007,        // a BC member's bootstrap resample (xor with its seed)
