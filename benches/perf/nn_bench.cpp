@@ -199,6 +199,12 @@ nlohmann::json sac_bench(const std::string& env_name, const ilgap::walkers::SacC
                           {"env_steps", result.env_steps},
                           {"width", config.width},
                           {"depth", config.depth},
+                          {"gamma", config.gamma},
+                          {"tau", config.tau},
+                          {"learning_rate", config.learning_rate},
+                          {"linear_schedule", config.linear_schedule},
+                          {"train_freq", config.train_freq},
+                          {"gradient_steps", config.gradient_steps},
                           {"final_eval_return", final_return},
                           {"output", "(mu, log sigma); the policy is tanh(mu(s))"}});
   const double in_training = static_cast<double>(result.env_steps) / result.env_seconds;
@@ -259,11 +265,17 @@ int main(int argc, char** argv) {
   sac->add_option("--width", sac_config.width);
   sac->add_option("--train-freq", sac_config.train_freq);
   sac->add_option("--gradient-steps", sac_config.gradient_steps);
+  sac->add_option("--gamma", sac_config.gamma);
+  sac->add_option("--tau", sac_config.tau);
+  sac->add_option("--learning-rate", sac_config.learning_rate);
+  bool constant_rate = false;
+  sac->add_flag("--constant-rate", constant_rate, "No linear decay of the learning rate");
   std::string save_actor;
   sac->add_option("--save-actor", save_actor, "Write the trained actor here (ilgap-mlp-1)");
   app.require_subcommand(1);
   CLI11_PARSE(app, argc, argv);
   if (sac->parsed()) {
+    sac_config.linear_schedule = !constant_rate;
     std::cout << sac_bench(env_name, sac_config, save_actor).dump() << "\n";
     return 0;
   }

@@ -12,8 +12,10 @@
 #include "../support/run.hpp"
 
 #include "ilgap/errors.hpp"
+#include "ilgap/nn/mlp_io.hpp"
 #include "ilgap/walkers/ars.hpp"
 #include "ilgap/walkers/bc.hpp"
+#include "ilgap/walkers/expert_policy.hpp"
 #include "ilgap/walkers/linear_policy.hpp"
 #include "ilgap/walkers/mujoco_env.hpp"
 #include "ilgap/walkers/oracles.hpp"
@@ -181,6 +183,33 @@ TEST_CASE("rollouts are bit-identical across runs and thread counts", "[walkers]
   const auto other = rollout_batch(MujocoWalker(model, options), policy, 4, 18, 2);
   CHECK_FALSE(identical(one, other));
   CHECK(one[0].observations != one[1].observations);  // episodes draw distinct streams
+}
+
+TEST_CASE("an expert file is a linear policy or a SAC actor, by its format", "[walkers]") {
+  // Hopper: 11 observations, 3 actions. A SAC actor's file (sizes 11, 5, 6)
+  // acts as tanh of its first three outputs (not of the log sigma ones); the linear expert as
+  // before; an actor of another task's size is refused naming the file and "sizes".
+  ilgap::test::TempDir dir("expert-policy");
+  const auto actor = ilgap::nn::Mlp<float>::orthogonal(ilgap::nn::mlp_shape(11, 5, 1, 6), 3);
+  ilgap::nn::write_mlp(actor, dir / "sac.json");
+  const ContinuousPolicy sac = read_expert_policy(dir / "sac.json", Task::hopper);
+  Eigen::VectorXd s(11);
+  for (int i = 0; i < 11; ++i) s[i] = 0.1 * (i - 5);
+  const Eigen::VectorXf mu = actor(s.cast<float>()).topRows(3);
+  const Eigen::VectorXd a = sac(s);
+  REQUIRE(a.size() == 3);
+  // float32 tanh (Eigen's) against double's, to float precision.
+  for (int k = 0; k < 3; ++k)
+    CHECK(a[k] == Approx(std::tanh(static_cast<double>(mu[k]))).epsilon(1e-6));
+  const auto expert_path = default_expert_path(Task::hopper);
+  CHECK(read_expert_policy(expert_path, Task::hopper)(s) ==
+        read_linear_policy(expert_path, Task::hopper).act(s));
+  try {
+    read_expert_policy(dir / "sac.json", Task::walker2d);
+    FAIL("a Hopper actor was accepted for Walker2d");
+  } catch (const ilgap::InputError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("sac.json") && Catch::Contains("\"sizes\""));
+  }
 }
 
 TEST_CASE("scalar action noise adds one draw to every action dimension", "[walkers][mujoco]") {

@@ -110,6 +110,8 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+}  // namespace
+
 ContinuousPolicy deterministic_policy(const nn::Mlp<float>& actor) {
   auto shared = std::make_shared<const nn::Mlp<float>>(actor);
   const int act = actor.shape.outputs() / 2;
@@ -118,8 +120,6 @@ ContinuousPolicy deterministic_policy(const nn::Mlp<float>& actor) {
     return Eigen::VectorXd(out.topRows(act).array().tanh().matrix().cast<double>());
   };
 }
-
-}  // namespace
 
 ContinuousPolicy SacResult::policy() const { return deterministic_policy(actor); }
 

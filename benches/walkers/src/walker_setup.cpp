@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "ilgap/errors.hpp"
+#include "ilgap/walkers/expert_policy.hpp"
 #include "ilgap/walkers/linear_policy.hpp"
 
 namespace ilgap {
@@ -89,8 +90,7 @@ MujocoVariant make_mujoco_variant(w::Task task, const Variant& variant, int max_
   v.expert_env = std::make_unique<const w::MujocoWalker>(*v.model, expert_options);
   v.learner_env = std::make_unique<const w::MujocoWalker>(*v.model, learner_options);
   v.expert =
-      w::read_linear_policy(expert_file.empty() ? w::default_expert_path(task) : expert_file, task)
-          .as_policy();
+      w::read_expert_policy(expert_file.empty() ? w::default_expert_path(task) : expert_file, task);
   return v;
 }
 

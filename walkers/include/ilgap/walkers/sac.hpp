@@ -89,6 +89,9 @@ class SacLearner {
   std::unique_ptr<State> state_;
 };
 
+// The deterministic policy tanh(mu(s)) of an actor with outputs (mu, log sigma).
+ContinuousPolicy deterministic_policy(const nn::Mlp<float>& actor);
+
 // A learner trained for config.total_steps steps; on_point as learn's.
 SacResult train_sac(const EnvironmentFactory& env, const SacConfig& config,
                     const std::function<void(const SacPoint&)>& on_point = {});
