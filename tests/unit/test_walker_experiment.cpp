@@ -12,6 +12,9 @@
 #include "../support/cut_sweep.hpp"
 #include "../support/run.hpp"
 #include "ilgap/csv.hpp"
+#include "ilgap/data_dir.hpp"
+#include "ilgap/walker_commands.hpp"
+#include "ilgap/walker_presets.hpp"
 
 using Catch::Matchers::Contains;
 using namespace ilgap::test;
@@ -39,6 +42,22 @@ std::vector<std::string> column(const std::string& csv, const std::string& name)
 }
 
 }  // namespace
+
+TEST_CASE("every shipped walker preset parses and finds its models and experts",
+          "[walkers][mujoco]") {
+  const auto dir = ilgap::preset_dir() / "walkers";
+  std::size_t presets = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".json") continue;
+    INFO(entry.path().string());
+    const ilgap::WalkerPreset preset = ilgap::load_walker_preset(entry.path().string(), dir);
+    const ilgap::WalkerGridSetup grid =
+        ilgap::make_walker_grid(preset, entry.path().stem().string(), 0.1, 0);
+    CHECK(grid.cells.size() == preset.grid().size());
+    ++presets;
+  }
+  CHECK(presets >= 6);  // paper, quick, sac-pilot, scratch-noisy, scratch-paper, scratch-quick
+}
 
 TEST_CASE("walker experiment --demonstrations fixed: every seed's D is the first N of one pool",
           "[walkers][cli][mujoco]") {
