@@ -123,7 +123,7 @@ ContinuousPolicy deterministic_policy(const nn::Mlp<float>& actor) {
 
 ContinuousPolicy SacResult::policy() const { return deterministic_policy(actor); }
 
-// The learner's whole state; learn() is the loop of train_sac.
+// The learner's whole state (train_sac is one call of learn).
 struct SacLearner::State {
   SacConfig c;
   int obs, act;
