@@ -1,5 +1,5 @@
 // ilgap walker: the continuous-control half (docs/walkers.md). Subcommands
-// train-expert, eval, demos, replay, bc-returns, bench, experiment and
+// train-expert, train-sac, eval, demos, replay, bc-returns, bench, experiment and
 // compass; every result file carries the command's configuration and seed.
 #include <fmt/format.h>
 
@@ -8,6 +8,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "ilgap/nn/mlp_io.hpp"
 #include "ilgap/walker_commands.hpp"
 #include "ilgap/walkers/linear_policy.hpp"
 #include "validators.hpp"
@@ -16,6 +17,101 @@
 namespace ilgap::cli {
 
 namespace w = ilgap::walkers;
+
+namespace {
+
+// train-sac: a SAC expert (an ilgap-mlp-1 actor file, expert_policy.hpp).
+void add_train_sac_command(CLI::App& walker) {
+  struct Options {
+    std::string env = "hopper", out, log;
+    w::SacConfig sac;
+    bool constant_rate = false;
+    int final_episodes = 50;
+    w::EnvOptions task;
+  };
+  auto o = std::make_shared<Options>();
+  o->sac.total_steps = 1000000;
+  o->sac.eval_every = 10000;
+  auto* c = walker.add_subcommand(
+      "train-sac",
+      "Train a SAC expert from scratch and write its best evaluated actor (defaults: the "
+      "paper's table sacparams)");
+  c->add_option("--env", o->env, "hopper or walker2d")->default_val("hopper");
+  c->add_option("--out,-o", o->out, "Actor file (ilgap-mlp-1 JSON)")->required();
+  c->add_option("--log", o->log, "Optional CSV of the training evaluations");
+  c->add_option("--seed", o->sac.seed, "Seed")->default_val(0)->check(seed);
+  c->add_option("--steps", o->sac.total_steps, "Environment steps")
+      ->capture_default_str()
+      ->check(positive_integer);
+  c->add_option("--width", o->sac.width, "Hidden units per layer")
+      ->capture_default_str()
+      ->check(positive_integer);
+  c->add_option("--depth", o->sac.depth, "Hidden layers")
+      ->capture_default_str()
+      ->check(positive_integer);
+  c->add_option("--gamma", o->sac.gamma, "Discount")->capture_default_str()->check(fraction);
+  c->add_option("--tau", o->sac.tau, "Polyak weight of the target critics")
+      ->capture_default_str()
+      ->check(fraction);
+  c->add_option("--learning-rate", o->sac.learning_rate, "Adam's step (all four optimisers)")
+      ->capture_default_str()
+      ->check(positive);
+  c->add_flag("--constant-rate", o->constant_rate,
+              "Keep the learning rate constant (default: decayed linearly to 0)");
+  c->add_option("--train-freq", o->sac.train_freq, "Environment steps between update bursts")
+      ->capture_default_str()
+      ->check(positive_integer);
+  c->add_option("--gradient-steps", o->sac.gradient_steps, "Updates per burst")
+      ->capture_default_str()
+      ->check(positive_integer);
+  c->add_option("--batch", o->sac.batch, "Minibatch size")
+      ->capture_default_str()
+      ->check(positive_integer);
+  c->add_option("--learning-starts", o->sac.learning_starts,
+                "Uniform random steps before the first update")
+      ->capture_default_str()
+      ->check(integer_in(0, std::int64_t{1} << 40));
+  c->add_option("--eval-every", o->sac.eval_every, "Environment steps between evaluations")
+      ->capture_default_str()
+      ->check(positive_integer);
+  c->add_option("--eval-episodes", o->sac.eval_episodes, "Episodes per evaluation")
+      ->capture_default_str()
+      ->check(positive_integer);
+  c->add_option("--final-episodes", o->final_episodes,
+                "Episodes of the best actor's final evaluation (in the training task)")
+      ->capture_default_str()
+      ->check(positive_integer);
+  c->add_option("--threads", o->sac.threads,
+                "Threads (the two critics; results do not depend on it)")
+      ->default_val(1)
+      ->check(thread_count);
+  c->add_option("--action-noise", o->task.action_noise_sigma,
+                "Train (and evaluate) under N(0, sigma^2) action noise; default 0")
+      ->check(non_negative);
+  c->add_flag("--scalar-noise", o->task.scalar_action_noise,
+              "One noise draw added to every action dimension, not one per dimension");
+  c->callback([o] {
+    const w::Task task = w::parse_task(o->env);
+    o->sac.linear_schedule = !o->constant_rate;
+    std::string log = "env_steps,updates,seconds,eval_return,alpha\n";
+    const SacExpertTraining t =
+        train_sac_expert(task, o->sac, o->final_episodes, o->task, [&](const w::SacPoint& p) {
+          std::cerr << fmt::format("steps {:9d} {:8.1f}s return {:8.1f} alpha {:.4f}\n",
+                                   p.env_steps, p.seconds, p.eval_return, p.alpha);
+          log += fmt::format("{},{},{:.3f},{:.6g},{:.6g}\n", p.env_steps, p.updates, p.seconds,
+                             p.eval_return, p.alpha);
+        });
+    if (!o->log.empty()) write_walker_output(o->log, log);
+    const auto metadata = sac_expert_metadata(t, o->sac, o->final_episodes, walker_invocation());
+    write_walker_output(o->out, nn::to_json(t.best, metadata).dump(1) + "\n");
+    std::cout << fmt::format(
+        "{}: best evaluation at {} steps ({:.1f}); {} episodes: {:.1f} +- {:.1f}\n",
+        w::task_name(task), t.best_point.env_steps, t.best_point.eval_return, o->final_episodes,
+        t.final_eval.mean, t.final_eval.stddev);
+  });
+}
+
+}  // namespace
 
 void add_walker_command(CLI::App& app) {
   auto* walker = app.add_subcommand(
@@ -105,6 +201,7 @@ void add_walker_command(CLI::App& app) {
         w::task_name(task), t.ars.best_iteration, t.ars.best_env_steps, t.ars.seconds,
         o->final_episodes, t.final_eval.mean, t.final_eval.stddev);
   });
+  add_train_sac_command(*walker);
 }
 
 }  // namespace ilgap::cli

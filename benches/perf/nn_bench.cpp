@@ -13,7 +13,6 @@
 // forward pass, against the bare env.step rate measured on the same process)
 // and updates/s of the real update.
 #include <algorithm>
-#include <cmath>
 #include <ctime>
 #include <iostream>
 #include <random>
@@ -24,7 +23,6 @@
 
 #include "ilgap/nn/adam.hpp"
 #include "ilgap/nn/mlp.hpp"
-#include "ilgap/nn/mlp_io.hpp"
 #include "ilgap/ordered_pool.hpp"
 #include "ilgap/walkers/mujoco_env.hpp"
 #include "ilgap/walkers/sac.hpp"
@@ -174,41 +172,12 @@ double bare_steps_per_second(const ilgap::walkers::EnvironmentFactory& env, long
   return static_cast<double>(steps) / timed;
 }
 
-// Where the actor goes (either may be empty), as ilgap-mlp-1 files whose
-// metadata carry the configuration and the evaluation: save_actor the last
-// one; save_best, after each evaluation that beats every earlier one, that
-// evaluation's actor (an expert is the best evaluated policy, as with ARS).
-struct ActorFiles {
-  std::string last, best;
-};
-
-nlohmann::json sac_bench(const std::string& env_name, const ilgap::walkers::SacConfig& config,
-                         const ActorFiles& files) {
+nlohmann::json sac_bench(const std::string& env_name, const ilgap::walkers::SacConfig& config) {
   namespace w = ilgap::walkers;
   const w::Task task = w::parse_task(env_name);
   const w::WalkerModel model(task);
   const w::MujocoWalker env(model, w::EnvOptions{});
-  const auto metadata = [&](long long steps, double eval_return) {
-    return nlohmann::json{{"kind", "sac-actor"},
-                          {"env", env_name},
-                          {"seed", config.seed},
-                          {"env_steps", steps},
-                          {"width", config.width},
-                          {"depth", config.depth},
-                          {"gamma", config.gamma},
-                          {"tau", config.tau},
-                          {"learning_rate", config.learning_rate},
-                          {"linear_schedule", config.linear_schedule},
-                          {"train_freq", config.train_freq},
-                          {"gradient_steps", config.gradient_steps},
-                          {"eval_return", eval_return},
-                          {"eval_episodes", config.eval_episodes},
-                          {"output", "(mu, log sigma); the policy is tanh(mu(s))"}};
-  };
-  w::SacLearner learner(env.obs_dim(), env.act_dim(), config);
-  double best = -HUGE_VAL, final_return = 0;
-  // Called inside learn, between steps: the learner's actor is the evaluated one.
-  learner.learn(env, config.total_steps, [&](const w::SacPoint& p) {
+  const auto result = w::train_sac(env, config, [](const w::SacPoint& p) {
     std::cout << nlohmann::json{{"env_steps", p.env_steps},
                                 {"updates", p.updates},
                                 {"eval_return", p.eval_return},
@@ -216,18 +185,12 @@ nlohmann::json sac_bench(const std::string& env_name, const ilgap::walkers::SacC
                                 {"seconds", p.seconds}}
                      .dump()
               << std::endl;
-    final_return = p.eval_return;
-    if (!files.best.empty() && p.eval_return > best)
-      ilgap::nn::write_mlp(learner.actor(), files.best, metadata(p.env_steps, p.eval_return));
-    best = std::max(best, p.eval_return);
   });
-  if (!files.last.empty())
-    ilgap::nn::write_mlp(learner.actor(), files.last, metadata(learner.env_steps(), final_return));
-  const auto steps = static_cast<double>(learner.env_steps());
-  const double in_training = steps / learner.env_seconds();
-  const double bare = bare_steps_per_second(env, std::min<long long>(learner.env_steps(), 50000));
+  const auto steps = static_cast<double>(result.env_steps);
+  const double in_training = steps / result.env_seconds;
+  const double bare = bare_steps_per_second(env, std::min<long long>(result.env_steps, 50000));
   const double updates =
-      static_cast<double>(learner.updates()) / std::max(learner.update_seconds(), 1e-9);
+      static_cast<double>(result.updates) / std::max(result.update_seconds, 1e-9);
   const MlpShape actor = mlp_shape(env.obs_dim(), config.width, config.depth, 2 * env.act_dim());
   const MlpShape critic = mlp_shape(env.obs_dim() + env.act_dim(), config.width, config.depth, 1);
   // Per update: actor forward on s and s' and backward (2); target critics
@@ -236,22 +199,21 @@ nlohmann::json sac_bench(const std::string& env_name, const ilgap::walkers::SacC
   const double flops =
       config.batch * (forward_flops_per_sample(actor) * 4 + forward_flops_per_sample(critic) * 14);
   const double gemm = gemm_flops_per_second<float>(config.width, config.batch, 2.0);
-  return {{"env", env_name},
-          {"env_steps", learner.env_steps()},
-          {"updates", learner.updates()},
-          {"env_seconds", learner.env_seconds()},
-          {"update_seconds", learner.update_seconds()},
-          {"env_steps_per_second_in_training", in_training},
-          {"bare_env_steps_per_second", bare},
-          {"fraction_of_bare", in_training / bare},
-          {"updates_per_second", updates},
-          {"update_gflops", updates * flops * 1e-9},
-          {"gemm_gflops", gemm * 1e-9},
-          {"fraction_of_gemm", updates * flops / gemm},
-          {"cpu_seconds_per_100k_steps",
-           (learner.env_seconds() + learner.update_seconds()) * 1e5 / steps},
-          {"final_eval_return", final_return},
-          {"best_eval_return", best}};
+  return {
+      {"env", env_name},
+      {"env_steps", result.env_steps},
+      {"updates", result.updates},
+      {"env_seconds", result.env_seconds},
+      {"update_seconds", result.update_seconds},
+      {"env_steps_per_second_in_training", in_training},
+      {"bare_env_steps_per_second", bare},
+      {"fraction_of_bare", in_training / bare},
+      {"updates_per_second", updates},
+      {"update_gflops", updates * flops * 1e-9},
+      {"gemm_gflops", gemm * 1e-9},
+      {"fraction_of_gemm", updates * flops / gemm},
+      {"cpu_seconds_per_100k_steps", (result.env_seconds + result.update_seconds) * 1e5 / steps},
+      {"final_eval_return", result.curve.empty() ? 0.0 : result.curve.back().eval_return}};
 }
 
 }  // namespace
@@ -288,15 +250,11 @@ int main(int argc, char** argv) {
   sac->add_option("--learning-rate", sac_config.learning_rate);
   bool constant_rate = false;
   sac->add_flag("--constant-rate", constant_rate, "No linear decay of the learning rate");
-  ActorFiles actor_files;
-  sac->add_option("--save-actor", actor_files.last, "Write the trained actor here (ilgap-mlp-1)");
-  sac->add_option("--save-best", actor_files.best,
-                  "Write the best evaluated actor here, as the run goes (ilgap-mlp-1)");
   app.require_subcommand(1);
   CLI11_PARSE(app, argc, argv);
   if (sac->parsed()) {
     sac_config.linear_schedule = !constant_rate;
-    std::cout << sac_bench(env_name, sac_config, actor_files).dump() << "\n";
+    std::cout << sac_bench(env_name, sac_config).dump() << "\n";
     return 0;
   }
   const auto result = use_double ? update_bench<double>(width, depth, batch, obs, act, seconds)

@@ -2,12 +2,16 @@
 // oracles, the MLP discriminator with its gradient penalty, and their
 // selection in the walker experiment (--bc mlp, --discriminator mlp).
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
 #include <random>
 
+#include <nlohmann/json.hpp>
+
 #include "../support/run.hpp"
+#include "ilgap/csv.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/walkers/bc.hpp"
 #include "ilgap/walkers/mlp_bc.hpp"
@@ -221,6 +225,43 @@ TEST_CASE("walker experiment with --policy-player sac: a SAC game, the same for 
       experiment(small_preset(dir.path(), ""), dir / "bad2", "--policy-player sac --start bc"));
   CHECK(from_bc.exit_code == 2);
   CHECK_THAT(from_bc.err, Catch::Contains("scratch"));
+}
+
+TEST_CASE("walker train-sac writes its best evaluated actor, an expert file walker eval reads",
+          "[walkers][cli][mujoco][nn][sac]") {
+  TempDir dir("train-sac");
+  const std::string flags =
+      " --env hopper --steps 600 --learning-starts 100 --width 8 --batch 16 --train-freq 4"
+      " --gradient-steps 4 --eval-every 200 --eval-episodes 1 --final-episodes 2 --seed 5";
+  const auto run = [&](const std::string& name, const std::string& threads) {
+    return run_ilgap("walker train-sac" + flags + threads + " --out " +
+                     quoted(dir / (name + ".json")) + " --log " + quoted(dir / (name + ".csv")));
+  };
+  REQUIRE(run("one", " --threads 1").exit_code == 0);
+  REQUIRE(run("two", " --threads 2").exit_code == 0);
+  const auto one = nlohmann::json::parse(slurp(dir / "one.json"));
+  const auto two = nlohmann::json::parse(slurp(dir / "two.json"));
+  CHECK(one["format"] == "ilgap-mlp-1");
+  CHECK(one["layers"] == two["layers"]);  // the same actor for any thread count
+  const auto& metadata = one["metadata"];
+  CHECK(metadata["trainer"] == "SAC");
+  CHECK(metadata["final_eval"]["episodes"] == 2);
+  CHECK(metadata["env_steps"] == 600);
+  // The log has one row per evaluation, and the kept actor is the best one's.
+  const auto log = slurp(dir / "one.csv");
+  CHECK(std::count(log.begin(), log.end(), '\n') == 1 + 3);
+  const ilgap::CsvTable table = ilgap::parse_csv(log, "one.csv");
+  const std::size_t returns = table.column("eval_return", "one.csv");
+  double best = -1e300;
+  for (const auto& record : table.records) best = std::max(best, std::stod(record.fields[returns]));
+  CHECK(metadata["training_eval_return"].get<double>() == Approx(best).epsilon(1e-5));
+  const auto eval =
+      run_ilgap("walker eval --env hopper --episodes 2 --expert " + quoted(dir / "one.json"));
+  CHECK(eval.exit_code == 0);
+  CHECK(run_ilgap("walker eval --env walker2d --episodes 2 --expert " + quoted(dir / "one.json"))
+            .exit_code == 2);
+  CHECK(run_ilgap("walker train-sac --env hopper --tau 2 --out " + quoted(dir / "bad.json"))
+            .exit_code != 0);
 }
 
 }  // namespace

@@ -71,6 +71,27 @@ json return_stats_json(const w::ReturnStats& s) {
           {"mean_length", s.mean_length}};
 }
 
+namespace {
+
+// The tag itself is the final episodes' base seed (the weight files record it).
+std::uint64_t final_evaluation_seed() { return static_cast<std::uint64_t>(Stream::eval); }
+
+json final_evaluation_json(const w::ReturnStats& stats, int episodes, std::uint64_t seed) {
+  json j = return_stats_json(stats);
+  j["episodes"] = episodes;
+  j["base_seed"] = seed;
+  return j;
+}
+
+// Recorded in experts trained under action noise only.
+void record_action_noise(const w::EnvOptions& options, json& metadata) {
+  if (options.action_noise_sigma > 0)
+    metadata["action_noise"] = {{"sigma", options.action_noise_sigma},
+                                {"form", options.scalar_action_noise ? "scalar" : "per_dimension"}};
+}
+
+}  // namespace
+
 ExpertTraining train_expert(w::Task task, const w::ArsConfig& config, int final_episodes,
                             const w::EnvOptions& options,
                             const std::function<void(const w::ArsLogEntry&)>& on_log) {
@@ -79,45 +100,99 @@ ExpertTraining train_expert(w::Task task, const w::ArsConfig& config, int final_
   ExpertTraining t;
   t.options = options;
   t.ars = w::train_ars(env, env, config, on_log);
-  // The tag itself is the final episodes' base seed (the weight files record it).
-  t.final_eval_seed = static_cast<std::uint64_t>(Stream::eval);
+  t.final_eval_seed = final_evaluation_seed();
   t.final_eval = w::return_stats(w::rollout_batch(env, t.ars.best.as_policy(), final_episodes,
                                                   t.final_eval_seed, config.threads, false));
   t.model = model.path().filename().string();
   return t;
 }
 
+SacExpertTraining train_sac_expert(w::Task task, const w::SacConfig& config, int final_episodes,
+                                   const w::EnvOptions& options,
+                                   const std::function<void(const w::SacPoint&)>& on_point) {
+  const w::WalkerModel model(task);
+  const w::MujocoWalker env(model, options);
+  SacExpertTraining t;
+  t.options = options;
+  w::SacLearner learner(env.obs_dim(), env.act_dim(), config);
+  // Called inside learn, between steps: the learner's actor is the evaluated one.
+  learner.learn(env, config.total_steps, [&](const w::SacPoint& p) {
+    if (t.curve.empty() || p.eval_return > t.best_point.eval_return) {
+      t.best = learner.actor();
+      t.best_point = p;
+    }
+    t.curve.push_back(p);
+    if (on_point) on_point(p);
+  });
+  if (t.curve.empty()) t.best = learner.actor();
+  t.env_steps = learner.env_steps();
+  t.updates = learner.updates();
+  t.final_eval_seed = final_evaluation_seed();
+  t.final_eval =
+      w::return_stats(w::rollout_batch(env, w::deterministic_policy(t.best), final_episodes,
+                                       t.final_eval_seed, config.threads, false));
+  t.model = model.path().filename().string();
+  return t;
+}
+
+json sac_expert_metadata(const SacExpertTraining& t, const w::SacConfig& c, int final_episodes,
+                         const std::string& command) {
+  json metadata = {
+      {"trainer", "SAC"},
+      {"command", command},
+      {"seed", c.seed},
+      {"config",
+       {{"width", c.width},
+        {"depth", c.depth},
+        {"gamma", c.gamma},
+        {"tau", c.tau},
+        {"train_freq", c.train_freq},
+        {"gradient_steps", c.gradient_steps},
+        {"batch", c.batch},
+        {"learning_rate", c.learning_rate},
+        {"linear_schedule", c.linear_schedule},
+        {"learning_starts", c.learning_starts},
+        {"buffer_size", c.buffer_size},
+        {"total_steps", c.total_steps},
+        {"eval_every", c.eval_every},
+        {"eval_episodes", c.eval_episodes},
+        {"threads", c.threads}}},
+      {"model", t.model},
+      {"env_steps", t.env_steps},
+      {"updates", t.updates},
+      {"best_env_steps", t.best_point.env_steps},
+      {"training_eval_return", t.best_point.eval_return},
+      {"final_eval", final_evaluation_json(t.final_eval, final_episodes, t.final_eval_seed)},
+      {"output", "(mu, log sigma); the expert plays tanh(mu(s))"}};
+  record_action_noise(t.options, metadata);
+  return metadata;
+}
+
 json expert_metadata(const ExpertTraining& t, const w::ArsConfig& c, int final_episodes,
                      const std::string& command) {
-  json final_eval = return_stats_json(t.final_eval);
-  final_eval["episodes"] = final_episodes;
-  final_eval["base_seed"] = t.final_eval_seed;
-  json metadata = {{"trainer", "ARS V2-t"},
-                   {"command", command},
-                   {"seed", c.seed},
-                   {"config",
-                    {{"iterations", c.iterations},
-                     {"directions", c.directions},
-                     {"top", c.top},
-                     {"step_size", c.step_size},
-                     {"noise", c.noise},
-                     {"shift", c.shift},
-                     {"eval_every", c.eval_every},
-                     {"eval_episodes", c.eval_episodes},
-                     {"threads", c.threads}}},
-                   {"model", t.model},
-                   {"iterations_run", t.ars.iterations},
-                   {"env_steps", t.ars.env_steps},
-                   {"seconds", t.ars.seconds},
-                   {"best_iteration", t.ars.best_iteration},
-                   {"best_env_steps", t.ars.best_env_steps},
-                   {"training_eval_return", t.ars.best_return},
-                   {"final_eval", final_eval}};
-  // Recorded for experts trained under action noise only.
-  if (t.options.action_noise_sigma > 0)
-    metadata["action_noise"] = {
-        {"sigma", t.options.action_noise_sigma},
-        {"form", t.options.scalar_action_noise ? "scalar" : "per_dimension"}};
+  json metadata = {
+      {"trainer", "ARS V2-t"},
+      {"command", command},
+      {"seed", c.seed},
+      {"config",
+       {{"iterations", c.iterations},
+        {"directions", c.directions},
+        {"top", c.top},
+        {"step_size", c.step_size},
+        {"noise", c.noise},
+        {"shift", c.shift},
+        {"eval_every", c.eval_every},
+        {"eval_episodes", c.eval_episodes},
+        {"threads", c.threads}}},
+      {"model", t.model},
+      {"iterations_run", t.ars.iterations},
+      {"env_steps", t.ars.env_steps},
+      {"seconds", t.ars.seconds},
+      {"best_iteration", t.ars.best_iteration},
+      {"best_env_steps", t.ars.best_env_steps},
+      {"training_eval_return", t.ars.best_return},
+      {"final_eval", final_evaluation_json(t.final_eval, final_episodes, t.final_eval_seed)}};
+  record_action_noise(t.options, metadata);
   return metadata;
 }
 

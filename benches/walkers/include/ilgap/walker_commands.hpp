@@ -23,6 +23,7 @@
 #include "ilgap/walkers/ars.hpp"
 #include "ilgap/walkers/compass_limit_cycle.hpp"
 #include "ilgap/walkers/replay.hpp"
+#include "ilgap/walkers/sac.hpp"
 
 namespace ilgap {
 
@@ -46,6 +47,27 @@ ExpertTraining train_expert(walkers::Task task, const walkers::ArsConfig& config
 // The weight file's metadata: the trainer, its configuration, steps, time and the final evaluation.
 nlohmann::json expert_metadata(const ExpertTraining& training, const walkers::ArsConfig& config,
                                int final_episodes, const std::string& command);
+
+// SAC from scratch, then its best evaluated actor (the last one without
+// evaluations) on final_episodes episodes, in one task (`options`, as for
+// train_expert). The actor is an expert file of its own (expert_policy.hpp).
+struct SacExpertTraining {
+  nn::Mlp<float> best;           // outputs (mu, log sigma)
+  walkers::SacPoint best_point;  // the evaluation that chose it
+  std::vector<walkers::SacPoint> curve;
+  long long env_steps = 0, updates = 0;
+  walkers::EnvOptions options;
+  walkers::ReturnStats final_eval;
+  std::uint64_t final_eval_seed = 0;
+  std::string model;
+};
+SacExpertTraining train_sac_expert(
+    walkers::Task task, const walkers::SacConfig& config, int final_episodes,
+    const walkers::EnvOptions& options,
+    const std::function<void(const walkers::SacPoint&)>& on_point = {});
+nlohmann::json sac_expert_metadata(const SacExpertTraining& training,
+                                   const walkers::SacConfig& config, int final_episodes,
+                                   const std::string& command);
 
 // Returns of `episodes` episodes (base seed `seed`) and how many fell.
 struct PolicyEvaluation {
