@@ -20,6 +20,17 @@ namespace w = ilgap::walkers;
 
 namespace {
 
+// The training task's action noise, for an expert trained under the noise it will act in.
+void add_action_noise_options(CLI::App& c, w::EnvOptions& task) {
+  c.add_option("--action-noise", task.action_noise_sigma,
+               "Train (and evaluate) under N(0, sigma^2) action noise, e.g. 0.5 for the noisy "
+               "Walker2d; default 0, noise-free")
+      ->check(non_negative);
+  c.add_flag("--scalar-noise", task.scalar_action_noise,
+             "One noise draw added to every action dimension (the released code's form), not one "
+             "per dimension");
+}
+
 // train-sac: a SAC expert (an ilgap-mlp-1 actor file, expert_policy.hpp).
 void add_train_sac_command(CLI::App& walker) {
   struct Options {
@@ -85,11 +96,7 @@ void add_train_sac_command(CLI::App& walker) {
                 "Threads (the two critics; results do not depend on it)")
       ->default_val(1)
       ->check(thread_count);
-  c->add_option("--action-noise", o->task.action_noise_sigma,
-                "Train (and evaluate) under N(0, sigma^2) action noise; default 0")
-      ->check(non_negative);
-  c->add_flag("--scalar-noise", o->task.scalar_action_noise,
-              "One noise draw added to every action dimension, not one per dimension");
+  add_action_noise_options(*c, o->task);
   c->callback([o] {
     const w::Task task = w::parse_task(o->env);
     o->sac.linear_schedule = !o->constant_rate;
@@ -164,13 +171,7 @@ void add_walker_command(CLI::App& app) {
   c->add_option("--threads", o->ars.threads, "Rollout threads")
       ->default_val(1)
       ->check(thread_count);
-  c->add_option("--action-noise", o->task.action_noise_sigma,
-                "Train (and evaluate) under N(0, sigma^2) action noise, e.g. 0.5 for the noisy "
-                "Walker2d; default 0, noise-free")
-      ->check(non_negative);
-  c->add_flag("--scalar-noise", o->task.scalar_action_noise,
-              "One noise draw added to every action dimension (the released code's form), not one "
-              "per dimension");
+  add_action_noise_options(*c, o->task);
   c->add_option("--init", o->init,
                 "Start from this expert (e.g. the standard one, to train it under noise) and keep "
                 "its normalisation fixed (ARS V1)")
