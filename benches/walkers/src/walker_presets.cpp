@@ -39,6 +39,13 @@ void optional_int(const json& object, std::string_view key, const JsonLocation& 
                   Int& value) {
   if (object.contains(key)) value = at_least(object, key, where, minimum);
 }
+void optional_bool(const json& object, std::string_view key, const JsonLocation& where,
+                   bool& value) {
+  if (!object.contains(key)) return;
+  const json& member = object[std::string(key)];
+  if (!member.is_boolean()) json_expected(where.member(key), "true or false", member);
+  value = member.get<bool>();
+}
 void optional_positive(const json& object, std::string_view key, const JsonLocation& where,
                        double& value) {
   if (object.contains(key)) value = positive(object, key, where);
@@ -121,11 +128,7 @@ void parse_sac(const json& sac, const JsonLocation& where, w::GameConfig& g) {
     c.gamma = json_number(sac["gamma"], where.member("gamma"));
     if (!(c.gamma >= 0 && c.gamma <= 1)) where.member("gamma").fail("must be in [0, 1]");
   }
-  if (sac.contains("optimistic")) {
-    if (!sac["optimistic"].is_boolean())
-      json_expected(where.member("optimistic"), "true or false", sac["optimistic"]);
-    c.optimistic = sac["optimistic"].get<bool>();
-  }
+  optional_bool(sac, "optimistic", where, c.optimistic);
 }
 
 // Every member optional: absent ones keep GameConfig's defaults.
@@ -182,11 +185,7 @@ w::GameConfig parse_game(const json& value, const JsonLocation& where) {
   optional_positive(value, "step_size", where, g.step_size);
   optional_positive(value, "noise", where, g.noise);
   optional_positive(value, "discriminator_step", where, g.discriminator_step);
-  if (value.contains("optimistic")) {
-    if (!value["optimistic"].is_boolean())
-      json_expected(where.member("optimistic"), "true or false", value["optimistic"]);
-    g.optimistic = value["optimistic"].get<bool>();
-  }
+  optional_bool(value, "optimistic", where, g.optimistic);
   optional_int(value, "n_features", where, 1, g.n_features);
   if (value.contains("lengthscale")) {
     g.lengthscale = json_number(value["lengthscale"], where.member("lengthscale"));
