@@ -216,11 +216,24 @@ TEST_CASE("walker experiment with --policy-player sac: a SAC game, the same for 
   CHECK_THAT(slurp(dir / "one" / "sweep.json"),
              Catch::Contains("\"policy_player\"") && Catch::Contains("\"round_steps\""));
   CHECK_THAT(slurp(dir / "ars" / "sweep.json"), !Catch::Contains("\"policy_player\""));
+  // A constant learning rate is a different learner, and is recorded.
+  const auto constant = small_preset(dir.path(), R"(, "start": "scratch", "output": "final",
+      "sac": {"width": 8, "round_steps": 40, "batch": 16, "learning_starts": 10,
+              "train_freq": 4, "gradient_steps": 4, "schedule": "constant"})");
+  REQUIRE(run_ilgap(experiment(constant, dir / "constant", "--policy-player sac")).exit_code == 0);
+  CHECK(slurp(dir / "constant" / "trials.csv") != one);
+  CHECK_THAT(slurp(dir / "constant" / "sweep.json"), Catch::Contains("\"constant\""));
+  CHECK_THAT(slurp(dir / "one" / "sweep.json"), Catch::Contains("\"linear\""));
   // Bad values name the field; SAC from BC is refused.
   const auto tau = run_ilgap(experiment(
       small_preset(dir.path(), R"(, "start": "scratch", "sac": {"tau": 2})"), dir / "bad", ""));
   CHECK(tau.exit_code == 2);
   CHECK_THAT(tau.err, Catch::Contains("game.sac.tau") && Catch::Contains("2"));
+  const auto schedule = run_ilgap(experiment(
+      small_preset(dir.path(), R"(, "start": "scratch", "sac": {"schedule": "cubic"})"),
+      dir / "bad3", ""));
+  CHECK(schedule.exit_code == 2);
+  CHECK_THAT(schedule.err, Catch::Contains("game.sac.schedule") && Catch::Contains("cubic"));
   const auto from_bc = run_ilgap(
       experiment(small_preset(dir.path(), ""), dir / "bad2", "--policy-player sac --start bc"));
   CHECK(from_bc.exit_code == 2);

@@ -110,7 +110,7 @@ void parse_sac(const json& sac, const JsonLocation& where, w::GameConfig& g) {
   json_reject_unknown(
       sac,
       {"width", "depth", "round_steps", "batch", "learning_rate", "train_freq", "gradient_steps",
-       "gamma", "tau", "learning_starts", "buffer_size", "optimistic"},
+       "gamma", "tau", "learning_starts", "buffer_size", "optimistic", "schedule"},
       where);
   w::SacConfig& c = g.sac;
   optional_int(sac, "width", where, 1, c.width);
@@ -129,6 +129,13 @@ void parse_sac(const json& sac, const JsonLocation& where, w::GameConfig& g) {
     if (!(c.gamma >= 0 && c.gamma <= 1)) where.member("gamma").fail("must be in [0, 1]");
   }
   optional_bool(sac, "optimistic", where, c.optimistic);
+  if (sac.contains("schedule")) {
+    const std::string schedule = json_string(sac["schedule"], where.member("schedule"));
+    if (schedule != "linear" && schedule != "constant")
+      where.member("schedule").fail(
+          fmt::format("unknown schedule \"{}\" (linear or constant)", schedule));
+    c.linear_schedule = schedule == "linear";
+  }
 }
 
 // Every member optional: absent ones keep GameConfig's defaults.
@@ -567,7 +574,8 @@ json game_config_json(const w::GameConfig& g) {
                 {"tau", c.tau},
                 {"learning_starts", c.learning_starts},
                 {"buffer_size", c.buffer_size},
-                {"optimistic", c.optimistic}};
+                {"optimistic", c.optimistic},
+                {"schedule", c.linear_schedule ? "linear" : "constant"}};
   }
   if (g.discriminator == w::DiscriminatorKind::mlp) {
     j["discriminator"] = "mlp";
