@@ -2,8 +2,9 @@
 // class, end to end through the `ilgap` binary: two writers on one result
 // directory, result rows edited or added by hand, a resume without its
 // stamp, duplicated configuration, sizes beyond memory and meaningless
-// option values, a gnuplot that never exits, SIGINT at random moments, and a
-// MuJoCo simulation that diverges.
+// option values, a gnuplot that never exits, SIGINT at random moments, a
+// walker trial killed between its games, and a MuJoCo simulation that
+// diverges.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -404,6 +405,41 @@ TEST_CASE("SIGINT stops a walker experiment between trials, --resume completes i
   REQUIRE(run_ilgap(shell(out, "--resume")).exit_code == 0);
   CHECK(slurp(out / "trials.csv") == full);
   CHECK(slurp(out / "curves.csv") == slurp(dir / "full" / "curves.csv"));
+}
+
+TEST_CASE("a walker trial killed between its games resumes at its next game, to the same files",
+          "[hostile][signals][walkers]") {
+  TempDir dir("kill-within-trial");
+  // One trial of three games of about a second each.
+  const auto run = [](const fs::path& out, const std::string& flag) {
+    std::vector<std::string> words = {"walker",  "experiment", "scratch-quick", "--seeds",
+                                      "1",       "--rounds",   "40",            "--no-plot",
+                                      "--quiet", "--out",      out.string()};
+    if (!flag.empty()) words.push_back(flag);
+    return words;
+  };
+  const auto shell = [&](const fs::path& out, const std::string& flag) {
+    std::string text;
+    for (const auto& word : run(out, flag)) text += ilgap::test::quoted(fs::path(word)) + " ";
+    return text;
+  };
+  REQUIRE(run_ilgap(shell(dir / "full", "")).exit_code == 0);
+  CHECK_FALSE(fs::exists(dir / "full" / "games"));  // a finished run keeps no game
+  const auto out = dir / "out";
+  const pid_t pid = spawn_ilgap(run(out, ""), dir / "err");
+  REQUIRE(pid > 0);
+  const fs::path kept = out / "games" / "hopper-standard-n4-seed0" / "mm.json";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(1);
+  while (!fs::exists(kept) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  REQUIRE(::kill(pid, SIGKILL) == 0);
+  CHECK(wait_exit(pid) == -SIGKILL);
+  REQUIRE(fs::exists(kept));
+  CHECK(line_count(out / "trials.csv") == 1);  // the trial had not finished
+  REQUIRE(run_ilgap(shell(out, "--resume")).exit_code == 0);
+  CHECK(slurp(out / "trials.csv") == slurp(dir / "full" / "trials.csv"));
+  CHECK(slurp(out / "curves.csv") == slurp(dir / "full" / "curves.csv"));
+  CHECK_FALSE(fs::exists(out / "games"));
 }
 
 TEST_CASE("a diverging MuJoCo simulation ends its episode as a failure and writes no log",

@@ -2,6 +2,7 @@
 // end to end, the same files for any thread count and after an interruption
 // followed by --resume, the summary against trials.csv, and the refusals.
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -13,6 +14,7 @@
 #include "../support/run.hpp"
 #include "ilgap/csv.hpp"
 #include "ilgap/data_dir.hpp"
+#include "ilgap/walker_checkpoints.hpp"
 #include "ilgap/walker_commands.hpp"
 #include "ilgap/walker_presets.hpp"
 
@@ -239,6 +241,78 @@ TEST_CASE("a walker experiment cut or killed and resumed ends with the same file
     CHECK(slurp(out / "curves.csv") == curves);
     CHECK(slurp(out / "summary.json") == summary);
   }
+}
+
+TEST_CASE("a kept game reads back exactly, and a resumed trial plays only the games not kept",
+          "[walkers][cli][mujoco]") {
+  TempDir dir("walker-games");
+  const ilgap::WalkerGameCheckpoints kept(dir.path(), "hopper", "standard", 4, 0,
+                                          {"mm", "re_max", "re_max_code"});
+  const ilgap::WalkerGameStore store = kept.store();
+  CHECK_FALSE(store.load(0).has_value());
+  // Values whose shortest decimal forms are long or extreme.
+  ilgap::WalkerGameOutcome awkward{0.1 + 0.2, 5e-324, -0.0, 1.7976931348623157e308, 1.0 / 3.0,
+                                   {2.0 / 3.0, 1e-17}, {{0, 0, 0.7, -12.5, 0}, {1, 80, 1e-300, 3.0, 4.25}}};
+  store.save(1, awkward);
+  const auto back = store.load(1);
+  REQUIRE(back.has_value());
+  CHECK(back->game_return == awkward.game_return);
+  CHECK(back->moment_distance == awkward.moment_distance);
+  CHECK(back->start_moment_distance == 0.0);
+  CHECK(std::signbit(back->start_moment_distance));
+  CHECK(back->average_return == awkward.average_return);
+  CHECK(back->average_moment_distance == awkward.average_moment_distance);
+  CHECK(back->oracle.mu == awkward.oracle.mu);
+  CHECK(back->oracle.beta == awkward.oracle.beta);
+  REQUIRE(back->curve.size() == 2);
+  CHECK(back->curve[1].env_steps == 80);
+  CHECK(back->curve[1].moment_distance == 1e-300);
+  CHECK(back->curve[1].discriminator_norm == 4.25);
+  // A value JSON cannot hold is not kept: that game is played again.
+  awkward.moment_distance = std::nan("");
+  store.save(2, awkward);
+  CHECK_FALSE(store.load(2).has_value());
+  kept.remove();
+  CHECK_FALSE(std::filesystem::exists(dir / "games" / "hopper-standard-n4-seed0"));
+
+  // A run whose only trial stopped after its first game, planted with a
+  // return no game plays: the resumed row takes the kept game and plays
+  // the other two as an uninterrupted run does.
+  const auto run = [&](const std::filesystem::path& out, const std::string& flags) {
+    return run_ilgap("walker experiment scratch-quick --seeds 1 --no-plot --quiet " + flags +
+                     " --out " + quoted(out));
+  };
+  REQUIRE(run(dir / "full", "").exit_code == 0);
+  const std::string full = slurp(dir / "full" / "trials.csv");
+  const auto out = dir / "cut";
+  write_cut_sweep(dir / "full", full, full.find('\n') + 1, out);
+  const ilgap::WalkerGameCheckpoints planted(out, "hopper", "standard", 4, 0,
+                                             {"mm", "re_max", "re_max_code"});
+  planted.store().save(0, {12345.5, 0.25, 1.5, 678.25, 0.125, {}, {{0, 0, 1.5, 1, 0}, {1, 7, 0.25, 2, 3}}});
+  REQUIRE(run(out, "--resume").exit_code == 0);
+  const std::string resumed = slurp(out / "trials.csv");
+  CHECK(column(resumed, "mm_return") == std::vector<std::string>{"12345.5"});
+  CHECK(column(resumed, "mm_avg_return") == std::vector<std::string>{"678.25"});
+  for (const std::string other : {"re_max_return", "re_max_ipm", "re_max_code_return", "bc_return"})
+    CHECK(column(resumed, other) == column(full, other));
+  CHECK_THAT(slurp(out / "curves.csv"), Contains("hopper,standard,4,0,mm,1,7,0.25,2\n"));
+  CHECK_FALSE(std::filesystem::exists(out / "games"));
+
+  // A kept game that is not one is refused, naming the file and the field.
+  const auto bad = dir / "bad";
+  write_cut_sweep(dir / "full", full, full.find('\n') + 1, bad);
+  const ilgap::WalkerGameCheckpoints broken(bad, "hopper", "standard", 4, 0,
+                                            {"mm", "re_max", "re_max_code"});
+  broken.store().save(0, {1, 1, 1, 1, 1, {}, {{0, 0, 1, 1, 0}}});
+  const auto file = bad / "games" / "hopper-standard-n4-seed0" / "mm.json";
+  std::string text = slurp(file);
+  const std::string ipm = "\"ipm\":1.0";
+  REQUIRE(text.find(ipm) != std::string::npos);
+  text.replace(text.find(ipm), ipm.size(), "\"ipm\":\"x\"");
+  std::ofstream(file, std::ios::binary) << text;
+  const auto refused = run(bad, "--resume");
+  CHECK(refused.exit_code == 2);
+  CHECK_THAT(refused.err, Contains(file.string()) && Contains("ipm"));
 }
 
 TEST_CASE("ilgap walker experiment refuses bad input, overwriting, and another configuration",

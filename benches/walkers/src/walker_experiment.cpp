@@ -12,6 +12,7 @@
 #include "ilgap/errors.hpp"
 #include "ilgap/fit.hpp"
 #include "ilgap/io.hpp"
+#include "ilgap/stop_signal.hpp"
 #include "ilgap/walker_statistics.hpp"
 #include "ilgap/walkers/replay.hpp"
 #include "ilgap/walkers/streams.hpp"
@@ -146,7 +147,8 @@ ReplaySide replay_side(const WalkerExperiment& e, const std::vector<w::Trajector
 
 }  // namespace
 
-WalkerTrial run_walker_trial(const WalkerExperiment& e, int seed, int n) {
+WalkerTrial run_walker_trial(const WalkerExperiment& e, int seed, int n,
+                             const WalkerGameStore* store) {
   const int horizon = e.learner_env->max_steps();
   WalkerTrial trial;
   trial.n = n;
@@ -197,7 +199,15 @@ WalkerTrial run_walker_trial(const WalkerExperiment& e, int seed, int n) {
   // From BC the trials keep the columns (and cost) they had before the average iterate.
   const bool scratch = e.game->start == w::GameStart::scratch;
   std::optional<ReplaySide> code;
-  for (const GameSpec& spec : e.games) {
+  for (std::size_t g = 0; g < e.games.size(); ++g) {
+    if (store) {
+      if (auto kept = store->load(g)) {
+        trial.games.push_back(std::move(*kept));
+        continue;
+      }
+      stop_if_signalled();  // a safe point: the games before are kept
+    }
+    const GameSpec& spec = e.games[g];
     w::WeightedSample target;
     w::OracleParams params;
     if (!spec.replay) {
@@ -213,14 +223,11 @@ WalkerTrial run_walker_trial(const WalkerExperiment& e, int seed, int n) {
                                   {spec.oracle, params, e.rule, horizon, spec.target});
     }
     const w::GameResult r = play_game(e, bc, target, seed, n);
-    trial.game_return.push_back(evaluate(r.policy));
-    trial.game_moment_distance.push_back(
-        r.curve[static_cast<std::size_t>(r.policy_round)].moment_distance);
-    trial.start_moment_distance.push_back(r.curve.front().moment_distance);
-    trial.average_return.push_back(scratch ? evaluate(r.average) : 0.0);
-    trial.average_moment_distance.push_back(r.average_distance);
-    trial.game_oracle.push_back(params);
-    trial.curves.push_back(r.curve);
+    trial.games.push_back({evaluate(r.policy),
+                           r.curve[static_cast<std::size_t>(r.policy_round)].moment_distance,
+                           r.curve.front().moment_distance, scratch ? evaluate(r.average) : 0.0,
+                           r.average_distance, params, r.curve});
+    if (store) store->save(g, trial.games.back());
   }
   return trial;
 }
@@ -335,7 +342,7 @@ std::vector<Metric> metrics(const WalkerExperiment& e, double expert_return) {
     for (std::size_t k = 0; k < e.games.size(); ++k) {
       const std::string name = game_name(e.games[k]);
       m.push_back({name + "_gap", fmt::format("J(pi^E) - J({} game's policy)", name),
-                   [=](const WalkerTrial& t) { return expert_return - t.game_return[k]; }});
+                   [=](const WalkerTrial& t) { return expert_return - t.games[k].game_return; }});
     }
   return m;
 }
@@ -367,16 +374,16 @@ std::string walker_trial_fields(const WalkerExperiment& e, const WalkerTrial& t)
   if (!e.game) return row;
   const bool scratch = e.game->start == w::GameStart::scratch;
   for (std::size_t g = 0; g < e.games.size(); ++g) {
+    const WalkerGameOutcome& o = t.games[g];
     if (!scratch) {
-      row += fmt::format(",{:.17g},{:.17g},{:.17g}", t.game_return[g], t.game_moment_distance[g],
-                         t.start_moment_distance[g]);
+      row += fmt::format(",{:.17g},{:.17g},{:.17g}", o.game_return, o.moment_distance,
+                         o.start_moment_distance);
       continue;
     }
-    row += fmt::format(",{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}", t.game_return[g],
-                       t.game_moment_distance[g], t.average_return[g], t.average_moment_distance[g],
-                       t.start_moment_distance[g]);
-    if (e.games[g].replay)
-      row += fmt::format(",{:.17g},{:.17g}", t.game_oracle[g].mu, t.game_oracle[g].beta);
+    row += fmt::format(",{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}", o.game_return,
+                       o.moment_distance, o.average_return, o.average_moment_distance,
+                       o.start_moment_distance);
+    if (e.games[g].replay) row += fmt::format(",{:.17g},{:.17g}", o.oracle.mu, o.oracle.beta);
   }
   return row;
 }
@@ -384,8 +391,8 @@ std::string walker_trial_fields(const WalkerExperiment& e, const WalkerTrial& t)
 std::string walker_curve_rows(const WalkerExperiment& e, const WalkerTrial& t,
                               const std::string& prefix) {
   std::string rows;
-  for (std::size_t g = 0; g < t.curves.size(); ++g)
-    for (const w::GameRound& c : t.curves[g])
+  for (std::size_t g = 0; g < t.games.size(); ++g)
+    for (const w::GameRound& c : t.games[g].curve)
       rows += fmt::format("{}{},{},{},{},{},{:.17g},{:.17g}\n", prefix, t.n, t.seed,
                           game_name(e.games[g]), c.round, c.env_steps, c.moment_distance,
                           c.true_return);

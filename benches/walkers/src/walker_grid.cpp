@@ -16,6 +16,7 @@
 #include "ilgap/stop_signal.hpp"
 #include "ilgap/sweep_merge.hpp"
 #include "ilgap/sweep_partition.hpp"
+#include "ilgap/walker_checkpoints.hpp"
 #include "ilgap/walker_statistics.hpp"
 
 namespace ilgap {
@@ -182,6 +183,15 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
   synced.push_back(&prefix_file);
   if (curves_file) synced.push_back(&*curves_file);
   PeriodicSync sync(synced);
+  const auto checkpoints = [&](const WalkerGridCell& cell, const Task& t) {
+    std::vector<std::string> names;
+    for (const GameSpec& g : cell.experiment.games) names.push_back(game_name(g));
+    return WalkerGameCheckpoints(options.out, cell.env, cell.variant, t.n, t.seed,
+                                 std::move(names));
+  };
+  // A trial whose row was written before its games were removed keeps none.
+  if (games)
+    for (std::size_t i = 0; i < done; ++i) checkpoints(cells[tasks[i].cell], tasks[i]).remove();
   Progress progress(
       options.shard ? "walker experiment shard " + to_string(*options.shard) : "walker experiment",
       tasks.size(), done, options.progress);
@@ -191,8 +201,10 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
         stop_if_signalled();
         const auto trial_start = std::chrono::steady_clock::now();
         const double cpu_start = thread_cpu_seconds();
+        const WalkerGridCell& cell = cells[tasks[i].cell];
+        const WalkerGameStore store = checkpoints(cell, tasks[i]).store();
         WalkerTrial trial =
-            run_walker_trial(cells[tasks[i].cell].experiment, tasks[i].seed, tasks[i].n);
+            run_walker_trial(cell.experiment, tasks[i].seed, tasks[i].n, games ? &store : nullptr);
         return Timed{
             std::move(trial),
             std::chrono::duration<double>(std::chrono::steady_clock::now() - trial_start).count(),
@@ -208,10 +220,17 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
         timings_file.append(fmt::format("{}{},{},{:.3f},{:.3f}\n", prefix, tasks[i].n,
                                         tasks[i].seed, result.seconds, result.cpu_seconds));
         prefix_file.append(prefix + walker_prefix_fields(result.trial) + "\n");
-        sync.sync_if_due();
+        if (games) {
+          sync.sync();  // the row is on disk before the games it replaces are gone
+          checkpoints(cell, tasks[i]).remove();
+        } else {
+          sync.sync_if_due();
+        }
         progress.update(i + 1);
       });
   sync.sync();
+  std::error_code ignored;  // only once no trial keeps a game
+  fs::remove(walker_checkpoints_root(options.out), ignored);
   progress.finish(tasks.size());
   report.cpu_seconds = load.cpu_seconds;
   if (options.shard) {

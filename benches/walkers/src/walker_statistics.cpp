@@ -346,10 +346,10 @@ WalkerCellReturns walker_cell_returns(const WalkerExperiment& e,
   const bool scratch = e.game && e.game->start == walkers::GameStart::scratch;
   for (const WalkerTrial& t : trials) {
     cell.returns["bc"][t.n][t.seed] = t.bc_return;
-    for (std::size_t g = 0; g < t.game_return.size(); ++g) {
+    for (std::size_t g = 0; g < t.games.size(); ++g) {
       const std::string name = game_name(e.games[g]);
-      cell.returns[name][t.n][t.seed] = t.game_return[g];
-      if (scratch) cell.returns[name + "_avg"][t.n][t.seed] = t.average_return[g];
+      cell.returns[name][t.n][t.seed] = t.games[g].game_return;
+      if (scratch) cell.returns[name + "_avg"][t.n][t.seed] = t.games[g].average_return;
     }
   }
   return cell;

@@ -11,6 +11,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -78,6 +79,18 @@ struct WalkerExperiment {
 // Bins of the prefix weights' histogram per trial (Figure pdists).
 inline constexpr int kPrefixBins = 20;
 
+// One game of a trial: the returned policy's mean return over eval_episodes
+// (the same episode seeds as BC's), its measured moment distance to the target
+// (the IPM of game.hpp; trials.csv calls it <game>_ipm), the start's (round
+// 0), the average iterate's return and distance, the oracle's (mu, beta) (RE
+// games) and the learning curve.
+struct WalkerGameOutcome {
+  double game_return = 0, moment_distance = 0, start_moment_distance = 0;
+  double average_return = 0, average_moment_distance = 0;
+  walkers::OracleParams oracle;
+  std::vector<walkers::GameRound> curve;
+};
+
 struct WalkerTrial {
   int n = 0, n1 = 0, seed = 0;
   double bc_return = 0;     // BC trained on all of D
@@ -91,15 +104,7 @@ struct WalkerTrial {
   // weight falls in each of kPrefixBins equal bins of [0, 1] (Figure pdists).
   std::array<double, 4> prefix_correlation{};
   std::array<std::array<double, kPrefixBins>, 4> prefix_histogram{};
-  // Per game (in `games` order): the returned policy's mean return over
-  // eval_episodes (the same episode seeds as BC's), its measured moment
-  // distance to the target (the IPM of game.hpp; trials.csv calls it
-  // <game>_ipm), the start's (round 0), the average iterate's return and
-  // distance, the oracle's (mu, beta) (RE games), and the learning curve.
-  std::vector<double> game_return, game_moment_distance, start_moment_distance;
-  std::vector<double> average_return, average_moment_distance;
-  std::vector<walkers::OracleParams> game_oracle;
-  std::vector<std::vector<walkers::GameRound>> curves;
+  std::vector<WalkerGameOutcome> games;  // in the experiment's `games` order
 };
 
 struct WalkerExperimentResult {
@@ -116,7 +121,16 @@ WalkerExperimentResult run_walker_experiment(const WalkerExperiment& experiment)
 // learner_env, and one (seed, N) trial. A trial depends only on (base seed,
 // seed, N); its demonstrations are the first N of the seed's expert episodes.
 walkers::ReturnStats expert_return_stats(const WalkerExperiment& experiment);
-WalkerTrial run_walker_trial(const WalkerExperiment& experiment, int seed, int n);
+// What a driver keeps of a trial's finished games (walker_checkpoints.hpp):
+// `load` gives game g's outcome if it was kept, `save` keeps it. A game's
+// streams depend only on (base seed, seed, N), so a kept game need not be
+// played again.
+struct WalkerGameStore {
+  std::function<std::optional<WalkerGameOutcome>(std::size_t game)> load;
+  std::function<void(std::size_t game, const WalkerGameOutcome&)> save;
+};
+WalkerTrial run_walker_trial(const WalkerExperiment& experiment, int seed, int n,
+                             const WalkerGameStore* store = nullptr);
 
 // trials.csv's columns (with or without the games) and one trial's values in
 // that order, without a newline; and curves.csv's header and one trial's rows
