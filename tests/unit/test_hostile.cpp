@@ -67,6 +67,25 @@ void expect_refusal(const Run& run, const std::vector<std::string>& parts) {
   for (const auto& part : parts) CHECK_THAT(run.err, Contains(part));
 }
 
+// `ilgap walker experiment` with `preset_and_flags`, no figures, quiet, into
+// `out`, and `flag` if any: as words for spawn_ilgap ...
+std::vector<std::string> walker_words(std::vector<std::string> preset_and_flags,
+                                      const fs::path& out, const std::string& flag) {
+  std::vector<std::string> words = {"walker", "experiment"};
+  words.insert(words.end(), preset_and_flags.begin(), preset_and_flags.end());
+  for (const std::string word : {"--no-plot", "--quiet", "--out"}) words.push_back(word);
+  words.push_back(out.string());
+  if (!flag.empty()) words.push_back(flag);
+  return words;
+}
+
+// ... and as run_ilgap's shell text.
+std::string shell_text(const std::vector<std::string>& words) {
+  std::string text;
+  for (const auto& word : words) text += quoted(fs::path(word)) + " ";
+  return text;
+}
+
 // Waits (up to a minute) until `path` holds at least `lines` lines.
 void wait_for_lines(const fs::path& path, std::size_t lines) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(1);
@@ -379,16 +398,10 @@ TEST_CASE("SIGINT stops a walker experiment between trials, --resume completes i
           "[hostile][signals][walkers]") {
   TempDir dir("sigint-walker");
   const auto quick = [](const fs::path& out, const std::string& flag) {
-    std::vector<std::string> words = {"walker", "experiment", "quick",     "--seeds", "3",
-                                      "--ns",   "4,6",        "--no-plot", "--quiet", "--threads",
-                                      "2",      "--out",      out.string()};
-    if (!flag.empty()) words.push_back(flag);
-    return words;
+    return walker_words({"quick", "--seeds", "3", "--ns", "4,6", "--threads", "2"}, out, flag);
   };
   const auto shell = [&](const fs::path& out, const std::string& flag) {
-    std::string text;
-    for (const auto& word : quick(out, flag)) text += ilgap::test::quoted(fs::path(word)) + " ";
-    return text;
+    return shell_text(quick(out, flag));
   };
   REQUIRE(run_ilgap(shell(dir / "full", "")).exit_code == 0);
   const std::string full = slurp(dir / "full" / "trials.csv");
@@ -412,16 +425,10 @@ TEST_CASE("a walker trial killed between its games resumes at its next game, to 
   TempDir dir("kill-within-trial");
   // One trial of three games of about a second each.
   const auto run = [](const fs::path& out, const std::string& flag) {
-    std::vector<std::string> words = {"walker",  "experiment", "scratch-quick", "--seeds",
-                                      "1",       "--rounds",   "40",            "--no-plot",
-                                      "--quiet", "--out",      out.string()};
-    if (!flag.empty()) words.push_back(flag);
-    return words;
+    return walker_words({"scratch-quick", "--seeds", "1", "--rounds", "40"}, out, flag);
   };
   const auto shell = [&](const fs::path& out, const std::string& flag) {
-    std::string text;
-    for (const auto& word : run(out, flag)) text += ilgap::test::quoted(fs::path(word)) + " ";
-    return text;
+    return shell_text(run(out, flag));
   };
   REQUIRE(run_ilgap(shell(dir / "full", "")).exit_code == 0);
   CHECK_FALSE(fs::exists(dir / "full" / "games"));  // a finished run keeps no game
