@@ -11,6 +11,8 @@ target_link_libraries(ilgap_unit_tests PRIVATE ilgap_test_main ilgap_stats ilgap
 target_link_libraries(ilgap_unit_tests PRIVATE ilgap_walker_experiments ilgap_mujoco_walkers ilgap_walkers ilgap_nn)
 # The sweep partition is tested in-process; the MPI tests exist where MPI is built.
 target_link_libraries(ilgap_unit_tests PRIVATE ilgap_sweep)
+# The figure builders are tested on their data, before drawing (test_curve_figures).
+target_link_libraries(ilgap_unit_tests PRIVATE ilgap_plots)
 if(ILGAP_WITH_MPI)
   set_source_files_properties(unit/test_sweep_shards.cpp PROPERTIES
     COMPILE_DEFINITIONS "ILGAP_MPIEXEC=\"${MPIEXEC_EXECUTABLE}\"")
