@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "../support/run.hpp"
+#include "ilgap/csv.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/walkers/bc.hpp"
 #include "ilgap/walkers/compass_env.hpp"
@@ -363,6 +364,48 @@ TEST_CASE("ilgap walker compass: cycle, the quick experiment, bad instance files
   const auto typo = run_ilgap("walker compass cycle --instance " + quoted(dir / "typo.json"));
   CHECK(typo.exit_code == 2);
   CHECK(typo.err.find("hip_mas") != std::string::npos);
+}
+
+TEST_CASE("a compass preset chooses its games and calibrates the oracles, as a walker preset does",
+          "[compass][cli]") {
+  using ilgap::test::quoted;
+  using ilgap::test::run_ilgap;
+  using ilgap::test::slurp;
+  ilgap::test::TempDir dir("compass-games");
+  const auto run = [&](const std::string& name) {
+    return run_ilgap("walker compass experiment --preset scratch-paper --seeds 2 --ns 4 --rounds 2 "
+                     "--no-plot --out-dir " +
+                     quoted(dir / name));
+  };
+  REQUIRE(run("out").exit_code == 0);
+  const std::string trials = slurp(dir / "out" / "trials.csv");
+  const std::string header = trials.substr(0, trials.find('\n'));
+  CHECK_THAT(header, Catch::Contains(",mm_return,") && Catch::Contains(",re_exp_return,") &&
+                         Catch::Contains(",re_max_return,") &&
+                         Catch::Contains(",re_max_code_return,") &&
+                         Catch::Contains(",re_max_mu,re_max_beta"));
+  CHECK_THAT(header, !Catch::Contains("re_rnd_return") && !Catch::Contains("re_var_return"));
+  const auto summary = nlohmann::json::parse(slurp(dir / "out" / "summary.json"));
+  CHECK(summary["config"]["oracle_calibration"]["quantile"] == 0.9);
+  CHECK(summary["config"]["code_d1"] == 2);
+  // Each trial's calibrated mu is its own, not the instance file's 0.18.
+  const ilgap::CsvTable table = ilgap::parse_csv(trials, "trials.csv");
+  const std::size_t mu = table.column("re_max_mu", "trials.csv");
+  REQUIRE(table.records.size() == 2);
+  const double mu0 = std::stod(table.records[0].fields[mu]),
+               mu1 = std::stod(table.records[1].fields[mu]);
+  CHECK(mu0 > 0);
+  CHECK(mu0 != mu1);
+  CHECK(mu0 != 0.18);
+  // The preset's fields are checked like a walker preset's.
+  nlohmann::json preset = nlohmann::json::parse(
+      slurp(std::filesystem::path(ILGAP_SOURCE_DIR) / "benches/sweeps/compass/scratch-paper.json"));
+  preset["games"] = {"mm", "re_median"};
+  std::ofstream(dir / "bad.json") << preset.dump();
+  const auto bad = run_ilgap("walker compass experiment --preset " + quoted(dir / "bad.json") +
+                             " --no-plot --out-dir " + quoted(dir / "bad"));
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.err, Catch::Contains("games") && Catch::Contains("re_median"));
 }
 
 TEST_CASE("compass presets are validated JSON files", "[compass][cli]") {

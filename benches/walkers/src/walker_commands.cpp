@@ -49,7 +49,8 @@ void append_state_action(std::string& row, const Eigen::MatrixXd& observations,
 }
 
 // What a walker or compass preset sets in the experiment it describes: the grid
-// of N and seeds, the learners' sizes and budgets, and BC.
+// of N and seeds, the learners' sizes and budgets, BC, the games played and the
+// oracles' calibration.
 template <class Preset>
 void copy_shared_fields(const Preset& p, WalkerExperiment& e) {
   e.ns = p.ns;
@@ -59,6 +60,31 @@ void copy_shared_fields(const Preset& p, WalkerExperiment& e) {
   e.eval_episodes = p.eval_episodes;
   e.truth_episodes = p.truth_episodes;
   e.bc = p.bc;
+  e.games = p.games;
+  e.code_d1 = p.code_d1;
+  e.calibration = p.calibration;
+}
+
+// The games and the calibration in a run's recorded configuration, where they
+// differ from the BC-start presets' (whose record stays as it was).
+template <class Preset>
+void record_games(const Preset& p, json& config) {
+  std::vector<std::string> games;
+  bool code = false;
+  for (const GameSpec& game : p.games) {
+    games.push_back(game_name(game));
+    code = code || (game.replay && game.target == w::ReplayTarget::code);
+  }
+  std::vector<std::string> default_names;
+  for (const GameSpec& game : default_games()) default_names.push_back(game_name(game));
+  if (games != default_names) config["games"] = games;
+  if (code) config["code_d1"] = p.code_d1;
+  if (p.calibration)
+    config["oracle_calibration"] = {{"quantile", p.calibration->quantile},
+                                    {"beta_fraction", p.calibration->beta_fraction},
+                                    {"rule",
+                                     "mu = quantile of the distances on held-out demonstration "
+                                     "states, beta = beta_fraction x their IQR"}};
 }
 
 }  // namespace
@@ -416,10 +442,7 @@ WalkerGridSetup make_walker_grid(const WalkerPreset& p, const std::string& prese
     }
     e.base_seed = seed;
     e.game = p.game_for(spec.env);
-    e.games = p.games;
-    e.code_d1 = p.code_d1;
     e.fixed_demonstrations = p.fixed_demonstrations;
-    e.calibration = p.calibration;
     g.cells.push_back(std::move(cell));
   }
   json d1 = json::object();
@@ -451,17 +474,7 @@ WalkerGridSetup make_walker_grid(const WalkerPreset& p, const std::string& prese
               {"bc", bc_config_json(p.bc)},
               {"oracles", oracles},
               {"game", game_config_json(p.game)}};
-  // Recorded where they differ from the BC-start presets, whose record stays as it was.
-  std::vector<std::string> games;
-  bool code = false;
-  for (const GameSpec& game : p.games) {
-    games.push_back(game_name(game));
-    code = code || (game.replay && game.target == w::ReplayTarget::code);
-  }
-  std::vector<std::string> default_names;
-  for (const GameSpec& game : default_games()) default_names.push_back(game_name(game));
-  if (games != default_names) g.config["games"] = games;
-  if (code) g.config["code_d1"] = p.code_d1;
+  record_games(p, g.config);
   for (const auto& [env, game] : p.env_games) g.config["game_by_env"][env] = game_config_json(game);
   for (const auto& c : p.cells)
     g.config["cells"].push_back(
@@ -469,12 +482,6 @@ WalkerGridSetup make_walker_grid(const WalkerPreset& p, const std::string& prese
   if (p.fixed_demonstrations) g.config["demonstrations"] = "fixed";
   if (p.scalar_noise) g.config["noise_form"] = "scalar";
   if (!p.noisy_experts.empty()) g.config["noisy_experts"] = p.noisy_experts;
-  if (p.calibration)
-    g.config["oracle_calibration"] = {{"quantile", p.calibration->quantile},
-                                      {"beta_fraction", p.calibration->beta_fraction},
-                                      {"rule",
-                                       "mu = quantile of the distances on held-out demonstration "
-                                       "states, beta = beta_fraction x their IQR"}};
   return g;
 }
 
@@ -572,6 +579,7 @@ CompassExperimentReport run_compass_experiment(const CompassExperimentOptions& o
       {"bc", bc_config_json(e.bc)},
       {"limit_cycle", limit_cycle_json(s.model->limit_cycle())}};
   if (e.game) config["game"] = game_config_json(*e.game);
+  record_games(p, config);
   for (const auto kind : w::kAllOracles)
     config["oracles"][std::string(w::oracle_name(kind))] = {
         {"mu", e.oracles[static_cast<std::size_t>(kind)].mu},

@@ -252,28 +252,24 @@ WalkerExperimentResult run_walker_experiment(const WalkerExperiment& e) {
 PhaseData phase_data(const WalkerExperiment& e, int n, int seed, w::OracleKind oracle) {
   check(e);
   PhaseData p;
-  const auto demos =
-      w::rollout_batch(*e.expert_env, e.expert, n, demonstrations_seed(e, seed), 1, true);
-  const int n1 = d1_size(e, n);
-  const std::vector<w::Trajectory> d1(demos.begin(), demos.begin() + n1);
-  p.demos = demos;
-  p.d2.assign(demos.begin() + n1, demos.end());
-  const Learners l = train_learners(e, d1, seed, n);
-  const w::OracleModels models{&l.ensemble, &l.rnd, &e.expert};
-  p.bc_rollouts = w::rollout_batch(*e.learner_env, l.ensemble.bc().as_policy(), e.n_rep,
-                                   stream(e, Stream::replay, seed, n), 1, true);
-  const auto i = static_cast<std::size_t>(oracle);
+  p.demos = w::rollout_batch(*e.expert_env, e.expert, n, demonstrations_seed(e, seed), 1, true);
+  // The trial's own replay side: its learners, BC rollouts and (calibrated) oracle.
+  const ReplaySide side = replay_side(e, p.demos, d1_size(e, n), w::ReplayTarget::paper, seed, n);
+  const w::OracleModels models = side.models(e);
+  p.d2 = side.d2;
+  p.bc_rollouts = side.replay;
+  const w::OracleParams params = side.params[static_cast<std::size_t>(oracle)];
   for (const auto& tr : p.bc_rollouts)
     p.bc_prefix.push_back(w::soft_prefix_weights(
-        w::oracle_distances(oracle, models, tr.observations), e.oracles[i], e.rule));
+        w::oracle_distances(oracle, models, tr.observations), params, e.rule));
   for (const auto& tr : p.d2)
     p.d2_prefix.push_back(w::soft_prefix_weights(
-        w::oracle_distances(oracle, models, tr.observations), e.oracles[i], e.rule));
+        w::oracle_distances(oracle, models, tr.observations), params, e.rule));
   if (e.game) {
     const int horizon = e.learner_env->max_steps();
     const w::WeightedSample target =
-        w::replay_estimate(p.bc_rollouts, p.d2, models, {oracle, e.oracles[i], e.rule, horizon});
-    const w::GameResult r = play_game(e, fit_bc(e, demos, seed, n), target, seed, n);
+        w::replay_estimate(p.bc_rollouts, p.d2, models, {oracle, params, e.rule, horizon});
+    const w::GameResult r = play_game(e, fit_bc(e, p.demos, seed, n), target, seed, n);
     p.re_rollouts = w::rollout_batch(*e.learner_env, r.policy, e.eval_episodes,
                                      stream(e, Stream::eval, seed, n), 1, true);
   }

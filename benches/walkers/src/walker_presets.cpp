@@ -214,7 +214,8 @@ json read_preset(const std::string& preset_or_path, const std::filesystem::path&
 }
 
 // The fields the walker and compass presets share: the grid of N and seeds,
-// the learners' sizes and budgets, BC and the game.
+// the learners' sizes and budgets, BC, the game, the games played and the
+// oracles' calibration.
 template <class Preset>
 void parse_shared_fields(const json& document, const JsonLocation& root, Preset& p) {
   p.ns = json_int_list(json_required(document, "ns", root), root.member("ns"), 2,
@@ -226,6 +227,25 @@ void parse_shared_fields(const json& document, const JsonLocation& root, Preset&
   p.truth_episodes = at_least(document, "truth_episodes", root, 2);
   p.bc = parse_bc(json_required(document, "bc", root), root.member("bc"));
   p.game = parse_game(json_required(document, "game", root), root.member("game"));
+  if (document.contains("games")) {
+    p.games.clear();
+    for (const auto& name :
+         names_of(document, "games", root, [](const std::string& name) { parse_game_name(name); }))
+      p.games.push_back(parse_game_name(name));
+  }
+  optional_int(document, "code_d1", root, 1, p.code_d1);
+  if (document.contains("oracle_calibration")) {
+    const auto here = root.member("oracle_calibration");
+    const json& c = document["oracle_calibration"];
+    json_object(c, here);
+    json_reject_unknown(c, {"quantile", "beta_fraction"}, here);
+    w::OracleCalibration rule;
+    rule.quantile = positive(c, "quantile", here);
+    if (rule.quantile >= 1)
+      here.member("quantile").fail(fmt::format("{} must be below 1", rule.quantile));
+    rule.beta_fraction = positive(c, "beta_fraction", here);
+    p.calibration = rule;
+  }
 }
 
 }  // namespace
@@ -279,13 +299,6 @@ WalkerPreset parse_walker_preset(const json& document, const std::string& source
       p.env_games[env] = parse_game(merged, here.member(env));
     }
   }
-  if (document.contains("games")) {
-    p.games.clear();
-    for (const auto& name :
-         names_of(document, "games", root, [](const std::string& name) { parse_game_name(name); }))
-      p.games.push_back(parse_game_name(name));
-  }
-  optional_int(document, "code_d1", root, 1, p.code_d1);
   const auto choice = [&](std::string_view key, std::string_view no, std::string_view yes) {
     if (!document.contains(key)) return false;
     const std::string name = json_string(document[std::string(key)], root.member(key));
@@ -330,18 +343,6 @@ WalkerPreset parse_walker_preset(const json& document, const std::string& source
       p.cells.push_back(c);
     }
   }
-  if (document.contains("oracle_calibration")) {
-    const auto here = root.member("oracle_calibration");
-    const json& c = document["oracle_calibration"];
-    json_object(c, here);
-    json_reject_unknown(c, {"quantile", "beta_fraction"}, here);
-    w::OracleCalibration rule;
-    rule.quantile = positive(c, "quantile", here);
-    if (rule.quantile >= 1)
-      here.member("quantile").fail(fmt::format("{} must be below 1", rule.quantile));
-    rule.beta_fraction = positive(c, "beta_fraction", here);
-    p.calibration = rule;
-  }
   return p;
 }
 
@@ -350,7 +351,8 @@ CompassPreset parse_compass_preset(const json& document, const std::string& sour
   json_object(document, root);
   json_reject_unknown(document,
                       {"name", "description", "ns", "seeds", "variant", "ensemble", "n_rep",
-                       "eval_episodes", "truth_episodes", "bootstrap", "split", "bc", "game"},
+                       "eval_episodes", "truth_episodes", "bootstrap", "split", "bc", "game",
+                       "games", "code_d1", "oracle_calibration"},
                       root);
   CompassPreset p;
   p.variant = json_string(json_required(document, "variant", root), root.member("variant"));

@@ -65,6 +65,9 @@ struct CompassPreset {
   double split = 0.5;
   walkers::BcConfig bc;
   walkers::GameConfig game;
+  std::vector<GameSpec> games = default_games();          // "games", as WalkerPreset's
+  int code_d1 = 2;                                        // |D1| of the code target
+  std::optional<walkers::OracleCalibration> calibration;  // "oracle_calibration"
 };
 
 // A preset's name in `preset_dir`, or a path to a .json file.
