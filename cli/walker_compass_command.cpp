@@ -116,6 +116,7 @@ void add_walker_compass_commands(CLI::App& walker) {
     c->add_option(
          "--preset", o->preset,
          "compass (N = 2,4,8,16 x 100 seeds, standard variant, linear BC, MM and RE games), quick, "
+         "scratch and scratch-paper (the games from scratch on the noisy variant; docs/compass.md), "
          "or a JSON file (benches/sweeps/compass)")
         ->default_val("compass");
     c->add_option("--out-dir", o->out_dir, "Output directory")->required();
