@@ -1,11 +1,15 @@
 // append_file.hpp: the one resume scan over results files, with one row per
 // task, several keyed rows per task, no rows (a failed trial) and an open
-// number of rows per task (curves); and its refusals.
+// number of rows per task (curves); and its refusals. keep_rows: the files
+// of one row per trial beside trials.csv.
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
 #include <catch2/catch.hpp>
 
+#include "../support/run.hpp"
 #include "ilgap/append_file.hpp"
 #include "ilgap/errors.hpp"
 
@@ -66,4 +70,32 @@ TEST_CASE("repeated rows: a task's rows are all consecutive rows with its key", 
   // A task with no row yet is not complete; a row of a later task is out of place.
   CHECK(scan(head + a, tasks).tasks == 1);
   CHECK_THROWS_WITH(scan(head + a + "c,1\n", tasks), Contains("r.csv: line 5:"));
+}
+
+TEST_CASE("keep_rows keeps the rows of the kept trials by their keys", "[sweep][resume]") {
+  ilgap::test::TempDir dir("keep-rows");
+  const auto path = dir / "timings.csv";
+  const std::string head = kHeader + "\n";
+  const std::vector<std::string> kept = {"a", "b", "c"};
+  const auto keep = [&](const std::string& text) {
+    if (!text.empty()) {
+      std::ofstream(path) << text;
+    } else {
+      std::filesystem::remove(path);
+    }
+    ilgap::keep_rows(path, kHeader, kept, 1);
+    return ilgap::test::slurp(path);
+  };
+  // Rows of a trial that runs again, and a torn row, are cut.
+  CHECK(keep(head + "a,1\nb,2\nc,3\nd,4\ne,") == head + "a,1\nb,2\nc,3\n");
+  // Shorter, with the first trials' rows: the last trial's row was lost.
+  CHECK(keep(head + "a,1\nb,2\nc,") == head);
+  // A file an earlier resume started over holds the last trials' rows: kept.
+  CHECK(keep(head + "b,2\nc,3\n") == head + "b,2\nc,3\n");
+  CHECK(keep(head + "c,3\nd,") == head + "c,3\n");
+  // Rows that are not the kept trials' (a row lost, another run) start it over.
+  CHECK(keep(head + "a,1\nc,3\n") == head);
+  CHECK(keep(head + "x,1\ny,2\nz,3\n") == head);
+  CHECK(keep("other\na,1\n") == head);
+  CHECK(keep("") == head);  // missing
 }

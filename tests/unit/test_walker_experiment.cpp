@@ -221,16 +221,35 @@ TEST_CASE("a walker experiment cut or killed and resumed ends with the same file
   const std::string full = slurp(dir / "full" / "trials.csv"),
                     curves = slurp(dir / "full" / "curves.csv");
   const std::string summary = slurp(dir / "full" / "summary.json");
+  const std::string prefix = slurp(dir / "full" / "prefix.csv");
+  const auto lines = [](const std::string& text, std::size_t end) {
+    return static_cast<std::size_t>(std::count(text.begin(), text.begin() + end, '\n'));
+  };
+  // The end of `text`'s first `count` lines.
+  const auto line_end = [](const std::string& text, std::size_t count) {
+    std::size_t end = 0;
+    for (; count > 0; --count) end = text.find('\n', end) + 1;
+    return end;
+  };
+  const std::size_t prefix_header_end = line_end(prefix, 1);
   for (const std::size_t cut : cut_positions(full)) {
     INFO("trials.csv cut at byte " << cut);
     const auto out = dir / ("cut" + std::to_string(cut));
     write_cut_sweep(dir / "full", full, cut, out);
     // curves.csv is written before its trial's row: it may run ahead of trials.csv.
     std::ofstream(out / "curves.csv", std::ios::binary) << curves;
+    // prefix.csv as a resume after the first trial started it over: it lacks
+    // that trial's row and has the others' up to the cut.
+    const std::size_t rows_done = std::max<std::size_t>(lines(full, cut), 1) - 1;
+    const std::size_t from = rows_done > 0 ? line_end(prefix, 2) : prefix_header_end;
+    std::ofstream(out / "prefix.csv", std::ios::binary)
+        << prefix.substr(0, prefix_header_end)
+        << prefix.substr(from, rows_done > 0 ? line_end(prefix, rows_done + 1) - from : 0);
     REQUIRE(run_ilgap(quick(out, "--resume --threads 2")).exit_code == 0);
     CHECK(slurp(out / "trials.csv") == full);
     CHECK(slurp(out / "curves.csv") == curves);
     CHECK(slurp(out / "summary.json") == summary);
+    CHECK(slurp(out / "prefix.csv") == prefix.substr(0, prefix_header_end) + prefix.substr(from));
   }
   for (const double delay : {0.2, 0.6}) {
     INFO("killed after " << delay << " s");
@@ -251,8 +270,13 @@ TEST_CASE("a kept game reads back exactly, and a resumed trial plays only the ga
   const ilgap::WalkerGameStore store = kept.store();
   CHECK_FALSE(store.load(0).has_value());
   // Values whose shortest decimal forms are long or extreme.
-  ilgap::WalkerGameOutcome awkward{0.1 + 0.2, 5e-324, -0.0, 1.7976931348623157e308, 1.0 / 3.0,
-                                   {2.0 / 3.0, 1e-17}, {{0, 0, 0.7, -12.5, 0}, {1, 80, 1e-300, 3.0, 4.25}}};
+  ilgap::WalkerGameOutcome awkward{0.1 + 0.2,
+                                   5e-324,
+                                   -0.0,
+                                   1.7976931348623157e308,
+                                   1.0 / 3.0,
+                                   {2.0 / 3.0, 1e-17},
+                                   {{0, 0, 0.7, -12.5, 0}, {1, 80, 1e-300, 3.0, 4.25}}};
   store.save(1, awkward);
   const auto back = store.load(1);
   REQUIRE(back.has_value());
@@ -288,7 +312,8 @@ TEST_CASE("a kept game reads back exactly, and a resumed trial plays only the ga
   write_cut_sweep(dir / "full", full, full.find('\n') + 1, out);
   const ilgap::WalkerGameCheckpoints planted(out, "hopper", "standard", 4, 0,
                                              {"mm", "re_max", "re_max_code"});
-  planted.store().save(0, {12345.5, 0.25, 1.5, 678.25, 0.125, {}, {{0, 0, 1.5, 1, 0}, {1, 7, 0.25, 2, 3}}});
+  planted.store().save(
+      0, {12345.5, 0.25, 1.5, 678.25, 0.125, {}, {{0, 0, 1.5, 1, 0}, {1, 7, 0.25, 2, 3}}});
   REQUIRE(run(out, "--resume").exit_code == 0);
   const std::string resumed = slurp(out / "trials.csv");
   CHECK(column(resumed, "mm_return") == std::vector<std::string>{"12345.5"});

@@ -56,10 +56,10 @@ MarginOracleOptions parse_margin_oracle(const nlohmann::json& value, const JsonL
     o.value = json_number(json_required(value, "value", where), where.member("value"));
     if (!(o.value >= 0.0)) where.member("value").fail(fmt::format("{} is negative", o.value));
   } else {
-    at.fail(fmt::format("expected {}, got \"{}\"",
-                        named ? R"("bound", "held-out" or "exact")"
-                              : R"("bound", "held-out", "exact" or "fixed")",
-                        rule));
+    at.fail(fmt::format(
+        "expected {}, got \"{}\"",
+        named ? R"("bound", "held-out" or "exact")" : R"("bound", "held-out", "exact" or "fixed")",
+        rule));
   }
   if (o.rule == EpsilonRule::bound && !named) {
     if (value.contains("delta")) o.delta = json_number(value["delta"], where.member("delta"));
@@ -70,7 +70,6 @@ MarginOracleOptions parse_margin_oracle(const nlohmann::json& value, const JsonL
   }
   return o;
 }
-
 
 LinearSweepConfig parse_linear_sweep_config(const nlohmann::json& document,
                                             const std::string& source) {
@@ -110,7 +109,8 @@ LinearSweepConfig parse_linear_sweep_config(const nlohmann::json& document,
             fmt::format("expected \"max-margin\" or \"logistic\", got \"{}\"", name));
       c.options.bc = *learner;
     }
-    if (e.contains("epsilon")) c.options.oracle = parse_margin_oracle(e["epsilon"], at.member("epsilon"));
+    if (e.contains("epsilon"))
+      c.options.oracle = parse_margin_oracle(e["epsilon"], at.member("epsilon"));
     if (e.contains("solve_lp")) {
       if (!e["solve_lp"].is_boolean())
         json_expected(at.member("solve_lp"), "a boolean", e["solve_lp"]);
@@ -232,32 +232,40 @@ LinearTrialRow run_linear_trial(const LinearSweepConfig& config, const LinearCel
   return row;
 }
 
-// The number of leading tasks whose rows trials.csv holds complete and in
-// order, one row per task keyed by (d, H, N, trial); InputError at a row of
-// another sweep or position.
-ResumePrefix scan_linear_prefix(const std::filesystem::path& path,
-                                const std::vector<LinearCell>& cells,
-                                const std::vector<LinearTask>& tasks) {
-  const auto key = [](int dimension, int horizon, int n, int trial) {
-    return fmt::format("{},{},{},{}", dimension, horizon, n, trial);
-  };
-  std::vector<TaskRows> rows;
+// A trial's key (d, H, N, trial), as its rows in trials.csv and timings.csv begin.
+std::string linear_trial_key(int dimension, int horizon, int n, int trial) {
+  return fmt::format("{},{},{},{}", dimension, horizon, n, trial);
+}
+
+std::vector<std::string> linear_task_keys(const std::vector<LinearCell>& cells,
+                                          const std::vector<LinearTask>& tasks) {
+  std::vector<std::string> keys;
   for (const LinearTask& task : tasks) {
     const auto& mdp = cells[task.cell].mdp;
-    rows.push_back({{key(mdp.dimension(), mdp.horizon(), task.n, task.trial)}});
+    keys.push_back(linear_trial_key(mdp.dimension(), mdp.horizon(), task.n, task.trial));
   }
+  return keys;
+}
+
+// The number of leading tasks (of `keys`) whose rows trials.csv holds
+// complete and in order; InputError at a row of another sweep or position.
+ResumePrefix scan_linear_prefix(const std::filesystem::path& path,
+                                const std::vector<std::string>& keys) {
+  std::vector<TaskRows> rows;
+  for (const std::string& key : keys) rows.push_back({{key}});
   const std::string text = read_text_file(path);
   check_rows(text, path);
   return scan_resume_prefix(
       text, path, linear_trials_header(), rows, [&](std::string_view line, std::size_t number) {
         const LinearTrialRow row = parse_linear_trial_row(line, path.string(), number);
-        return key(row.dimension, row.horizon, row.n, row.trial);
+        return linear_trial_key(row.dimension, row.horizon, row.n, row.trial);
       });
 }
 
 // summary.json and summary.md from the rows of trials.csv.
 void write_linear_summaries(const LinearSweepConfig& config, const std::filesystem::path& out) {
-  const nlohmann::json summary = summarise_linear_sweep(config, read_linear_trials(out / "trials.csv"));
+  const nlohmann::json summary =
+      summarise_linear_sweep(config, read_linear_trials(out / "trials.csv"));
   write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
   write_file_atomically(out / "summary.md", linear_summary_markdown(summary));
 }
@@ -291,10 +299,12 @@ SweepReport run_linear_sweep(const LinearSweepConfig& config, const SweepRunOpti
   const auto trials_path = options.out / "trials.csv", timings_path = options.out / "timings.csv";
   std::size_t done = 0;
   if (std::filesystem::exists(trials_path)) {
-    const ResumePrefix prefix = scan_linear_prefix(trials_path, cells, tasks);
+    std::vector<std::string> keys = linear_task_keys(cells, tasks);
+    const ResumePrefix prefix = scan_linear_prefix(trials_path, keys);
     keep_checked_prefix(trials_path, prefix.bytes, prefix.torn_header, linear_trials_header());
     done = prefix.tasks;
-    keep_rows(timings_path, done, kTimingsHeader);
+    keys.resize(done);
+    keep_rows(timings_path, kTimingsHeader, keys, 4);
   } else {
     start_checked_file(trials_path, linear_trials_header());
     write_file_atomically(timings_path, std::string(kTimingsHeader) + "\n");
@@ -311,25 +321,24 @@ SweepReport run_linear_sweep(const LinearSweepConfig& config, const SweepRunOpti
   synced.push_back(&timings_file);
   PeriodicSync sync(synced);
   Progress progress("linear " + config.name, tasks.size(), done, options.progress);
-  const PoolLoad load =
-      run_in_order(
-          done, tasks.size(), options.threads,
-          [&](std::size_t i) {
-            stop_if_signalled();
-            const auto trial_start = std::chrono::steady_clock::now();
-            LinearTrialRow row = run_linear_trial(config, cells[tasks[i].cell], tasks[i]);
-            return Timed{std::move(row), std::chrono::duration<double>(
-                                             std::chrono::steady_clock::now() - trial_start)
-                                             .count()};
-          },
-          [&](std::size_t i, Timed& result) {
-            const auto& r = result.row;
-            trials_file.append(format_linear_trial_row(r));
-            timings_file.append(fmt::format("{},{},{},{},{:.3f}\n", r.dimension, r.horizon, r.n,
-                                            r.trial, result.seconds));
-            sync.sync_if_due();
-            progress.update(i + 1);
-          });
+  const PoolLoad load = run_in_order(
+      done, tasks.size(), options.threads,
+      [&](std::size_t i) {
+        stop_if_signalled();
+        const auto trial_start = std::chrono::steady_clock::now();
+        LinearTrialRow row = run_linear_trial(config, cells[tasks[i].cell], tasks[i]);
+        return Timed{
+            std::move(row),
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - trial_start).count()};
+      },
+      [&](std::size_t i, Timed& result) {
+        const auto& r = result.row;
+        trials_file.append(format_linear_trial_row(r));
+        timings_file.append(fmt::format("{},{},{},{},{:.3f}\n", r.dimension, r.horizon, r.n,
+                                        r.trial, result.seconds));
+        sync.sync_if_due();
+        progress.update(i + 1);
+      });
   sync.sync();
   progress.finish(tasks.size());
   report.busy_seconds = load.busy_seconds;
@@ -350,8 +359,8 @@ SweepReport run_linear_sweep(const LinearSweepConfig& config, const SweepRunOpti
 MergeReport merge_linear_shards(const std::vector<std::filesystem::path>& shard_dirs,
                                 const std::filesystem::path& out) {
   const ShardDirectories shards = read_shard_directories(shard_dirs, "linear");
-  const auto& first = *std::find_if(shards.begin(), shards.end(),
-                                    [](const auto& s) { return s.has_value(); });
+  const auto& first =
+      *std::find_if(shards.begin(), shards.end(), [](const auto& s) { return s.has_value(); });
   const int count = first->shard.count;
   const LinearSweepConfig config =
       parse_linear_sweep_config(first->stamp["config"], (first->dir / "sweep.json").string());
@@ -376,9 +385,10 @@ MergeReport merge_linear_shards(const std::vector<std::filesystem::path>& shard_
     const auto trials_path = s ? s->dir / "trials.csv" : std::filesystem::path();
     if (s && std::filesystem::exists(trials_path)) {
       const std::string text = read_text_file(trials_path);
-      const ResumePrefix prefix = scan_linear_prefix(trials_path, cells, owned);
+      const ResumePrefix prefix = scan_linear_prefix(trials_path, linear_task_keys(cells, owned));
       if (prefix.tasks == owned.size() && prefix.bytes < text.size())
-        throw InputError(fmt::format("{}: rows after the shard's last trial", trials_path.string()));
+        throw InputError(
+            fmt::format("{}: rows after the shard's last trial", trials_path.string()));
       holding.complete = prefix.tasks;
       std::size_t begin = linear_trials_header().size() + 1;
       for (const std::size_t end : prefix.ends) {

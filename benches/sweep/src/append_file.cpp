@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include "ilgap/csv.hpp"
 #include "ilgap/errors.hpp"
 #include "ilgap/io.hpp"
 #include "ilgap/rng.hpp"
@@ -117,16 +118,35 @@ void keep_file_prefix(const fs::path& path, std::size_t bytes, bool torn_header,
                               bytes, error.message()));
 }
 
-void keep_rows(const fs::path& path, std::size_t rows, const std::string& header) {
-  if (!fs::exists(path)) return write_file_atomically(path, header + "\n");
+void keep_rows(const fs::path& path, const std::string& header,
+               const std::vector<std::string>& keys, std::size_t key_fields) {
+  const auto start_over = [&] { write_file_atomically(path, header + "\n"); };
+  if (!fs::exists(path)) return start_over();
   const std::string text = read_text_file(path);
-  std::size_t offset = 0;
-  for (std::size_t line = 0; line <= rows; ++line) {
+  if (!text.starts_with(header + "\n")) return start_over();
+  // The keys of the complete lines after the header, and where each ends.
+  std::vector<std::string> found;
+  std::vector<std::size_t> ends;
+  for (std::size_t offset = header.size() + 1;;) {
     const auto newline = text.find('\n', offset);
-    if (newline == std::string::npos) return write_file_atomically(path, header + "\n");
+    if (newline == std::string::npos) break;  // a torn last line
+    const auto fields = split_csv_record(std::string_view(text).substr(offset, newline - offset),
+                                         path.string(), found.size() + 2);
+    if (fields.size() < key_fields) return start_over();
+    std::string key;
+    for (std::size_t f = 0; f < key_fields; ++f) key += (f > 0 ? "," : "") + fields[f];
+    found.push_back(std::move(key));
+    ends.push_back(newline + 1);
     offset = newline + 1;
   }
-  keep_file_prefix(path, offset, false, header);
+  // A file started over by an earlier resume holds the last rows; any other
+  // disagreement (a row lost between two appends) starts it over.
+  const std::size_t kept = std::min(found.size(), keys.size());
+  const auto expected =
+      found.size() < keys.size() ? keys.end() - static_cast<std::ptrdiff_t>(kept) : keys.begin();
+  if (!std::equal(found.begin(), found.begin() + static_cast<std::ptrdiff_t>(kept), expected))
+    return start_over();
+  keep_file_prefix(path, kept > 0 ? ends[kept - 1] : header.size() + 1, false, header);
 }
 
 // ---- Row digests ------------------------------------------------------------

@@ -92,9 +92,9 @@ SweepReport run_sweep(const SweepConfig& config, const SweepRunOptions& options)
       throw InputError(fmt::format("shard {}: needs 0 <= i < K", to_string(*options.shard)));
     partition = partition_sweep(config, options.shard->count);
   }
-  stamp_or_check(options.out, config.document,
-                 options.shard ? std::optional<ShardStamp>({*options.shard, "sweep", nullptr})
-                               : std::nullopt);
+  stamp_or_check(
+      options.out, config.document,
+      options.shard ? std::optional<ShardStamp>({*options.shard, "sweep", nullptr}) : std::nullopt);
 
   const auto tasks = partition ? detail::shard_tasks(*partition, *options.shard, config.trials)
                                : detail::canonical_tasks(cells.size(), config.trials);
@@ -111,15 +111,22 @@ SweepReport run_sweep(const SweepConfig& config, const SweepRunOptions& options)
     std::set<TrialKey> kept_keys;
     for (std::size_t i = 0; i < done; ++i) kept_keys.insert(detail::task_key(cells, tasks[i]));
     std::string kept_failures = std::string(detail::kFailuresHeader) + "\n";
-    std::size_t rows = 0;
     for (const auto& [key, line] : listed)
       if (kept_keys.contains(key)) {
         kept_failures += line;
         ++failed;
-        ++rows;
       }
     write_file_atomically(failures_path, kept_failures);
-    keep_rows(timings_path, (done - rows) * config.estimators.size(), detail::kTimingsHeader);
+    // timings.csv has a row per estimator of each kept trial that did not fail.
+    std::vector<std::string> timed;
+    for (std::size_t i = 0; i < done; ++i) {
+      const TrialKey key = detail::task_key(cells, tasks[i]);
+      if (failed_keys.contains(key)) continue;
+      const auto& [instance, states, actions, horizon, n, trial] = key;
+      for (const Algorithm e : config.estimators)
+        timed.push_back(fmt::format("{},{},{},{},{}", instance, horizon, n, trial, to_string(e)));
+    }
+    keep_rows(timings_path, detail::kTimingsHeader, timed, 5);
   } else {
     start_checked_file(trials_path, kTrialsHeader);
     write_file_atomically(timings_path, std::string(detail::kTimingsHeader) + "\n");

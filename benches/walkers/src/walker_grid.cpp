@@ -160,8 +160,11 @@ WalkerGridReport run_walker_grid(const std::vector<WalkerGridCell>& cells, const
       keep_file_prefix(curves_path, kept > 0 ? curves.ends[kept - 1] : curves_header.size() + 1,
                        curves.torn_header, curves_header);
     }
-    keep_rows(timings_path, done, kTimingsHeader);
-    keep_rows(prefix_path, done, prefix_header);
+    // Both files' rows start env,variant,n,seed, as the tasks' keys do.
+    std::vector<std::string> kept;
+    for (std::size_t i = 0; i < done; ++i) kept.push_back(rows[i].keys.front());
+    keep_rows(timings_path, kTimingsHeader, kept, 4);
+    keep_rows(prefix_path, prefix_header, kept, 4);
   } else {
     start_checked_file(trials_path, header);
     if (games) write_file_atomically(curves_path, curves_header + "\n");

@@ -123,8 +123,12 @@ class CheckedAppendFile {
   std::uint64_t chain_ = 0;
 };
 
-// A file of one line per row after `header` (timings.csv) cut to `rows` rows;
-// started over (header only) if missing or shorter, rather than misaligned.
-void keep_rows(const std::filesystem::path& path, std::size_t rows, const std::string& header);
+// A file of one line per row after `header` (timings.csv, prefix.csv) kept
+// for a resume whose kept rows have `keys`, in order; a line's key is its
+// first `key_fields` fields. The file is cut to keys.size() rows, or, if
+// shorter, kept when its rows are the last ones (a file an earlier resume
+// started over); otherwise started over (header only) rather than misaligned.
+void keep_rows(const std::filesystem::path& path, const std::string& header,
+               const std::vector<std::string>& keys, std::size_t key_fields);
 
 }  // namespace ilgap

@@ -13,8 +13,9 @@
 // DIR/timings.csv   env,variant,n,seed,seconds,cpu_seconds per trial
 // DIR/prefix.csv    env,variant, then walker_prefix_header's columns per trial:
 //                   the oracles' prefix weights on the BC rollouts (kept on
-//                   --resume like timings.csv: a file started by a resumed
-//                   run of an older binary holds only that run's trials)
+//                   --resume like timings.csv, by keep_rows: a file started
+//                   by a resumed run of an older binary holds the trials
+//                   from that run on)
 // DIR/summary.json  per cell: J(pi^E) and, per estimator and N, the final
 //                   returns' mean, std and 95% CI, the paired differences and
 //                   the claims' verdicts (walker_statistics.hpp); summary.md
