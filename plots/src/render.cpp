@@ -66,10 +66,36 @@ std::vector<double> log_ticks(double lo, double hi) {
   return ticks;
 }
 
-std::string tics_command(const char* axis, const std::vector<double>& ticks) {
+// A tick label of a linear axis with long numbers (environment steps): 50k, 1.5M.
+std::string thousands_label(double v) {
+  if (std::abs(v) >= 1e6) return fmt::format("{:g}M", v / 1e6);
+  if (std::abs(v) >= 1e3) return fmt::format("{:g}k", v / 1e3);
+  return tick_label(v);
+}
+
+// Ticks for a linear axis over [lo, hi]: at most about five, at a step of
+// 1, 2 or 5 × 10^k, so that long labels do not run into each other.
+std::vector<double> linear_ticks(double lo, double hi) {
+  const double least = (hi - lo) / 5;
+  const double power = std::pow(10.0, std::floor(std::log10(least)));
+  double step = 10 * power;
+  for (const double m : {1.0, 2.0, 5.0})
+    if (m * power >= least) {
+      step = m * power;
+      break;
+    }
+  std::vector<double> ticks;
+  for (auto k = static_cast<long long>(std::ceil(lo / step)); static_cast<double>(k) * step <= hi;
+       ++k)
+    ticks.push_back(static_cast<double>(k) * step);
+  return ticks;
+}
+
+std::string tics_command(const char* axis, const std::vector<double>& ticks,
+                         std::string (*label)(double) = tick_label) {
   std::string out = fmt::format("set {}tics (", axis);
   for (std::size_t i = 0; i < ticks.size(); ++i)
-    out += fmt::format("{}\"{}\" {:.17g}", i ? ", " : "", tick_label(ticks[i]), ticks[i]);
+    out += fmt::format("{}\"{}\" {:.17g}", i ? ", " : "", label(ticks[i]), ticks[i]);
   return out + ")\n";
 }
 
@@ -118,6 +144,8 @@ std::string panel_script(const Panel& panel, bool first_panel, bool multi, const
       s += tics_command("x", {x_values.begin(), x_values.end()});
     else
       s += tics_command("x", log_ticks(xr.lo, xr.hi));
+  } else if (std::max(std::abs(xr.lo), std::abs(xr.hi)) >= 1e4) {
+    s += tics_command("x", linear_ticks(xr.lo, xr.hi), thousands_label);
   }
   if (panel.log_y) {
     s += "set logscale y 10\n";
@@ -133,9 +161,10 @@ std::string panel_script(const Panel& panel, bool first_panel, bool multi, const
     if (!panel.title.empty())
       s += fmt::format("set title {} font ',11'\n", style::quote(panel.title));
     if (!panel.key_position.empty())
-      s += fmt::format("set key inside {} vertical Left reverse font ',8' samplen 1.5 spacing 0.9 "
-                       "box lc rgb '#bbbbbb' opaque\n",
-                       panel.key_position);
+      s += fmt::format(
+          "set key inside {} vertical Left reverse font ',8' samplen 1.5 spacing 0.9 "
+          "box lc rgb '#bbbbbb' opaque\n",
+          panel.key_position);
     else if (first_panel && figure.key)
       s += "set key at screen 0.5, screen 0.01 center bottom horizontal Left reverse maxrows 1 "
            "samplen 2.5 width 2\n";
@@ -176,9 +205,10 @@ std::string series_clause(const Series& series) {
       return fmt::format("'-' using 1:2 with points {} pt {} ps 0.35 {}", colour, series.point_type,
                          title);
     case Series::Style::band:
-      return fmt::format("'-' using 1:3:4 with filledcurves fc rgb '{}' fs transparent solid 0.2 "
-                         "noborder {}",
-                         series.colour, title);
+      return fmt::format(
+          "'-' using 1:3:4 with filledcurves fc rgb '{}' fs transparent solid 0.2 "
+          "noborder {}",
+          series.colour, title);
   }
   return "";
 }
