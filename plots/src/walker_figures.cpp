@@ -287,6 +287,18 @@ void add_oracle_figures(const std::filesystem::path& dir, const std::string& pro
   }
 }
 
+// A preset's own cells carry their own seed counts: the caption gives their
+// range ("2–3"), else the grid's one count.
+std::string seeds_per_cell(const json& config) {
+  const json* cells = config.contains("cells") ? &config.at("cells") : nullptr;
+  if (cells == nullptr || cells->empty()) return std::to_string(config.at("seeds").get<int>());
+  const auto [lo, hi] = std::minmax_element(
+      cells->begin(), cells->end(),
+      [](const json& a, const json& b) { return a.at("seeds").get<int>() < b.at("seeds").get<int>(); });
+  const int low = lo->at("seeds").get<int>(), high = hi->at("seeds").get<int>();
+  return low == high ? std::to_string(low) : fmt::format("{}–{}", low, high);
+}
+
 }  // namespace
 
 bool is_walker_experiment(const std::filesystem::path& dir) {
@@ -306,7 +318,7 @@ void add_walker_figures(const std::filesystem::path& dir, FigureSet& set) {
     const std::string provenance = fmt::format(
         "results {} (walker experiment `{}`, seed {}, {} seeds per cell): summary.json, curves.csv",
         dir.string(), config.at("preset").get<std::string>(),
-        config.at("seed").get<std::uint64_t>(), config.at("seeds").get<int>());
+        config.at("seed").get<std::uint64_t>(), seeds_per_cell(config));
     std::map<std::string, std::vector<const json*>> by_env;
     std::vector<std::string> envs;
     // A grid still running has cells without trials: they are left out (if

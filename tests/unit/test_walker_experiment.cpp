@@ -198,6 +198,19 @@ TEST_CASE(
   CHECK(std::filesystem::exists(dir / "fig" / "walker-curves-hopper-standard-n6.png"));
   CHECK(std::filesystem::exists(dir / "fig" / "walker-oracles-hopper.png"));
   CHECK_FALSE(std::filesystem::exists(dir / "fig" / "lemma7.png"));
+  // The caption names the seeds per cell: the grid's count, or the range of a
+  // preset's own cells.
+  CHECK_THAT(slurp(dir / "fig" / "walker-returns-hopper.txt"), Contains("3 seeds per cell"));
+  auto with_cells = nlohmann::json::parse(slurp(dir / "one" / "summary.json"));
+  with_cells["config"]["cells"] = nlohmann::json::parse(
+      R"([{"env": "hopper", "variant": "standard", "ns": [4, 6], "seeds": 3},
+          {"env": "hopper", "variant": "noisy", "ns": [4, 6], "seeds": 2}])");
+  std::filesystem::create_directories(dir / "cells");
+  std::ofstream(dir / "cells" / "summary.json") << with_cells.dump();
+  std::filesystem::copy_file(dir / "one" / "curves.csv", dir / "cells" / "curves.csv");
+  std::filesystem::copy_file(dir / "one" / "prefix.csv", dir / "cells" / "prefix.csv");
+  REQUIRE(run_ilgap("plot " + quoted(dir / "cells") + " --out " + quoted(dir / "fig3")).exit_code == 0);
+  CHECK_THAT(slurp(dir / "fig3" / "walker-returns-hopper.txt"), Contains("2–3 seeds per cell"));
   std::string broken = slurp(dir / "one" / "summary.json");
   broken.replace(broken.find("\"returns\""), 9, "\"rutrens\"");
   std::ofstream(dir / "one" / "summary.json") << broken;
