@@ -290,13 +290,12 @@ void add_oracle_figures(const std::filesystem::path& dir, const std::string& pro
 // A preset's own cells carry their own seed counts: the caption gives their
 // range ("2–3"), else the grid's one count.
 std::string seeds_per_cell(const json& config) {
-  const json* cells = config.contains("cells") ? &config.at("cells") : nullptr;
-  if (cells == nullptr || cells->empty()) return std::to_string(config.at("seeds").get<int>());
-  const auto [lo, hi] = std::minmax_element(
-      cells->begin(), cells->end(),
-      [](const json& a, const json& b) { return a.at("seeds").get<int>() < b.at("seeds").get<int>(); });
-  const int low = lo->at("seeds").get<int>(), high = hi->at("seeds").get<int>();
-  return low == high ? std::to_string(low) : fmt::format("{}–{}", low, high);
+  std::vector<int> seeds;
+  for (const json& cell : config.value("cells", json::array()))
+    seeds.push_back(cell.at("seeds").get<int>());
+  if (seeds.empty()) return std::to_string(config.at("seeds").get<int>());
+  const auto [low, high] = std::minmax_element(seeds.begin(), seeds.end());
+  return *low == *high ? std::to_string(*low) : fmt::format("{}–{}", *low, *high);
 }
 
 }  // namespace

@@ -209,7 +209,9 @@ TEST_CASE(
   std::ofstream(dir / "cells" / "summary.json") << with_cells.dump();
   std::filesystem::copy_file(dir / "one" / "curves.csv", dir / "cells" / "curves.csv");
   std::filesystem::copy_file(dir / "one" / "prefix.csv", dir / "cells" / "prefix.csv");
-  REQUIRE(run_ilgap("plot " + quoted(dir / "cells") + " --out " + quoted(dir / "fig3")).exit_code == 0);
+  const auto cells_plot =
+      run_ilgap("plot " + quoted(dir / "cells") + " --out " + quoted(dir / "fig3"));
+  REQUIRE(cells_plot.exit_code == 0);
   CHECK_THAT(slurp(dir / "fig3" / "walker-returns-hopper.txt"), Contains("2–3 seeds per cell"));
   std::string broken = slurp(dir / "one" / "summary.json");
   broken.replace(broken.find("\"returns\""), 9, "\"rutrens\"");
